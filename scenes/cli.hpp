@@ -1,0 +1,77 @@
+#pragma once
+// Command-line plumbing shared by every `herd` subcommand: option specs, parsing, usage errors.
+
+#include <cstdint>
+#include <iosfwd>
+#include <map>
+#include <optional>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace herd::cli {
+
+/// A bad command line; main() prints it as one line and exits with status 2.
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// One `--name [VALUE]` option. An empty value_name makes it a flag that takes no value.
+struct OptionSpec {
+  std::string_view name;
+  std::string_view value_name;
+  std::string_view help;
+};
+
+/// The options and positional arguments of one command line, checked against its specs.
+class ParsedArgs {
+ public:
+  /// True when the flag or option was given.
+  [[nodiscard]] bool has(std::string_view name) const;
+  /// The option's value, or nullopt when it was not given.
+  [[nodiscard]] std::optional<std::string> value(std::string_view name) const;
+  /// The option's value, or UsageError naming the option when it was not given.
+  [[nodiscard]] std::string required(std::string_view name) const;
+  /// The option as an integer in [min, max], fallback when absent; UsageError otherwise.
+  [[nodiscard]] std::int64_t integer(std::string_view name, std::int64_t fallback, std::int64_t min,
+                                     std::int64_t max) const;
+  /// The option as a number in [min, max], fallback when absent; UsageError otherwise.
+  [[nodiscard]] double number(std::string_view name, double fallback, double min, double max) const;
+
+  std::vector<std::string> positional;  ///< arguments that are not options, in order
+
+ private:
+  friend ParsedArgs parse_args(std::string_view, std::span<const OptionSpec>, std::span<const std::string>,
+                               std::size_t);
+  std::string command_;
+  std::map<std::string, std::string, std::less<>> options_;
+};
+
+/// Parses args against specs; at most max_positional positional arguments. Throws UsageError.
+ParsedArgs parse_args(std::string_view command, std::span<const OptionSpec> specs,
+                      std::span<const std::string> args, std::size_t max_positional);
+
+/// One `herd` subcommand.
+struct Command {
+  std::string_view name;
+  std::string_view summary;              ///< one line for `herd --help`
+  std::string_view synopsis;             ///< positional part of the usage line, e.g. "FILE.glb"
+  std::string_view description;          ///< paragraph for `herd NAME --help`
+  std::span<const OptionSpec> options;   ///< without --help, which every command has
+  std::size_t max_positional = 0;
+  int (*run)(const ParsedArgs& args, std::ostream& out, std::ostream& err) = nullptr;
+};
+
+/// Every subcommand, in the order `herd --help` lists them.
+std::span<const Command> commands();
+
+/// Writes `herd NAME --help`.
+void print_command_help(const Command& command, std::ostream& out);
+
+/// The whole program: dispatch, --help, --version, errors to exit codes (0 ok, 1 failure, 2 usage).
+int run(std::span<const std::string> args, std::ostream& out, std::ostream& err);
+
+}  // namespace herd::cli

@@ -1,0 +1,21 @@
+# One GoogleTest executable per module, mirroring the source tree; every test has a CTest timeout.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# herd_test_executable(NAME SOURCES... LIBS libs... [TIMEOUT seconds])
+function(herd_test_executable name)
+  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;LIBS" ${ARGN})
+  if(NOT ARG_TIMEOUT)
+    set(ARG_TIMEOUT 120)
+  endif()
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
+  herd_warnings(${name})
+  gtest_discover_tests(${name} PROPERTIES TIMEOUT ${ARG_TIMEOUT} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+foreach(module ecs anim render systems scenes consumer)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
+    add_subdirectory(${module})
+  endif()
+endforeach()
