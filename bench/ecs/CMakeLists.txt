@@ -1,0 +1,1 @@
+herd_benchmark(herd_ecs_bench SOURCES ecs_bench.cpp LIBS herd::ecs)
