@@ -1,0 +1,25 @@
+#pragma once
+// glTF 2.0 import and export of skinned, textured, animated models (through tinygltf).
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "herd/anim/model.hpp"
+#include "herd/anim/result.hpp"
+
+namespace herd::anim {
+
+/// Loads a skinned glTF 2.0 model (.gltf with external or data-URI buffers and images, or .glb).
+/// Joints come out parents first; non-joint nodes above the skeleton are folded into the roots.
+/// Problems that still leave a usable model (a texture that cannot be loaded, ignored morph
+/// targets, channels on non-joint nodes, ...) are appended to `warnings` when it is given, one
+/// line each; everything else is an Error "FILE: ELEMENT: reason".
+Result<Model> load_gltf(const std::filesystem::path& path, std::vector<std::string>* warnings = nullptr);
+
+/// Writes a model as a self-contained GLB: one buffer, images as PNG in buffer views, masks as
+/// extra images listed in the root's extras ("herd_masks"), clip durations in animation extras.
+/// The model is checked first; nothing is written when it is inconsistent or the write fails.
+Status save_glb(const Model& model, const std::filesystem::path& path);
+
+}  // namespace herd::anim

@@ -1,0 +1,170 @@
+#include "herd/anim/locomotion.hpp"
+
+#include <array>
+#include <cassert>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include <glm/gtc/quaternion.hpp>
+
+#include "herd/anim/local_to_model_job.hpp"
+#include "herd/anim/sampling_job.hpp"
+
+namespace herd::anim {
+
+namespace {
+
+struct Leg {
+  const char* top;
+  const char* hoof;
+  bool front;
+};
+
+constexpr std::array<Leg, 4> legs = {{
+    {"humerus_fl", "hoof_fl", true},
+    {"humerus_fr", "hoof_fr", true},
+    {"femur_hl", "hoof_hl", false},
+    {"femur_hr", "hoof_hr", false},
+}};
+
+std::vector<glm::mat4> model_matrices(const Skeleton& skeleton, std::span<const Transform> pose) {
+  std::vector<glm::mat4> model(pose.size());
+  LocalToModelJob job;
+  job.parents = skeleton.parents();
+  job.local = pose;
+  job.output = model;
+  const bool ok = job.run();
+  assert(ok && "locomotion: pose size checked before");
+  (void)ok;
+  return model;
+}
+
+}  // namespace
+
+Result<Locomotion> compute_locomotion(const Skeleton& skeleton, std::span<const Transform> modified_rest) {
+  const std::string where = "skeleton '" + skeleton.name() + "': locomotion";
+  if (modified_rest.size() != static_cast<std::size_t>(skeleton.num_joints())) {
+    return Error{where + ": pose: " + std::to_string(modified_rest.size()) + " transforms for " +
+                 std::to_string(skeleton.num_joints()) + " joints"};
+  }
+  const int root = skeleton.find_joint("root");
+  if (root < 0) return Error{where + ": no joint 'root' (the horse contract's root motion joint)"};
+  std::array<int, 4> top{};
+  std::array<int, 4> hoof{};
+  for (std::size_t l = 0; l < legs.size(); ++l) {
+    top[l] = skeleton.find_joint(legs[l].top);
+    hoof[l] = skeleton.find_joint(legs[l].hoof);
+    for (const auto& [index, name] : {std::pair{top[l], legs[l].top}, std::pair{hoof[l], legs[l].hoof}}) {
+      if (index < 0) return Error{where + ": no joint '" + std::string(name) + "' (a horse contract leg joint)"};
+    }
+  }
+  const std::vector<glm::mat4> original = model_matrices(skeleton, skeleton.rest_pose());
+  const std::vector<glm::mat4> modified = model_matrices(skeleton, modified_rest);
+
+  Locomotion result;
+  result.root_joint = root;
+  result.root_rest = modified_rest[static_cast<std::size_t>(root)].translation;
+  // Per leg: the sole (the ground point below the hoof joint at rest, riding with the hoof) and
+  // the leg length from the top joint to it, before and after the modification.
+  glm::vec2 front_top(0.0f);  // (y, z) relative to the root, mean of left and right
+  glm::vec2 hind_top(0.0f);
+  float front_raise = 0.0f;  // how far the soles are below the ground
+  float hind_raise = 0.0f;
+  float front_ratio = 0.0f;
+  float hind_ratio = 0.0f;
+  const glm::vec3 root_position = glm::vec3(modified[static_cast<std::size_t>(root)][3]);
+  for (std::size_t l = 0; l < legs.size(); ++l) {
+    result.leg_tops[l] = top[l];
+    const auto h = static_cast<std::size_t>(hoof[l]);
+    const auto t = static_cast<std::size_t>(top[l]);
+    const glm::vec3 hoof_at_rest = glm::vec3(original[h][3]);
+    const glm::vec4 sole_local = glm::inverse(original[h]) * glm::vec4(hoof_at_rest.x, 0.0f, hoof_at_rest.z, 1.0f);
+    const glm::vec3 sole_original = glm::vec3(original[h] * sole_local);
+    const glm::vec3 sole_modified = glm::vec3(modified[h] * sole_local);
+    const glm::vec3 top_modified = glm::vec3(modified[t][3]);
+    const float length_original = glm::distance(glm::vec3(original[t][3]), sole_original);
+    const float length_modified = glm::distance(top_modified, sole_modified);
+    if (!(length_original > 1e-6f)) {
+      return Error{where + ": leg '" + std::string(legs[l].top) + "' has zero length in the rest pose"};
+    }
+    const float ratio = length_modified / length_original;
+    const glm::vec2 top_yz(top_modified.y - root_position.y, top_modified.z - root_position.z);
+    if (legs[l].front) {
+      front_ratio += 0.5f * ratio;
+      front_top += 0.5f * top_yz;
+      front_raise -= 0.5f * sole_modified.y;
+    } else {
+      hind_ratio += 0.5f * ratio;
+      hind_top += 0.5f * top_yz;
+      hind_raise -= 0.5f * sole_modified.y;
+    }
+  }
+  result.front_ratio = front_ratio;
+  result.hind_ratio = hind_ratio;
+  result.stride_scale = 0.5f * (front_ratio + hind_ratio);
+  // The body turns by `pitch` about the root and rises by `ground_offset`; the legs hang upright
+  // from their top joints, so each pair's soles rise as much as its top joints:
+  //   rise(top) = y cos p - z sin p - y + offset, equal to the pair's raise.
+  // Subtracting the pairs gives A cos p - B sin p = C, solved by Newton's method from p = 0.
+  const float a = front_top.x - hind_top.x;
+  const float b = front_top.y - hind_top.y;
+  const float c = front_raise - hind_raise + a;
+  float pitch = 0.0f;
+  for (int i = 0; i < 8; ++i) {
+    const float f = a * std::cos(pitch) - b * std::sin(pitch) - c;
+    const float df = -a * std::sin(pitch) - b * std::cos(pitch);
+    if (std::abs(df) < 1e-9f) break;
+    pitch -= f / df;
+  }
+  if (!std::isfinite(pitch) || std::abs(pitch) > 0.5f) {
+    return Error{where + ": front and hind legs differ too much to level the body"};
+  }
+  result.pitch = pitch;
+  result.ground_offset =
+      hind_raise - (hind_top.x * std::cos(pitch) - hind_top.y * std::sin(pitch) - hind_top.x);
+  return result;
+}
+
+void apply_locomotion(const Locomotion& locomotion, std::span<Transform> pose) {
+  assert(locomotion.root_joint >= 0 && static_cast<std::size_t>(locomotion.root_joint) < pose.size() &&
+         "apply_locomotion: root joint outside the pose");
+  Transform& root = pose[static_cast<std::size_t>(locomotion.root_joint)];
+  root.translation = locomotion.root_rest + locomotion.stride_scale * (root.translation - locomotion.root_rest) +
+                     glm::vec3(0.0f, locomotion.ground_offset, 0.0f);
+  if (locomotion.pitch != 0.0f) {
+    const glm::vec3 x(1.0f, 0.0f, 0.0f);
+    root.rotation = glm::angleAxis(locomotion.pitch, x) * root.rotation;
+    // The body's joints between the root and the legs turn about +X only, so undoing the pitch
+    // at each leg top restores the legs' world orientation.
+    const glm::quat undo = glm::angleAxis(-locomotion.pitch, x);
+    for (const int top : locomotion.leg_tops) {
+      if (top >= 0 && static_cast<std::size_t>(top) < pose.size()) {
+        pose[static_cast<std::size_t>(top)].rotation = undo * pose[static_cast<std::size_t>(top)].rotation;
+      }
+    }
+  }
+}
+
+glm::vec3 root_velocity(const Clip& clip, int joint) {
+  if (joint < 0 || joint >= clip.num_joints() || clip.find_track(joint, ChannelTarget::translation) < 0) {
+    return glm::vec3(0.0f);
+  }
+  std::vector<Transform> rest(static_cast<std::size_t>(clip.num_joints()));
+  std::vector<Transform> start(rest.size());
+  std::vector<Transform> end(rest.size());
+  SamplingJob job;
+  job.clip = &clip;
+  job.looping = false;
+  job.rest = rest;
+  job.time = 0.0f;
+  job.output = start;
+  job.run();
+  job.time = clip.duration();
+  job.output = end;
+  job.run();
+  const auto j = static_cast<std::size_t>(joint);
+  return (end[j].translation - start[j].translation) / clip.duration();
+}
+
+}  // namespace herd::anim

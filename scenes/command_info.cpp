@@ -1,0 +1,151 @@
+// `herd info FILE`: what a glTF model holds, as text or JSON.
+#include <cmath>
+#include <cstdio>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "herd/anim/gltf.hpp"
+
+namespace herd::cli {
+namespace {
+
+constexpr double frames_per_second = 30.0;
+
+std::size_t key_count(const anim::RawClip& clip) {
+  std::size_t keys = 0;
+  for (const anim::RawChannel& channel : clip.channels) keys += channel.times.size();
+  return keys;
+}
+
+nlohmann::json describe(const std::string& file, const anim::Model& model,
+                        const std::vector<std::string>& warnings) {
+  nlohmann::json out;
+  out["file"] = file;
+  std::size_t vertices = 0;
+  std::size_t triangles = 0;
+  out["meshes"] = nlohmann::json::array();
+  for (const anim::Mesh& mesh : model.meshes) {
+    std::size_t mesh_vertices = 0;
+    std::size_t mesh_triangles = 0;
+    for (const anim::Primitive& primitive : mesh.primitives) {
+      mesh_vertices += primitive.positions.size();
+      mesh_triangles += primitive.indices.size() / 3;
+    }
+    vertices += mesh_vertices;
+    triangles += mesh_triangles;
+    out["meshes"].push_back({{"name", mesh.name},
+                             {"primitives", mesh.primitives.size()},
+                             {"vertices", mesh_vertices},
+                             {"triangles", mesh_triangles}});
+  }
+  out["vertices"] = vertices;
+  out["triangles"] = triangles;
+  nlohmann::json names = nlohmann::json::array();
+  for (const anim::RawJoint& joint : model.skeleton.joints) names.push_back(joint.name);
+  out["joints"] = {{"count", model.skeleton.joints.size()}, {"names", names}};
+  out["clips"] = nlohmann::json::array();
+  for (const anim::RawClip& clip : model.clips) {
+    out["clips"].push_back({{"name", clip.name},
+                            {"duration", clip.duration},
+                            {"frames", std::lround(double(clip.duration) * frames_per_second)},
+                            {"channels", clip.channels.size()},
+                            {"keys", key_count(clip)}});
+  }
+  auto images = [](const std::vector<anim::Image>& list) {
+    nlohmann::json array = nlohmann::json::array();
+    for (const anim::Image& image : list) {
+      array.push_back({{"name", image.name},
+                       {"width", image.width},
+                       {"height", image.height},
+                       {"channels", image.channels}});
+    }
+    return array;
+  };
+  out["textures"] = images(model.images);
+  out["masks"] = images(model.masks);
+  out["warnings"] = warnings;
+  return out;
+}
+
+void print_text(const nlohmann::json& info, std::ostream& out) {
+  out << info["file"].get<std::string>() << '\n';
+  out << "meshes: " << info["meshes"].size() << " (" << info["vertices"] << " vertices, " << info["triangles"]
+      << " triangles)\n";
+  for (const auto& mesh : info["meshes"]) {
+    out << "  " << mesh["name"].get<std::string>() << ": " << mesh["vertices"] << " vertices, "
+        << mesh["triangles"] << " triangles, " << mesh["primitives"] << " primitive(s)\n";
+  }
+  out << "joints: " << info["joints"]["count"] << '\n';
+  std::size_t column = 0;  // names wrap at 100 columns
+  for (const auto& name : info["joints"]["names"]) {
+    const auto& text = name.get_ref<const std::string&>();
+    if (column > 0 && column + 1 + text.size() > 100) {
+      out << '\n';
+      column = 0;
+    }
+    out << (column == 0 ? "  " : " ") << text;
+    column += (column == 0 ? 2 : 1) + text.size();
+  }
+  if (column > 0) out << '\n';
+  out << "clips: " << info["clips"].size() << '\n';
+  for (const auto& clip : info["clips"]) {
+    char duration[32];
+    std::snprintf(duration, sizeof duration, "%.3f", clip["duration"].get<double>());
+    out << "  " << clip["name"].get<std::string>() << ": " << duration << " s, " << clip["frames"]
+        << " frames at 30 fps, " << clip["channels"] << " channels, " << clip["keys"] << " keys\n";
+  }
+  for (const char* kind : {"textures", "masks"}) {
+    out << kind << ": " << info[kind].size() << '\n';
+    for (const auto& image : info[kind]) {
+      out << "  " << image["name"].get<std::string>() << ": " << image["width"] << 'x' << image["height"]
+          << ", " << image["channels"] << " channel(s)\n";
+    }
+  }
+}
+
+int run_info(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
+  if (args.positional.empty()) throw UsageError("missing FILE (a .glb or .gltf)");
+  const std::string& file = args.positional[0];
+  std::vector<std::string> warnings;
+  auto model = anim::load_gltf(file, &warnings);
+  if (!model) {
+    err << "herd info: " << model.error().message << '\n';
+    return 1;
+  }
+  const nlohmann::json info = describe(file, *model, warnings);
+  if (args.has("--json")) {
+    out << info.dump(2) << '\n';
+  } else {
+    print_text(info, out);
+    for (const std::string& warning : warnings) err << "herd info: warning: " << warning << '\n';
+  }
+  return 0;
+}
+
+constexpr OptionSpec info_options[] = {
+    {"--json", "", "print the summary as JSON on stdout (warnings included)"},
+};
+
+}  // namespace
+
+const Command& info_command() {
+  static const Command command{
+      "info",
+      "describe a glTF model: meshes, joints, clips, textures",
+      "FILE",
+      "Loads FILE (.glb, or .gltf with its external or embedded buffers and images) as herd does\n"
+      "and prints its meshes (vertices, triangles), joints (count and names), clips (duration,\n"
+      "frames at 30 fps, keys), textures and masks (size, channels). Problems that leave a usable\n"
+      "model are printed as warnings; an unusable file is one error line and exit status 1.",
+      info_options,
+      1,
+      &run_info,
+  };
+  return command;
+}
+
+}  // namespace herd::cli

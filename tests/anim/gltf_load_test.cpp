@@ -1,0 +1,359 @@
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "gltf_test_support.hpp"
+#include "herd/anim/gltf.hpp"
+#include "herd/anim/image_io.hpp"
+
+namespace herd::anim {
+namespace {
+
+using test::GlbParts;
+using test::ScratchDir;
+
+bool contains(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
+
+bool any_contains(const std::vector<std::string>& lines, const std::string& part) {
+  for (const auto& line : lines) {
+    if (contains(line, part)) return true;
+  }
+  return false;
+}
+
+// The quad, saved and split so a test can spoil one element and write it back.
+class GltfLoad : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    ASSERT_TRUE(save_glb(test::two_joint_quad(), dir_ / "quad.glb").has_value());
+    parts_ = test::split_glb(test::read_bytes(dir_ / "quad.glb"));
+  }
+
+  std::filesystem::path write(const GlbParts& parts, const std::string& name = "spoilt.glb") {
+    const auto path = dir_ / name;
+    test::write_bytes(path, test::join_glb(parts));
+    return path;
+  }
+
+  // Loads and expects an error "PATH: <part>..." on one line.
+  std::string expect_error(const std::filesystem::path& path, const std::string& part) {
+    auto loaded = load_gltf(path);
+    EXPECT_FALSE(loaded.has_value()) << "expected an error containing: " << part;
+    if (loaded.has_value()) return {};
+    const std::string& message = loaded.error().message;
+    EXPECT_EQ(message.rfind(path.string() + ": ", 0), 0u) << message;
+    EXPECT_TRUE(contains(message, part)) << message;
+    EXPECT_FALSE(contains(message, "\n")) << message;
+    return message;
+  }
+
+  nlohmann::json& primitive() { return parts_.json["meshes"][0]["primitives"][0]; }
+
+  ScratchDir dir_;
+  GlbParts parts_;
+};
+
+TEST_F(GltfLoad, MissingUvsNameTheFileAndPrimitive) {
+  primitive()["attributes"].erase("TEXCOORD_0");
+  const auto path = write(parts_);
+  auto loaded = load_gltf(path);
+  ASSERT_FALSE(loaded.has_value());
+  EXPECT_EQ(loaded.error().message,
+            path.string() + ": meshes[0].primitives[0]: no TEXCOORD_0 (UVs are required)");
+}
+
+TEST_F(GltfLoad, MissingSkin) {
+  parts_.json.erase("skins");
+  for (auto& node : parts_.json["nodes"]) node.erase("skin");
+  expect_error(write(parts_), "no skin");
+}
+
+TEST_F(GltfLoad, MissingJointsOrPosition) {
+  primitive()["attributes"].erase("JOINTS_0");
+  expect_error(write(parts_), "meshes[0].primitives[0]: no JOINTS_0/WEIGHTS_0");
+  primitive()["attributes"].erase("POSITION");
+  expect_error(write(parts_), "meshes[0].primitives[0]: no POSITION");
+}
+
+TEST_F(GltfLoad, AccessorIndexOutOfRange) {
+  primitive()["attributes"]["POSITION"] = 999;
+  expect_error(write(parts_), "meshes[0].primitives[0].attributes.POSITION: accessor 999 out of range");
+}
+
+TEST_F(GltfLoad, AccessorLongerThanItsBufferView) {
+  parts_.json["accessors"][primitive()["attributes"]["NORMAL"].get<int>()]["count"] = 1000;
+  expect_error(write(parts_), "do not fit");
+}
+
+TEST_F(GltfLoad, BufferViewOutsideTheBuffer) {
+  parts_.json["bufferViews"][0]["byteOffset"] = 1u << 30;
+  expect_error(write(parts_), "lie outside buffer 0");
+}
+
+TEST_F(GltfLoad, ImageBufferViewOutsideTheBuffer) {
+  parts_.json["bufferViews"][parts_.json["images"][0]["bufferView"].get<int>()]["byteLength"] = 1u << 30;
+  expect_error(write(parts_), "images[0] (\"coat_texture\"): bufferViews[");
+}
+
+TEST_F(GltfLoad, WrongAccessorFormat) {
+  parts_.json["accessors"][primitive()["attributes"]["POSITION"].get<int>()]["type"] = "VEC2";
+  expect_error(write(parts_), "unexpected format VEC2 of FLOAT");
+}
+
+TEST_F(GltfLoad, JointIndexBeyondTheSkin) {
+  parts_.json["skins"][0]["joints"] = nlohmann::json::array({0});
+  expect_error(write(parts_), "JOINTS_0: vertex 1 uses joint 1, the skin has 1 joints");
+}
+
+TEST_F(GltfLoad, VertexIndexBeyondTheVertices) {
+  std::vector<std::uint16_t> indices = {0, 1, 7};
+  primitive()["indices"] = test::append_accessor(parts_, indices.data(), 6, 5123, "SCALAR", 3, false);
+  expect_error(write(parts_), "meshes[0].primitives[0].indices: index 7 at position 2");
+}
+
+TEST_F(GltfLoad, NodeLoopAndSharedChild) {
+  parts_.json["nodes"][2]["children"] = nlohmann::json::array({1});
+  expect_error(write(parts_), "nodes[2].children: nodes[1] has more than one parent");
+  parts_.json["nodes"][2].erase("children");
+  parts_.json["scenes"][0]["nodes"] = nlohmann::json::array({2});
+  parts_.json["nodes"][1]["children"] = nlohmann::json::array({0});
+  parts_.json["nodes"][0]["children"] = nlohmann::json::array({1});
+  expect_error(write(parts_), "node loop");
+}
+
+TEST_F(GltfLoad, UnsupportedFeatures) {
+  parts_.json["extensionsUsed"] = nlohmann::json::array({"KHR_draco_mesh_compression"});
+  parts_.json["extensionsRequired"] = nlohmann::json::array({"KHR_draco_mesh_compression"});
+  expect_error(write(parts_), "extensionsRequired: KHR_draco_mesh_compression is not supported");
+  parts_.json.erase("extensionsUsed");
+  parts_.json.erase("extensionsRequired");
+  auto& normal = parts_.json["accessors"][primitive()["attributes"]["NORMAL"].get<int>()];
+  normal["sparse"] = {{"count", 1},
+                      {"indices", {{"bufferView", normal["bufferView"]}, {"componentType", 5123}}},
+                      {"values", {{"bufferView", normal["bufferView"]}}}};
+  expect_error(write(parts_), "sparse accessors are not supported");
+}
+
+TEST_F(GltfLoad, MorphTargetsAreIgnoredWithAWarning) {
+  primitive()["targets"] = nlohmann::json::array({{{"POSITION", primitive()["attributes"]["NORMAL"]}}});
+  std::vector<std::string> warnings;
+  auto loaded = load_gltf(write(parts_), &warnings);
+  ASSERT_TRUE(loaded.has_value()) << loaded.error().message;
+  EXPECT_TRUE(any_contains(warnings, "meshes[0].primitives[0]: morph targets are ignored"));
+}
+
+TEST_F(GltfLoad, TruncatedAndMalformedContainers) {
+  const auto bytes = test::join_glb(parts_);
+  const auto header_only = dir_ / "header.glb";
+  test::write_bytes(header_only, std::vector<std::uint8_t>(bytes.begin(), bytes.begin() + 10));
+  expect_error(header_only, "truncated GLB header (10 bytes, 12 needed)");
+
+  const auto half = dir_ / "half.glb";
+  test::write_bytes(
+      half, std::vector<std::uint8_t>(bytes.begin(), bytes.begin() + std::ptrdiff_t(bytes.size() / 2)));
+  expect_error(half, "truncated: the GLB header declares");
+
+  auto long_json = bytes;
+  const std::uint32_t huge = 1u << 30;
+  std::memcpy(long_json.data() + 12, &huge, 4);
+  const auto bad_chunk = dir_ / "bad_chunk.glb";
+  test::write_bytes(bad_chunk, long_json);
+  expect_error(bad_chunk, "JSON chunk length 1073741824 runs past the end of the file");
+
+  auto long_bin = bytes;
+  const std::size_t bin_at = 20 + test::u32_at(bytes, 12);
+  std::memcpy(long_bin.data() + bin_at, &huge, 4);
+  test::write_bytes(bad_chunk, long_bin);
+  expect_error(bad_chunk, "BIN chunk length 1073741824 runs past the end of the file");
+
+  auto version = bytes;
+  version[4] = 1;
+  test::write_bytes(bad_chunk, version);
+  expect_error(bad_chunk, "GLB version 1 (2 expected)");
+
+  const auto json = dir_ / "broken.gltf";
+  test::write_bytes(json, {'{', '"', 'a', 's', 's', 'e', 't', '"', ':', ' '});
+  expect_error(json, "malformed glTF");
+
+  const auto noise = dir_ / "noise.glb";
+  test::write_bytes(noise, {0x00, 0x01, 0x02, 0x03, 0x04});
+  expect_error(noise, "not a glTF file");
+
+  expect_error(dir_ / "absent.glb", "cannot open");
+}
+
+TEST_F(GltfLoad, NoInputCrashes) {
+  // Random byte damage anywhere in the file: every load returns a model or an error.
+  const auto bytes = test::join_glb(parts_);
+  std::mt19937 random(12345);
+  const auto path = dir_ / "damaged.glb";
+  int errors = 0;
+  for (int trial = 0; trial < 120; ++trial) {
+    auto damaged = bytes;
+    const int hits = 1 + int(random() % 4);
+    for (int h = 0; h < hits; ++h) damaged[random() % damaged.size()] = std::uint8_t(random());
+    if (trial % 10 == 0) damaged.resize(random() % damaged.size());
+    test::write_bytes(path, damaged);
+    auto loaded = load_gltf(path);
+    if (!loaded.has_value()) {
+      ++errors;
+      EXPECT_FALSE(contains(loaded.error().message, "\n")) << loaded.error().message;
+    }
+  }
+  EXPECT_GT(errors, 0);
+}
+
+TEST_F(GltfLoad, MissingExternalImageFallsBackToTheBaseColour) {
+  // A .gltf beside an external .bin, whose texture points at a file that is not there.
+  auto json = parts_.json;
+  test::write_bytes(dir_ / "quad.bin", parts_.bin);
+  json["buffers"][0]["uri"] = "quad.bin";
+  json["images"][0].erase("bufferView");
+  json["images"][0].erase("mimeType");
+  json["images"][0]["uri"] = "missing.png";
+  const std::string text = json.dump(2);
+  const auto path = dir_ / "quad.gltf";
+  test::write_bytes(path, std::vector<std::uint8_t>(text.begin(), text.end()));
+  std::vector<std::string> warnings;
+  auto loaded = load_gltf(path, &warnings);
+  ASSERT_TRUE(loaded.has_value()) << loaded.error().message;
+  EXPECT_EQ(loaded->materials[0].base_color_texture, -1);
+  EXPECT_EQ(loaded->materials[0].base_color, glm::vec4(0.8f, 0.6f, 0.4f, 1.0f));
+  EXPECT_TRUE(
+      any_contains(warnings, "materials[0] (\"coat\").pbrMetallicRoughness.baseColorTexture: images[0]"))
+      << (warnings.empty() ? std::string("no warnings") : warnings.front());
+  EXPECT_TRUE(any_contains(warnings, "could not be loaded; the base colour is used"));
+  EXPECT_EQ(loaded->masks.size(), 1u);  // the mask is still in the buffer
+}
+
+TEST_F(GltfLoad, ExternalAndDataUriResources) {
+  const Model original = test::two_joint_quad();
+  auto png = encode_png(original.images[0]);
+  ASSERT_TRUE(png.has_value());
+
+  auto external = parts_.json;
+  test::write_bytes(dir_ / "quad.bin", parts_.bin);
+  test::write_bytes(dir_ / "coat.png", *png);
+  external["buffers"][0]["uri"] = "quad.bin";
+  external["images"][0].erase("bufferView");
+  external["images"][0].erase("mimeType");
+  external["images"][0]["uri"] = "coat.png";
+  std::string text = external.dump();
+  test::write_bytes(dir_ / "external.gltf", std::vector<std::uint8_t>(text.begin(), text.end()));
+  auto loaded = load_gltf(dir_ / "external.gltf");
+  ASSERT_TRUE(loaded.has_value()) << loaded.error().message;
+  ASSERT_EQ(loaded->materials[0].base_color_texture, 0);
+  EXPECT_TRUE(loaded->images[0].pixels == original.images[0].pixels);
+
+  auto embedded = parts_.json;
+  embedded["buffers"][0]["uri"] = "data:application/octet-stream;base64," + test::base64(parts_.bin);
+  embedded["images"][0].erase("bufferView");
+  embedded["images"][0]["uri"] = "data:image/png;base64," + test::base64(*png);
+  text = embedded.dump();
+  test::write_bytes(dir_ / "embedded.gltf", std::vector<std::uint8_t>(text.begin(), text.end()));
+  loaded = load_gltf(dir_ / "embedded.gltf");
+  ASSERT_TRUE(loaded.has_value()) << loaded.error().message;
+  ASSERT_EQ(loaded->materials[0].base_color_texture, 0);
+  EXPECT_TRUE(loaded->images[0].pixels == original.images[0].pixels);
+  test::expect_same_model(original, *loaded);
+}
+
+TEST_F(GltfLoad, IntegerJointsWeightsAndUvs) {
+  // JOINTS_0 as u16, WEIGHTS_0 as normalised u8 (renormalised), TEXCOORD_0 as normalised u16.
+  std::vector<std::uint16_t> joints = {0, 1, 0, 0, 0, 1, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0};
+  std::vector<std::uint8_t> weights = {255, 0, 0, 0, 100, 100, 0, 0, 51, 204, 0, 0, 255, 0, 0, 0};
+  std::vector<std::uint16_t> uvs = {0, 65535, 65535, 65535, 65535, 0, 0, 0};
+  primitive()["attributes"]["JOINTS_0"] =
+      test::append_accessor(parts_, joints.data(), 32, 5123, "VEC4", 4, false);
+  primitive()["attributes"]["WEIGHTS_0"] =
+      test::append_accessor(parts_, weights.data(), 16, 5121, "VEC4", 4, true);
+  primitive()["attributes"]["TEXCOORD_0"] =
+      test::append_accessor(parts_, uvs.data(), 16, 5123, "VEC2", 4, true);
+  auto loaded = load_gltf(write(parts_));
+  ASSERT_TRUE(loaded.has_value()) << loaded.error().message;
+  const Primitive& p = loaded->meshes[0].primitives[0];
+  EXPECT_EQ(p.joints[1][1], 1);
+  EXPECT_FLOAT_EQ(p.weights[1][0], 0.5f);
+  EXPECT_FLOAT_EQ(p.weights[1][1], 0.5f);
+  EXPECT_FLOAT_EQ(p.weights[2][0], 0.2f);
+  EXPECT_FLOAT_EQ(p.weights[2][1], 0.8f);
+  EXPECT_EQ(p.uvs[1], glm::vec2(1.0f, 1.0f));
+  EXPECT_EQ(p.uvs[3], glm::vec2(0.0f, 0.0f));
+}
+
+TEST_F(GltfLoad, EightInfluencesKeepTheStrongestFour) {
+  std::vector<std::uint8_t> joints1(16, 1);
+  std::vector<float> weights1(16, 0.0f);
+  weights1[0] = 3.0f;  // vertex 0: weight 1 on joint 0 (set 0) and 3 on joint 1 (set 1)
+  primitive()["attributes"]["JOINTS_1"] =
+      test::append_accessor(parts_, joints1.data(), 16, 5121, "VEC4", 4, false);
+  primitive()["attributes"]["WEIGHTS_1"] =
+      test::append_accessor(parts_, weights1.data(), 64, 5126, "VEC4", 4, false);
+  auto loaded = load_gltf(write(parts_));
+  ASSERT_TRUE(loaded.has_value()) << loaded.error().message;
+  const Primitive& p = loaded->meshes[0].primitives[0];
+  EXPECT_EQ(p.joints[0][0], 1);
+  EXPECT_FLOAT_EQ(p.weights[0][0], 0.75f);
+  EXPECT_EQ(p.joints[0][1], 0);
+  EXPECT_FLOAT_EQ(p.weights[0][1], 0.25f);
+}
+
+TEST_F(GltfLoad, JointsComeOutParentsFirst) {
+  // List the skin's joints child first: the loader reorders and remaps everything.
+  parts_.json["skins"][0]["joints"] = nlohmann::json::array({1, 0});
+  std::vector<float> ibm(32);
+  const Model original = test::two_joint_quad();
+  std::memcpy(ibm.data(), &original.skeleton.joints[1].inverse_bind, 64);
+  std::memcpy(ibm.data() + 16, &original.skeleton.joints[0].inverse_bind, 64);
+  parts_.json["skins"][0]["inverseBindMatrices"] =
+      test::append_accessor(parts_, ibm.data(), 128, 5126, "MAT4", 2, false);
+  std::vector<std::uint8_t> joints = {1, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0};  // slots swapped
+  primitive()["attributes"]["JOINTS_0"] =
+      test::append_accessor(parts_, joints.data(), 16, 5121, "VEC4", 4, false);
+  auto loaded = load_gltf(write(parts_));
+  ASSERT_TRUE(loaded.has_value()) << loaded.error().message;
+  test::expect_same_model(original, *loaded);
+}
+
+TEST_F(GltfLoad, NodesAboveTheSkeletonAreFolded) {
+  // An "Armature" node moving by (1, 0, 0) and scaling by 2 above the root joint.
+  parts_.json["nodes"].push_back({{"name", "Armature"},
+                                  {"translation", {1.0, 0.0, 0.0}},
+                                  {"scale", {2.0, 2.0, 2.0}},
+                                  {"children", {0}}});
+  const int armature = int(parts_.json["nodes"].size() - 1);
+  parts_.json["scenes"][0]["nodes"] = nlohmann::json::array({armature, 2});
+  // And a channel on it, which cannot be kept.
+  auto& animation = parts_.json["animations"][0];
+  animation["channels"].push_back(
+      {{"sampler", 1}, {"target", {{"node", armature}, {"path", "translation"}}}});
+  std::vector<std::string> warnings;
+  auto loaded = load_gltf(write(parts_), &warnings);
+  ASSERT_TRUE(loaded.has_value()) << loaded.error().message;
+  const RawJoint& root = loaded->skeleton.joints[0];
+  EXPECT_EQ(root.rest.translation, glm::vec3(1.0f, 0.0f, 0.5f));
+  EXPECT_EQ(root.rest.scale, glm::vec3(2.0f));
+  EXPECT_EQ(loaded->skeleton.joints[1].rest.translation, glm::vec3(0.0f, 1.0f, 0.0f));
+  // The root's translation keys move into the new parent space the same way.
+  const RawChannel& hop = loaded->clips[0].channels[1];
+  ASSERT_EQ(hop.joint, 0);
+  EXPECT_FLOAT_EQ(hop.values[4], 0.2f);
+  EXPECT_FLOAT_EQ(hop.values[3], 1.0f);
+  EXPECT_TRUE(any_contains(warnings, "which is not a joint of the skin; ignored"));
+}
+
+TEST_F(GltfLoad, AnimationErrors) {
+  auto& sampler = parts_.json["animations"][0]["samplers"][0];
+  sampler["interpolation"] = "BOUNCY";
+  expect_error(write(parts_), "animations[0].samplers[0].interpolation: unknown interpolation \"BOUNCY\"");
+  sampler["interpolation"] = "CUBICSPLINE";  // three keys of output for three times: one third too few
+  expect_error(write(parts_), "animations[0].samplers[0].output: 3 values for 3 keys (9 expected)");
+  sampler["interpolation"] = "LINEAR";
+  parts_.json["animations"][0]["channels"][0]["sampler"] = 17;
+  expect_error(write(parts_), "animations[0].channels[0]: sampler 17 out of range");
+}
+
+}  // namespace
+}  // namespace herd::anim

@@ -1,0 +1,47 @@
+herd_test_executable(herd_scenes_tests SOURCES cli_test.cpp LIBS herd_cli)
+
+# The real executable, as scripts call it.
+add_test(NAME herd.help COMMAND herd --help)
+set_tests_properties(herd.help PROPERTIES PASS_REGULAR_EXPRESSION "usage: herd COMMAND" TIMEOUT 30)
+add_test(NAME herd.version COMMAND herd --version)
+set_tests_properties(herd.version PROPERTIES PASS_REGULAR_EXPRESSION "herd ${PROJECT_VERSION}" TIMEOUT 30)
+add_test(NAME herd.unknown_command COMMAND herd trot)
+set_tests_properties(herd.unknown_command PROPERTIES WILL_FAIL TRUE TIMEOUT 30)
+
+# `herd info` on a good model (the built-in horse, written first), as text and JSON, and on
+# missing, truncated and corrupt files: each failure exits 1 with one "herd info: FILE: ..." line.
+set(herd_info_dir ${CMAKE_CURRENT_BINARY_DIR}/info)
+file(MAKE_DIRECTORY ${herd_info_dir})
+file(WRITE ${herd_info_dir}/truncated.glb "glTF")
+file(WRITE ${herd_info_dir}/corrupt.glb "glTFnot a binary glTF at all")
+file(WRITE ${herd_info_dir}/broken.gltf "{\"asset\": {\"version\": \"2.0\"}, \"nodes\": [")
+add_test(NAME herd.info.setup COMMAND herd horse --out ${herd_info_dir}/horse.glb)
+set_tests_properties(herd.info.setup PROPERTIES FIXTURES_SETUP herd_info_model TIMEOUT 120)
+add_test(NAME herd.info.text COMMAND herd info ${herd_info_dir}/horse.glb)
+set_tests_properties(herd.info.text PROPERTIES FIXTURES_REQUIRED herd_info_model TIMEOUT 60
+  PASS_REGULAR_EXPRESSION "joints: 48\n  root pelvis spine_1.*clips: 1\n  [^:]+: 4.333 s, 130 frames at 30 fps")
+add_test(NAME herd.info.json COMMAND herd info --json ${herd_info_dir}/horse.glb)
+set_tests_properties(herd.info.json PROPERTIES FIXTURES_REQUIRED herd_info_model TIMEOUT 60
+  PASS_REGULAR_EXPRESSION "\"frames\": 130,.*\"joints\": {\n *\"count\": 48,")
+add_test(NAME herd.info.ok_exit COMMAND herd info ${herd_info_dir}/horse.glb)
+set_tests_properties(herd.info.ok_exit PROPERTIES FIXTURES_REQUIRED herd_info_model TIMEOUT 60)
+foreach(bad missing truncated corrupt broken)
+  if(bad STREQUAL "missing")
+    set(file ${herd_info_dir}/missing.glb)
+    set(reason "cannot open")
+  elseif(bad STREQUAL "truncated")
+    set(file ${herd_info_dir}/truncated.glb)
+    set(reason "truncated GLB header \\(4 bytes, 12 needed\\)")
+  elseif(bad STREQUAL "corrupt")
+    set(file ${herd_info_dir}/corrupt.glb)
+    set(reason "GLB version [0-9]+ \\(2 expected\\)")
+  else()
+    set(file ${herd_info_dir}/broken.gltf)
+    set(reason "malformed glTF")
+  endif()
+  add_test(NAME herd.info.${bad}_exit COMMAND herd info ${file})
+  set_tests_properties(herd.info.${bad}_exit PROPERTIES WILL_FAIL TRUE TIMEOUT 30)
+  add_test(NAME herd.info.${bad}_message COMMAND herd info ${file})
+  set_tests_properties(herd.info.${bad}_message PROPERTIES TIMEOUT 30
+    PASS_REGULAR_EXPRESSION "^herd info: [^\n]*${bad}[^\n]*: ${reason}[^\n]*\n$")
+endforeach()
