@@ -1,0 +1,73 @@
+#pragma once
+// Pass (d): the colour filter of seed ch. 2 applied through a mask, several modifiers fused into
+// one pass where the texture units allow. CPU reference functions mirror colour_filter.frag.
+//   brightness = 0.25·lightness, contrast = 0.40·lightness + 1,
+//   c' = clamp((c − 0.5)·contrast + 0.5 + brightness), then S' = clamp(S + saturation) in HSV,
+//   out = mix(c, filtered, mask).
+
+#include <cstdint>
+#include <map>
+#include <span>
+#include <string>
+
+#include <glm/glm.hpp>
+
+#include "herd/anim/result.hpp"
+#include "herd/render/gl.hpp"
+#include "herd/render/resource_manager.hpp"
+#include "herd/render/uv_mesh.hpp"
+
+namespace herd::render {
+
+/// RGB in [0, 1] to HSV (hue in [0, 1), saturation, value).
+[[nodiscard]] glm::vec3 rgb_to_hsv(glm::vec3 rgb);
+/// HSV back to RGB.
+[[nodiscard]] glm::vec3 hsv_to_rgb(glm::vec3 hsv);
+/// The filter alone (no mask): brightness/contrast from lightness, then saturation in HSV.
+[[nodiscard]] glm::vec3 colour_filter(glm::vec3 rgb, float lightness, float saturation);
+/// The filter through a mask value: mix(rgb, colour_filter(rgb, ...), mask).
+[[nodiscard]] glm::vec3 colour_filter_masked(glm::vec3 rgb, float lightness, float saturation, float mask);
+
+/// One filter of a chain: its parameters and its mask (a texture sampled by red; 0 = no mask,
+/// the filter applies everywhere).
+struct FilterLayer {
+  float lightness = 0.0f;
+  float saturation = 0.0f;
+  std::uint32_t mask_texture = 0;
+};
+
+/// Applies a chain of filters in one draw. Needs a current GL context.
+class ColourFilterPass {
+ public:
+  /// Most layers one pass takes (uniform array size in the shader).
+  static constexpr int max_layers = 8;
+
+  /// Compiles the shader; `texture_units` (at least 3) bounds the layers per pass (one unit is
+  /// the source, one the coverage).
+  [[nodiscard]] static Result<ColourFilterPass> create(int texture_units);
+
+  /// Layers one apply() call takes: min(max_layers, texture_units − 2).
+  [[nodiscard]] int layers_per_pass() const { return layers_per_pass_; }
+
+  /// Clears `target` to 0, then draws `mesh` in UV space sampling `source` at each texel's uv and
+  /// applying `layers` in order (at most layers_per_pass()); writes alpha 1 on the charts.
+  /// An Error only if the shader variant for this combination fails to build.
+  [[nodiscard]] Status apply(const UvMesh& mesh, std::uint32_t source, std::span<const FilterLayer> layers,
+                             const RenderTarget& target) const;
+
+  /// The same, drawn full-screen (no mesh to set up): every texel is filtered and its alpha is
+  /// taken from `coverage` (a position map of the target's size).
+  [[nodiscard]] Status apply_full_screen(std::uint32_t coverage, std::uint32_t source,
+                                         std::span<const FilterLayer> layers, const RenderTarget& target) const;
+
+ private:
+  ColourFilterPass() = default;
+  Status draw(const UvMesh* mesh, std::uint32_t coverage, std::uint32_t source, std::span<const FilterLayer> layers,
+              const RenderTarget& target) const;
+  // Programs by variant key (how each input is read, which layers exist), built on first use.
+  mutable std::map<std::string, gl::Program> programs_;
+  gl::VertexArray empty_;
+  int layers_per_pass_ = 0;
+};
+
+}  // namespace herd::render

@@ -1,0 +1,70 @@
+#pragma once
+// Pass (b): seam dilation (seed 4.2.1). Coverage is the alpha channel (≥ 0.5: inside a UV chart,
+// as the colour-filter pass writes it). Each iteration gives every uncovered texel that has
+// covered neighbours (8-neighbourhood) the mean of their colours and marks it covered; covered
+// texels never change. N iterations fill every texel within N texels (Chebyshev) of a chart, so
+// mip level k samples no uncovered texel across a seam while N ≥ 2^k (8 → levels down to 1/8).
+
+#include <cstddef>
+#include <cstdint>
+
+#include "herd/anim/model.hpp"
+#include "herd/anim/result.hpp"
+#include "herd/render/gl.hpp"
+#include "herd/render/resource_manager.hpp"
+
+namespace herd::render {
+
+/// Default iterations: enough for mip levels down to 1/8 of the size (128² from 1024²).
+inline constexpr int default_dilation_iterations = 8;
+
+/// CPU reference: `iterations` dilation steps over an RGBA8 image (alpha = coverage), with the
+/// GPU's arithmetic (mean in float, rounded to 8 bits).
+[[nodiscard]] anim::Image dilate_reference(const anim::Image& rgba, int iterations);
+
+/// The tiles of a target that an N-texel dilation can change: those holding an uncovered texel
+/// within N texels of a chart. Computed once per chart layout and size (coverage is fixed by the
+/// UV atlas), so each iteration draws only these tiles instead of the whole target.
+class DilationTiles {
+ public:
+  /// From a coverage image (its last channel ≥ 128 = covered), for up to `iterations`
+  /// iterations, in tiles of `tile` × `tile` texels. Needs a current GL context.
+  [[nodiscard]] static Result<DilationTiles> create(const anim::Image& coverage, int iterations, int tile = 16);
+
+  [[nodiscard]] int width() const { return width_; }
+  [[nodiscard]] int height() const { return height_; }
+  [[nodiscard]] int iterations() const { return iterations_; }
+  [[nodiscard]] std::size_t tile_count() const { return tiles_; }
+  /// Draws the tiles (program and target bound).
+  void draw() const;
+
+ private:
+  DilationTiles() = default;
+  gl::Buffer vertices_;
+  gl::VertexArray vertex_array_;
+  int width_ = 0;
+  int height_ = 0;
+  int iterations_ = 0;
+  std::size_t tiles_ = 0;
+};
+
+/// Runs dilation iterations on the GPU. Needs a current GL context.
+class DilationPass {
+ public:
+  [[nodiscard]] static Result<DilationPass> create();
+
+  /// Dilates `source`'s texture `iterations` times, ping-ponging between `source` and `spare`
+  /// (same size and format); returns 0 if the result ended in `source`, 1 if in `spare`.
+  /// With `tiles` (for this size, at least `iterations`), `spare` first gets a copy of `source`
+  /// and each iteration draws only those tiles: the same result for less work.
+  int run(const RenderTarget& source, const RenderTarget& spare, int iterations,
+          const DilationTiles* tiles = nullptr) const;
+
+ private:
+  DilationPass() = default;
+  gl::Program program_;
+  gl::Program tile_program_;
+  gl::VertexArray empty_;
+};
+
+}  // namespace herd::render

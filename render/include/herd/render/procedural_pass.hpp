@@ -1,0 +1,83 @@
+#pragma once
+// Pass (a): procedural masks rendered in UV space (seed 3, 4.2.1). The mesh is drawn with its
+// vertices at 2·uv − 1 and every fragment evaluates the mask (noise.hpp) at its interpolated
+// bind-pose position. Several masks go into one target with GL_MAX blending, which is their
+// union exactly as the TextureBlender's unite computes it, without a target per mask.
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+
+#include <glm/glm.hpp>
+
+#include "herd/anim/result.hpp"
+#include "herd/render/gl.hpp"
+#include "herd/render/resource_manager.hpp"
+#include "herd/render/uv_mesh.hpp"
+#include "herd/render/variation.hpp"
+
+namespace herd::render {
+
+/// Renders procedural masks into single-channel targets. Needs a current GL context.
+class ProceduralPass {
+ public:
+  /// Compiles the pass's shaders; an Error carries the compiler's message.
+  [[nodiscard]] static Result<ProceduralPass> create();
+
+  /// Clears `target` to 0 and draws the union (max) of `textures` into its red channel. With
+  /// `restrict_to_bounds`, each mask draws only the triangles overlapping its bounds box (the
+  /// mask is 0 outside it). Returns the number of triangles drawn.
+  std::size_t render(const UvMesh& mesh, std::span<const ProceduralTexture> textures, const RenderTarget& target,
+                     bool restrict_to_bounds = true) const;
+
+  /// The same union, drawn full-screen from a position map of the target's size (xyz = bind-pose
+  /// position, a = coverage; see PositionMap) instead of the mesh: no triangles to set up. With
+  /// `restrict_to_bounds`, each mask is scissored to the UV rectangle of the mesh's triangles
+  /// overlapping its bounds. Returns the number of texels shaded.
+  std::size_t render_mapped(const UvMesh& mesh, std::uint32_t positions, std::span<const ProceduralTexture> textures,
+                            const RenderTarget& target, bool restrict_to_bounds = true) const;
+
+ private:
+  ProceduralPass() = default;
+  struct Program {
+    gl::Program program;
+    int frequency = -1, displacement = -1, threshold = -1, sharpness = -1, distortion = -1;
+    int bounds_min = -1, bounds_max = -1, bounds_falloff = -1;
+  };
+  static Program locate(gl::Program program);
+  static void set(const Program& program, const ProceduralTexture& texture);
+  // [distorted]: masks with distortion need the second noise, the others are built without it.
+  Program mesh_[2];
+  Program mapped_[2];
+  gl::VertexArray empty_;
+};
+
+/// A mesh's bind-pose positions rasterised in UV space into an rgba32f target (alpha = 1 on the
+/// charts, 0 elsewhere): drawn once per size, read by the full-screen passes.
+class PositionMapPass {
+ public:
+  [[nodiscard]] static Result<PositionMapPass> create();
+  /// Clears `target` (rgba32f) to 0 and draws the mesh's positions into it.
+  void render(const UvMesh& mesh, const RenderTarget& target) const;
+
+ private:
+  PositionMapPass() = default;
+  gl::Program program_;
+};
+
+/// Writes raw simplex noise into a float target: texel (x, y) gets snoise(origin + x·step_x +
+/// y·step_y). For checking the GLSL noise against simplex_noise().
+class NoiseProbe {
+ public:
+  [[nodiscard]] static Result<NoiseProbe> create();
+  /// Renders into `target` (use an r32f one to keep full precision).
+  void render(const RenderTarget& target, glm::vec3 origin, glm::vec3 step_x, glm::vec3 step_y) const;
+
+ private:
+  NoiseProbe() = default;
+  gl::Program program_;
+  gl::VertexArray empty_;
+  int origin_ = -1, step_x_ = -1, step_y_ = -1;
+};
+
+}  // namespace herd::render

@@ -1,0 +1,159 @@
+#pragma once
+// The TextureVariator (seed 4.2): one horse's texture from a prepared model and an ordered list
+// of texture modifiers, through the passes
+//   (a) procedural masks in UV space, restricted to their bounds, fused per modifier (GL_MAX),
+//   (c) the TextureBlender joining them with the modifier's image masks,
+//   (d) the colour filters, fused (up to ColourFilterPass::max_layers modifiers per draw),
+//   (b) seam dilation of the result, (e) its mipmaps.
+// Every target comes from the ResourceManager; intermediates go back as soon as they are
+// consumed; the output (RGBA8, full mip chain) is acquired assigned to the caller's owner id.
+
+#include <array>
+#include <map>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "herd/anim/model.hpp"
+#include "herd/anim/result.hpp"
+#include "herd/render/colour_filter.hpp"
+#include "herd/render/context.hpp"
+#include "herd/render/dilation_pass.hpp"
+#include "herd/render/gl.hpp"
+#include "herd/render/procedural_pass.hpp"
+#include "herd/render/resource_manager.hpp"
+#include "herd/render/texture_blender.hpp"
+#include "herd/render/uv_mesh.hpp"
+#include "herd/render/variation.hpp"
+
+namespace herd::render {
+
+/// Settings; zero means the default.
+struct VariatorConfig {
+  int texture_units = 0;        ///< units per blend/filter pass; 0 = GL_MAX_TEXTURE_IMAGE_UNITS
+  int dilation_iterations = 0;  ///< 0 = default_dilation_iterations (8); negative = no dilation
+  int mask_downscale = 0;       ///< procedural masks at size / this (1, 2, 4); 0 = 1
+  bool restrict_to_bounds = true;  ///< draw each mask's triangles inside its bounds only
+  bool fuse_procedural = true;     ///< one target per modifier (GL_MAX) instead of one per mask
+  bool fuse_filters = true;        ///< all modifiers' filters in one draw instead of one each
+  /// Draw the mesh once per size into a position map and run masks, filter and dilation as
+  /// full-screen (scissored / tiled) passes over it, instead of redrawing the mesh every pass.
+  bool full_screen_passes = true;
+};
+
+/// The passes, for timings.
+enum class VariationPass : std::uint8_t { procedural, blend, filter, dilation, mipmaps };
+inline constexpr int variation_pass_count = 5;
+/// "procedural", "blend", "filter", "dilation", "mipmaps".
+[[nodiscard]] std::string_view to_string(VariationPass pass);
+
+/// What one generate() did; timing it waits for the GPU after every pass (glFinish).
+struct VariationStats {
+  std::array<double, variation_pass_count> milliseconds{};  ///< per pass, when timed
+  std::array<int, variation_pass_count> draws{};            ///< render passes per kind
+  std::size_t procedural_triangles = 0;  ///< triangles (mesh passes) or texels (full-screen) of pass (a)
+};
+
+/// A model uploaded once for any number of variations: its UV mesh, base texture and masks, and
+/// per texture size its position map (a render target assigned to cache_owner) and dilation
+/// tiles. Must not outlive the ResourceManager of the variator that prepared it.
+class PreparedModel {
+ public:
+  /// The owner id of the position maps a prepared model keeps in the resource manager.
+  static constexpr OwnerId cache_owner = ~OwnerId{0};
+
+  /// The mesh in UV space.
+  [[nodiscard]] const UvMesh& mesh() const { return *mesh_; }
+  /// The base texture's GL name and size.
+  [[nodiscard]] std::uint32_t base_texture() const { return base_.id(); }
+  [[nodiscard]] int base_width() const { return base_width_; }
+  [[nodiscard]] int base_height() const { return base_height_; }
+  /// The GL texture of the image mask `name`, 0 if the model has none by that name.
+  [[nodiscard]] std::uint32_t mask_texture(std::string_view name) const;
+  /// The names of the model's image masks.
+  [[nodiscard]] std::vector<std::string> mask_names() const;
+
+ private:
+  friend class TextureVariator;
+  std::unique_ptr<UvMesh> mesh_;
+  gl::Texture base_;
+  int base_width_ = 0;
+  int base_height_ = 0;
+  std::vector<std::pair<std::string, gl::Texture>> masks_;
+  struct SizeCache {
+    TargetHandle positions;                // rgba32f, xyz = bind-pose position, a = coverage
+    std::unique_ptr<DilationTiles> tiles;  // for the dilation at this size, once needed
+  };
+  struct Cache {
+    ResourceManager* resources = nullptr;
+    std::map<int, SizeCache> sizes;  // by 2 · size + (1 if the positions are dilated)
+    Cache() = default;
+    Cache(const Cache&) = delete;
+    Cache& operator=(const Cache&) = delete;
+    ~Cache() {
+      for (auto& entry : sizes) resources->release(entry.second.positions);
+    }
+  };
+  std::unique_ptr<Cache> cache_;
+};
+
+/// Generates variation textures. Needs the GL context current for its whole life, on one thread;
+/// `resources` must outlive it.
+class TextureVariator {
+ public:
+  /// Compiles the passes. An Error when config.texture_units exceeds the GPU's
+  /// (info.max_texture_image_units) or is below 2, or a shader fails to build.
+  [[nodiscard]] static Result<TextureVariator> create(ResourceManager& resources, const ContextInfo& info,
+                                                      const VariatorConfig& config = {});
+
+  /// Uploads a model's UV mesh, base-colour texture and image masks. An Error naming the part
+  /// for a mesh without UVs, a missing base texture or an empty mask.
+  [[nodiscard]] Result<PreparedModel> prepare(const anim::Model& model) const;
+
+  /// Checks a variation against a prepared model without rendering (unknown mask names, bad
+  /// parameters); generate() runs it first.
+  [[nodiscard]] Status validate(const PreparedModel& model, const TextureVariation& variation) const;
+
+  /// Renders one texture of `size` × `size` for `owner` (non-zero). Returns the output target,
+  /// assigned to `owner`; release it through the ResourceManager. With `stats`, fills it in, and
+  /// with `timed` also waits for the GPU after each pass to time it. An Error (and nothing left
+  /// acquired) for a zero or too large size, owner 0, or a variation validate() rejects.
+  [[nodiscard]] Result<TargetHandle> generate(const PreparedModel& model, const TextureVariation& variation,
+                                              int size, OwnerId owner, VariationStats* stats = nullptr,
+                                              bool timed = false) const;
+
+  /// The settings with defaults filled in.
+  [[nodiscard]] const VariatorConfig& config() const { return config_; }
+
+ private:
+  TextureVariator(ResourceManager& resources, ProceduralPass procedural, PositionMapPass positions,
+                  TextureBlender blender, ColourFilterPass filter, DilationPass dilation, VariatorConfig config,
+                  int max_texture_size)
+      : resources_(&resources),
+        procedural_(std::move(procedural)),
+        positions_(std::move(positions)),
+        blender_(std::move(blender)),
+        filter_(std::move(filter)),
+        dilation_(std::move(dilation)),
+        config_(config),
+        max_texture_size_(max_texture_size) {}
+
+  // The position map (and, with `tiles`, the dilation tiles) of `size`, made on first use;
+  // `dilated`: positions extrapolated past the charts (for masks sampled at a smaller size).
+  Result<const PreparedModel::SizeCache*> size_cache(const PreparedModel& model, int size, bool tiles,
+                                                     bool dilated) const;
+
+  ResourceManager* resources_;
+  ProceduralPass procedural_;
+  PositionMapPass positions_;
+  TextureBlender blender_;
+  ColourFilterPass filter_;
+  DilationPass dilation_;
+  VariatorConfig config_;
+  int max_texture_size_ = 0;
+};
+
+}  // namespace herd::render

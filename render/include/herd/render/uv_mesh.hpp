@@ -1,0 +1,73 @@
+#pragma once
+// A model's triangles laid out in UV space for the variation passes: per vertex the texture
+// coordinate (where it lands in the target) and the bind-pose model-space position (what the
+// procedural noise reads). Knows each triangle's bounding box, so a pass can draw only the
+// triangles that can reach a procedural mask's bounds.
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "herd/anim/model.hpp"
+#include "herd/anim/result.hpp"
+#include "herd/render/gl.hpp"
+
+namespace herd::render {
+
+/// Triangles in UV space, CPU side.
+struct UvMeshData {
+  std::vector<glm::vec2> uvs;          ///< one per vertex
+  std::vector<glm::vec3> positions;    ///< bind pose, model space, one per vertex
+  std::vector<std::uint32_t> indices;  ///< triangles
+};
+
+/// Every primitive of every mesh of `model`, concatenated. An Error naming the mesh and primitive
+/// when one has no UVs (or not one per vertex), no triangles at all, or an index out of range.
+[[nodiscard]] Result<UvMeshData> collect_uv_mesh(const anim::Model& model);
+
+/// A UvMeshData uploaded to GL (vertex array: location 0 = uv, 1 = position). Move-only.
+class UvMesh {
+ public:
+  /// Uploads `data` (needs a current GL context); an Error for empty or inconsistent data.
+  [[nodiscard]] static Result<UvMesh> create(UvMeshData data);
+
+  /// Draws every triangle (program and target already bound).
+  void draw() const;
+  /// Draws only the triangles whose bounding box overlaps the box [lo, hi]; returns how many.
+  std::size_t draw_within(glm::vec3 lo, glm::vec3 hi) const;
+
+  /// The UV rectangle [min, max] of the triangles whose bounding box overlaps [lo, hi];
+  /// min > max when there are none.
+  struct UvRect {
+    glm::vec2 min{1.0f};
+    glm::vec2 max{0.0f};
+    [[nodiscard]] bool empty() const { return min.x > max.x || min.y > max.y; }
+  };
+  [[nodiscard]] UvRect uv_rect_within(glm::vec3 lo, glm::vec3 hi) const;
+
+  /// Number of triangles.
+  [[nodiscard]] std::size_t triangle_count() const { return triangle_min_.size(); }
+  /// Bounding box of all positions.
+  [[nodiscard]] glm::vec3 bounds_min() const { return bounds_min_; }
+  [[nodiscard]] glm::vec3 bounds_max() const { return bounds_max_; }
+
+ private:
+  UvMesh() = default;
+
+  gl::VertexArray vertex_array_;
+  gl::Buffer vertices_;
+  gl::Buffer indices_;
+  gl::Buffer subset_;  // re-specified per draw_within (orphaned, so no wait on earlier draws)
+  std::vector<std::uint32_t> cpu_indices_;
+  std::vector<glm::vec3> triangle_min_;
+  std::vector<glm::vec3> triangle_max_;
+  std::vector<glm::vec2> triangle_uv_min_;
+  std::vector<glm::vec2> triangle_uv_max_;
+  glm::vec3 bounds_min_{0.0f};
+  glm::vec3 bounds_max_{0.0f};
+  mutable std::vector<std::uint32_t> scratch_;
+};
+
+}  // namespace herd::render

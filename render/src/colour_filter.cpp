@@ -1,0 +1,159 @@
+#include "herd/render/colour_filter.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cassert>
+#include <cmath>
+#include <string>
+#include <utility>
+
+#include "herd/render/shader.hpp"
+#include "pass_gl.hpp"
+
+namespace herd::render {
+
+glm::vec3 rgb_to_hsv(glm::vec3 c) {
+  const float hi = std::max(c.r, std::max(c.g, c.b));
+  const float lo = std::min(c.r, std::min(c.g, c.b));
+  const float delta = hi - lo;
+  float h = 0.0f;
+  if (delta > 0.0f) {
+    if (hi == c.r) {
+      h = (c.g - c.b) / delta;
+      if (h < 0.0f) h += 6.0f;
+    } else if (hi == c.g) {
+      h = (c.b - c.r) / delta + 2.0f;
+    } else {
+      h = (c.r - c.g) / delta + 4.0f;
+    }
+    h /= 6.0f;
+  }
+  const float s = hi > 0.0f ? delta / hi : 0.0f;
+  return {h, s, hi};
+}
+
+glm::vec3 hsv_to_rgb(glm::vec3 hsv) {
+  glm::vec3 k;
+  const glm::vec3 shift{1.0f, 2.0f / 3.0f, 1.0f / 3.0f};
+  for (int i = 0; i < 3; ++i) {
+    const float x = hsv.x + shift[i];
+    const float f = x - std::floor(x);
+    k[i] = std::clamp(std::abs(f * 6.0f - 3.0f) - 1.0f, 0.0f, 1.0f);
+  }
+  return hsv.z * (glm::vec3(1.0f) + (k - glm::vec3(1.0f)) * hsv.y);
+}
+
+glm::vec3 colour_filter(glm::vec3 rgb, float lightness, float saturation) {
+  const float brightness = 0.25f * lightness;
+  const float contrast = 0.40f * lightness + 1.0f;
+  const glm::vec3 bc = glm::clamp((rgb - 0.5f) * contrast + 0.5f + brightness, 0.0f, 1.0f);
+  glm::vec3 hsv = rgb_to_hsv(bc);
+  hsv.y = std::clamp(hsv.y + saturation, 0.0f, 1.0f);
+  return glm::clamp(hsv_to_rgb(hsv), 0.0f, 1.0f);
+}
+
+glm::vec3 colour_filter_masked(glm::vec3 rgb, float lightness, float saturation, float mask) {
+  return glm::mix(rgb, colour_filter(rgb, lightness, saturation), mask);
+}
+
+namespace {
+
+bool same_size(std::uint32_t texture, const RenderTarget& target) {
+  GLint w = 0;
+  GLint h = 0;
+  glGetTextureLevelParameteriv(texture, 0, GL_TEXTURE_WIDTH, &w);
+  glGetTextureLevelParameteriv(texture, 0, GL_TEXTURE_HEIGHT, &h);
+  return w == target.key.width && h == target.key.height;
+}
+
+}  // namespace
+
+Result<ColourFilterPass> ColourFilterPass::create(int texture_units) {
+  if (texture_units < 3) {
+    return Error{"colour filter: texture units: " + std::to_string(texture_units) + " (needs at least 3)"};
+  }
+  ColourFilterPass pass;
+  pass.layers_per_pass_ = std::min(max_layers, texture_units - 2);
+  pass.empty_ = gl::create_vertex_array();
+  // Variants are built on first use; building the default now makes a broken shader show here.
+  auto probe = build_program({"pass_quad_uv.vert.glsl", "colour_filter.frag.glsl"});
+  if (!probe) return probe.error();
+  return pass;
+}
+
+Status ColourFilterPass::apply(const UvMesh& mesh, std::uint32_t source, std::span<const FilterLayer> layers,
+                               const RenderTarget& target) const {
+  return draw(&mesh, 0, source, layers, target);
+}
+
+Status ColourFilterPass::apply_full_screen(std::uint32_t coverage, std::uint32_t source,
+                                           std::span<const FilterLayer> layers, const RenderTarget& target) const {
+  return draw(nullptr, coverage, source, layers, target);
+}
+
+Status ColourFilterPass::draw(const UvMesh* mesh, std::uint32_t coverage, std::uint32_t source,
+                              std::span<const FilterLayer> layers, const RenderTarget& target) const {
+  assert(static_cast<int>(layers.size()) <= layers_per_pass_ && "ColourFilterPass: too many layers");
+  // The variant: M/S (mesh or screen), then F/S for the source, then per layer N/F/S.
+  std::string key = mesh != nullptr ? "M" : "S";
+  std::string defines;
+  const bool fetch_source = same_size(source, target);
+  key += fetch_source ? 'F' : 'S';
+  defines += fetch_source ? "#define HERD_SOURCE texelFetch(u_source, texel, 0).rgb\n"
+                          : "#define HERD_SOURCE texture(u_source, v_uv).rgb\n";
+  defines += mesh != nullptr ? "#define HERD_COVERAGE 1.0\n" : "#define HERD_COVERAGE texelFetch(u_coverage, texel, 0).a\n";
+  for (std::size_t i = 0; i < layers.size(); ++i) {
+    const std::string n = std::to_string(i);
+    std::string value = "1.0";
+    char mode = 'N';
+    if (layers[i].mask_texture != 0) {
+      mode = same_size(layers[i].mask_texture, target) ? 'F' : 'S';
+      value = mode == 'F' ? "texelFetch(u_masks[" + n + "], texel, 0).r" : "texture(u_masks[" + n + "], v_uv).r";
+    }
+    key += mode;
+    defines += "#define HERD_MASK_" + n + " " + value + "\n";
+  }
+  auto found = programs_.find(key);
+  if (found == programs_.end()) {
+    auto built = build_program({mesh != nullptr ? "uv_mesh.vert.glsl" : "pass_quad_uv.vert.glsl", "colour_filter.frag.glsl"},
+                               defines);
+    if (!built) return built.error();
+    const gl::Program& program = *built;
+    const GLuint p = program.id();
+    glProgramUniform1i(p, detail::uniform_location(program, "u_source"), 0);
+    for (int i = 0; i < max_layers; ++i) {
+      glProgramUniform1i(p, detail::uniform_location(program, "u_masks[" + std::to_string(i) + "]"), i + 1);
+    }
+    glProgramUniform1i(p, detail::uniform_location(program, "u_coverage"), max_layers + 1);
+    found = programs_.emplace(key, std::move(built).value()).first;
+  }
+  const gl::Program& program = found->second;
+
+  detail::bind_target(target);
+  if (mesh != nullptr) detail::clear_bound_target();
+  std::array<float, max_layers> lightness{};
+  std::array<float, max_layers> saturation{};
+  glBindTextureUnit(0, source);
+  for (std::size_t i = 0; i < layers.size(); ++i) {
+    lightness[i] = layers[i].lightness;
+    saturation[i] = layers[i].saturation;
+    if (layers[i].mask_texture != 0) glBindTextureUnit(static_cast<GLuint>(i + 1), layers[i].mask_texture);
+  }
+  if (mesh == nullptr) glBindTextureUnit(max_layers + 1, coverage);
+  const GLuint p = program.id();
+  glProgramUniform1fv(p, detail::uniform_location(program, "u_lightness"), max_layers, lightness.data());
+  glProgramUniform1fv(p, detail::uniform_location(program, "u_saturation"), max_layers, saturation.data());
+  glUseProgram(p);
+  if (mesh != nullptr) {
+    mesh->draw();
+  } else {
+    glBindVertexArray(empty_.id());
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+    glBindVertexArray(0);
+  }
+  glUseProgram(0);
+  for (int i = 0; i <= max_layers + 1; ++i) glBindTextureUnit(static_cast<GLuint>(i), 0);
+  return Ok{};
+}
+
+}  // namespace herd::render

@@ -1,0 +1,494 @@
+#include "herd/render/crowd_renderer.hpp"
+
+#include <epoxy/gl.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/type_ptr.hpp>
+
+#include "herd/render/shader.hpp"
+
+namespace herd::render {
+
+Camera side_camera(const SideCameraConfig& config) {
+  const float fov_y = glm::radians(config.fov_y_degrees);
+  const float half_width_tan = config.aspect * std::tan(fov_y * 0.5f);
+  const float distance = 0.5f * config.scene_width / std::max(half_width_tan, 1e-4f);
+  Camera camera;
+  camera.position = config.lane_centre + glm::vec3(distance, config.eye_height, 0.0f);
+  const glm::vec3 target = config.lane_centre + glm::vec3(0.0f, config.look_height, 0.0f);
+  camera.view = glm::lookAt(camera.position, target, glm::vec3(0.0f, 1.0f, 0.0f));
+  camera.projection = glm::perspective(fov_y, config.aspect, config.near_plane, config.far_plane);
+  return camera;
+}
+
+Result<OffscreenTarget> OffscreenTarget::create(int width, int height) {
+  GLint max_size = 0;
+  glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &max_size);
+  if (width < 1 || height < 1 || width > max_size || height > max_size) {
+    return Error{"offscreen target: size " + std::to_string(width) + "x" + std::to_string(height) +
+                 " outside 1.." + std::to_string(max_size)};
+  }
+  OffscreenTarget target;
+  target.width_ = width;
+  target.height_ = height;
+  target.colour_ = gl::create_texture(GL_TEXTURE_2D);
+  glTextureStorage2D(target.colour_.id(), 1, GL_RGBA8, width, height);
+  target.depth_ = gl::create_renderbuffer();
+  glNamedRenderbufferStorage(target.depth_.id(), GL_DEPTH_COMPONENT24, width, height);
+  target.framebuffer_ = gl::create_framebuffer();
+  glNamedFramebufferTexture(target.framebuffer_.id(), GL_COLOR_ATTACHMENT0, target.colour_.id(), 0);
+  glNamedFramebufferRenderbuffer(target.framebuffer_.id(), GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER,
+                                 target.depth_.id());
+  if (glCheckNamedFramebufferStatus(target.framebuffer_.id(), GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
+    return Error{"offscreen target: framebuffer incomplete"};
+  }
+  return target;
+}
+
+Result<anim::Image> OffscreenTarget::read() const {
+  anim::Image image;
+  image.name = "frame";
+  image.width = width_;
+  image.height = height_;
+  image.channels = 4;
+  const std::size_t row = static_cast<std::size_t>(width_) * 4;
+  std::vector<std::uint8_t> bottom_up(row * static_cast<std::size_t>(height_));
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glGetTextureImage(colour_.id(), 0, GL_RGBA, GL_UNSIGNED_BYTE, static_cast<GLsizei>(bottom_up.size()),
+                    bottom_up.data());
+  if (glGetError() != GL_NO_ERROR) return Error{"offscreen target: readback failed"};
+  // GL's row 0 is the bottom of the frame; images are stored top to bottom.
+  image.pixels.resize(bottom_up.size());
+  for (int y = 0; y < height_; ++y) {
+    std::copy_n(bottom_up.begin() + static_cast<std::ptrdiff_t>(row * static_cast<std::size_t>(height_ - 1 - y)),
+                row, image.pixels.begin() + static_cast<std::ptrdiff_t>(row * static_cast<std::size_t>(y)));
+  }
+  return image;
+}
+
+namespace {
+
+constexpr int default_texture_slots = 32;
+constexpr int default_texture_size = 1024;
+constexpr float default_ground_size = 400.0f;
+constexpr float default_fade_distance = 120.0f;
+constexpr float shadow_strength = 0.45f;
+
+struct GpuPrimitive {
+  gl::VertexArray vao;
+  std::array<gl::Buffer, 6> buffers;  // position, normal, uv, joints, weights, indices
+  GLsizei index_count = 0;
+  glm::vec4 base_colour{1.0f};
+  bool textured = false;
+};
+
+template <class T>
+gl::Buffer make_buffer(const std::vector<T>& data) {
+  gl::Buffer buffer = gl::create_buffer();
+  glNamedBufferStorage(buffer.id(), static_cast<GLsizeiptr>(data.size() * sizeof(T)), data.data(), 0);
+  return buffer;
+}
+
+int mip_count(int size) {
+  int levels = 1;
+  while ((size >> levels) > 0) ++levels;
+  return levels;
+}
+
+// The base colour image as square RGBA8 texels, or an Error naming what is wrong.
+Result<std::vector<std::uint8_t>> rgba_texels(const anim::Image& image) {
+  if (image.width <= 0 || image.width != image.height) {
+    return Error{"crowd renderer: base texture '" + image.name + "': " + std::to_string(image.width) + "x" +
+                 std::to_string(image.height) + " is not square"};
+  }
+  const std::size_t count = static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height);
+  if (image.channels < 1 || image.channels > 4 ||
+      image.pixels.size() != count * static_cast<std::size_t>(image.channels)) {
+    return Error{"crowd renderer: base texture '" + image.name + "': pixels: size does not match " +
+                 std::to_string(image.width) + "x" + std::to_string(image.height) + "x" +
+                 std::to_string(image.channels)};
+  }
+  std::vector<std::uint8_t> out(count * 4);
+  const auto c = static_cast<std::size_t>(image.channels);
+  for (std::size_t i = 0; i < count; ++i) {
+    const std::uint8_t* p = &image.pixels[i * c];
+    out[i * 4 + 0] = p[0];
+    out[i * 4 + 1] = c >= 3 ? p[1] : p[0];
+    out[i * 4 + 2] = c >= 3 ? p[2] : p[0];
+    out[i * 4 + 3] = c == 4 ? p[3] : (c == 2 ? p[1] : 255);
+  }
+  return out;
+}
+
+void upload_storage(gl::Buffer& buffer, const void* data, std::size_t bytes) {
+  // Orphan and refill: one upload per frame, no stall on the previous frame's draw.
+  glNamedBufferData(buffer.id(), static_cast<GLsizeiptr>(std::max<std::size_t>(bytes, 16)), nullptr,
+                    GL_STREAM_DRAW);
+  if (bytes > 0) glNamedBufferSubData(buffer.id(), 0, static_cast<GLsizeiptr>(bytes), data);
+}
+
+}  // namespace
+
+struct CrowdRenderer::State {
+  Logger* logger = nullptr;
+  CrowdRendererConfig config;
+  int joints = 0;
+  int size = 0;
+  int levels = 1;
+  int layers = 1;
+  std::vector<GpuPrimitive> primitives;
+  glm::vec3 footprint_centre{0.0f};
+  glm::vec2 shadow_radii{0.5f};
+  gl::Program skin, sky, ground, shadow;
+  gl::VertexArray empty_vao;
+  gl::Buffer palettes, transforms, layer_ids;
+  gl::Texture coats;
+  gl::Sampler sampler;
+
+  Status fail(std::string message) const {
+    logger->log(LogLevel::warning, message);
+    return Error{std::move(message)};
+  }
+};
+
+CrowdRenderer::CrowdRenderer(std::unique_ptr<State> state) : state_(std::move(state)) {}
+CrowdRenderer::CrowdRenderer(CrowdRenderer&&) noexcept = default;
+CrowdRenderer& CrowdRenderer::operator=(CrowdRenderer&&) noexcept = default;
+CrowdRenderer::~CrowdRenderer() = default;
+
+int CrowdRenderer::joint_count() const { return state_->joints; }
+int CrowdRenderer::layer_count() const { return state_->layers; }
+int CrowdRenderer::texture_size() const { return state_->size; }
+std::uint32_t CrowdRenderer::texture_array() const { return state_->coats.id(); }
+
+Result<CrowdRenderer> CrowdRenderer::create(const anim::Model& model, Logger& logger,
+                                            const CrowdRendererConfig& config) {
+  auto state = std::make_unique<State>();
+  state->logger = &logger;
+  state->config = config;
+  if (state->config.ground_size <= 0.0f) state->config.ground_size = default_ground_size;
+  if (state->config.fade_distance <= 0.0f) state->config.fade_distance = default_fade_distance;
+  const int slots = config.texture_slots > 0 ? config.texture_slots : default_texture_slots;
+  state->joints = static_cast<int>(model.skeleton.joints.size());
+  if (state->joints == 0) return Error{"crowd renderer: model: skeleton: no joints"};
+
+  // The base texture: the first textured material's image.
+  const anim::Image* base_image = nullptr;
+  for (const anim::Material& material : model.materials) {
+    if (material.base_color_texture >= 0 &&
+        material.base_color_texture < static_cast<int>(model.images.size())) {
+      base_image = &model.images[static_cast<std::size_t>(material.base_color_texture)];
+      break;
+    }
+  }
+  std::vector<std::uint8_t> base_texels;
+  if (base_image != nullptr) {
+    auto texels = rgba_texels(*base_image);
+    if (!texels) return texels.error();
+    base_texels = std::move(texels).value();
+    state->size = base_image->width;
+  } else {
+    state->size = config.texture_size > 0 ? config.texture_size : default_texture_size;
+    base_texels.assign(static_cast<std::size_t>(state->size) * static_cast<std::size_t>(state->size) * 4, 255);
+  }
+  if (config.texture_size > 0 && config.texture_size != state->size) {
+    return Error{"crowd renderer: config: texture_size " + std::to_string(config.texture_size) +
+                 " differs from the base texture's " + std::to_string(state->size)};
+  }
+  GLint max_layers = 0;
+  glGetIntegerv(GL_MAX_ARRAY_TEXTURE_LAYERS, &max_layers);
+  if (slots + 1 > max_layers) {
+    return Error{"crowd renderer: config: texture_slots " + std::to_string(slots) + " exceeds the driver's " +
+                 std::to_string(max_layers - 1)};
+  }
+
+  // Primitives.
+  glm::vec3 lo(std::numeric_limits<float>::max());
+  glm::vec3 hi(std::numeric_limits<float>::lowest());
+  for (std::size_t m = 0; m < model.meshes.size(); ++m) {
+    for (std::size_t p = 0; p < model.meshes[m].primitives.size(); ++p) {
+      const anim::Primitive& prim = model.meshes[m].primitives[p];
+      const std::string where = "crowd renderer: mesh " + std::to_string(m) + " primitive " + std::to_string(p);
+      const std::size_t n = prim.positions.size();
+      if (n == 0 || prim.indices.empty() || prim.indices.size() % 3 != 0) {
+        return Error{where + ": indices: empty or not triangles"};
+      }
+      if (prim.normals.size() != n || prim.uvs.size() != n || prim.joints.size() != n ||
+          prim.weights.size() != n) {
+        return Error{where + ": attributes: normals, uvs, joints and weights must have one entry per position"};
+      }
+      for (const auto& j : prim.joints) {
+        for (std::uint16_t index : j) {
+          if (index >= state->joints) {
+            return Error{where + ": joints: index " + std::to_string(index) + " outside the skeleton's " +
+                         std::to_string(state->joints) + " joints"};
+          }
+        }
+      }
+      for (std::uint32_t index : prim.indices) {
+        if (index >= n) return Error{where + ": indices: " + std::to_string(index) + " out of range"};
+      }
+      for (const glm::vec3& v : prim.positions) {
+        lo = glm::min(lo, v);
+        hi = glm::max(hi, v);
+      }
+      GpuPrimitive gpu;
+      gpu.buffers[0] = make_buffer(prim.positions);
+      gpu.buffers[1] = make_buffer(prim.normals);
+      gpu.buffers[2] = make_buffer(prim.uvs);
+      gpu.buffers[3] = make_buffer(prim.joints);
+      gpu.buffers[4] = make_buffer(prim.weights);
+      gpu.buffers[5] = make_buffer(prim.indices);
+      gpu.index_count = static_cast<GLsizei>(prim.indices.size());
+      gpu.vao = gl::create_vertex_array();
+      const GLuint vao = gpu.vao.id();
+      const std::array<GLsizei, 5> strides = {sizeof(glm::vec3), sizeof(glm::vec3), sizeof(glm::vec2),
+                                              sizeof(std::array<std::uint16_t, 4>), sizeof(glm::vec4)};
+      for (GLuint a = 0; a < 5; ++a) {
+        glVertexArrayVertexBuffer(vao, a, gpu.buffers[a].id(), 0, strides[a]);
+        glVertexArrayAttribBinding(vao, a, a);
+        glEnableVertexArrayAttrib(vao, a);
+      }
+      glVertexArrayAttribFormat(vao, 0, 3, GL_FLOAT, GL_FALSE, 0);
+      glVertexArrayAttribFormat(vao, 1, 3, GL_FLOAT, GL_FALSE, 0);
+      glVertexArrayAttribFormat(vao, 2, 2, GL_FLOAT, GL_FALSE, 0);
+      glVertexArrayAttribIFormat(vao, 3, 4, GL_UNSIGNED_SHORT, 0);
+      glVertexArrayAttribFormat(vao, 4, 4, GL_FLOAT, GL_FALSE, 0);
+      glVertexArrayElementBuffer(vao, gpu.buffers[5].id());
+      if (prim.material >= 0 && prim.material < static_cast<int>(model.materials.size())) {
+        const anim::Material& material = model.materials[static_cast<std::size_t>(prim.material)];
+        gpu.base_colour = material.base_color;
+        gpu.textured = material.base_color_texture >= 0 && base_image != nullptr;
+      }
+      state->primitives.push_back(std::move(gpu));
+    }
+  }
+  if (state->primitives.empty()) return Error{"crowd renderer: model: meshes: no primitives"};
+  state->footprint_centre = glm::vec3(0.5f * (lo.x + hi.x), 0.0f, 0.5f * (lo.z + hi.z));
+  state->shadow_radii = glm::vec2(0.5f * (hi.x - lo.x) * 1.4f, 0.5f * (hi.z - lo.z) * 0.75f);
+
+  // Programs.
+  auto skin = build_program({"crowd_skin.vert.glsl", "crowd_skin.frag.glsl"});
+  if (!skin) return skin.error();
+  auto sky = build_program({"crowd_sky.vert.glsl", "crowd_sky.frag.glsl"});
+  if (!sky) return sky.error();
+  auto ground = build_program({"crowd_ground.vert.glsl", "crowd_ground.frag.glsl"});
+  if (!ground) return ground.error();
+  auto shadow = build_program({"crowd_shadow.vert.glsl", "crowd_shadow.frag.glsl"});
+  if (!shadow) return shadow.error();
+  state->skin = std::move(skin).value();
+  state->sky = std::move(sky).value();
+  state->ground = std::move(ground).value();
+  state->shadow = std::move(shadow).value();
+  state->empty_vao = gl::create_vertex_array();
+  state->palettes = gl::create_buffer();
+  state->transforms = gl::create_buffer();
+  state->layer_ids = gl::create_buffer();
+
+  // The coat array: sRGB so that sampling and mip filtering happen in linear space. Every layer
+  // starts as the base coat, so a slot whose variation is pending already shows a plausible horse.
+  state->levels = mip_count(state->size);
+  state->layers = slots + 1;
+  state->coats = gl::create_texture(GL_TEXTURE_2D_ARRAY);
+  const GLuint coats = state->coats.id();
+  glTextureStorage3D(coats, state->levels, GL_SRGB8_ALPHA8, state->size, state->size, state->layers);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  for (int layer = 0; layer < state->layers; ++layer) {
+    glTextureSubImage3D(coats, 0, 0, 0, layer, state->size, state->size, 1, GL_RGBA, GL_UNSIGNED_BYTE,
+                        base_texels.data());
+  }
+  glGenerateTextureMipmap(coats);
+  state->sampler = gl::create_sampler();
+  glSamplerParameteri(state->sampler.id(), GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+  glSamplerParameteri(state->sampler.id(), GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glSamplerParameteri(state->sampler.id(), GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glSamplerParameteri(state->sampler.id(), GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  if (glGetError() != GL_NO_ERROR) return Error{"crowd renderer: GL error while uploading the model"};
+  return CrowdRenderer(std::move(state));
+}
+
+Status CrowdRenderer::set_layer(std::uint32_t layer, std::uint32_t texture) {
+  State& s = *state_;
+  if (layer == base_layer || layer >= static_cast<std::uint32_t>(s.layers)) {
+    return s.fail("crowd renderer: set_layer: layer " + std::to_string(layer) + " outside 1.." +
+                  std::to_string(s.layers - 1));
+  }
+  if (texture == 0 || glIsTexture(texture) != GL_TRUE) {
+    return s.fail("crowd renderer: set_layer: " + std::to_string(texture) + " is not a texture");
+  }
+  GLint target = 0, width = 0, height = 0, format = 0, levels = 0;
+  glGetTextureParameteriv(texture, GL_TEXTURE_TARGET, &target);
+  if (target != GL_TEXTURE_2D) return s.fail("crowd renderer: set_layer: texture is not GL_TEXTURE_2D");
+  glGetTextureLevelParameteriv(texture, 0, GL_TEXTURE_WIDTH, &width);
+  glGetTextureLevelParameteriv(texture, 0, GL_TEXTURE_HEIGHT, &height);
+  glGetTextureLevelParameteriv(texture, 0, GL_TEXTURE_INTERNAL_FORMAT, &format);
+  glGetTextureParameteriv(texture, GL_TEXTURE_IMMUTABLE_LEVELS, &levels);
+  if (width != s.size || height != s.size) {
+    return s.fail("crowd renderer: set_layer: texture is " + std::to_string(width) + "x" +
+                  std::to_string(height) + ", layers are " + std::to_string(s.size) + "x" +
+                  std::to_string(s.size));
+  }
+  if (format != GL_RGBA8 && format != GL_SRGB8_ALPHA8) {
+    return s.fail("crowd renderer: set_layer: texture format is not RGBA8");
+  }
+  if (levels < s.levels) {
+    return s.fail("crowd renderer: set_layer: texture has " + std::to_string(levels) + " mip levels, " +
+                  std::to_string(s.levels) + " needed");
+  }
+  for (int level = 0; level < s.levels; ++level) {
+    const int edge = std::max(1, s.size >> level);
+    glCopyImageSubData(texture, GL_TEXTURE_2D, level, 0, 0, 0, s.coats.id(), GL_TEXTURE_2D_ARRAY, level, 0, 0,
+                       static_cast<GLint>(layer), edge, edge, 1);
+  }
+  return Ok{};
+}
+
+Status CrowdRenderer::clear_layer(std::uint32_t layer) {
+  State& s = *state_;
+  if (layer == base_layer || layer >= static_cast<std::uint32_t>(s.layers)) {
+    return s.fail("crowd renderer: clear_layer: layer " + std::to_string(layer) + " outside 1.." +
+                  std::to_string(s.layers - 1));
+  }
+  for (int level = 0; level < s.levels; ++level) {
+    const int edge = std::max(1, s.size >> level);
+    glCopyImageSubData(s.coats.id(), GL_TEXTURE_2D_ARRAY, level, 0, 0, 0, s.coats.id(), GL_TEXTURE_2D_ARRAY,
+                       level, 0, 0, static_cast<GLint>(layer), edge, edge, 1);
+  }
+  return Ok{};
+}
+
+Status CrowdRenderer::draw(const FrameTarget& target, const Camera& camera, const Light& light,
+                           const CrowdInstances& instances) {
+  State& s = *state_;
+  if (target.width < 1 || target.height < 1) {
+    return s.fail("crowd renderer: draw: target size " + std::to_string(target.width) + "x" +
+                  std::to_string(target.height) + " is empty; frame skipped");
+  }
+  const std::size_t count = instances.transforms.size();
+  const std::size_t joints = static_cast<std::size_t>(s.joints);
+  if (instances.palettes.size() != count * joints) {
+    return s.fail("crowd renderer: draw: palettes: " + std::to_string(instances.palettes.size()) +
+                  " matrices for " + std::to_string(count) + " instances of " + std::to_string(joints) +
+                  " joints; frame skipped");
+  }
+  if (instances.layers.size() != count) {
+    return s.fail("crowd renderer: draw: layers: " + std::to_string(instances.layers.size()) + " for " +
+                  std::to_string(count) + " instances; frame skipped");
+  }
+  for (std::size_t i = 0; i < count; ++i) {
+    if (instances.layers[i] >= static_cast<std::uint32_t>(s.layers)) {
+      return s.fail("crowd renderer: draw: layers[" + std::to_string(i) + "] = " +
+                    std::to_string(instances.layers[i]) + " outside 0.." + std::to_string(s.layers - 1) +
+                    "; frame skipped");
+    }
+  }
+  if (target.framebuffer != 0 && glIsFramebuffer(target.framebuffer) != GL_TRUE) {
+    return s.fail("crowd renderer: draw: framebuffer " + std::to_string(target.framebuffer) +
+                  " does not exist; frame skipped");
+  }
+
+  upload_storage(s.palettes, instances.palettes.data(), instances.palettes.size_bytes());
+  upload_storage(s.transforms, instances.transforms.data(), instances.transforms.size_bytes());
+  upload_storage(s.layer_ids, instances.layers.data(), instances.layers.size_bytes());
+
+  const glm::mat4 view_projection = camera.projection * camera.view;
+  const glm::vec3 light_direction = glm::normalize(light.direction);
+  const CrowdRendererConfig& c = s.config;
+
+  glBindFramebuffer(GL_FRAMEBUFFER, target.framebuffer);
+  glViewport(0, 0, target.width, target.height);
+  glDisable(GL_SCISSOR_TEST);
+  glDisable(GL_CULL_FACE);
+  glDisable(GL_BLEND);
+  glDepthMask(GL_TRUE);
+  glClearDepth(1.0);
+  glClear(GL_DEPTH_BUFFER_BIT);
+  glBindVertexArray(s.empty_vao.id());
+
+  // Sky: behind everything, no depth.
+  glDisable(GL_DEPTH_TEST);
+  glUseProgram(s.sky.id());
+  const glm::mat4 inverse_view_projection = glm::inverse(view_projection);
+  glUniformMatrix4fv(0, 1, GL_FALSE, glm::value_ptr(inverse_view_projection));
+  glUniform3fv(1, 1, glm::value_ptr(camera.position));
+  glUniform3fv(2, 1, glm::value_ptr(c.sky_zenith));
+  glUniform3fv(3, 1, glm::value_ptr(c.sky_horizon));
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+
+  // Ground, centred under the eye so it always reaches the fade distance.
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  glUseProgram(s.ground.id());
+  glUniformMatrix4fv(0, 1, GL_FALSE, glm::value_ptr(view_projection));
+  glUniform2f(1, camera.position.x, camera.position.z);
+  glUniform1f(2, 0.5f * c.ground_size);
+  glUniform3fv(3, 1, glm::value_ptr(light_direction));
+  glUniform3fv(4, 1, glm::value_ptr(light.colour));
+  glUniform3fv(5, 1, glm::value_ptr(light.ambient));
+  glUniform3fv(6, 1, glm::value_ptr(camera.position));
+  glUniform3fv(7, 1, glm::value_ptr(c.ground_colour));
+  glUniform3fv(8, 1, glm::value_ptr(c.sky_horizon));
+  glUniform1f(9, c.fade_distance);
+  glDrawArrays(GL_TRIANGLES, 0, 6);
+
+  if (count > 0) {
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, s.palettes.id());
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, s.transforms.id());
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 2, s.layer_ids.id());
+    const auto instance_count = static_cast<GLsizei>(count);
+
+    // Blob shadows: blended over the ground, not written to depth.
+    glEnable(GL_BLEND);
+    glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+    glDepthMask(GL_FALSE);
+    glUseProgram(s.shadow.id());
+    glUniformMatrix4fv(0, 1, GL_FALSE, glm::value_ptr(view_projection));
+    glUniform1i(1, s.joints);
+    glUniform3fv(2, 1, glm::value_ptr(s.footprint_centre));
+    glUniform2fv(3, 1, glm::value_ptr(s.shadow_radii));
+    glUniform1f(4, shadow_strength);
+    glDrawArraysInstanced(GL_TRIANGLES, 0, 6, instance_count);
+    glDisable(GL_BLEND);
+    glDepthMask(GL_TRUE);
+
+    // The crowd: one instanced draw per primitive.
+    glUseProgram(s.skin.id());
+    glUniformMatrix4fv(0, 1, GL_FALSE, glm::value_ptr(view_projection));
+    glUniform1i(1, s.joints);
+    glUniform3fv(2, 1, glm::value_ptr(light_direction));
+    glUniform3fv(3, 1, glm::value_ptr(light.colour));
+    glUniform3fv(4, 1, glm::value_ptr(light.ambient));
+    glUniform3fv(5, 1, glm::value_ptr(camera.position));
+    glUniform3fv(8, 1, glm::value_ptr(c.sky_horizon));
+    glUniform1f(9, c.fade_distance);
+    glBindTextureUnit(0, s.coats.id());
+    glBindSampler(0, s.sampler.id());
+    for (const GpuPrimitive& prim : s.primitives) {
+      glUniform4fv(6, 1, glm::value_ptr(prim.base_colour));
+      glUniform1i(7, prim.textured ? 1 : 0);
+      glBindVertexArray(prim.vao.id());
+      glDrawElementsInstanced(GL_TRIANGLES, prim.index_count, GL_UNSIGNED_INT, nullptr, instance_count);
+    }
+    glBindSampler(0, 0);
+    glBindTextureUnit(0, 0);
+    for (GLuint binding = 0; binding < 3; ++binding) glBindBufferBase(GL_SHADER_STORAGE_BUFFER, binding, 0);
+  }
+
+  // Leave the defaults the other passes expect.
+  glBindVertexArray(0);
+  glUseProgram(0);
+  glDisable(GL_DEPTH_TEST);
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  if (glGetError() != GL_NO_ERROR) return s.fail("crowd renderer: draw: GL error during the frame");
+  return Ok{};
+}
+
+}  // namespace herd::render

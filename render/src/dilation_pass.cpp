@@ -1,0 +1,178 @@
+#include "herd/render/dilation_pass.hpp"
+
+#include <cassert>
+#include <cmath>
+#include <algorithm>
+#include <utility>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "herd/render/shader.hpp"
+#include "pass_gl.hpp"
+
+namespace herd::render {
+
+anim::Image dilate_reference(const anim::Image& rgba, int iterations) {
+  assert(rgba.channels == 4 && "dilate_reference: RGBA images only");
+  anim::Image current = rgba;
+  anim::Image next = rgba;
+  const int w = rgba.width;
+  const int h = rgba.height;
+  for (int it = 0; it < iterations; ++it) {
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        const std::size_t at = 4 * (static_cast<std::size_t>(y) * w + x);
+        if (current.pixels[at + 3] >= 128) continue;  // covered: alpha ≥ 0.5
+        float sum[3] = {0.0f, 0.0f, 0.0f};
+        int count = 0;
+        for (int dy = -1; dy <= 1; ++dy) {
+          for (int dx = -1; dx <= 1; ++dx) {
+            const int qx = x + dx;
+            const int qy = y + dy;
+            if ((dx == 0 && dy == 0) || qx < 0 || qy < 0 || qx >= w || qy >= h) continue;
+            const std::size_t q = 4 * (static_cast<std::size_t>(qy) * w + qx);
+            if (current.pixels[q + 3] < 128) continue;
+            for (int c = 0; c < 3; ++c) sum[c] += static_cast<float>(current.pixels[q + c]) / 255.0f;
+            ++count;
+          }
+        }
+        if (count == 0) continue;
+        for (int c = 0; c < 3; ++c) {
+          next.pixels[at + c] = static_cast<std::uint8_t>(std::lround(sum[c] / static_cast<float>(count) * 255.0f));
+        }
+        next.pixels[at + 3] = 255;
+      }
+    }
+    current.pixels = next.pixels;
+  }
+  return current;
+}
+
+Result<DilationTiles> DilationTiles::create(const anim::Image& coverage, int iterations, int tile) {
+  const int w = coverage.width;
+  const int h = coverage.height;
+  const int c = coverage.channels;
+  if (w <= 0 || h <= 0 || c <= 0 || coverage.pixels.size() != static_cast<std::size_t>(w) * h * c) {
+    return Error{"dilation tiles: coverage: empty or inconsistent image"};
+  }
+  if (iterations < 0 || tile <= 0) return Error{"dilation tiles: iterations and tile size must be positive"};
+  // Covered texels grown by `iterations` (Chebyshev): a separable max, rows then columns.
+  std::vector<std::uint8_t> covered(static_cast<std::size_t>(w) * h);
+  for (std::size_t i = 0; i < covered.size(); ++i) covered[i] = coverage.pixels[i * c + (c - 1)] >= 128 ? 1 : 0;
+  std::vector<std::uint8_t> rows(covered.size(), 0);
+  for (int y = 0; y < h; ++y) {
+    int last = -(1 << 30);  // nearest covered texel to the left, then to the right
+    for (int x = 0; x < w; ++x) {
+      if (covered[static_cast<std::size_t>(y) * w + x]) last = x;
+      if (x - last <= iterations) rows[static_cast<std::size_t>(y) * w + x] = 1;
+    }
+    last = 1 << 30;
+    for (int x = w - 1; x >= 0; --x) {
+      if (covered[static_cast<std::size_t>(y) * w + x]) last = x;
+      if (last - x <= iterations) rows[static_cast<std::size_t>(y) * w + x] = 1;
+    }
+  }
+  const int tiles_x = (w + tile - 1) / tile;
+  const int tiles_y = (h + tile - 1) / tile;
+  std::vector<std::uint8_t> flagged(static_cast<std::size_t>(tiles_x) * tiles_y, 0);
+  for (int x = 0; x < w; ++x) {
+    int last = -(1 << 30);
+    for (int y = 0; y < h; ++y) {
+      if (rows[static_cast<std::size_t>(y) * w + x]) last = y;
+      if (y - last <= iterations && !covered[static_cast<std::size_t>(y) * w + x]) {
+        flagged[static_cast<std::size_t>(y / tile) * tiles_x + x / tile] = 1;
+      }
+    }
+    last = 1 << 30;
+    for (int y = h - 1; y >= 0; --y) {
+      if (rows[static_cast<std::size_t>(y) * w + x]) last = y;
+      if (last - y <= iterations && !covered[static_cast<std::size_t>(y) * w + x]) {
+        flagged[static_cast<std::size_t>(y / tile) * tiles_x + x / tile] = 1;
+      }
+    }
+  }
+  std::vector<glm::vec2> vertices;
+  auto ndc = [](int texel, int size) { return 2.0f * static_cast<float>(texel) / static_cast<float>(size) - 1.0f; };
+  for (int ty = 0; ty < tiles_y; ++ty) {
+    for (int tx = 0; tx < tiles_x; ++tx) {
+      if (!flagged[static_cast<std::size_t>(ty) * tiles_x + tx]) continue;
+      const float x0 = ndc(tx * tile, w), x1 = ndc(std::min(w, (tx + 1) * tile), w);
+      const float y0 = ndc(ty * tile, h), y1 = ndc(std::min(h, (ty + 1) * tile), h);
+      vertices.insert(vertices.end(), {{x0, y0}, {x1, y0}, {x0, y1}, {x1, y0}, {x1, y1}, {x0, y1}});
+    }
+  }
+  DilationTiles tiles;
+  tiles.width_ = w;
+  tiles.height_ = h;
+  tiles.iterations_ = iterations;
+  tiles.tiles_ = vertices.size() / 6;
+  tiles.vertices_ = gl::create_buffer();
+  tiles.vertex_array_ = gl::create_vertex_array();
+  if (!vertices.empty()) {
+    glNamedBufferStorage(tiles.vertices_.id(), static_cast<GLsizeiptr>(vertices.size() * sizeof(glm::vec2)),
+                         vertices.data(), 0);
+    const GLuint vao = tiles.vertex_array_.id();
+    glVertexArrayVertexBuffer(vao, 0, tiles.vertices_.id(), 0, sizeof(glm::vec2));
+    glEnableVertexArrayAttrib(vao, 0);
+    glVertexArrayAttribFormat(vao, 0, 2, GL_FLOAT, GL_FALSE, 0);
+    glVertexArrayAttribBinding(vao, 0, 0);
+  }
+  return tiles;
+}
+
+void DilationTiles::draw() const {
+  if (tiles_ == 0) return;
+  glBindVertexArray(vertex_array_.id());
+  glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(tiles_ * 6));
+  glBindVertexArray(0);
+}
+
+Result<DilationPass> DilationPass::create() {
+  auto program = build_program({"pass_quad.vert.glsl", "dilation.frag.glsl"});
+  if (!program) return program.error();
+  auto tile_program = build_program({"tile_quad.vert.glsl", "dilation.frag.glsl"});
+  if (!tile_program) return tile_program.error();
+  DilationPass pass;
+  pass.program_ = std::move(program).value();
+  pass.tile_program_ = std::move(tile_program).value();
+  glProgramUniform1i(pass.program_.id(), detail::uniform_location(pass.program_, "u_source"), 0);
+  glProgramUniform1i(pass.tile_program_.id(), detail::uniform_location(pass.tile_program_, "u_source"), 0);
+  pass.empty_ = gl::create_vertex_array();
+  return pass;
+}
+
+int DilationPass::run(const RenderTarget& source, const RenderTarget& spare, int iterations,
+                      const DilationTiles* tiles) const {
+  assert(source.key.width == spare.key.width && source.key.height == spare.key.height &&
+         source.key.format == spare.key.format && "DilationPass::run: targets differ");
+  assert((tiles == nullptr || (tiles->width() == source.key.width && tiles->height() == source.key.height &&
+                               tiles->iterations() >= iterations)) &&
+         "DilationPass::run: tiles for another size or fewer iterations");
+  if (iterations <= 0) return 0;
+  const RenderTarget* from = &source;
+  const RenderTarget* to = &spare;
+  if (tiles != nullptr) {
+    // Outside the tiles nothing changes: both targets start equal there.
+    glCopyImageSubData(source.texture, GL_TEXTURE_2D, 0, 0, 0, 0, spare.texture, GL_TEXTURE_2D, 0, 0, 0, 0,
+                       source.key.width, source.key.height, 1);
+  }
+  glUseProgram(tiles != nullptr ? tile_program_.id() : program_.id());
+  glBindVertexArray(empty_.id());
+  for (int i = 0; i < iterations; ++i) {
+    detail::bind_target(*to);
+    glBindTextureUnit(0, from->texture);
+    if (tiles != nullptr) {
+      tiles->draw();
+    } else {
+      glDrawArrays(GL_TRIANGLES, 0, 3);
+    }
+    std::swap(from, to);
+  }
+  glBindTextureUnit(0, 0);
+  glBindVertexArray(0);
+  glUseProgram(0);
+  return from == &source ? 0 : 1;
+}
+
+}  // namespace herd::render

@@ -1,0 +1,93 @@
+// A GLFW window with an OpenGL 4.5 core context (GLX or EGL as GLFW chooses); GL functions come
+// from libepoxy, which follows whichever context is current.
+
+#include <epoxy/gl.h>
+// After epoxy: GLFW must not pull in a GL header of its own.
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+
+#include <string>
+
+#include "herd/render/window.hpp"
+#include "platform/gl_setup.hpp"
+
+namespace herd::render {
+namespace {
+
+std::string glfw_error() {
+  const char* description = nullptr;
+  const int code = glfwGetError(&description);
+  if (code == GLFW_NO_ERROR) return "unknown error";
+  return description != nullptr ? std::string(description) : "error " + std::to_string(code);
+}
+
+class GlfwWindow final : public Window {
+ public:
+  explicit GlfwWindow(GLFWwindow* window) : window_(window) {}
+  ~GlfwWindow() override {
+    if (glfwGetCurrentContext() == window_ && info_.debug) platform::remove_debug_output();
+    glfwDestroyWindow(window_);
+    glfwTerminate();
+  }
+
+  Status make_current() override {
+    glfwMakeContextCurrent(window_);
+    if (glfwGetCurrentContext() != window_)
+      return Error{"GLFW: glfwMakeContextCurrent failed: " + glfw_error()};
+    return Ok{};
+  }
+  bool should_close() const override { return glfwWindowShouldClose(window_) != 0; }
+  void swap_buffers() override { glfwSwapBuffers(window_); }
+  void poll_events() override { glfwPollEvents(); }
+  int framebuffer_width() const override {
+    int width = 0;
+    int height = 0;
+    glfwGetFramebufferSize(window_, &width, &height);
+    return width;
+  }
+  int framebuffer_height() const override {
+    int width = 0;
+    int height = 0;
+    glfwGetFramebufferSize(window_, &width, &height);
+    return height;
+  }
+
+  ContextInfo& mutable_info() { return info_; }
+
+ private:
+  GLFWwindow* window_;
+};
+
+}  // namespace
+
+Result<std::unique_ptr<Window>> create_window(Logger& logger, const WindowConfig& config) {
+  if (config.width <= 0 || config.height <= 0) {
+    return Error{"window: size " + std::to_string(config.width) + "x" + std::to_string(config.height) +
+                 ": must be positive"};
+  }
+  if (glfwInit() != GLFW_TRUE) return Error{"GLFW: no display (glfwInit failed: " + glfw_error() + ")"};
+  glfwDefaultWindowHints();
+  glfwWindowHint(GLFW_CLIENT_API, GLFW_OPENGL_API);
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 4);
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 5);
+  glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
+  glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
+  glfwWindowHint(GLFW_OPENGL_DEBUG_CONTEXT, config.debug ? GLFW_TRUE : GLFW_FALSE);
+  glfwWindowHint(GLFW_VISIBLE, config.visible ? GLFW_TRUE : GLFW_FALSE);
+  GLFWwindow* handle = glfwCreateWindow(config.width, config.height, config.title.c_str(), nullptr, nullptr);
+  if (handle == nullptr) {
+    std::string reason = glfw_error();
+    glfwTerminate();
+    return Error{"GLFW: no OpenGL 4.5 core window: " + reason};
+  }
+  auto window = std::make_unique<GlfwWindow>(handle);
+  if (Status current = window->make_current(); !current) return current.error();
+  glfwSwapInterval(config.vsync ? 1 : 0);
+  window->mutable_info().platform = Platform::glfw_window;
+  if (Status setup = platform::finish_context_setup(window->mutable_info(), config.debug, logger); !setup) {
+    return Error{"GLFW: " + setup.error().message};
+  }
+  return std::unique_ptr<Window>(std::move(window));
+}
+
+}  // namespace herd::render

@@ -1,0 +1,369 @@
+#include "herd/render/crowd_renderer.hpp"
+
+#include <epoxy/gl.h>
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <vector>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "gl_test_context.hpp"
+#include "herd/anim/clip.hpp"
+#include "herd/anim/horse.hpp"
+#include "herd/anim/local_to_model_job.hpp"
+#include "herd/anim/sampling_job.hpp"
+#include "herd/anim/skeleton.hpp"
+#include "herd/anim/skinning_palette_job.hpp"
+#include "herd/render/image_io.hpp"
+
+namespace herd::render {
+namespace {
+
+using herd::render::testing::GlTest;
+
+constexpr int frame_width = 320;
+constexpr int frame_height = 180;
+
+// A small skinned stand-in for the horse: a box (0.6 × 1 × 2 m, standing 0.4 m off the ground)
+// bound entirely to joint 1, textured with a solid `grey` image.
+anim::Model box_model(int texture_size = 8, std::uint8_t grey = 200) {
+  anim::Model model;
+  model.skeleton.joints.resize(2);
+  model.skeleton.joints[0].name = "root";
+  model.skeleton.joints[1].name = "body";
+  model.skeleton.joints[1].parent = 0;
+  model.skeleton.joints[1].rest.translation = {0.0f, 0.8f, 0.0f};
+  model.skeleton.joints[1].inverse_bind = glm::translate(glm::mat4(1.0f), glm::vec3(0.0f, -0.8f, 0.0f));
+  anim::Primitive box;
+  const glm::vec3 lo(-0.3f, 0.4f, -1.0f), hi(0.3f, 1.4f, 1.0f);
+  for (int axis = 0; axis < 3; ++axis) {
+    for (int side = 0; side < 2; ++side) {
+      glm::vec3 n(0.0f);
+      n[axis] = side == 0 ? -1.0f : 1.0f;
+      const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+      const auto base = static_cast<std::uint32_t>(box.positions.size());
+      for (int corner = 0; corner < 4; ++corner) {
+        glm::vec3 p;
+        p[axis] = side == 0 ? lo[axis] : hi[axis];
+        p[u] = (corner == 1 || corner == 2) ? hi[u] : lo[u];
+        p[v] = (corner >= 2) ? hi[v] : lo[v];
+        box.positions.push_back(p);
+        box.normals.push_back(n);
+        box.uvs.emplace_back(0.5f, 0.5f);
+        box.joints.push_back({1, 0, 0, 0});
+        box.weights.emplace_back(1.0f, 0.0f, 0.0f, 0.0f);
+      }
+      for (std::uint32_t i : {0u, 1u, 2u, 0u, 2u, 3u}) box.indices.push_back(base + i);
+    }
+  }
+  box.material = 0;
+  model.meshes.push_back({"box", {box}});
+  model.materials.push_back({"coat", glm::vec4(1.0f), 0});
+  anim::Image image{"coat", texture_size, texture_size, 3, {}};
+  image.pixels.assign(static_cast<std::size_t>(texture_size * texture_size * 3), grey);
+  model.images.push_back(image);
+  return model;
+}
+
+SideCameraConfig camera_config(int width, int height) {
+  SideCameraConfig config;
+  config.aspect = static_cast<float>(width) / static_cast<float>(height);
+  return config;
+}
+
+// Pixel (column, row from the top) where a world point lands.
+glm::ivec2 project(const Camera& camera, glm::vec3 p, int width, int height) {
+  const glm::vec4 clip = camera.projection * camera.view * glm::vec4(p, 1.0f);
+  const glm::vec2 ndc = glm::vec2(clip) / clip.w;
+  return {static_cast<int>((ndc.x * 0.5f + 0.5f) * static_cast<float>(width)),
+          static_cast<int>((0.5f - ndc.y * 0.5f) * static_cast<float>(height))};
+}
+
+glm::ivec3 pixel(const anim::Image& image, glm::ivec2 at) {
+  const std::size_t i = (static_cast<std::size_t>(at.y) * static_cast<std::size_t>(image.width) +
+                         static_cast<std::size_t>(at.x)) * 4;
+  return {image.pixels[i], image.pixels[i + 1], image.pixels[i + 2]};
+}
+
+bool differs(glm::ivec3 a, glm::ivec3 b) {
+  const glm::ivec3 d = glm::abs(a - b);
+  return d.x + d.y + d.z > 24;
+}
+
+struct Frame {
+  std::vector<glm::mat4> palettes;
+  std::vector<glm::mat4> transforms;
+  std::vector<std::uint32_t> layers;
+  [[nodiscard]] CrowdInstances instances() const { return {palettes, transforms, layers}; }
+};
+
+// `zs.size()` boxes in bind pose on the lane (x = 0) at the given z.
+Frame lane_frame(const std::vector<float>& zs, int joints = 2) {
+  Frame frame;
+  for (float z : zs) {
+    frame.palettes.insert(frame.palettes.end(), static_cast<std::size_t>(joints), glm::mat4(1.0f));
+    frame.transforms.push_back(glm::translate(glm::mat4(1.0f), glm::vec3(0.0f, 0.0f, z)));
+    frame.layers.push_back(CrowdRenderer::base_layer);
+  }
+  return frame;
+}
+
+class CrowdRendererTest : public GlTest {
+ protected:
+  anim::Image render(CrowdRenderer& renderer, const Frame& frame, int width = frame_width,
+                     int height = frame_height) {
+    auto target = OffscreenTarget::create(width, height);
+    EXPECT_TRUE(target.has_value());
+    if (!target) return {};
+    const Camera camera = side_camera(camera_config(width, height));
+    const Status drawn = renderer.draw(target->frame_target(), camera, Light{}, frame.instances());
+    EXPECT_TRUE(drawn.has_value()) << drawn.error().message;
+    auto image = target->read();
+    EXPECT_TRUE(image.has_value());
+    return image ? std::move(image).value() : anim::Image{};
+  }
+};
+
+TEST_F(CrowdRendererTest, ThreeInstancesShowAtTheirProjectedCentres) {
+  auto renderer = CrowdRenderer::create(box_model(), log, {.texture_slots = 2});
+  ASSERT_TRUE(renderer.has_value()) << renderer.error().message;
+  const std::vector<float> zs = {-4.0f, 0.0f, 4.0f};
+  const anim::Image background = render(*renderer, lane_frame({}));
+  const anim::Image crowd = render(*renderer, lane_frame(zs));
+  const Camera camera = side_camera(camera_config(frame_width, frame_height));
+  for (float z : zs) {
+    const glm::ivec2 at = project(camera, {0.3f, 0.9f, z}, frame_width, frame_height);
+    EXPECT_TRUE(differs(pixel(crowd, at), pixel(background, at))) << "box at z = " << z;
+  }
+  // Between the boxes it is still background: at z = ±2 nothing stands.
+  const glm::ivec2 gap = project(camera, {0.3f, 0.9f, 2.0f}, frame_width, frame_height);
+  EXPECT_EQ(pixel(crowd, gap), pixel(background, gap));
+  // +Z runs right to left: the box at z = 4 is left of the one at z = -4.
+  EXPECT_LT(project(camera, {0, 0, 4}, frame_width, frame_height).x,
+            project(camera, {0, 0, -4}, frame_width, frame_height).x);
+  EXPECT_EQ(warnings(), 0u);
+}
+
+TEST_F(CrowdRendererTest, APaletteThatTranslatesMovesThePixels) {
+  auto renderer = CrowdRenderer::create(box_model(), log, {.texture_slots = 2});
+  ASSERT_TRUE(renderer.has_value()) << renderer.error().message;
+  const anim::Image background = render(*renderer, lane_frame({}));
+  Frame frame = lane_frame({0.0f});
+  const anim::Image still = render(*renderer, frame);
+  frame.palettes[1] = glm::translate(glm::mat4(1.0f), glm::vec3(0.0f, 0.0f, 3.0f));
+  const anim::Image moved = render(*renderer, frame);
+  const Camera camera = side_camera(camera_config(frame_width, frame_height));
+  const glm::ivec2 old_centre = project(camera, {0.3f, 0.9f, 0.0f}, frame_width, frame_height);
+  const glm::ivec2 new_centre = project(camera, {0.3f, 0.9f, 3.0f}, frame_width, frame_height);
+  EXPECT_TRUE(differs(pixel(still, old_centre), pixel(background, old_centre)));
+  EXPECT_EQ(pixel(still, new_centre), pixel(background, new_centre));
+  EXPECT_EQ(pixel(moved, old_centre), pixel(background, old_centre));
+  EXPECT_TRUE(differs(pixel(moved, new_centre), pixel(background, new_centre)));
+}
+
+TEST_F(CrowdRendererTest, EachInstanceShowsItsOwnTextureLayer) {
+  constexpr int size = 8;
+  auto renderer = CrowdRenderer::create(box_model(size), log, {.texture_slots = 2});
+  ASSERT_TRUE(renderer.has_value()) << renderer.error().message;
+  ASSERT_EQ(renderer->layer_count(), 3);
+  const auto solid = [&](std::uint8_t r, std::uint8_t g, std::uint8_t b) {
+    anim::Image image{"solid", size, size, 4, {}};
+    for (int i = 0; i < size * size; ++i) image.pixels.insert(image.pixels.end(), {r, g, b, 255});
+    auto texture = upload_texture(image, true);
+    EXPECT_TRUE(texture.has_value());
+    return std::move(texture).value();
+  };
+  const gl::Texture red = solid(220, 30, 30);
+  const gl::Texture blue = solid(30, 30, 220);
+  ASSERT_TRUE(renderer->set_layer(1, red.id()).has_value());
+  ASSERT_TRUE(renderer->set_layer(2, blue.id()).has_value());
+  Frame frame = lane_frame({-3.0f, 0.0f, 3.0f});
+  frame.layers = {1, 2, CrowdRenderer::base_layer};
+  const anim::Image image = render(*renderer, frame);
+  const Camera camera = side_camera(camera_config(frame_width, frame_height));
+  const glm::ivec3 a = pixel(image, project(camera, {0.3f, 0.9f, -3.0f}, frame_width, frame_height));
+  const glm::ivec3 b = pixel(image, project(camera, {0.3f, 0.9f, 0.0f}, frame_width, frame_height));
+  const glm::ivec3 c = pixel(image, project(camera, {0.3f, 0.9f, 3.0f}, frame_width, frame_height));
+  EXPECT_GT(a.r, a.b + 60) << "red layer";
+  EXPECT_GT(b.b, b.r + 60) << "blue layer";
+  EXPECT_LT(std::abs(c.r - c.b), 40) << "grey base layer";
+  // Clearing a layer puts the base coat back.
+  ASSERT_TRUE(renderer->clear_layer(1).has_value());
+  const anim::Image cleared = render(*renderer, frame);
+  const glm::ivec3 a2 = pixel(cleared, project(camera, {0.3f, 0.9f, -3.0f}, frame_width, frame_height));
+  EXPECT_LT(std::abs(a2.r - a2.b), 40);
+  EXPECT_EQ(warnings(), 0u);
+}
+
+TEST_F(CrowdRendererTest, TwoRendersAreBitIdentical) {
+  auto renderer = CrowdRenderer::create(box_model(), log, {.texture_slots = 2});
+  ASSERT_TRUE(renderer.has_value()) << renderer.error().message;
+  const Frame frame = lane_frame({-2.5f, 1.0f, 3.5f});
+  const anim::Image first = render(*renderer, frame);
+  const anim::Image second = render(*renderer, frame);
+  ASSERT_FALSE(first.pixels.empty());
+  EXPECT_EQ(first.pixels, second.pixels);
+}
+
+TEST_F(CrowdRendererTest, BadInputDrawsNothingAndIsLogged) {
+  auto renderer = CrowdRenderer::create(box_model(), log, {.texture_slots = 2});
+  ASSERT_TRUE(renderer.has_value()) << renderer.error().message;
+  auto target = OffscreenTarget::create(frame_width, frame_height);
+  ASSERT_TRUE(target.has_value());
+  const Camera camera = side_camera(camera_config(frame_width, frame_height));
+  // A known colour in the target: a skipped frame must leave it untouched.
+  const std::array<float, 4> magenta = {1.0f, 0.0f, 1.0f, 1.0f};
+  glClearNamedFramebufferfv(target->frame_target().framebuffer, GL_COLOR, 0, magenta.data());
+
+  Frame short_palettes = lane_frame({0.0f, 2.0f});
+  short_palettes.palettes.pop_back();
+  auto status = renderer->draw(target->frame_target(), camera, Light{}, short_palettes.instances());
+  ASSERT_FALSE(status.has_value());
+  EXPECT_NE(status.error().message.find("palettes"), std::string::npos) << status.error().message;
+
+  Frame bad_layer = lane_frame({0.0f});
+  bad_layer.layers[0] = 3;
+  status = renderer->draw(target->frame_target(), camera, Light{}, bad_layer.instances());
+  ASSERT_FALSE(status.has_value());
+  EXPECT_NE(status.error().message.find("layers[0] = 3"), std::string::npos) << status.error().message;
+
+  Frame missing_layers = lane_frame({0.0f});
+  missing_layers.layers.clear();
+  EXPECT_FALSE(renderer->draw(target->frame_target(), camera, Light{}, missing_layers.instances()).has_value());
+  EXPECT_FALSE(renderer->draw({target->frame_target().framebuffer, 0, 0}, camera, Light{},
+                              lane_frame({0.0f}).instances()).has_value());
+  EXPECT_FALSE(renderer->draw({987654, 16, 16}, camera, Light{}, lane_frame({0.0f}).instances()).has_value());
+  EXPECT_EQ(log.count(LogLevel::warning, "frame skipped"), 5u);
+
+  auto image = target->read();
+  ASSERT_TRUE(image.has_value());
+  for (std::size_t i = 0; i < image->pixels.size(); i += 4) {
+    ASSERT_EQ(image->pixels[i + 0], 255);
+    ASSERT_EQ(image->pixels[i + 1], 0);
+  }
+
+  // Layers: 0 is the base and can't be replaced; past the capacity there is no layer; the
+  // texture must match the array's size and levels.
+  anim::Image small{"small", 4, 4, 4, std::vector<std::uint8_t>(64, 100)};
+  auto wrong_size = upload_texture(small, true);
+  ASSERT_TRUE(wrong_size.has_value());
+  anim::Image right{"right", 8, 8, 4, std::vector<std::uint8_t>(256, 100)};
+  auto no_mips = upload_texture(right, false);
+  ASSERT_TRUE(no_mips.has_value());
+  auto good = upload_texture(right, true);
+  ASSERT_TRUE(good.has_value());
+  EXPECT_FALSE(renderer->set_layer(0, good->id()).has_value());
+  EXPECT_FALSE(renderer->set_layer(3, good->id()).has_value());
+  EXPECT_FALSE(renderer->set_layer(1, wrong_size->id()).has_value());
+  EXPECT_FALSE(renderer->set_layer(1, no_mips->id()).has_value());
+  EXPECT_FALSE(renderer->set_layer(1, 0).has_value());
+  EXPECT_FALSE(renderer->clear_layer(7).has_value());
+  EXPECT_TRUE(renderer->set_layer(2, good->id()).has_value());
+}
+
+TEST_F(CrowdRendererTest, BadModelsAreErrors) {
+  anim::Model no_skeleton = box_model();
+  no_skeleton.skeleton.joints.clear();
+  EXPECT_FALSE(CrowdRenderer::create(no_skeleton, log).has_value());
+  anim::Model bad_joint = box_model();
+  bad_joint.meshes[0].primitives[0].joints[5] = {7, 0, 0, 0};
+  auto result = CrowdRenderer::create(bad_joint, log);
+  ASSERT_FALSE(result.has_value());
+  EXPECT_NE(result.error().message.find("joints: index 7"), std::string::npos) << result.error().message;
+  anim::Model short_normals = box_model();
+  short_normals.meshes[0].primitives[0].normals.pop_back();
+  EXPECT_FALSE(CrowdRenderer::create(short_normals, log).has_value());
+  anim::Model bad_index = box_model();
+  bad_index.meshes[0].primitives[0].indices[0] = 9999;
+  EXPECT_FALSE(CrowdRenderer::create(bad_index, log).has_value());
+  anim::Model not_square = box_model();
+  not_square.images[0].width = 4;
+  not_square.images[0].height = 16;
+  EXPECT_FALSE(CrowdRenderer::create(not_square, log).has_value());
+  anim::Model empty = box_model();
+  empty.meshes.clear();
+  EXPECT_FALSE(CrowdRenderer::create(empty, log).has_value());
+  EXPECT_FALSE(OffscreenTarget::create(0, 10).has_value());
+}
+
+// The real horse: built once for the suite (it takes a while).
+class CrowdRendererHorseTest : public CrowdRendererTest {
+ protected:
+  static void SetUpTestSuite() { horse = new anim::Model(anim::build_horse()); }
+  static void TearDownTestSuite() {
+    delete horse;
+    horse = nullptr;
+  }
+  static anim::Model* horse;
+};
+anim::Model* CrowdRendererHorseTest::horse = nullptr;
+
+// Palettes of `count` horses at walk phases i / count, spaced along the lane.
+Frame walking_horses(const anim::Model& model, int count, float spacing) {
+  Frame frame;
+  auto skeleton = anim::build_skeleton(model.skeleton);
+  EXPECT_TRUE(skeleton.has_value());
+  auto clip = anim::build_clip(model.clips.at(0), *skeleton);
+  EXPECT_TRUE(clip.has_value());
+  const auto joints = static_cast<std::size_t>(skeleton->num_joints());
+  std::vector<anim::Transform> locals(joints);
+  std::vector<glm::mat4> models(joints), palette(joints);
+  for (int i = 0; i < count; ++i) {
+    anim::SamplingJob sampling;
+    sampling.clip = &*clip;
+    sampling.time = clip->duration() * static_cast<float>(i) / static_cast<float>(count);
+    sampling.rest = skeleton->rest_pose();
+    sampling.output = locals;
+    EXPECT_TRUE(sampling.run());
+    anim::LocalToModelJob to_model{skeleton->parents(), locals, glm::mat4(1.0f), models};
+    EXPECT_TRUE(to_model.run());
+    anim::SkinningPaletteJob skinning{models, skeleton->inverse_binds(), palette};
+    EXPECT_TRUE(skinning.run());
+    frame.palettes.insert(frame.palettes.end(), palette.begin(), palette.end());
+    const float z = (static_cast<float>(i) - 0.5f * static_cast<float>(count - 1)) * spacing;
+    frame.transforms.push_back(glm::translate(glm::mat4(1.0f), glm::vec3(0.0f, 0.0f, z)));
+    frame.layers.push_back(CrowdRenderer::base_layer);
+  }
+  return frame;
+}
+
+TEST_F(CrowdRendererHorseTest, ThreeHorsesShowAtTheirProjectedCentres) {
+  auto renderer = CrowdRenderer::create(*horse, log, {.texture_slots = 1});
+  ASSERT_TRUE(renderer.has_value()) << renderer.error().message;
+  EXPECT_EQ(renderer->joint_count(), 48);
+  const std::vector<float> zs = {-3.5f, 0.0f, 3.5f};
+  const anim::Image background = render(*renderer, lane_frame({}, 48));
+  const anim::Image crowd = render(*renderer, lane_frame(zs, 48));
+  const Camera camera = side_camera(camera_config(frame_width, frame_height));
+  for (float z : zs) {
+    // The middle of the barrel, on the horse's left side (+X).
+    const glm::ivec2 at = project(camera, {0.3f, 1.2f, z}, frame_width, frame_height);
+    EXPECT_TRUE(differs(pixel(crowd, at), pixel(background, at))) << "horse at z = " << z;
+  }
+  EXPECT_EQ(warnings(), 0u);
+}
+
+TEST_F(CrowdRendererHorseTest, NineWalkingHorsesFrame) {
+  constexpr int width = 1280, height = 720;
+  auto renderer = CrowdRenderer::create(*horse, log, {.texture_slots = 1});
+  ASSERT_TRUE(renderer.has_value()) << renderer.error().message;
+  const Frame frame = walking_horses(*horse, 9, 3.0f);
+  auto target = OffscreenTarget::create(width, height);
+  ASSERT_TRUE(target.has_value());
+  SideCameraConfig config = camera_config(width, height);
+  config.scene_width = 28.0f;
+  const Camera camera = side_camera(config);
+  const Status drawn = renderer->draw(target->frame_target(), camera, Light{}, frame.instances());
+  ASSERT_TRUE(drawn.has_value()) << drawn.error().message;
+  auto image = target->read();
+  ASSERT_TRUE(image.has_value());
+  // Written next to the test's working directory (the build tree) for people to look at.
+  const Status written = write_image(*image, std::filesystem::current_path() / "crowd_renderer_nine_horses.png");
+  EXPECT_TRUE(written.has_value());
+  EXPECT_EQ(warnings(), 0u);
+}
+
+}  // namespace
+}  // namespace herd::render

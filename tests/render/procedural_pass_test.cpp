@@ -1,0 +1,186 @@
+#include "herd/render/procedural_pass.hpp"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "herd/render/image_io.hpp"
+#include "herd/render/noise.hpp"
+#include "pass_test_support.hpp"
+
+namespace herd::render {
+namespace {
+
+using testing::add_grid;
+using testing::grid_position;
+using testing::PassTest;
+
+constexpr int kSize = 96;
+const glm::vec3 kOrigin{-0.6f, 1.1f, -0.9f};
+const glm::vec3 kAxisU{1.4f, 0.0f, 0.3f};
+const glm::vec3 kAxisV{0.0f, -0.8f, 1.6f};
+
+class ProceduralPassTest : public PassTest {
+ protected:
+  void SetUp() override {
+    PassTest::SetUp();
+    UvMeshData data;
+    add_grid(data, 12, {0.0f, 0.0f}, {1.0f, 1.0f}, kOrigin, kAxisU, kAxisV);
+    auto mesh = UvMesh::create(std::move(data));
+    ASSERT_TRUE(mesh.has_value()) << mesh.error().message;
+    mesh_ = std::make_unique<UvMesh>(std::move(mesh).value());
+    auto pass = ProceduralPass::create();
+    ASSERT_TRUE(pass.has_value()) << pass.error().message;
+    pass_ = std::make_unique<ProceduralPass>(std::move(pass).value());
+  }
+  void TearDown() override {
+    pass_.reset();
+    mesh_.reset();
+    PassTest::TearDown();
+  }
+
+  anim::Image render(std::span<const ProceduralTexture> textures, bool restrict_to_bounds = true,
+                     std::size_t* drawn = nullptr) {
+    auto target = resources().acquire({kSize, kSize, TextureFormat::r8, false});
+    EXPECT_TRUE(target.has_value());
+    const std::size_t n = pass_->render(*mesh_, textures, *resources().get(*target), restrict_to_bounds);
+    if (drawn != nullptr) *drawn = n;
+    auto image = read_texture(resources().get(*target)->texture, 1);
+    EXPECT_TRUE(image.has_value());
+    resources().release(*target);
+    return std::move(image).value();
+  }
+
+  // Largest difference to the CPU reference over texels whose value is not on the threshold's
+  // step (within `margin` of it, 32-bit rounding may put GPU and CPU on different sides).
+  static float worst_difference(const anim::Image& image, std::span<const ProceduralTexture> textures,
+                                float margin, int* compared) {
+    float worst = 0.0f;
+    *compared = 0;
+    for (int y = 0; y < kSize; ++y) {
+      for (int x = 0; x < kSize; ++x) {
+        const glm::vec3 p = grid_position(x, y, kSize, kOrigin, kAxisU, kAxisV);
+        float expected = 0.0f;
+        bool ambiguous = false;
+        for (const ProceduralTexture& t : textures) {
+          expected = std::max(expected, procedural_value(t, p));
+          if (bounds_depth(t, p) > 0.0f &&
+              std::abs(simplex_noise(procedural_noise_input(t, p)) - effective_threshold(t, p)) < margin) {
+            ambiguous = true;
+          }
+          if (std::abs(bounds_depth(t, p)) < 1e-4f) ambiguous = true;
+        }
+        if (ambiguous) continue;
+        ++*compared;
+        const float gpu = image.pixels[static_cast<std::size_t>(y) * kSize + x] / 255.0f;
+        worst = std::max(worst, std::abs(gpu - expected));
+      }
+    }
+    return worst;
+  }
+
+  std::unique_ptr<UvMesh> mesh_;
+  std::unique_ptr<ProceduralPass> pass_;
+};
+
+TEST_F(ProceduralPassTest, SmoothMaskMatchesCpuReference) {
+  ProceduralTexture t;
+  t.frequency = {2.1f, 3.3f, 1.7f};
+  t.displacement = {4.2f, -1.5f, 0.7f};
+  t.threshold = -2.0f;  // keep everything: clamp(n, 0, 1), continuous
+  t.sharpness = 1.0f;
+  int compared = 0;
+  const anim::Image image = render(std::span(&t, 1));
+  EXPECT_LE(worst_difference(image, std::span(&t, 1), 0.0f, &compared), 1.0f / 255.0f + 1e-3f);
+  EXPECT_EQ(compared, kSize * kSize);
+}
+
+TEST_F(ProceduralPassTest, ThresholdSharpnessDistortionAndBoundsMatchCpuReference) {
+  ProceduralTexture t;
+  t.frequency = {3.0f, 2.0f, 2.5f};
+  t.displacement = {-7.0f, 2.5f, 11.0f};
+  t.threshold = 0.15f;
+  t.sharpness = 2.5f;
+  t.distortion = 0.35f;
+  t.bounds_min = {-0.2f, -1.0f, -0.5f};
+  t.bounds_max = {0.6f, 2.0f, 0.9f};
+  t.bounds_falloff = 0.2f;
+  int compared = 0;
+  const anim::Image image = render(std::span(&t, 1));
+  EXPECT_LE(worst_difference(image, std::span(&t, 1), 2e-3f, &compared), 1.0f / 255.0f + 1e-3f);
+  EXPECT_GT(compared, kSize * kSize * 9 / 10);
+  int nonzero = 0;
+  for (auto v : image.pixels) nonzero += v > 0;
+  EXPECT_GT(nonzero, 200);  // the mask is not empty
+}
+
+TEST_F(ProceduralPassTest, SeveralMasksUniteAndRestrictionChangesNothingButTheWork) {
+  ProceduralTexture a;
+  a.frequency = glm::vec3(4.0f);
+  a.threshold = 0.3f;
+  a.sharpness = 4.0f;
+  a.bounds_min = {-1.0f, -1.0f, -1.0f};
+  a.bounds_max = {0.0f, 2.0f, 0.2f};
+  ProceduralTexture b = a;
+  b.displacement = {3.0f, 1.0f, -2.0f};
+  b.bounds_min = {0.3f, -1.0f, 0.0f};
+  b.bounds_max = {1.0f, 2.0f, 1.0f};
+  const ProceduralTexture both[] = {a, b};
+  std::size_t restricted = 0;
+  std::size_t full = 0;
+  const anim::Image united = render(both, true, &restricted);
+  const anim::Image unrestricted = render(both, false, &full);
+  EXPECT_EQ(united.pixels, unrestricted.pixels);
+  EXPECT_LT(restricted, full);
+  int compared = 0;
+  EXPECT_LE(worst_difference(united, both, 2e-3f, &compared), 1.0f / 255.0f + 1e-3f);
+  EXPECT_GT(compared, kSize * kSize * 9 / 10);
+}
+
+TEST_F(ProceduralPassTest, PositionMapPassesEqualMeshPasses) {
+  ProceduralTexture a;
+  a.frequency = glm::vec3(4.0f);
+  a.threshold = 0.2f;
+  a.sharpness = 3.0f;
+  a.distortion = 0.2f;
+  a.bounds_min = {-1.0f, -1.0f, -1.0f};
+  a.bounds_max = {0.1f, 2.0f, 0.3f};
+  ProceduralTexture b = a;
+  b.displacement = {3.0f, 1.0f, -2.0f};
+  b.bounds_min = {0.3f, -1.0f, 0.0f};
+  b.bounds_max = {1.0f, 2.0f, 1.0f};
+  const ProceduralTexture both[] = {a, b};
+  const anim::Image from_mesh = render(both);
+  auto positions_pass = PositionMapPass::create();
+  ASSERT_TRUE(positions_pass.has_value()) << positions_pass.error().message;
+  auto positions = resources().acquire({kSize, kSize, TextureFormat::rgba32f, false});
+  auto target = resources().acquire({kSize, kSize, TextureFormat::r8, false});
+  ASSERT_TRUE(positions && target);
+  positions_pass->render(*mesh_, *resources().get(*positions));
+  for (bool restrict_to_bounds : {true, false}) {
+    const std::size_t shaded = pass_->render_mapped(*mesh_, resources().get(*positions)->texture, both,
+                                                    *resources().get(*target), restrict_to_bounds);
+    EXPECT_EQ(shaded < 2u * kSize * kSize, restrict_to_bounds);
+    auto image = read_texture(resources().get(*target)->texture, 1);
+    ASSERT_TRUE(image.has_value());
+    EXPECT_EQ(image->pixels, from_mesh.pixels);
+  }
+  resources().release(*positions);
+  resources().release(*target);
+}
+
+TEST_F(ProceduralPassTest, NoMasksClearsTheTarget) {
+  auto target = resources().acquire({kSize, kSize, TextureFormat::r8, false});
+  ASSERT_TRUE(target.has_value());
+  ProceduralTexture t;
+  t.threshold = -2.0f;
+  pass_->render(*mesh_, std::span(&t, 1), *resources().get(*target));
+  pass_->render(*mesh_, {}, *resources().get(*target));
+  auto image = read_texture(resources().get(*target)->texture, 1);
+  ASSERT_TRUE(image.has_value());
+  for (auto v : image->pixels) ASSERT_EQ(v, 0);
+  resources().release(*target);
+}
+
+}  // namespace
+}  // namespace herd::render

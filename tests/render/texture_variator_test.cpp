@@ -1,0 +1,324 @@
+#include "herd/render/texture_variator.hpp"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "herd/render/image_io.hpp"
+#include "herd/render/noise.hpp"
+#include "pass_test_support.hpp"
+
+namespace herd::render {
+namespace {
+
+using testing::PassTest;
+using testing::random_image;
+
+constexpr int kSize = 64;
+
+// Two UV islands, each an affine patch of model space.
+struct Island {
+  glm::vec2 uv0, uv1;
+  glm::vec3 origin, axis_u, axis_v;
+};
+const Island kIslands[] = {
+    {{0.05f, 0.05f}, {0.45f, 0.95f}, {-0.5f, 0.4f, -1.0f}, {1.5f, 0.0f, 0.0f}, {0.0f, 0.3f, 1.9f}},
+    {{0.55f, 0.10f}, {0.95f, 0.60f}, {0.2f, 1.2f, 0.3f}, {0.0f, 1.1f, 0.4f}, {-0.9f, 0.0f, 1.2f}},
+};
+
+anim::Model test_model() {
+  anim::Model model;
+  anim::Primitive primitive;
+  for (const Island& island : kIslands) {
+    UvMeshData data;
+    testing::add_grid(data, 6, island.uv0, island.uv1, island.origin, island.axis_u, island.axis_v);
+    const auto base = static_cast<std::uint32_t>(primitive.positions.size());
+    primitive.positions.insert(primitive.positions.end(), data.positions.begin(), data.positions.end());
+    primitive.uvs.insert(primitive.uvs.end(), data.uvs.begin(), data.uvs.end());
+    for (std::uint32_t i : data.indices) primitive.indices.push_back(base + i);
+  }
+  primitive.material = 0;
+  model.meshes.push_back({"patches", {primitive}});
+  model.materials.push_back({"coat", glm::vec4(1.0f), 0});
+  model.images.push_back(random_image(kSize, kSize, 4, 31, "base"));
+  anim::Image coat = random_image(kSize, kSize, 1, 32, "coat");
+  for (auto& p : coat.pixels) p = static_cast<std::uint8_t>(p > 60 ? 255 : p);
+  model.masks.push_back(coat);
+  model.masks.push_back(random_image(kSize, kSize, 1, 33, "forehead"));
+  return model;
+}
+
+TextureVariation test_variation() {
+  ProceduralTexture spots;
+  spots.frequency = {3.0f, 2.0f, 2.5f};
+  spots.displacement = {1.0f, -4.0f, 2.0f};
+  spots.threshold = 0.1f;
+  spots.sharpness = 3.0f;
+  spots.distortion = 0.2f;
+  spots.bounds_min = {-0.4f, -5.0f, -5.0f};
+  spots.bounds_max = {5.0f, 5.0f, 0.6f};
+  spots.bounds_falloff = 0.15f;
+  ProceduralTexture smooth;
+  smooth.frequency = glm::vec3(1.3f);
+  smooth.threshold = -2.0f;
+  smooth.sharpness = 0.8f;
+  TextureVariation v;
+  v.modifiers.push_back({true, 0.6f, -0.5f, {spots, smooth}, {"coat"}});
+  v.modifiers.push_back({true, -0.4f, 0.3f, {}, {"forehead"}});
+  v.modifiers.push_back({false, 1.0f, -1.0f, {}, {}});
+  v.modifiers.push_back({true, 0.2f, 0.1f, {}, {}});
+  return v;
+}
+
+class TextureVariatorTest : public PassTest {
+ protected:
+  void SetUp() override {
+    PassTest::SetUp();
+    make(VariatorConfig{});
+  }
+  void TearDown() override {
+    prepared_.reset();
+    variator_.reset();
+    PassTest::TearDown();
+  }
+  void make(const VariatorConfig& config) {
+    prepared_.reset();
+    auto variator = TextureVariator::create(resources(), info(), config);
+    ASSERT_TRUE(variator.has_value()) << variator.error().message;
+    variator_ = std::make_unique<TextureVariator>(std::move(variator).value());
+    auto prepared = variator_->prepare(test_model());
+    ASSERT_TRUE(prepared.has_value()) << prepared.error().message;
+    prepared_ = std::make_unique<PreparedModel>(std::move(prepared).value());
+  }
+  anim::Image generate(const TextureVariation& variation, int level = 0) {
+    auto handle = variator_->generate(*prepared_, variation, kSize, 42);
+    EXPECT_TRUE(handle.has_value()) << handle.error().message;
+    auto image = read_texture(resources().get(*handle)->texture, 4, level);
+    EXPECT_TRUE(image.has_value());
+    resources().release(*handle);
+    return std::move(image).value();
+  }
+
+  std::unique_ptr<TextureVariator> variator_;
+  std::unique_ptr<PreparedModel> prepared_;
+};
+
+TEST_F(TextureVariatorTest, ChartTexelsMatchTheCpuReferenceOfThePipeline) {
+  const anim::Model model = test_model();
+  const TextureVariation variation = test_variation();
+  const anim::Image out = generate(variation);
+  const int units = variator_->config().texture_units;
+  int compared = 0;
+  float worst = 0.0f;
+  for (int y = 0; y < kSize; ++y) {
+    for (int x = 0; x < kSize; ++x) {
+      const glm::vec2 uv{(x + 0.5f) / kSize, (y + 0.5f) / kSize};
+      const Island* island = nullptr;
+      for (const Island& i : kIslands) {
+        if (glm::all(glm::greaterThan(uv, i.uv0 + 0.5f / kSize)) && glm::all(glm::lessThan(uv, i.uv1 - 0.5f / kSize))) {
+          island = &i;
+        }
+      }
+      if (island == nullptr) continue;
+      const glm::vec3 p = island->origin + uv.x * island->axis_u + uv.y * island->axis_v;
+      const std::size_t at = static_cast<std::size_t>(y) * kSize + x;
+      glm::vec3 c{model.images[0].pixels[4 * at] / 255.0f, model.images[0].pixels[4 * at + 1] / 255.0f,
+                  model.images[0].pixels[4 * at + 2] / 255.0f};
+      bool ambiguous = false;
+      for (const TextureModifier& m : variation.modifiers) {
+        if (!m.enabled) continue;
+        std::vector<float> values;
+        std::vector<MaskRole> roles;
+        if (!m.procedural.empty()) {
+          float united = 0.0f;
+          for (const ProceduralTexture& t : m.procedural) {
+            united = std::max(united, procedural_value(t, p));
+            if (std::abs(simplex_noise(procedural_noise_input(t, p)) - effective_threshold(t, p)) < 2e-3f) {
+              ambiguous = true;
+            }
+          }
+          values.push_back(std::round(united * 255.0f) / 255.0f);  // the r8 union target
+          roles.push_back(MaskRole::unite);
+        }
+        for (const std::string& name : m.image_masks) {
+          const anim::Image& mask = name == "coat" ? model.masks[0] : model.masks[1];
+          values.push_back(mask.pixels[at] / 255.0f);
+          roles.push_back(MaskRole::restrict);
+        }
+        const float mask = values.empty() ? 1.0f : blend_reference(values, roles, units);
+        c = colour_filter_masked(c, m.lightness, m.saturation, mask);
+      }
+      if (ambiguous) continue;
+      ++compared;
+      for (int k = 0; k < 3; ++k) worst = std::max(worst, std::abs(out.pixels[4 * at + k] / 255.0f - c[k]));
+      ASSERT_EQ(out.pixels[4 * at + 3], 255);
+    }
+  }
+  EXPECT_GT(compared, kSize * kSize / 4);
+  EXPECT_LE(worst, 2.0f / 255.0f);
+}
+
+TEST_F(TextureVariatorTest, SameInputsGiveABitIdenticalTexture) {
+  const TextureVariation variation = test_variation();
+  const anim::Image first = generate(variation);
+  const anim::Image first_mip = generate(variation, 3);
+  // The second round reuses pooled targets that still hold the first round's pixels.
+  const anim::Image second = generate(variation);
+  const anim::Image second_mip = generate(variation, 3);
+  EXPECT_EQ(first.pixels, second.pixels);
+  EXPECT_EQ(first_mip.pixels, second_mip.pixels);
+  EXPECT_EQ(first_mip.width, kSize / 8);
+  TextureVariation other = variation;
+  other.modifiers[0].procedural[0].displacement.x += 3.0f;
+  EXPECT_NE(generate(other).pixels, first.pixels);
+}
+
+TEST_F(TextureVariatorTest, OutputIsAssignedAndIntermediatesGoBack) {
+  VariationStats stats;
+  auto handle = variator_->generate(*prepared_, test_variation(), kSize, 7, &stats, true);
+  ASSERT_TRUE(handle.has_value()) << handle.error().message;
+  EXPECT_EQ(resources().state(*handle), TargetState::assigned);
+  EXPECT_EQ(resources().owner(*handle), 7u);
+  EXPECT_EQ(resources().get(*handle)->key.format, TextureFormat::rgba8);
+  EXPECT_TRUE(resources().get(*handle)->key.mipmapped);
+  EXPECT_EQ(resources().stats().intermediate.targets, 0u);
+  // Assigned: the output, and the prepared model's position map for this size.
+  EXPECT_EQ(resources().stats().assigned.targets, 2u);
+  for (TargetHandle held : resources().held()) {
+    EXPECT_TRUE(held == *handle || resources().owner(held) == PreparedModel::cache_owner);
+  }
+  EXPECT_EQ(stats.draws[static_cast<int>(VariationPass::procedural)], 1);  // two masks, one fused target
+  EXPECT_EQ(stats.draws[static_cast<int>(VariationPass::blend)], 1);       // union + coat
+  EXPECT_EQ(stats.draws[static_cast<int>(VariationPass::filter)], 1);      // three modifiers fused
+  EXPECT_EQ(stats.draws[static_cast<int>(VariationPass::dilation)], default_dilation_iterations);
+  EXPECT_GT(stats.procedural_triangles, 0u);
+  resources().release(*handle);
+  EXPECT_EQ(resources().stats().assigned.targets, 1u);
+  prepared_.reset();
+  EXPECT_EQ(resources().stats().assigned.targets, 0u);
+}
+
+TEST_F(TextureVariatorTest, FullScreenPassesMatchMeshPasses) {
+  const TextureVariation variation = test_variation();
+  const anim::Image full_screen = generate(variation);
+  make(VariatorConfig{.full_screen_passes = false});
+  const anim::Image mesh = generate(variation);
+  int compared = 0;
+  int worst = 0;
+  for (std::size_t t = 0; t < full_screen.pixels.size() / 4; ++t) {
+    if (full_screen.pixels[4 * t + 3] != 255 || mesh.pixels[4 * t + 3] != 255) continue;
+    ++compared;
+    for (int c = 0; c < 3; ++c) worst = std::max(worst, std::abs(full_screen.pixels[4 * t + c] - mesh.pixels[4 * t + c]));
+  }
+  EXPECT_GT(compared, kSize * kSize / 2);
+  EXPECT_LE(worst, 1);  // the base texture is sampled at the same texel centres, up to uv rounding
+}
+
+TEST_F(TextureVariatorTest, HalfResolutionMasksStayClose) {
+  TextureVariation variation;
+  ProceduralTexture smooth;
+  smooth.frequency = glm::vec3(0.8f);
+  smooth.threshold = -2.0f;
+  smooth.sharpness = 1.0f;
+  variation.modifiers.push_back({true, 0.8f, -0.5f, {smooth}, {}});
+  const anim::Image full = generate(variation);
+  make(VariatorConfig{.mask_downscale = 2});
+  const anim::Image half = generate(variation);
+  long long total = 0;
+  int compared = 0;
+  for (std::size_t t = 0; t < full.pixels.size() / 4; ++t) {
+    if (full.pixels[4 * t + 3] != 255) continue;
+    ++compared;
+    for (int c = 0; c < 3; ++c) total += std::abs(full.pixels[4 * t + c] - half.pixels[4 * t + c]);
+  }
+  ASSERT_GT(compared, 0);
+  EXPECT_LT(static_cast<double>(total) / (3.0 * compared), 3.0);  // a smooth mask loses little
+}
+
+TEST_F(TextureVariatorTest, FusedRestrictedMasksEqualOneTargetPerMask) {
+  const TextureVariation variation = test_variation();
+  const anim::Image fused = generate(variation);
+  // One target per procedural mask, nothing restricted, 5 units (3 layers per filter draw, so
+  // still one draw): the seed's plain way of making the masks.
+  make(VariatorConfig{.texture_units = 5, .restrict_to_bounds = false, .fuse_procedural = false});
+  EXPECT_EQ(generate(variation).pixels, fused.pixels);
+}
+
+TEST_F(TextureVariatorTest, FusedFiltersEqualOneDrawPerModifierUpToRounding) {
+  // Without saturation changes the filter is well conditioned, so the 8-bit rounding between
+  // unfused draws moves a channel by at most a step or two (a saturation boost of a near-grey
+  // texel would amplify it: that is the reason to fuse).
+  TextureVariation variation = test_variation();
+  for (TextureModifier& m : variation.modifiers) m.saturation = 0.0f;
+  const anim::Image fused = generate(variation);
+  make(VariatorConfig{.fuse_filters = false});
+  const anim::Image plain = generate(variation);
+  int worst = 0;
+  for (std::size_t i = 0; i < fused.pixels.size(); ++i) worst = std::max(worst, std::abs(fused.pixels[i] - plain.pixels[i]));
+  EXPECT_LE(worst, 2);
+  EXPECT_NE(fused.pixels, test_model().images[0].pixels);
+}
+
+TEST_F(TextureVariatorTest, MarginAroundChartsIsFilled) {
+  const anim::Image out = generate(test_variation());
+  for (int y = 0; y < kSize; ++y) {
+    for (int x = 0; x < kSize; ++x) {
+      const glm::vec2 uv{(x + 0.5f) / kSize, (y + 0.5f) / kSize};
+      for (const Island& i : kIslands) {
+        // Texel centres up to 8 texels (less one for the chart's own edge) outside an island.
+        const glm::vec2 lo = i.uv0 - 7.0f / kSize;
+        const glm::vec2 hi = i.uv1 + 7.0f / kSize;
+        if (glm::all(glm::greaterThan(uv, lo)) && glm::all(glm::lessThan(uv, hi))) {
+          ASSERT_EQ(out.pixels[4 * (static_cast<std::size_t>(y) * kSize + x) + 3], 255) << x << ", " << y;
+        }
+      }
+    }
+  }
+}
+
+TEST_F(TextureVariatorTest, BadInputsAreClearErrors) {
+  const TextureVariation variation = test_variation();
+  auto zero = variator_->generate(*prepared_, variation, 0, 1);
+  ASSERT_FALSE(zero.has_value());
+  EXPECT_EQ(zero.error().message, "texture variation: size: 0 (must be positive)");
+  auto no_owner = variator_->generate(*prepared_, variation, kSize, 0);
+  ASSERT_FALSE(no_owner.has_value());
+  EXPECT_NE(no_owner.error().message.find("owner"), std::string::npos);
+
+  TextureVariation missing = variation;
+  missing.modifiers[1].image_masks = {"mane_tail"};
+  auto unknown = variator_->generate(*prepared_, missing, kSize, 1);
+  ASSERT_FALSE(unknown.has_value());
+  EXPECT_EQ(unknown.error().message,
+            "texture variation: modifier 1: image mask 'mane_tail': the model has no such mask (it has: coat, forehead)");
+
+  TextureVariation inverted = variation;
+  inverted.modifiers[0].procedural[0].bounds_min.y = 9.0f;
+  auto bounds = variator_->generate(*prepared_, inverted, kSize, 1);
+  ASSERT_FALSE(bounds.has_value());
+  EXPECT_NE(bounds.error().message.find("procedural 0: bounds"), std::string::npos) << bounds.error().message;
+  EXPECT_EQ(resources().held().size(), 0u) << "a failed generate leaves nothing acquired";
+
+  auto units = TextureVariator::create(resources(), info(), {.texture_units = info().max_texture_image_units + 1});
+  ASSERT_FALSE(units.has_value());
+  EXPECT_NE(units.error().message.find("requested but the GPU has"), std::string::npos) << units.error().message;
+
+  anim::Model no_uvs = test_model();
+  no_uvs.meshes[0].primitives[0].uvs.clear();
+  auto prepared = variator_->prepare(no_uvs);
+  ASSERT_FALSE(prepared.has_value());
+  EXPECT_EQ(prepared.error().message, "mesh 'patches' primitive 0: uvs: the mesh has no texture coordinates");
+
+  anim::Model no_base = test_model();
+  no_base.materials[0].base_color_texture = -1;
+  auto base = variator_->prepare(no_base);
+  ASSERT_FALSE(base.has_value());
+  EXPECT_NE(base.error().message.find("base-colour texture"), std::string::npos);
+
+  anim::Model empty_mask = test_model();
+  empty_mask.masks[1].pixels.clear();
+  EXPECT_FALSE(variator_->prepare(empty_mask).has_value());
+}
+
+}  // namespace
+}  // namespace herd::render
