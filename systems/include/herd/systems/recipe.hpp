@@ -1,0 +1,142 @@
+#pragma once
+// Variation recipes (issue 5 §3; seed 8.2.1): coat subsystems chosen per horse by weight, each an
+// ordered list of texture modifiers (colour filter, enabled flag, procedural and image masks)
+// plus skeleton modifiers mapping the horse's shape values (height, weight, tail) to bone
+// operations. Every number in them is a randomised Parameter. Written as JSON; the format is
+// documented in systems/recipes/README.md.
+
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "herd/anim/result.hpp"
+#include "herd/anim/skeleton.hpp"
+#include "herd/anim/skeleton_modifier.hpp"
+#include "herd/systems/parameter.hpp"
+
+namespace herd::systems {
+
+/// The recipe format version this code reads.
+inline constexpr int recipe_version = 1;
+
+/// The horse's shape values: relative changes, 0 = as modelled, 0.1 = +10 %.
+enum class ShapeValue : std::uint8_t { height, weight, tail };
+/// Number of ShapeValue values.
+inline constexpr int shape_value_count = 3;
+/// "height", "weight", "tail".
+[[nodiscard]] std::string_view to_string(ShapeValue value);
+
+/// A vector parameter: one parameter per axis (the same id three times when isotropic).
+struct Vec3Parameter {
+  std::array<ParameterId, 3> axes{};
+};
+
+/// One bound of a box: per axis a parameter, or none (unbounded on that side).
+struct BoundParameter {
+  std::array<std::optional<ParameterId>, 3> axes;
+};
+
+/// A procedural texture's parameters (render::ProceduralTexture).
+struct ProceduralSpec {
+  Vec3Parameter frequency;
+  Vec3Parameter displacement;
+  ParameterId threshold = 0;
+  ParameterId sharpness = 0;
+  ParameterId distortion = 0;
+  BoundParameter bounds_min;
+  BoundParameter bounds_max;
+  ParameterId bounds_falloff = 0;
+};
+
+/// A texture modifier's parameters (render::TextureModifier).
+struct TextureModifierSpec {
+  std::string name;
+  ParameterId enabled = 0;  ///< a flag
+  ParameterId lightness = 0;
+  ParameterId saturation = 0;
+  std::vector<ProceduralSpec> procedural;
+  std::vector<std::string> image_masks;
+  /// Times the filter is applied in a row through the same mask (1..8): one pass lifts a value
+  /// x by at most 1.4·x + 0.05, so white over a dark coat takes two or three.
+  int repeat = 1;
+  std::string path;  ///< JSON pointer, for messages
+};
+
+/// One bone operation driven by a shape value v: value = base + v · gain (per axis). Scale
+/// factors are clamped to [0.01, 100]; rotations are in degrees (Rx · Ry · Rz).
+struct BoneOperationSpec {
+  anim::BoneOp op = anim::BoneOp::scale;
+  std::vector<std::string> bones;
+  glm::dvec3 base{1.0};
+  glm::dvec3 gain{0.0};
+  bool scale_children = true;
+  std::string path;  ///< JSON pointer, for messages
+};
+
+/// A skeleton modifier: operations driven by one shape value.
+struct SkeletonModifierSpec {
+  std::string name;
+  ShapeValue input = ShapeValue::height;
+  ParameterId enabled = 0;  ///< a flag
+  std::vector<BoneOperationSpec> operations;
+  std::string path;  ///< JSON pointer, for messages
+};
+
+/// One coat subsystem (bay, white, grey, dun in the parade).
+struct Subsystem {
+  std::string name;
+  std::string description;
+  double weight = 1.0;  ///< relative probability of being chosen, > 0
+  std::vector<TextureModifierSpec> texture_modifiers;
+  /// Applied after the recipe's shared skeleton modifiers.
+  std::vector<SkeletonModifierSpec> skeleton_modifiers;
+  std::string path;  ///< JSON pointer, for messages
+};
+
+/// A parsed recipe. Build it with parse_recipe / load_recipe: the parameter ids inside refer to
+/// its `parameters`, which are resolved.
+struct Recipe {
+  std::string source;  ///< file name used in messages ("parade.json")
+  std::string name;
+  std::string description;
+  std::array<ParameterId, shape_value_count> shape{};    ///< by ShapeValue
+  std::vector<SkeletonModifierSpec> skeleton_modifiers;  ///< shared by every subsystem
+  std::vector<Subsystem> subsystems;                     ///< at least one
+  ParameterSet parameters;
+};
+
+/// Parses and checks a recipe (syntax, keys, types, ranges, bindings). Errors name
+/// `source_name`, the JSON pointer of the field and the reason ("parade.json:
+/// /subsystems/2/texture_modifiers/0/lightness/uniform: min 0.5 > max 0.2"); syntax errors give
+/// the line and column instead ("parade.json:12:7: parse error: ...").
+[[nodiscard]] Result<Recipe> parse_recipe(std::string_view json, std::string_view source_name);
+
+/// Reads the file at `path` and parses it; messages name the file by its file name.
+[[nodiscard]] Result<Recipe> load_recipe(const std::filesystem::path& path);
+
+/// Checks the names a recipe uses against a model: every bone among `joint_names`, every image
+/// mask among `mask_names`.
+[[nodiscard]] Status validate_recipe(const Recipe& recipe, std::span<const std::string> joint_names,
+                                     std::span<const std::string> mask_names);
+
+/// Same, against a skeleton's joints (the skeleton's name appears in messages).
+[[nodiscard]] Status validate_recipe(const Recipe& recipe, const anim::Skeleton& skeleton,
+                                     std::span<const std::string> mask_names);
+
+/// The built-in parade recipe's JSON text (systems/recipes/parade.json, embedded at build time).
+[[nodiscard]] std::string_view builtin_recipe_json();
+
+/// Name under which the built-in recipe appears in messages.
+inline constexpr std::string_view builtin_recipe_name = "parade.json";
+
+/// The built-in parade recipe, parsed.
+[[nodiscard]] Result<Recipe> builtin_recipe();
+
+}  // namespace herd::systems

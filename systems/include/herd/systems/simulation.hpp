@@ -1,0 +1,143 @@
+#pragma once
+// The herd's simulation as one object: the shared assets (skeleton, walk clip baked once), the
+// scene and the roll function, and the systems run in order for a frame on any registry that
+// models herd::ecs::RegistryFor. The palettes of all horses live in one buffer it owns.
+//
+// A frame: RecycleSystem (horses past the edge become new horses) → SkinSystem (new shapes) →
+// MovementSystem → AnimationSystem (phases and palettes). The VariationSystem and RenderSystem
+// slot in after the recycling and at the end.
+
+#include <algorithm>
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <utility>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "herd/anim/baked_clip.hpp"
+#include "herd/anim/clip.hpp"
+#include "herd/anim/model.hpp"
+#include "herd/anim/result.hpp"
+#include "herd/anim/skeleton.hpp"
+#include "herd/ecs/concept.hpp"
+#include "herd/systems/animation_system.hpp"
+#include "herd/systems/components.hpp"
+#include "herd/systems/movement_system.hpp"
+#include "herd/systems/recipe.hpp"
+#include "herd/systems/recycle_system.hpp"
+#include "herd/systems/scene_config.hpp"
+#include "herd/systems/skin_system.hpp"
+
+namespace herd::systems {
+
+/// A roll function drawing from `recipe` (roll_horse), sharing the recipe between copies.
+[[nodiscard]] RollFunction recipe_roller(Recipe recipe);
+
+/// The immutable assets every horse shares.
+struct SimulationAssets {
+  anim::Skeleton skeleton;
+  anim::Clip clip;
+  anim::BakedClip baked;
+  glm::vec3 root_velocity{0.0f};  ///< the clip's mean root velocity (m/s)
+};
+
+/// Owns the assets, the scene, the roll function and the systems; runs a frame.
+class Simulation {
+ public:
+  /// Builds the assets from a skeleton and its walk clip (baked at `baked_frames` frames a
+  /// cycle). Error when the skeleton or clip is invalid, the scene is (start_z >= end_z, no
+  /// lanes, spacing <= 0) or the clip does not move its root forward.
+  [[nodiscard]] static Result<Simulation> create(const anim::RawSkeleton& skeleton, const anim::RawClip& walk,
+                                                 const SceneConfig& scene, RollFunction roll,
+                                                 int baked_frames = 130);
+
+  /// The built-in horse's skeleton and walk with the built-in recipe.
+  [[nodiscard]] static Result<Simulation> create_builtin(const SceneConfig& scene);
+
+  /// Adds `count` horses (numbers next_serial()..), spread over the lanes front to back,
+  /// `spacing` or more apart, the first ones nearest the edge. Their shapes are made on the next
+  /// step().
+  template <class R>
+  requires ecs::RegistryFor<R, VariationComponent, SkinComponent, AnimationComponent, Transform, Movement>
+  void spawn(R& registry, std::size_t count) {
+    const std::uint32_t lanes = scene_.lanes;
+    const std::size_t per_lane = (count + lanes - 1) / lanes;
+    const float length = scene_.end_z - scene_.start_z;
+    const float gap = std::max(scene_.spacing, length / static_cast<float>(per_lane == 0 ? 1 : per_lane));
+    for (std::size_t i = 0; i < count; ++i) {
+      const std::uint64_t serial = recycle_.next_serial();
+      const auto lane = static_cast<std::uint32_t>(i % lanes);
+      const auto rank = static_cast<float>(i / lanes);
+      // Lanes are staggered by a fraction of the gap so they do not march in step.
+      const float z =
+          scene_.end_z - (rank + 0.5f) * gap - static_cast<float>(lane) * gap / static_cast<float>(lanes);
+      const auto e = registry.create();
+      VariationComponent variation;
+      SkinComponent skin;
+      assign_roll(roll_(horse_seed(scene_.seed, serial)), serial, variation, skin);
+      const std::uint64_t phase_bits = mix64(horse_seed(scene_.seed, serial)) >> 40;  // 24 bits
+      AnimationComponent animation{0, static_cast<float>(phase_bits) * 0x1p-24f, 1.0f,
+                                   static_cast<std::uint32_t>(slots_)};
+      registry.template emplace<VariationComponent>(e, std::move(variation));
+      registry.template emplace<SkinComponent>(e, std::move(skin));
+      registry.template emplace<AnimationComponent>(e, animation);
+      registry.template emplace<Transform>(e, Transform{{lane_x(scene_, lane), 0.0f, z}, 0.0f});
+      registry.template emplace<Movement>(e, Movement{0.0f, lane});
+      recycle_.skip_serial();
+      ++slots_;
+    }
+    palettes_.resize(slots_ * animation_.joints());
+  }
+
+  /// Runs one frame of `dt` seconds. The error is the SkinSystem's (a shape that could not be
+  /// made; those horses keep the modelled shape); the frame is complete either way.
+  template <class R>
+  requires ecs::RegistryFor<R, VariationComponent, SkinComponent, AnimationComponent, Transform, Movement>
+      Status step(R& registry, float dt) {
+    recycle_.update(registry);
+    Status status = skin_.update(registry);
+    movement_.update(registry, dt);
+    animation_.update(registry, dt, palettes_);
+    ++frames_;
+    return status;
+  }
+
+  /// All horses' palettes: joints() matrices per slot (AnimationComponent::slot), world space.
+  [[nodiscard]] std::span<const glm::mat4> palettes() const { return palettes_; }
+  /// Matrices per slot.
+  [[nodiscard]] std::size_t joints() const { return animation_.joints(); }
+  /// Horses spawned (= palette slots).
+  [[nodiscard]] std::size_t horses() const { return slots_; }
+  /// Frames stepped.
+  [[nodiscard]] std::uint64_t frames() const { return frames_; }
+  /// Horses recycled so far.
+  [[nodiscard]] std::uint64_t recycled() const { return recycle_.recycled(); }
+  /// The number the next new horse gets.
+  [[nodiscard]] std::uint64_t next_serial() const { return recycle_.next_serial(); }
+  /// The scene.
+  [[nodiscard]] const SceneConfig& scene() const { return scene_; }
+  /// The shared assets.
+  [[nodiscard]] const SimulationAssets& assets() const { return *assets_; }
+  /// The roll function.
+  [[nodiscard]] const RollFunction& roll() const { return roll_; }
+
+ private:
+  Simulation(std::unique_ptr<const SimulationAssets> assets, const SceneConfig& scene, RollFunction roll);
+
+  // On the heap so the systems' pointers into it survive moving the Simulation.
+  std::unique_ptr<const SimulationAssets> assets_;
+  SceneConfig scene_;
+  RollFunction roll_;
+  RecycleSystem recycle_;
+  SkinSystem skin_;
+  MovementSystem movement_;
+  AnimationSystem animation_;
+  std::vector<glm::mat4> palettes_;
+  std::size_t slots_ = 0;
+  std::uint64_t frames_ = 0;
+};
+
+}  // namespace herd::systems

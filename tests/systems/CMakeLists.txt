@@ -1,0 +1,11 @@
+# herd::systems tests, one file per source, plus a test that includes every public header.
+herd_test_executable(herd_systems_tests
+  SOURCES
+    random_test.cpp
+    parameter_test.cpp
+    recipe_test.cpp
+    horse_roll_test.cpp
+    movement_system_test.cpp recycle_system_test.cpp skin_system_test.cpp animation_system_test.cpp simulation_test.cpp embedding_test.cpp
+    odr_test.cpp
+  LIBS herd::systems
+)
