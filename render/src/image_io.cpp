@@ -205,7 +205,11 @@ Status export_texture(std::uint32_t texture, const std::filesystem::path& file, 
   return Error{file.string() + ": cannot export a texture as \"" + ext + "\" (.png or .exr expected)"};
 }
 
-Status write_image(const anim::Image& image, const std::filesystem::path& file) {
+namespace {
+
+// The shape checks both write_image overloads share; `unit` names one pixel element in messages.
+template <class AnyImage>
+Status check_image_shape(const AnyImage& image, const std::filesystem::path& file, const char* unit) {
   const std::size_t expected = std::size_t(std::max(image.width, 0)) *
                                std::size_t(std::max(image.height, 0)) *
                                std::size_t(std::max(image.channels, 0));
@@ -217,28 +221,22 @@ Status write_image(const anim::Image& image, const std::filesystem::path& file) 
     return Error{file.string() + ": channels: " + std::to_string(image.channels) + " is not 1 to 4"};
   }
   if (image.pixels.size() != expected) {
-    return Error{file.string() + ": pixels: " + std::to_string(image.pixels.size()) + " bytes for " +
+    return Error{file.string() + ": pixels: " + std::to_string(image.pixels.size()) + " " + unit + " for " +
                  std::to_string(expected)};
   }
+  return Ok{};
+}
+
+}  // namespace
+
+Status write_image(const anim::Image& image, const std::filesystem::path& file) {
+  if (Status shape = check_image_shape(image, file, "bytes"); !shape) return shape;
   return write_pixels(file, image.width, image.height, image.channels, OIIO::TypeDesc::UINT8,
                       OIIO::TypeDesc::UINT8, image.pixels.data());
 }
 
 Status write_image(const FloatImage& image, const std::filesystem::path& file) {
-  const std::size_t expected = std::size_t(std::max(image.width, 0)) *
-                               std::size_t(std::max(image.height, 0)) *
-                               std::size_t(std::max(image.channels, 0));
-  if (image.width <= 0 || image.height <= 0) {
-    return Error{file.string() + ": image size " + std::to_string(image.width) + "x" +
-                 std::to_string(image.height) + " is empty"};
-  }
-  if (image.channels < 1 || image.channels > 4) {
-    return Error{file.string() + ": channels: " + std::to_string(image.channels) + " is not 1 to 4"};
-  }
-  if (image.pixels.size() != expected) {
-    return Error{file.string() + ": pixels: " + std::to_string(image.pixels.size()) + " floats for " +
-                 std::to_string(expected)};
-  }
+  if (Status shape = check_image_shape(image, file, "floats"); !shape) return shape;
   const std::string ext = lower_extension(file);
   const bool keeps_float = ext == ".exr" || ext == ".hdr" || ext == ".tif" || ext == ".tiff";
   if (keeps_float) {
