@@ -9,6 +9,7 @@ foreach(mode install subdirectory)
       -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/${mode}
       -DPROJECT_DIR=${CMAKE_CURRENT_SOURCE_DIR}/project
       -DBUILD_TYPE=${CMAKE_BUILD_TYPE}
+      -DSANITIZE=${HERD_SANITIZE}
       -P ${CMAKE_CURRENT_SOURCE_DIR}/run_consumer.cmake)
   set_tests_properties(consumer.${mode} PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
 endforeach()

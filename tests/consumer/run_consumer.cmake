@@ -10,6 +10,11 @@ function(step)
 endfunction()
 
 set(consumer_args -DCMAKE_BUILD_TYPE=${BUILD_TYPE})
+# A sanitized herd needs the sanitizer runtimes in the program that links it.
+if(SANITIZE)
+  list(APPEND consumer_args "-DCMAKE_CXX_FLAGS=-fsanitize=address,undefined"
+       "-DCMAKE_EXE_LINKER_FLAGS=-fsanitize=address,undefined")
+endif()
 if(MODE STREQUAL "install")
   step(${CMAKE_COMMAND} --install ${HERD_BINARY_DIR} --prefix ${WORK_DIR}/prefix)
   list(APPEND consumer_args -DCMAKE_PREFIX_PATH=${WORK_DIR}/prefix)
