@@ -26,6 +26,7 @@ target_sources(herd_render PRIVATE
   src/dilation_pass.cpp
   src/texture_variator.cpp
   src/crowd_renderer.cpp
+  src/driver_memory.cpp
 )
 # herd::anim's headers (Image, Result) appear in ours; the GL libraries stay implementation
 # details but a static library still needs them at the consumer's link.

@@ -4,10 +4,18 @@
 // optimisation buys: no bounds restriction, no fusing (one target per mask, one filter draw per
 // modifier), masks at half resolution.
 //   herd_render_bench --benchmark_out=render.json --benchmark_out_format=json
+// With --png=DIR (before the benchmark flags) it first writes the recipe's texture at each size,
+// and its mip level 3, to DIR/variation_<size>.png and DIR/variation_<size>_mip3.png, to look at,
+// and at 1024² the same recipe undilated then dilated by the iterative CPU reference
+// (variation_1024_iterative.png), with the largest difference to it printed.
 
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <benchmark/benchmark.h>
 #include <epoxy/gl.h>
@@ -15,6 +23,8 @@
 #include "herd/anim/horse.hpp"
 #include "herd/render/clock.hpp"
 #include "herd/render/context.hpp"
+#include "herd/render/dilation_pass.hpp"
+#include "herd/render/image_io.hpp"
 #include "herd/render/log.hpp"
 #include "herd/render/procedural_pass.hpp"
 #include "herd/render/resource_manager.hpp"
@@ -209,6 +219,73 @@ BENCHMARK(BM_VariationHalfResMasks)->Arg(1024)->Unit(benchmark::kMillisecond)->U
 BENCHMARK(BM_VariationUnrestricted)->Arg(1024)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_VariationNaive)->Arg(1024)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// Writes the recipe's texture (and its mip level 3) at each size into `dir`; false on failure.
+bool write_pngs(const std::filesystem::path& dir) {
+  Bench& b = Bench::get();
+  auto variator = TextureVariator::create(*b.resources, b.context->info());
+  if (!variator) return false;
+  auto prepared = variator->prepare(b.horse);
+  if (!prepared) return false;
+  std::filesystem::create_directories(dir);
+  for (int size : {512, 1024, 2048}) {
+    auto handle = variator->generate(*prepared, recipe(b), size, 1);
+    if (!handle) return false;
+    const std::uint32_t texture = b.resources->get(*handle)->texture;
+    const std::string stem = (dir / ("variation_" + std::to_string(size))).string();
+    const bool ok = export_texture(texture, stem + ".png", 4).has_value() &&
+                    export_texture(texture, stem + "_mip3.png", 4, 3).has_value();
+    if (!ok) {
+      b.resources->release(*handle);
+      return false;
+    }
+    if (size == 1024) {
+      auto fast = read_texture(texture, 4);
+      auto plain_variator = TextureVariator::create(*b.resources, b.context->info(), {.dilation_iterations = -1});
+      if (!fast || !plain_variator) return false;
+      auto plain_prepared = plain_variator->prepare(b.horse);
+      if (!plain_prepared) return false;
+      auto plain = plain_variator->generate(*plain_prepared, recipe(b), size, 1);
+      if (!plain) return false;
+      auto undilated = read_texture(b.resources->get(*plain)->texture, 4);
+      b.resources->release(*plain);
+      if (!undilated) return false;
+      const anim::Image iterative = dilate_reference(*undilated, default_dilation_iterations);
+      if (!write_image(iterative, stem + "_iterative.png")) return false;
+      int chart = 0, margin = 0;
+      for (std::size_t i = 0; i < iterative.pixels.size() / 4; ++i) {
+        const bool on_chart = undilated->pixels[4 * i + 3] >= 128;
+        for (int c = 0; c < 4; ++c) {
+          const int d = std::abs(iterative.pixels[4 * i + c] - fast->pixels[4 * i + c]);
+          (on_chart ? chart : margin) = std::max(on_chart ? chart : margin, d);
+        }
+      }
+      std::printf("1024: largest difference to the iterative dilation: %d on the charts, %d in the margin\n", chart,
+                  margin);
+    }
+    b.resources->release(*handle);
+  }
+  b.resources->trim();
+  return true;
+}
+
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  std::vector<char*> args;
+  for (int i = 0; i < argc; ++i) {
+    if (i > 0 && std::strncmp(argv[i], "--png=", 6) == 0) {
+      if (!write_pngs(argv[i] + 6)) {
+        std::fprintf(stderr, "herd_render_bench: --png: could not write the textures to %s\n", argv[i] + 6);
+        return 1;
+      }
+      continue;
+    }
+    args.push_back(argv[i]);
+  }
+  int count = static_cast<int>(args.size());
+  benchmark::Initialize(&count, args.data());
+  if (benchmark::ReportUnrecognizedArguments(count, args.data())) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

@@ -12,5 +12,5 @@ void main() {
     HerdProcedural m = herd_procedural_from_uniforms();
     value = herd_procedural_value(m, texel.xyz);
   }
-  o_mask = vec4(value, 0.0, 0.0, 1.0);
+  o_mask = vec4(value);  // every channel: a colour mask picks the one a shared target gives it
 }

@@ -5,7 +5,9 @@
 #include <cassert>
 #include <cmath>
 #include <string>
+#include <string_view>
 #include <utility>
+#include <vector>
 
 #include "herd/render/shader.hpp"
 #include "pass_gl.hpp"
@@ -74,6 +76,7 @@ Result<ColourFilterPass> ColourFilterPass::create(int texture_units) {
   }
   ColourFilterPass pass;
   pass.layers_per_pass_ = std::min(max_layers, texture_units - 2);
+  pass.mask_units_ = texture_units - 2;
   pass.empty_ = gl::create_vertex_array();
   // Variants are built on first use; building the default now makes a broken shader show here.
   auto probe = build_program({"pass_quad_uv.vert.glsl", "colour_filter.frag.glsl"});
@@ -81,78 +84,137 @@ Result<ColourFilterPass> ColourFilterPass::create(int texture_units) {
   return pass;
 }
 
+namespace {
+
+std::vector<FusedFilterLayer> as_fused(std::span<const FilterLayer> layers) {
+  std::vector<FusedFilterLayer> fused;
+  for (const FilterLayer& layer : layers) {
+    FusedFilterLayer f{layer.lightness, layer.saturation, {}};
+    if (layer.mask_texture != 0) f.masks.push_back({layer.mask_texture, MaskRole::unite});
+    fused.push_back(std::move(f));
+  }
+  return fused;
+}
+
+}  // namespace
+
 Status ColourFilterPass::apply(const UvMesh& mesh, std::uint32_t source, std::span<const FilterLayer> layers,
                                const RenderTarget& target) const {
-  return draw(&mesh, 0, source, layers, target);
+  return draw(&mesh, 0, nullptr, source, as_fused(layers), target);
 }
 
 Status ColourFilterPass::apply_full_screen(std::uint32_t coverage, std::uint32_t source,
                                            std::span<const FilterLayer> layers, const RenderTarget& target) const {
-  return draw(nullptr, coverage, source, layers, target);
+  return draw(nullptr, coverage, nullptr, source, as_fused(layers), target);
 }
 
-Status ColourFilterPass::draw(const UvMesh* mesh, std::uint32_t coverage, std::uint32_t source,
-                              std::span<const FilterLayer> layers, const RenderTarget& target) const {
+Status ColourFilterPass::apply_fused(std::uint32_t coverage, const DilationMap* dilation, std::uint32_t source,
+                                     std::span<const FusedFilterLayer> layers, const RenderTarget& target) const {
+  return draw(nullptr, coverage, dilation, source, layers, target);
+}
+
+Status ColourFilterPass::draw(const UvMesh* mesh, std::uint32_t coverage, const DilationMap* dilation,
+                              std::uint32_t source, std::span<const FusedFilterLayer> layers,
+                              const RenderTarget& target) const {
   assert(static_cast<int>(layers.size()) <= layers_per_pass_ && "ColourFilterPass: too many layers");
-  // The variant: M/S (mesh or screen), then F/S for the source, then per layer N/F/S.
+  assert((dilation == nullptr || (mesh == nullptr && dilation->texture() != 0 &&
+                                  dilation->width() == target.key.width && dilation->height() == target.key.height)) &&
+         "ColourFilterPass: the dilation map must be a GPU map of the target's size, full-screen");
+  // Distinct mask textures, in order of first use: unit 2 + index.
+  std::vector<std::uint32_t> textures;
+  const auto unit_of = [&](std::uint32_t texture) {
+    const auto it = std::find(textures.begin(), textures.end(), texture);
+    if (it != textures.end()) return static_cast<int>(it - textures.begin());
+    textures.push_back(texture);
+    return static_cast<int>(textures.size()) - 1;
+  };
+  // The variant key: M/S (mesh or screen), D (dilated), the source's F/S, then per layer its
+  // masks (unit, fetch or sample, role) between brackets.
   std::string key = mesh != nullptr ? "M" : "S";
   std::string defines;
+  if (dilation != nullptr) {
+    key += 'D';  // drawn over the map's live tiles only (the target cleared first)
+    defines += "#define HERD_DILATE\n";
+  }
   const bool fetch_source = same_size(source, target);
   key += fetch_source ? 'F' : 'S';
   defines += fetch_source ? "#define HERD_SOURCE texelFetch(u_source, texel, 0).rgb\n"
-                          : "#define HERD_SOURCE texture(u_source, v_uv).rgb\n";
+                          : "#define HERD_SOURCE texture(u_source, uv).rgb\n";
   defines += mesh != nullptr ? "#define HERD_COVERAGE 1.0\n" : "#define HERD_COVERAGE texelFetch(u_coverage, texel, 0).a\n";
   for (std::size_t i = 0; i < layers.size(); ++i) {
     const std::string n = std::to_string(i);
+    // Unite inputs first, as the blender orders them.
+    std::vector<BlendInput> ordered(layers[i].masks.begin(), layers[i].masks.end());
+    std::stable_partition(ordered.begin(), ordered.end(), [](const BlendInput& m) { return m.role == MaskRole::unite; });
     std::string value = "1.0";
-    char mode = 'N';
-    if (layers[i].mask_texture != 0) {
-      mode = same_size(layers[i].mask_texture, target) ? 'F' : 'S';
-      value = mode == 'F' ? "texelFetch(u_masks[" + n + "], texel, 0).r" : "texture(u_masks[" + n + "], v_uv).r";
+    key += '[';
+    for (std::size_t k = 0; k < ordered.size(); ++k) {
+      assert(ordered[k].texture != 0 && "ColourFilterPass: a mask without a texture");
+      assert(ordered[k].channel >= 0 && ordered[k].channel < 4 && "ColourFilterPass: a mask channel outside 0..3");
+      const std::string unit = std::to_string(unit_of(ordered[k].texture));
+      const bool fetch = same_size(ordered[k].texture, target);
+      const char channel = "rgba"[ordered[k].channel];
+      const std::string read = (fetch ? "texelFetch(u_masks[" + unit + "], texel, 0)." : "texture(u_masks[" + unit + "], uv).") + channel;
+      const bool unite = ordered[k].role == MaskRole::unite;
+      value = k == 0 ? read : (unite ? "max(" + value + ", " + read + ")" : "(" + value + " * " + read + ")");
+      key += unit + (fetch ? "F" : "S") + channel + (unite ? "u" : "r");
     }
-    key += mode;
+    if (ordered.size() >= 2) value = "herd_r8(" + value + ")";
+    key += ']';
     defines += "#define HERD_MASK_" + n + " " + value + "\n";
   }
+  assert(static_cast<int>(textures.size()) <= mask_units_ && "ColourFilterPass: more mask textures than units");
+  const int mask_units = std::max(max_layers, static_cast<int>(textures.size()));
+  defines += "#define HERD_MASK_UNITS " + std::to_string(mask_units) + "\n";
   auto found = programs_.find(key);
   if (found == programs_.end()) {
-    auto built = build_program({mesh != nullptr ? "uv_mesh.vert.glsl" : "pass_quad_uv.vert.glsl", "colour_filter.frag.glsl"},
-                               defines);
+    const std::string_view vertex = mesh != nullptr        ? "uv_mesh.vert.glsl"
+                                    : dilation != nullptr ? "tile_quad_uv.vert.glsl"
+                                                          : "pass_quad_uv.vert.glsl";
+    auto built = build_program({vertex, "colour_filter.frag.glsl"}, defines);
     if (!built) return built.error();
     const gl::Program& program = *built;
     const GLuint p = program.id();
     glProgramUniform1i(p, detail::uniform_location(program, "u_source"), 0);
-    for (int i = 0; i < max_layers; ++i) {
-      glProgramUniform1i(p, detail::uniform_location(program, "u_masks[" + std::to_string(i) + "]"), i + 1);
+    glProgramUniform1i(p, detail::uniform_location(program, "u_coverage"), 1);
+    glProgramUniform1i(p, detail::uniform_location(program, "u_dilation"), 1);
+    for (int i = 0; i < mask_units; ++i) {
+      glProgramUniform1i(p, detail::uniform_location(program, "u_masks[" + std::to_string(i) + "]"), i + 2);
     }
-    glProgramUniform1i(p, detail::uniform_location(program, "u_coverage"), max_layers + 1);
     found = programs_.emplace(key, std::move(built).value()).first;
   }
   const gl::Program& program = found->second;
 
   detail::bind_target(target);
-  if (mesh != nullptr) detail::clear_bound_target();
+  if (mesh != nullptr || dilation != nullptr) detail::clear_bound_target();
   std::array<float, max_layers> lightness{};
   std::array<float, max_layers> saturation{};
   glBindTextureUnit(0, source);
   for (std::size_t i = 0; i < layers.size(); ++i) {
     lightness[i] = layers[i].lightness;
     saturation[i] = layers[i].saturation;
-    if (layers[i].mask_texture != 0) glBindTextureUnit(static_cast<GLuint>(i + 1), layers[i].mask_texture);
   }
-  if (mesh == nullptr) glBindTextureUnit(max_layers + 1, coverage);
+  for (std::size_t k = 0; k < textures.size(); ++k) glBindTextureUnit(static_cast<GLuint>(k + 2), textures[k]);
+  if (dilation != nullptr) {
+    glBindTextureUnit(1, dilation->texture());
+  } else if (mesh == nullptr) {
+    glBindTextureUnit(1, coverage);
+  }
   const GLuint p = program.id();
   glProgramUniform1fv(p, detail::uniform_location(program, "u_lightness"), max_layers, lightness.data());
   glProgramUniform1fv(p, detail::uniform_location(program, "u_saturation"), max_layers, saturation.data());
   glUseProgram(p);
   if (mesh != nullptr) {
     mesh->draw();
+  } else if (dilation != nullptr) {
+    dilation->draw_live_tiles();
   } else {
     glBindVertexArray(empty_.id());
     glDrawArrays(GL_TRIANGLES, 0, 3);
     glBindVertexArray(0);
   }
   glUseProgram(0);
-  for (int i = 0; i <= max_layers + 1; ++i) glBindTextureUnit(static_cast<GLuint>(i), 0);
+  for (std::size_t k = 0; k < textures.size() + 2; ++k) glBindTextureUnit(static_cast<GLuint>(k), 0);
   return Ok{};
 }
 

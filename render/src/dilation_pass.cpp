@@ -128,13 +128,178 @@ void DilationTiles::draw() const {
   glBindVertexArray(0);
 }
 
+Result<DilationMap> DilationMap::compute(const anim::Image& coverage, int margin) {
+  const int w = coverage.width;
+  const int h = coverage.height;
+  const int c = coverage.channels;
+  if (w <= 0 || h <= 0 || c <= 0 || coverage.pixels.size() != static_cast<std::size_t>(w) * h * c) {
+    return Error{"dilation map: coverage: empty or inconsistent image"};
+  }
+  if (w >= DilationMap::beyond || h >= DilationMap::beyond) return Error{"dilation map: coverage: too large"};
+  if (margin < 0) return Error{"dilation map: margin: must not be negative"};
+  const auto at = [w](int x, int y) { return static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + x; };
+  std::vector<std::uint8_t> covered(static_cast<std::size_t>(w) * h);
+  for (std::size_t i = 0; i < covered.size(); ++i) covered[i] = coverage.pixels[i * c + (c - 1)] >= 128 ? 1 : 0;
+  // Chebyshev distance to the charts, capped at margin + 1: rows (two sweeps), then columns.
+  const int far = margin + 1;
+  std::vector<int> row(covered.size(), far);
+  for (int y = 0; y < h; ++y) {
+    int d = far;
+    for (int x = 0; x < w; ++x) row[at(x, y)] = d = covered[at(x, y)] ? 0 : std::min(far, d + 1);
+    d = far;
+    for (int x = w - 1; x >= 0; --x) {
+      d = covered[at(x, y)] ? 0 : std::min(far, d + 1);
+      row[at(x, y)] = std::min(row[at(x, y)], d);
+    }
+  }
+  DilationMap map;
+  map.width_ = w;
+  map.height_ = h;
+  map.margin_ = margin;
+  map.texels_.assign(2 * covered.size(), DilationMap::beyond);
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const std::size_t i = at(x, y);
+      if (covered[i]) {
+        map.texels_[2 * i] = static_cast<std::uint16_t>(x);
+        map.texels_[2 * i + 1] = static_cast<std::uint16_t>(y);
+        continue;
+      }
+      int chebyshev = far;
+      for (int dy = -margin; dy <= margin && chebyshev > 1; ++dy) {
+        const int qy = y + dy;
+        if (qy >= 0 && qy < h) chebyshev = std::min(chebyshev, std::max(std::abs(dy), row[at(x, qy)]));
+      }
+      if (chebyshev > margin) continue;
+      // The nearest covered texel: rings outward until no closer one can follow.
+      long best = -1;
+      int best_d2 = 1 << 30;
+      for (int r = chebyshev; r <= margin && r * r <= best_d2; ++r) {
+        const auto consider = [&](int qx, int qy) {
+          if (qx < 0 || qy < 0 || qx >= w || qy >= h || !covered[at(qx, qy)]) return;
+          const int d2 = (qx - x) * (qx - x) + (qy - y) * (qy - y);
+          const long q = static_cast<long>(at(qx, qy));
+          if (d2 < best_d2 || (d2 == best_d2 && q < best)) {
+            best_d2 = d2;
+            best = q;
+          }
+        };
+        for (int qx = x - r; qx <= x + r; ++qx) {
+          consider(qx, y - r);
+          consider(qx, y + r);
+        }
+        for (int qy = y - r + 1; qy <= y + r - 1; ++qy) {
+          consider(x - r, qy);
+          consider(x + r, qy);
+        }
+      }
+      if (best < 0) continue;  // unreachable: the band holds a covered texel within the margin
+      map.texels_[2 * i] = static_cast<std::uint16_t>(best % w);
+      map.texels_[2 * i + 1] = static_cast<std::uint16_t>(best / w);
+      ++map.filled_;
+    }
+  }
+  return map;
+}
+
+Result<DilationMap> DilationMap::create(const anim::Image& coverage, int margin) {
+  auto map = compute(coverage, margin);
+  if (!map) return map;
+  map->texture_ = gl::create_texture(GL_TEXTURE_2D);
+  const GLuint t = map->texture_.id();
+  glTextureStorage2D(t, 1, GL_RG16UI, map->width_, map->height_);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  glTextureSubImage2D(t, 0, 0, 0, map->width_, map->height_, GL_RG_INTEGER, GL_UNSIGNED_SHORT, map->texels_.data());
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+  glTextureParameteri(t, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glTextureParameteri(t, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  constexpr int tile = 16;
+  const int w = map->width_;
+  const int h = map->height_;
+  const int tiles_x = (w + tile - 1) / tile;
+  const int tiles_y = (h + tile - 1) / tile;
+  std::vector<std::uint8_t> live(static_cast<std::size_t>(tiles_x) * tiles_y, 0);
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      if (map->texels_[2 * (static_cast<std::size_t>(y) * w + x)] != beyond) {
+        live[static_cast<std::size_t>(y / tile) * tiles_x + x / tile] = 1;
+      }
+    }
+  }
+  std::vector<glm::vec2> vertices;
+  auto ndc = [](int texel, int size) { return 2.0f * static_cast<float>(texel) / static_cast<float>(size) - 1.0f; };
+  std::size_t live_tiles = 0;
+  for (int ty = 0; ty < tiles_y; ++ty) {
+    // One quad per run of live tiles in a row: fewer triangles for the rasteriser to set up.
+    int run = -1;
+    for (int tx = 0; tx <= tiles_x; ++tx) {
+      const bool is_live = tx < tiles_x && live[static_cast<std::size_t>(ty) * tiles_x + tx];
+      live_tiles += is_live ? 1 : 0;
+      if (is_live && run < 0) run = tx;
+      if (is_live || run < 0) continue;
+      const float x0 = ndc(run * tile, w), x1 = ndc(std::min(w, tx * tile), w);
+      const float y0 = ndc(ty * tile, h), y1 = ndc(std::min(h, (ty + 1) * tile), h);
+      vertices.insert(vertices.end(), {{x0, y0}, {x1, y0}, {x0, y1}, {x1, y0}, {x1, y1}, {x0, y1}});
+      run = -1;
+    }
+  }
+  map->live_tiles_ = live_tiles;
+  map->live_quads_ = vertices.size() / 6;
+  map->tile_vertices_ = gl::create_buffer();
+  map->tile_array_ = gl::create_vertex_array();
+  if (!vertices.empty()) {
+    glNamedBufferStorage(map->tile_vertices_.id(), static_cast<GLsizeiptr>(vertices.size() * sizeof(glm::vec2)),
+                         vertices.data(), 0);
+    const GLuint vao = map->tile_array_.id();
+    glVertexArrayVertexBuffer(vao, 0, map->tile_vertices_.id(), 0, sizeof(glm::vec2));
+    glEnableVertexArrayAttrib(vao, 0);
+    glVertexArrayAttribFormat(vao, 0, 2, GL_FLOAT, GL_FALSE, 0);
+    glVertexArrayAttribBinding(vao, 0, 0);
+  }
+  return map;
+}
+
+void DilationMap::draw_live_tiles() const {
+  if (live_quads_ == 0) return;
+  glBindVertexArray(tile_array_.id());
+  glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(live_quads_ * 6));
+  glBindVertexArray(0);
+}
+
+long DilationMap::source(int x, int y) const {
+  assert(x >= 0 && y >= 0 && x < width_ && y < height_ && "DilationMap::source: outside the map");
+  const std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(width_) + x;
+  if (texels_[2 * i] == beyond) return -1;
+  return static_cast<long>(texels_[2 * i + 1]) * width_ + texels_[2 * i];
+}
+
+anim::Image DilationMap::apply(const anim::Image& rgba) const {
+  assert(rgba.channels == 4 && rgba.width == width_ && rgba.height == height_ && "DilationMap::apply: RGBA of the map's size");
+  anim::Image out = rgba;
+  for (int y = 0; y < height_; ++y) {
+    for (int x = 0; x < width_; ++x) {
+      const long q = source(x, y);
+      const std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(width_) + x;
+      if (q < 0 || static_cast<std::size_t>(q) == i) continue;
+      for (int c = 0; c < 3; ++c) out.pixels[4 * i + c] = rgba.pixels[4 * static_cast<std::size_t>(q) + c];
+      out.pixels[4 * i + 3] = 255;
+    }
+  }
+  return out;
+}
+
 Result<DilationPass> DilationPass::create() {
   auto program = build_program({"pass_quad.vert.glsl", "dilation.frag.glsl"});
   if (!program) return program.error();
   auto tile_program = build_program({"tile_quad.vert.glsl", "dilation.frag.glsl"});
   if (!tile_program) return tile_program.error();
+  auto gather_program = build_program({"pass_quad.vert.glsl", "dilation_gather.frag.glsl"});
+  if (!gather_program) return gather_program.error();
   DilationPass pass;
   pass.program_ = std::move(program).value();
+  pass.gather_program_ = std::move(gather_program).value();
+  glProgramUniform1i(pass.gather_program_.id(), detail::uniform_location(pass.gather_program_, "u_source"), 0);
+  glProgramUniform1i(pass.gather_program_.id(), detail::uniform_location(pass.gather_program_, "u_map"), 1);
   pass.tile_program_ = std::move(tile_program).value();
   glProgramUniform1i(pass.program_.id(), detail::uniform_location(pass.program_, "u_source"), 0);
   glProgramUniform1i(pass.tile_program_.id(), detail::uniform_location(pass.tile_program_, "u_source"), 0);
@@ -173,6 +338,21 @@ int DilationPass::run(const RenderTarget& source, const RenderTarget& spare, int
   glBindVertexArray(0);
   glUseProgram(0);
   return from == &source ? 0 : 1;
+}
+
+void DilationPass::gather(std::uint32_t source, const DilationMap& map, const RenderTarget& target) const {
+  assert(map.texture() != 0 && map.width() == target.key.width && map.height() == target.key.height &&
+         "DilationPass::gather: a GPU map of the target's size");
+  detail::bind_target(target);
+  glUseProgram(gather_program_.id());
+  glBindTextureUnit(0, source);
+  glBindTextureUnit(1, map.texture());
+  glBindVertexArray(empty_.id());
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+  glBindVertexArray(0);
+  glBindTextureUnit(0, 0);
+  glBindTextureUnit(1, 0);
+  glUseProgram(0);
 }
 
 }  // namespace herd::render

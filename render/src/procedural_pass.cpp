@@ -1,7 +1,10 @@
 #include "herd/render/procedural_pass.hpp"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
+#include <limits>
+#include <vector>
 #include <string_view>
 #include <utility>
 
@@ -44,12 +47,23 @@ Result<ProceduralPass> ProceduralPass::create() {
     if (!mesh) return mesh.error();
     auto mapped = build_program({"pass_quad.vert.glsl", "procedural_map.frag.glsl"}, defines);
     if (!mapped) return mapped.error();
+    auto tiled = build_program({"tile_quad.vert.glsl", "procedural_map.frag.glsl"}, defines);
+    if (!tiled) return tiled.error();
     pass.mesh_[distorted] = locate(std::move(mesh).value());
     pass.mapped_[distorted] = locate(std::move(mapped).value());
-    const gl::Program& m = pass.mapped_[distorted].program;
-    glProgramUniform1i(m.id(), detail::uniform_location(m, "u_positions"), 0);
+    pass.tiled_[distorted] = locate(std::move(tiled).value());
+    for (const Program* program : {&pass.mapped_[distorted], &pass.tiled_[distorted]}) {
+      glProgramUniform1i(program->program.id(), detail::uniform_location(program->program, "u_positions"), 0);
+    }
   }
   pass.empty_ = gl::create_vertex_array();
+  pass.quad_buffer_ = gl::create_buffer();
+  pass.quad_array_ = gl::create_vertex_array();
+  const GLuint vao = pass.quad_array_.id();
+  glVertexArrayVertexBuffer(vao, 0, pass.quad_buffer_.id(), 0, sizeof(glm::vec2));
+  glEnableVertexArrayAttrib(vao, 0);
+  glVertexArrayAttribFormat(vao, 0, 2, GL_FLOAT, GL_FALSE, 0);
+  glVertexArrayAttribBinding(vao, 0, 0);
   return pass;
 }
 
@@ -127,6 +141,110 @@ std::size_t ProceduralPass::render_mapped(const UvMesh& mesh, std::uint32_t posi
   glBindTextureUnit(0, 0);
   end_union();
   return shaded;
+}
+
+std::size_t ProceduralPass::render_tiles(std::uint32_t positions, const PositionTiles& tiles,
+                                         std::span<const ProceduralTexture> textures, const RenderTarget& target,
+                                         int channel) const {
+  assert(tiles.width() == target.key.width && tiles.height() == target.key.height &&
+         "ProceduralPass::render_tiles: tiles of another size");
+  quads_.clear();
+  std::vector<std::pair<std::size_t, std::size_t>> ranges;  // first vertex, vertex count
+  std::size_t shaded = 0;
+  for (const ProceduralTexture& t : textures) {
+    const std::size_t first = quads_.size();
+    // snoise is clamped to [-1, 1]: above a threshold of 1 nothing is kept.
+    if (t.threshold <= 1.0f) shaded += tiles.quads_within(t.bounds_min, t.bounds_max, quads_);
+    ranges.emplace_back(first, quads_.size() - first);
+  }
+  if (channel < 0) {
+    begin_union(target);
+  } else {
+    detail::bind_target(target);
+    glEnable(GL_BLEND);
+    glBlendEquation(GL_MAX);
+    glBlendFunc(GL_ONE, GL_ONE);
+    glColorMask(channel == 0, channel == 1, channel == 2, channel == 3);
+  }
+  if (!quads_.empty()) {
+    glNamedBufferData(quad_buffer_.id(), static_cast<GLsizeiptr>(quads_.size() * sizeof(glm::vec2)), quads_.data(),
+                      GL_STREAM_DRAW);
+    glBindTextureUnit(0, positions);
+    glBindVertexArray(quad_array_.id());
+    for (std::size_t i = 0; i < textures.size(); ++i) {
+      if (ranges[i].second == 0) continue;
+      const Program& program = tiled_[textures[i].distortion != 0.0f ? 1 : 0];
+      glUseProgram(program.program.id());
+      set(program, textures[i]);
+      glDrawArrays(GL_TRIANGLES, static_cast<GLint>(ranges[i].first), static_cast<GLsizei>(ranges[i].second));
+    }
+    glBindVertexArray(0);
+    glBindTextureUnit(0, 0);
+  }
+  end_union();
+  glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+  return shaded;
+}
+
+Result<PositionTiles> PositionTiles::create(const FloatImage& positions, int tile) {
+  const int w = positions.width;
+  const int h = positions.height;
+  if (w <= 0 || h <= 0 || positions.channels != 4 || positions.pixels.size() != static_cast<std::size_t>(w) * h * 4) {
+    return Error{"position tiles: positions: empty, inconsistent or not 4 channels"};
+  }
+  if (tile <= 0) return Error{"position tiles: tile: must be positive"};
+  PositionTiles tiles;
+  tiles.width_ = w;
+  tiles.height_ = h;
+  tiles.tile_ = tile;
+  tiles.tiles_x_ = (w + tile - 1) / tile;
+  tiles.tiles_y_ = (h + tile - 1) / tile;
+  const std::size_t count = static_cast<std::size_t>(tiles.tiles_x_) * tiles.tiles_y_;
+  tiles.lo_.assign(count, glm::vec3(std::numeric_limits<float>::max()));
+  tiles.hi_.assign(count, glm::vec3(-std::numeric_limits<float>::max()));
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const float* texel = &positions.pixels[4 * (static_cast<std::size_t>(y) * w + x)];
+      if (!(texel[3] >= 0.5f)) continue;
+      const std::size_t t = static_cast<std::size_t>(y / tile) * tiles.tiles_x_ + x / tile;
+      const glm::vec3 p{texel[0], texel[1], texel[2]};
+      tiles.lo_[t] = glm::min(tiles.lo_[t], p);
+      tiles.hi_[t] = glm::max(tiles.hi_[t], p);
+    }
+  }
+  return tiles;
+}
+
+std::size_t PositionTiles::covered_tiles() const {
+  std::size_t n = 0;
+  for (std::size_t t = 0; t < lo_.size(); ++t) n += lo_[t].x <= hi_[t].x ? 1 : 0;
+  return n;
+}
+
+std::size_t PositionTiles::quads_within(glm::vec3 lo, glm::vec3 hi, std::vector<glm::vec2>& quads) const {
+  auto ndc = [](int texel, int size) { return 2.0f * static_cast<float>(texel) / static_cast<float>(size) - 1.0f; };
+  std::size_t texels = 0;
+  for (int ty = 0; ty < tiles_y_; ++ty) {
+    // One quad per run of neighbouring tiles in a row: fewer triangles for the rasteriser to set up.
+    int run = -1;
+    for (int tx = 0; tx <= tiles_x_; ++tx) {
+      bool keep = false;
+      if (tx < tiles_x_) {
+        const std::size_t t = static_cast<std::size_t>(ty) * tiles_x_ + tx;
+        // Closed boxes: a tile touching the bounds' face is kept (the mask is 0 there, but cheap).
+        keep = glm::all(glm::lessThanEqual(lo_[t], hi)) && glm::all(glm::greaterThanEqual(hi_[t], lo));
+      }
+      if (keep && run < 0) run = tx;
+      if (keep || run < 0) continue;
+      const int x0 = run * tile_, x1 = std::min(width_, tx * tile_);
+      const int y0 = ty * tile_, y1 = std::min(height_, (ty + 1) * tile_);
+      const float u0 = ndc(x0, width_), u1 = ndc(x1, width_), v0 = ndc(y0, height_), v1 = ndc(y1, height_);
+      quads.insert(quads.end(), {{u0, v0}, {u1, v0}, {u0, v1}, {u1, v0}, {u1, v1}, {u0, v1}});
+      texels += static_cast<std::size_t>(x1 - x0) * static_cast<std::size_t>(y1 - y0);
+      run = -1;
+    }
+  }
+  return texels;
 }
 
 Result<PositionMapPass> PositionMapPass::create() {

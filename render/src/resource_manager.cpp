@@ -348,13 +348,16 @@ std::size_t ResourceManager::update() {
     const std::uint32_t index = idle_[i];
     Slot& slot = slots_[index];
     ++stats_.expired;
-    if (free_stack_.size() < config_.free_stack_capacity) {
-      leave(slot);
-      enter(slot, TargetState::free);
-      free_stack_.push_back(index);
-    } else {
-      destroy(index);
+    // A full stack drops its bottom, the target that has waited longest: what expired last is
+    // what the current work last used, and the likeliest to be asked for again.
+    if (free_stack_.size() == config_.free_stack_capacity) {
+      const std::uint32_t oldest = free_stack_.front();
+      free_stack_.erase(free_stack_.begin());
+      destroy(oldest);
     }
+    leave(slot);
+    enter(slot, TargetState::free);
+    free_stack_.push_back(index);
   }
   idle_.erase(idle_.begin(), idle_.begin() + static_cast<std::ptrdiff_t>(expired));
   return expired;

@@ -195,7 +195,8 @@ Result<PreparedModel> TextureVariator::prepare(const anim::Model& model) const {
   return prepared;
 }
 
-Result<const PreparedModel::SizeCache*> TextureVariator::size_cache(const PreparedModel& model, int size, bool tiles,
+Result<const PreparedModel::SizeCache*> TextureVariator::size_cache(const PreparedModel& model, int size,
+                                                                    bool dilation_map, bool mask_tiles,
                                                                     bool dilated) const {
   auto& sizes = model.cache_->sizes;
   const int key = 2 * size + (dilated ? 1 : 0);
@@ -216,15 +217,30 @@ Result<const PreparedModel::SizeCache*> TextureVariator::size_cache(const Prepar
       dilation_.run(*resources_->get(*target), *resources_->get(*spare), 2);
       resources_->release(*spare);
     }
-    it = sizes.emplace(key, PreparedModel::SizeCache{*target, nullptr}).first;
+    it = sizes.emplace(key, PreparedModel::SizeCache{*target, nullptr, nullptr, nullptr}).first;
   }
   PreparedModel::SizeCache& cache = it->second;
-  if (tiles && (!cache.tiles || cache.tiles->iterations() < config_.dilation_iterations)) {
-    auto coverage = read_texture(resources_->get(cache.positions)->texture, 4);
-    if (!coverage) return coverage.error();
-    auto made = DilationTiles::create(*coverage, config_.dilation_iterations);
-    if (!made) return made.error();
-    cache.tiles = std::make_unique<DilationTiles>(std::move(made).value());
+  const bool need_map = dilation_map && (!cache.dilation || cache.dilation->margin() != config_.dilation_iterations);
+  const bool need_tiles = mask_tiles && !cache.mask_tiles;
+  if (need_map || need_tiles) {
+    // Once per size: the chart layout is fixed, so these are computed on the CPU and kept.
+    auto positions = read_texture_float(resources_->get(cache.positions)->texture, 4);
+    if (!positions) return positions.error();
+    if (need_map) {
+      anim::Image coverage{"coverage", positions->width, positions->height, 1, {}};
+      coverage.pixels.resize(static_cast<std::size_t>(positions->width) * positions->height);
+      for (std::size_t i = 0; i < coverage.pixels.size(); ++i) {
+        coverage.pixels[i] = positions->pixels[4 * i + 3] >= 0.5f ? 255 : 0;
+      }
+      auto made = DilationMap::create(coverage, config_.dilation_iterations);
+      if (!made) return made.error();
+      cache.dilation = std::make_unique<DilationMap>(std::move(made).value());
+    }
+    if (need_tiles) {
+      auto made = PositionTiles::create(*positions, 8);
+      if (!made) return made.error();
+      cache.mask_tiles = std::make_unique<PositionTiles>(std::move(made).value());
+    }
   }
   return &cache;
 }
@@ -268,19 +284,22 @@ Result<TargetHandle> TextureVariator::generate(const PreparedModel& model, const
   }
   const int per_pass = config_.fuse_filters ? filter_.layers_per_pass() : 1;
   const int chunks = std::max(1, (static_cast<int>(modifiers.size()) + per_pass - 1) / per_pass);
-  const int iterations = config_.dilation_iterations;
+  const bool dilate = config_.dilation_iterations > 0;
   const int mask_size = std::max(1, size / config_.mask_downscale);
   const bool full_screen = config_.full_screen_passes;
+  const bool tiled_masks = full_screen && config_.restrict_to_bounds;
   const PreparedModel::SizeCache* cache = nullptr;
   const PreparedModel::SizeCache* mask_cache = nullptr;
-  if (full_screen) {
-    auto made = size_cache(model, size, iterations > 0, false);
+  if (full_screen || dilate) {
+    auto made = size_cache(model, size, dilate, false, false);
     if (!made) return made.error();
     cache = *made;
+  }
+  if (full_screen) {
     bool needs_masks = false;
     for (const TextureModifier* m : modifiers) needs_masks = needs_masks || !m->procedural.empty();
     if (needs_masks) {
-      auto for_masks = size_cache(model, mask_size, false, mask_size != size);
+      auto for_masks = size_cache(model, mask_size, false, tiled_masks, mask_size != size);
       if (!for_masks) return for_masks.error();
       mask_cache = *for_masks;
     }
@@ -290,31 +309,68 @@ Result<TargetHandle> TextureVariator::generate(const PreparedModel& model, const
   if (!output) return output.error();
   HeldTargets output_guard(resources);
   output_guard.add(*output);
+  // Full-screen, the last filter draw dilates as it goes and lands in the output; drawn over the
+  // mesh, the last draw lands in the spare and one gather dilates it into the output.
+  const int after_filters = (!full_screen && dilate) ? 1 : 0;
   TargetHandle spare_handle;
   HeldTargets spare_guard(resources);
-  if (iterations > 0 || chunks > 1) {
+  if (after_filters > 0 || chunks > 1) {
     auto spare = resources.acquire(TargetKey{size, size, TextureFormat::rgba8, false});
     if (!spare) return spare.error();
     spare_handle = *spare;
     spare_guard.add(spare_handle);
   }
-  // Ping-pong parity: the dilation's last iteration (or the last filter draw) lands in the output.
   const RenderTarget* surfaces[2] = {resources.get(*output), spare_handle ? resources.get(spare_handle) : nullptr};
-  const int last_filter_surface = iterations % 2;
   PassClock clock(stats, timed);
 
   std::uint32_t source = model.base_texture();
   for (int chunk = 0; chunk < chunks; ++chunk) {
     HeldTargets masks(resources);
-    std::vector<FilterLayer> layers;
+    std::vector<std::vector<BlendInput>> inputs_of;
+    std::vector<std::vector<TargetHandle>> procedural_of;
     const std::size_t begin = static_cast<std::size_t>(chunk) * static_cast<std::size_t>(per_pass);
     const std::size_t end = std::min(modifiers.size(), begin + static_cast<std::size_t>(per_pass));
+    // Up to 4 modifiers' unions share one RGBA target, a channel each, when the filter blends
+    // every layer itself: one pass and one texture to read instead of one per modifier.
+    TargetHandle shared;
+    int next_channel = 0;
+    if (tiled_masks && config_.fuse_procedural) {
+      int with_masks = 0;
+      bool fits = true;
+      std::vector<std::uint32_t> images;
+      for (std::size_t m = begin; m < end; ++m) {
+        const TextureModifier& modifier = *modifiers[m];
+        with_masks += modifier.procedural.empty() ? 0 : 1;
+        const std::size_t count = (modifier.procedural.empty() ? 0 : 1) + modifier.image_masks.size();
+        fits = fits && static_cast<int>(count) <= blender_.units();
+        for (const std::string& name : modifier.image_masks) {
+          const std::uint32_t t = model.mask_texture(name);
+          if (std::find(images.begin(), images.end(), t) == images.end()) images.push_back(t);
+        }
+      }
+      if (fits && with_masks >= 2 && with_masks <= 4 && 1 + static_cast<int>(images.size()) <= filter_.mask_units()) {
+        auto target = resources.acquire(TargetKey{mask_size, mask_size, TextureFormat::rgba8, false});
+        if (!target) return target.error();
+        masks.add(*target);
+        shared = *target;
+        detail::bind_target(*resources.get(shared));
+        detail::clear_bound_target();
+      }
+    }
     for (std::size_t m = begin; m < end; ++m) {
       const TextureModifier& modifier = *modifiers[m];
       std::vector<BlendInput> inputs;
       std::vector<TargetHandle> procedural_targets;
+      if (shared && !modifier.procedural.empty()) {
+        const RenderTarget& rt = *resources.get(shared);
+        const std::size_t drawn = procedural_.render_tiles(resources.get(mask_cache->positions)->texture,
+                                                           *mask_cache->mask_tiles, modifier.procedural, rt, next_channel);
+        if (stats != nullptr) stats->procedural_triangles += drawn;
+        inputs.push_back({rt.texture, MaskRole::unite, next_channel++});
+        clock.mark(VariationPass::procedural);
+      }
       const std::size_t targets_needed =
-          modifier.procedural.empty() ? 0 : (config_.fuse_procedural ? 1 : modifier.procedural.size());
+          (modifier.procedural.empty() || shared) ? 0 : (config_.fuse_procedural ? 1 : modifier.procedural.size());
       for (std::size_t t = 0; t < targets_needed; ++t) {
         auto target = resources.acquire(TargetKey{mask_size, mask_size, TextureFormat::r8, false});
         if (!target) return target.error();
@@ -323,47 +379,98 @@ Result<TargetHandle> TextureVariator::generate(const PreparedModel& model, const
         const RenderTarget& rt = *resources.get(*target);
         const std::span<const ProceduralTexture> all(modifier.procedural);
         const std::span<const ProceduralTexture> drawn_here = config_.fuse_procedural ? all : all.subspan(t, 1);
-        const std::size_t drawn =
-            full_screen ? procedural_.render_mapped(model.mesh(), resources.get(mask_cache->positions)->texture,
-                                                    drawn_here, rt, config_.restrict_to_bounds)
-                        : procedural_.render(model.mesh(), drawn_here, rt, config_.restrict_to_bounds);
+        const std::uint32_t positions = full_screen ? resources.get(mask_cache->positions)->texture : 0;
+        std::size_t drawn = 0;
+        if (tiled_masks) {
+          drawn = procedural_.render_tiles(positions, *mask_cache->mask_tiles, drawn_here, rt);
+        } else if (full_screen) {
+          drawn = procedural_.render_mapped(model.mesh(), positions, drawn_here, rt, config_.restrict_to_bounds);
+        } else {
+          drawn = procedural_.render(model.mesh(), drawn_here, rt, config_.restrict_to_bounds);
+        }
         if (stats != nullptr) stats->procedural_triangles += drawn;
         inputs.push_back({rt.texture, MaskRole::unite});
       }
       if (targets_needed > 0) clock.mark(VariationPass::procedural, static_cast<int>(targets_needed));
       for (const std::string& name : modifier.image_masks) inputs.push_back({model.mask_texture(name), MaskRole::restrict});
+      inputs_of.push_back(std::move(inputs));
+      procedural_of.push_back(std::move(procedural_targets));
+    }
 
-      FilterLayer layer{modifier.lightness, modifier.saturation, 0};
-      if (!inputs.empty()) {
-        auto blended = blender_.blend(resources, inputs, size, size);
+    // Which layers the filter blends itself (full-screen only): those the blender would do in one
+    // pass, as long as their distinct textures fit the filter's units; the others, most inputs
+    // first, go through the blender.
+    std::vector<bool> fused(inputs_of.size(), false);
+    if (full_screen) {
+      for (std::size_t l = 0; l < inputs_of.size(); ++l) {
+        fused[l] = inputs_of[l].size() <= 1 || static_cast<int>(inputs_of[l].size()) <= blender_.units();
+      }
+      const auto distinct = [&] {
+        std::vector<std::uint32_t> seen;
+        for (std::size_t l = 0; l < inputs_of.size(); ++l) {
+          // A layer left to the blender reads one texture, its result (or its single input).
+          const std::size_t n = fused[l] ? inputs_of[l].size() : 1;
+          for (std::size_t k = 0; k < n; ++k) {
+            const std::uint32_t t = fused[l] ? inputs_of[l][k].texture : 0x80000000u + static_cast<std::uint32_t>(l);
+            if (std::find(seen.begin(), seen.end(), t) == seen.end()) seen.push_back(t);
+          }
+        }
+        return static_cast<int>(seen.size());
+      };
+      while (distinct() > filter_.mask_units()) {
+        std::size_t widest = inputs_of.size();
+        for (std::size_t l = 0; l < inputs_of.size(); ++l) {
+          if (fused[l] && inputs_of[l].size() > 1 &&
+              (widest == inputs_of.size() || inputs_of[l].size() > inputs_of[widest].size())) {
+            widest = l;
+          }
+        }
+        if (widest == inputs_of.size()) break;  // single inputs only: they fit by layers_per_pass
+        fused[widest] = false;
+      }
+    }
+    std::vector<FusedFilterLayer> layers;
+    for (std::size_t l = 0; l < inputs_of.size(); ++l) {
+      const TextureModifier& modifier = *modifiers[begin + l];
+      FusedFilterLayer layer{modifier.lightness, modifier.saturation, {}};
+      if (fused[l] || inputs_of[l].empty()) {
+        layer.masks = inputs_of[l];
+      } else {
+        auto blended = blender_.blend(resources, inputs_of[l], size, size);
         if (!blended) return blended.error();
-        layer.mask_texture = blended->texture;
+        layer.masks.push_back({blended->texture, MaskRole::unite});
         if (blended->passes > 0) {
           masks.add(blended->target);
           // The procedural masks are consumed: back to the manager before the next modifier's.
-          for (TargetHandle handle : procedural_targets) masks.release(handle);
+          for (TargetHandle handle : procedural_of[l]) masks.release(handle);
           clock.mark(VariationPass::blend, blended->passes);
         }
       }
-      layers.push_back(layer);
+      layers.push_back(std::move(layer));
     }
     const int remaining = chunks - 1 - chunk;
-    const RenderTarget* destination = surfaces[(last_filter_surface + remaining) % 2];
-    const Status filtered =
-        full_screen ? filter_.apply_full_screen(resources.get(cache->positions)->texture, source, layers, *destination)
-                    : filter_.apply(model.mesh(), source, layers, *destination);
+    const RenderTarget* destination = surfaces[(after_filters + remaining) % 2];
+    Status filtered = Ok{};
+    if (full_screen) {
+      const bool last = remaining == 0;
+      filtered = filter_.apply_fused(resources.get(cache->positions)->texture,
+                                     last && dilate ? cache->dilation.get() : nullptr, source, layers, *destination);
+    } else {
+      std::vector<FilterLayer> plain;
+      for (const FusedFilterLayer& layer : layers) {
+        plain.push_back({layer.lightness, layer.saturation, layer.masks.empty() ? 0u : layer.masks[0].texture});
+      }
+      filtered = filter_.apply(model.mesh(), source, plain, *destination);
+    }
     if (!filtered) return filtered.error();
     source = destination->texture;
     clock.mark(VariationPass::filter);
     masks.release_all();
   }
 
-  if (iterations > 0) {
-    [[maybe_unused]] const int ended =
-        dilation_.run(*surfaces[last_filter_surface], *surfaces[last_filter_surface ^ 1], iterations,
-                      full_screen ? cache->tiles.get() : nullptr);
-    assert(surfaces[last_filter_surface ^ ended] == surfaces[0] && "dilation must end in the output");
-    clock.mark(VariationPass::dilation, iterations);
+  if (after_filters > 0) {
+    dilation_.gather(source, *cache->dilation, *surfaces[0]);
+    clock.mark(VariationPass::dilation);
   }
   glGenerateTextureMipmap(surfaces[0]->texture);
   clock.mark(VariationPass::mipmaps);

@@ -28,6 +28,7 @@ herd_test_executable(herd_render_tests
     dilation_pass_test.cpp
     texture_variator_test.cpp
     crowd_renderer_test.cpp
+    driver_memory_test.cpp
     ${herd_render_header_tests}
   LIBS herd::render PkgConfig::epoxy PkgConfig::OpenImageIO
   TIMEOUT 60)

@@ -130,5 +130,118 @@ TEST_F(DilationGpu, TilesGiveTheSameResultForLessWork) {
   EXPECT_FALSE(DilationTiles::create(anim::Image{}, iterations).has_value());
 }
 
+TEST(DilationMapCpu, EveryMarginTexelTakesItsNearestCoveredTexel) {
+  constexpr int margin = 3;
+  const anim::Image image = charts_image(48);
+  auto map = DilationMap::compute(image, margin);
+  ASSERT_TRUE(map.has_value()) << map.error().message;
+  EXPECT_EQ(map->texture(), 0u);
+  const std::vector<int> d = distance_to_charts(image);
+  const int n = image.width;
+  const auto covered = [&](int x, int y) { return image.pixels[4 * (static_cast<std::size_t>(y) * n + x) + 3] >= 128; };
+  std::size_t margin_texels = 0;
+  for (int y = 0; y < n; ++y) {
+    for (int x = 0; x < n; ++x) {
+      const std::size_t i = static_cast<std::size_t>(y) * n + x;
+      const long source = map->source(x, y);
+      if (d[i] == 0) {
+        ASSERT_EQ(source, static_cast<long>(i)) << "a chart texel keeps its own colour";
+        continue;
+      }
+      if (d[i] > margin) {
+        ASSERT_EQ(source, -1) << "texel " << i << " beyond the margin";
+        continue;
+      }
+      ++margin_texels;
+      ASSERT_GE(source, 0) << "texel " << i << " within the margin";
+      const int sx = static_cast<int>(source % n);
+      const int sy = static_cast<int>(source / n);
+      ASSERT_TRUE(covered(sx, sy));
+      const int d2 = (sx - x) * (sx - x) + (sy - y) * (sy - y);
+      for (int qy = std::max(0, y - margin); qy <= std::min(n - 1, y + margin); ++qy) {
+        for (int qx = std::max(0, x - margin); qx <= std::min(n - 1, x + margin); ++qx) {
+          if (!covered(qx, qy)) continue;
+          ASSERT_LE(d2, (qx - x) * (qx - x) + (qy - y) * (qy - y)) << "texel " << i;
+        }
+      }
+    }
+  }
+  EXPECT_EQ(map->filled(), margin_texels);
+  EXPECT_GT(margin_texels, 300u);
+  // Applied to the image: the margin filled from the charts, the charts untouched.
+  const anim::Image out = map->apply(image);
+  for (std::size_t i = 0; i < d.size(); ++i) {
+    EXPECT_EQ(out.pixels[4 * i + 3] >= 128, d[i] <= margin) << "texel " << i;
+    if (d[i] == 0) {
+      for (int c = 0; c < 4; ++c) ASSERT_EQ(out.pixels[4 * i + c], image.pixels[4 * i + c]);
+    }
+  }
+  EXPECT_FALSE(DilationMap::compute(anim::Image{}, margin).has_value());
+  EXPECT_FALSE(DilationMap::compute(image, -1).has_value());
+}
+
+TEST(DilationMapCpu, EqualsTheIterativeMeanWhereTheChartsAreOneColour) {
+  // Each chart one colour: the mean of covered neighbours and the nearest covered texel agree
+  // wherever one chart alone is within the margin.
+  constexpr int size = 64;
+  constexpr int margin = default_dilation_iterations;
+  anim::Image image = charts_image(size);
+  for (int y = 0; y < size; ++y) {
+    for (int x = 0; x < size; ++x) {
+      std::uint8_t* p = &image.pixels[4 * (static_cast<std::size_t>(y) * size + x)];
+      const bool left = x < size / 2;
+      p[0] = left ? 200 : 30;
+      p[1] = left ? 120 : 60;
+      p[2] = left ? 40 : 220;
+    }
+  }
+  const anim::Image iterative = dilate_reference(image, margin);
+  auto map = DilationMap::compute(image, margin);
+  ASSERT_TRUE(map.has_value());
+  const anim::Image gathered = map->apply(image);
+  int compared = 0;
+  for (int y = 0; y < size; ++y) {
+    for (int x = 0; x < size; ++x) {
+      const std::size_t i = static_cast<std::size_t>(y) * size + x;
+      bool left = false, right = false;
+      for (int qy = std::max(0, y - 2 * margin); qy <= std::min(size - 1, y + 2 * margin); ++qy) {
+        for (int qx = std::max(0, x - 2 * margin); qx <= std::min(size - 1, x + 2 * margin); ++qx) {
+          if (image.pixels[4 * (static_cast<std::size_t>(qy) * size + qx) + 3] < 128) continue;
+          (qx < size / 2 ? left : right) = true;
+        }
+      }
+      if (left && right) continue;
+      ++compared;
+      for (int c = 0; c < 4; ++c) ASSERT_LE(std::abs(gathered.pixels[4 * i + c] - iterative.pixels[4 * i + c]), 1) << i;
+    }
+  }
+  EXPECT_GT(compared, size * size / 4);
+}
+
+TEST_F(DilationGpu, GatherThroughTheMapEqualsItsCpuTwin) {
+  constexpr int size = 96;
+  const anim::Image image = charts_image(size);
+  auto map = DilationMap::create(image, default_dilation_iterations);
+  ASSERT_TRUE(map.has_value()) << map.error().message;
+  ASSERT_NE(map->texture(), 0u);
+  EXPECT_GT(map->live_tiles(), 0u);
+  EXPECT_LT(map->live_tiles(), 36u);  // of 6 × 6
+  auto source = upload_texture(image);
+  auto target = resources().acquire({size, size, TextureFormat::rgba8, false});
+  ASSERT_TRUE(source && target);
+  auto pass = DilationPass::create();
+  ASSERT_TRUE(pass.has_value());
+  pass->gather(source->id(), *map, *resources().get(*target));
+  auto out = read_texture(resources().get(*target)->texture, 4);
+  ASSERT_TRUE(out.has_value());
+  resources().release(*target);
+  EXPECT_EQ(out->pixels, map->apply(image).pixels);
+  // And it fills what the iterative dilation fills.
+  const anim::Image iterative = dilate_reference(image, default_dilation_iterations);
+  for (std::size_t i = 0; i < image.pixels.size() / 4; ++i) {
+    ASSERT_EQ(out->pixels[4 * i + 3] >= 128, iterative.pixels[4 * i + 3] >= 128) << "texel " << i;
+  }
+}
+
 }  // namespace
 }  // namespace herd::render

@@ -169,6 +169,52 @@ TEST_F(ProceduralPassTest, PositionMapPassesEqualMeshPasses) {
   resources().release(*target);
 }
 
+TEST_F(ProceduralPassTest, TilesInsideTheBoundsEqualTheWholeMapForLessWork) {
+  ProceduralTexture a;
+  a.frequency = glm::vec3(4.0f);
+  a.threshold = 0.2f;
+  a.sharpness = 3.0f;
+  a.distortion = 0.2f;
+  a.bounds_min = {-1.0f, -1.0f, -1.0f};
+  a.bounds_max = {0.1f, 2.0f, 0.3f};
+  ProceduralTexture b = a;
+  b.distortion = 0.0f;
+  b.displacement = {3.0f, 1.0f, -2.0f};
+  b.bounds_min = {0.3f, -1.0f, 0.0f};
+  b.bounds_max = {1.0f, 2.0f, 1.0f};
+  ProceduralTexture never = a;  // above a threshold of 1 the mask is 0 everywhere
+  never.threshold = 1.5f;
+  never.bounds_min = glm::vec3(-9.0f);
+  never.bounds_max = glm::vec3(9.0f);
+  const ProceduralTexture all[] = {a, b, never};
+  auto positions_pass = PositionMapPass::create();
+  ASSERT_TRUE(positions_pass.has_value());
+  auto positions = resources().acquire({kSize, kSize, TextureFormat::rgba32f, false});
+  auto target = resources().acquire({kSize, kSize, TextureFormat::r8, false});
+  ASSERT_TRUE(positions && target);
+  const RenderTarget& map = *resources().get(*positions);
+  positions_pass->render(*mesh_, map);
+  pass_->render_mapped(*mesh_, map.texture, all, *resources().get(*target), false);
+  auto whole = read_texture(resources().get(*target)->texture, 1);
+  auto read = read_texture_float(map.texture, 4);
+  ASSERT_TRUE(whole && read);
+  auto tiles = PositionTiles::create(*read, 16);
+  ASSERT_TRUE(tiles.has_value()) << tiles.error().message;
+  EXPECT_EQ(tiles->covered_tiles(), 36u);  // the grid covers the whole square: 6 × 6 tiles
+  const std::size_t shaded = pass_->render_tiles(map.texture, *tiles, all, *resources().get(*target));
+  auto tiled = read_texture(resources().get(*target)->texture, 1);
+  ASSERT_TRUE(tiled.has_value());
+  EXPECT_EQ(tiled->pixels, whole->pixels);
+  EXPECT_GT(shaded, 0u);
+  EXPECT_LT(shaded, 2u * kSize * kSize);  // a and b each on part of the square, `never` not at all
+  std::size_t nonzero = 0;
+  for (auto v : tiled->pixels) nonzero += v != 0 ? 1 : 0;
+  EXPECT_GT(nonzero, 100u);
+  resources().release(*positions);
+  resources().release(*target);
+  EXPECT_FALSE(PositionTiles::create(FloatImage{}, 16).has_value());
+}
+
 TEST_F(ProceduralPassTest, NoMasksClearsTheTarget) {
   auto target = resources().acquire({kSize, kSize, TextureFormat::r8, false});
   ASSERT_TRUE(target.has_value());

@@ -197,12 +197,13 @@ TEST_F(ResourceManagerTest, TheFreeStackIsCapped) {
   EXPECT_EQ(manager.stats().deleted, 2u);
   EXPECT_EQ(manager.stats().live_textures, 7u);
   EXPECT_EQ(manager.stats().live_framebuffers, 7u);
-  // The first seven to expire are kept; the two past the cap are deleted for real.
-  for (int i = 0; i < 7; ++i) EXPECT_TRUE(glIsTexture(textures[std::size_t(i)])) << i;
-  EXPECT_FALSE(glIsTexture(textures[7]));
-  EXPECT_FALSE(glIsTexture(textures[8]));
+  // The last seven to expire are kept; the two that expired first were pushed off the bottom of
+  // the stack and deleted for real.
+  EXPECT_FALSE(glIsTexture(textures[0]));
+  EXPECT_FALSE(glIsTexture(textures[1]));
+  for (int i = 2; i < 9; ++i) EXPECT_TRUE(glIsTexture(textures[std::size_t(i)])) << i;
   // A deleted key is a miss again; a kept one a hit.
-  const TargetHandle miss = manager.acquire({16 + 8, 16, TextureFormat::rgba8, false}).value();
+  const TargetHandle miss = manager.acquire({16 + 0, 16, TextureFormat::rgba8, false}).value();
   const TargetHandle hit = manager.acquire({16 + 3, 16, TextureFormat::rgba8, false}).value();
   EXPECT_EQ(manager.get(hit)->texture, textures[3]);
   EXPECT_EQ(manager.stats().misses, 10u);

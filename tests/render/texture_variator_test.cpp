@@ -188,9 +188,10 @@ TEST_F(TextureVariatorTest, OutputIsAssignedAndIntermediatesGoBack) {
     EXPECT_TRUE(held == *handle || resources().owner(held) == PreparedModel::cache_owner);
   }
   EXPECT_EQ(stats.draws[static_cast<int>(VariationPass::procedural)], 1);  // two masks, one fused target
-  EXPECT_EQ(stats.draws[static_cast<int>(VariationPass::blend)], 1);       // union + coat
-  EXPECT_EQ(stats.draws[static_cast<int>(VariationPass::filter)], 1);      // three modifiers fused
-  EXPECT_EQ(stats.draws[static_cast<int>(VariationPass::dilation)], default_dilation_iterations);
+  // Union + coat are blended inside the filter draw, and its dilation map dilates as it goes.
+  EXPECT_EQ(stats.draws[static_cast<int>(VariationPass::blend)], 0);
+  EXPECT_EQ(stats.draws[static_cast<int>(VariationPass::filter)], 1);  // three modifiers fused
+  EXPECT_EQ(stats.draws[static_cast<int>(VariationPass::dilation)], 0);
   EXPECT_GT(stats.procedural_triangles, 0u);
   resources().release(*handle);
   EXPECT_EQ(resources().stats().assigned.targets, 1u);
@@ -244,6 +245,30 @@ TEST_F(TextureVariatorTest, FusedRestrictedMasksEqualOneTargetPerMask) {
   EXPECT_EQ(generate(variation).pixels, fused.pixels);
 }
 
+TEST_F(TextureVariatorTest, UnionsSharingOneTargetEqualOneTargetEach) {
+  // Three modifiers with procedural masks: their unions go to the channels of one RGBA target.
+  TextureVariation variation = test_variation();
+  ProceduralTexture blotch;
+  blotch.frequency = glm::vec3(2.2f);
+  blotch.displacement = {-3.0f, 2.0f, 5.0f};
+  blotch.threshold = 0.0f;
+  blotch.sharpness = 4.0f;
+  variation.modifiers[1].procedural.push_back(blotch);
+  blotch.displacement.x += 7.0f;
+  blotch.bounds_max.y = 1.0f;
+  variation.modifiers[3].procedural.push_back(blotch);
+  VariationStats stats;
+  auto handle = variator_->generate(*prepared_, variation, kSize, 7, &stats);
+  ASSERT_TRUE(handle.has_value()) << handle.error().message;
+  resources().release(*handle);
+  EXPECT_EQ(stats.draws[static_cast<int>(VariationPass::blend)], 0);
+  const anim::Image shared = generate(variation);
+  make(VariatorConfig{.restrict_to_bounds = false});  // one r8 target per modifier
+  const anim::Image separate = generate(variation);
+  EXPECT_EQ(shared.pixels, separate.pixels);
+  EXPECT_NE(shared.pixels, generate(test_variation()).pixels);
+}
+
 TEST_F(TextureVariatorTest, FusedFiltersEqualOneDrawPerModifierUpToRounding) {
   // Without saturation changes the filter is well conditioned, so the 8-bit rounding between
   // unfused draws moves a channel by at most a step or two (a saturation boost of a near-grey
@@ -274,6 +299,64 @@ TEST_F(TextureVariatorTest, MarginAroundChartsIsFilled) {
       }
     }
   }
+}
+
+TEST_F(TextureVariatorTest, MipLevelsDownToAnEighthSeeNoUncoveredTexelAcrossASeam) {
+  // Level 3 (an eighth of the size: 128² from 1024²) averages 8 × 8 texels: wherever that
+  // footprint holds a chart texel, the dilated margin must fill all of it.
+  const anim::Image level0 = generate(test_variation());
+  const anim::Image level3 = generate(test_variation(), 3);
+  ASSERT_EQ(level3.width, kSize / 8);
+  int checked = 0;
+  for (int y = 0; y < level3.height; ++y) {
+    for (int x = 0; x < level3.width; ++x) {
+      bool touches_chart = false;
+      for (int fy = 8 * y; fy < 8 * y + 8; ++fy) {
+        for (int fx = 8 * x; fx < 8 * x + 8; ++fx) {
+          const glm::vec2 uv{(fx + 0.5f) / kSize, (fy + 0.5f) / kSize};
+          for (const Island& i : kIslands) {
+            if (glm::all(glm::greaterThan(uv, i.uv0 + 0.5f / kSize)) && glm::all(glm::lessThan(uv, i.uv1 - 0.5f / kSize))) {
+              touches_chart = true;
+            }
+          }
+        }
+      }
+      if (!touches_chart) continue;
+      ++checked;
+      ASSERT_EQ(level3.pixels[4 * (static_cast<std::size_t>(y) * level3.width + x) + 3], 255) << x << ", " << y;
+    }
+  }
+  EXPECT_GT(checked, 20);
+  // The margin takes chart colours: a filled texel off the islands has the colour of an island
+  // texel (or one on its edge, which the rasteriser may cover) within 8 texels.
+  const auto on_island = [](int x, int y) {
+    const glm::vec2 uv{(x + 0.5f) / kSize, (y + 0.5f) / kSize};
+    for (const Island& i : kIslands) {
+      if (glm::all(glm::greaterThan(uv, i.uv0 - 1.0f / kSize)) && glm::all(glm::lessThan(uv, i.uv1 + 1.0f / kSize))) {
+        return true;
+      }
+    }
+    return false;
+  };
+  const auto rgb = [&](int x, int y) {
+    const std::size_t at = 4 * (static_cast<std::size_t>(y) * kSize + x);
+    return glm::ivec3(level0.pixels[at], level0.pixels[at + 1], level0.pixels[at + 2]);
+  };
+  int margin = 0;
+  for (int y = 0; y < kSize; ++y) {
+    for (int x = 0; x < kSize; ++x) {
+      if (on_island(x, y) || level0.pixels[4 * (static_cast<std::size_t>(y) * kSize + x) + 3] != 255) continue;
+      bool found = false;
+      for (int qy = std::max(0, y - 8); qy <= std::min(kSize - 1, y + 8) && !found; ++qy) {
+        for (int qx = std::max(0, x - 8); qx <= std::min(kSize - 1, x + 8) && !found; ++qx) {
+          found = on_island(qx, qy) && rgb(qx, qy) == rgb(x, y);
+        }
+      }
+      ++margin;
+      ASSERT_TRUE(found) << x << ", " << y;
+    }
+  }
+  EXPECT_GT(margin, 100);
 }
 
 TEST_F(TextureVariatorTest, BadInputsAreClearErrors) {

@@ -80,6 +80,10 @@ Result<std::unique_ptr<Window>> create_window(Logger& logger, const WindowConfig
     glfwTerminate();
     return Error{"GLFW: no OpenGL 4.5 core window: " + reason};
   }
+  // Esc closes the window like its close button: should_close() reports both.
+  glfwSetKeyCallback(handle, [](GLFWwindow* w, int key, int, int action, int) {
+    if (key == GLFW_KEY_ESCAPE && action == GLFW_PRESS) glfwSetWindowShouldClose(w, GLFW_TRUE);
+  });
   auto window = std::make_unique<GlfwWindow>(handle);
   if (Status current = window->make_current(); !current) return current.error();
   glfwSwapInterval(config.vsync ? 1 : 0);

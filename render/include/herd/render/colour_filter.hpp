@@ -9,12 +9,15 @@
 #include <map>
 #include <span>
 #include <string>
+#include <vector>
 
 #include <glm/glm.hpp>
 
 #include "herd/anim/result.hpp"
 #include "herd/render/gl.hpp"
+#include "herd/render/dilation_pass.hpp"
 #include "herd/render/resource_manager.hpp"
+#include "herd/render/texture_blender.hpp"
 #include "herd/render/uv_mesh.hpp"
 
 namespace herd::render {
@@ -36,6 +39,15 @@ struct FilterLayer {
   std::uint32_t mask_texture = 0;
 };
 
+/// A filter whose mask is blended inside the filter pass: the TextureBlender's single pass over
+/// `masks` (unite-first; max, then multiply; rounded to 8 bits as its r8 target does when there
+/// are two or more), without a target of its own. No masks: the filter applies everywhere.
+struct FusedFilterLayer {
+  float lightness = 0.0f;
+  float saturation = 0.0f;
+  std::vector<BlendInput> masks;
+};
+
 /// Applies a chain of filters in one draw. Needs a current GL context.
 class ColourFilterPass {
  public:
@@ -48,6 +60,8 @@ class ColourFilterPass {
 
   /// Layers one apply() call takes: min(max_layers, texture_units − 2).
   [[nodiscard]] int layers_per_pass() const { return layers_per_pass_; }
+  /// Distinct mask textures one apply_fused() call takes: texture_units − 2.
+  [[nodiscard]] int mask_units() const { return mask_units_; }
 
   /// Clears `target` to 0, then draws `mesh` in UV space sampling `source` at each texel's uv and
   /// applying `layers` in order (at most layers_per_pass()); writes alpha 1 on the charts.
@@ -60,14 +74,22 @@ class ColourFilterPass {
   [[nodiscard]] Status apply_full_screen(std::uint32_t coverage, std::uint32_t source,
                                          std::span<const FilterLayer> layers, const RenderTarget& target) const;
 
+  /// Full-screen, with each layer's masks blended in the pass (at most layers_per_pass() layers,
+  /// mask_units() distinct textures). With `dilation` (a GPU map of the target's size), every
+  /// texel is computed at the texel the map names, so the margin comes out dilated and alpha is
+  /// the map's coverage; without, alpha is `coverage`'s (a position map of the target's size).
+  [[nodiscard]] Status apply_fused(std::uint32_t coverage, const DilationMap* dilation, std::uint32_t source,
+                                   std::span<const FusedFilterLayer> layers, const RenderTarget& target) const;
+
  private:
   ColourFilterPass() = default;
-  Status draw(const UvMesh* mesh, std::uint32_t coverage, std::uint32_t source, std::span<const FilterLayer> layers,
-              const RenderTarget& target) const;
+  Status draw(const UvMesh* mesh, std::uint32_t coverage, const DilationMap* dilation, std::uint32_t source,
+              std::span<const FusedFilterLayer> layers, const RenderTarget& target) const;
   // Programs by variant key (how each input is read, which layers exist), built on first use.
   mutable std::map<std::string, gl::Program> programs_;
   gl::VertexArray empty_;
   int layers_per_pass_ = 0;
+  int mask_units_ = 0;
 };
 
 }  // namespace herd::render

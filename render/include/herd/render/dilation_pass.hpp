@@ -7,6 +7,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <vector>
 
 #include "herd/anim/model.hpp"
 #include "herd/anim/result.hpp"
@@ -48,6 +49,55 @@ class DilationTiles {
   std::size_t tiles_ = 0;
 };
 
+/// The precomputed seam dilation of one chart layout and size: for every uncovered texel within
+/// `margin` texels (Chebyshev) of a chart, the covered texel nearest to it within that window
+/// (Euclidean; ties go to the first in row order), whose colour it takes. Dilating a texture is then one gather (one
+/// fetch of this map, one of the colour) instead of `margin` iterations, and a pass that computes
+/// texels (the colour filter) can evaluate a margin texel at its source texel, dilating for free.
+/// Covered texels map to themselves; the filled band is the iterative dilation's (same margin).
+class DilationMap {
+ public:
+  /// Texels marked this way are beyond the margin: they stay uncovered.
+  static constexpr std::uint16_t beyond = 0xffff;
+
+  /// From a coverage image (its last channel ≥ 128 = covered); CPU only.
+  [[nodiscard]] static Result<DilationMap> compute(const anim::Image& coverage, int margin);
+  /// The same, uploaded as an rg16ui texture (x, y of the source texel; x = beyond past the
+  /// margin) for the GPU passes. Needs a current GL context.
+  [[nodiscard]] static Result<DilationMap> create(const anim::Image& coverage, int margin);
+
+  [[nodiscard]] int width() const { return width_; }
+  [[nodiscard]] int height() const { return height_; }
+  [[nodiscard]] int margin() const { return margin_; }
+  /// The rg16ui texture (0 when made by compute()).
+  [[nodiscard]] std::uint32_t texture() const { return texture_.id(); }
+  /// The source texel of (x, y) as x + y·width; -1 beyond the margin.
+  [[nodiscard]] long source(int x, int y) const;
+  /// Uncovered texels the map fills.
+  [[nodiscard]] std::size_t filled() const { return filled_; }
+  /// Applies the map to an RGBA8 image of its size (the CPU twin of DilationPass::gather).
+  [[nodiscard]] anim::Image apply(const anim::Image& rgba) const;
+  /// Tiles (16 × 16 texels) holding a covered or filled texel: a pass that writes the dilated
+  /// texture needs to draw only these, on a target cleared to 0 (create() only).
+  [[nodiscard]] std::size_t live_tiles() const { return live_tiles_; }
+  /// Draws the live tiles' quads (attribute 0, normalised device coordinates; program and target
+  /// bound).
+  void draw_live_tiles() const;
+
+ private:
+  DilationMap() = default;
+  std::vector<std::uint16_t> texels_;  // x, y per texel
+  gl::Texture texture_;
+  gl::Buffer tile_vertices_;
+  gl::VertexArray tile_array_;
+  std::size_t live_tiles_ = 0;
+  std::size_t live_quads_ = 0;  // runs of live tiles in a row, one quad each
+  int width_ = 0;
+  int height_ = 0;
+  int margin_ = 0;
+  std::size_t filled_ = 0;
+};
+
 /// Runs dilation iterations on the GPU. Needs a current GL context.
 class DilationPass {
  public:
@@ -60,10 +110,15 @@ class DilationPass {
   int run(const RenderTarget& source, const RenderTarget& spare, int iterations,
           const DilationTiles* tiles = nullptr) const;
 
+  /// Dilates `source` into `target` (same size as `map`) in one pass through a DilationMap:
+  /// covered texels are copied, margin texels take their source texel's colour (alpha 1).
+  void gather(std::uint32_t source, const DilationMap& map, const RenderTarget& target) const;
+
  private:
   DilationPass() = default;
   gl::Program program_;
   gl::Program tile_program_;
+  gl::Program gather_program_;
   gl::VertexArray empty_;
 };
 

@@ -7,16 +7,45 @@
 #include <cstddef>
 #include <cstdint>
 #include <span>
+#include <vector>
 
 #include <glm/glm.hpp>
 
 #include "herd/anim/result.hpp"
 #include "herd/render/gl.hpp"
+#include "herd/render/image_io.hpp"
 #include "herd/render/resource_manager.hpp"
 #include "herd/render/uv_mesh.hpp"
 #include "herd/render/variation.hpp"
 
 namespace herd::render {
+
+/// The tiles of a position map (xyz = bind-pose position, a ≥ 0.5 = covered) with, per tile, the
+/// bounding box of its covered texels' positions: a mask then shades only the tiles whose box
+/// meets its bounds (everywhere else it is 0), instead of a whole scissor rectangle.
+class PositionTiles {
+ public:
+  /// From a position map read back (4 channels), in tiles of `tile` × `tile` texels.
+  [[nodiscard]] static Result<PositionTiles> create(const FloatImage& positions, int tile = 16);
+
+  [[nodiscard]] int width() const { return width_; }
+  [[nodiscard]] int height() const { return height_; }
+  /// Tiles holding at least one covered texel.
+  [[nodiscard]] std::size_t covered_tiles() const;
+  /// Appends the quads (6 vertices each, normalised device coordinates) of the covered tiles whose
+  /// box overlaps the box [lo, hi]; returns the texels they hold.
+  std::size_t quads_within(glm::vec3 lo, glm::vec3 hi, std::vector<glm::vec2>& quads) const;
+
+ private:
+  PositionTiles() = default;
+  int width_ = 0;
+  int height_ = 0;
+  int tile_ = 0;
+  int tiles_x_ = 0;
+  int tiles_y_ = 0;
+  std::vector<glm::vec3> lo_;  // per tile; lo > hi when no texel of the tile is covered
+  std::vector<glm::vec3> hi_;
+};
 
 /// Renders procedural masks into single-channel targets. Needs a current GL context.
 class ProceduralPass {
@@ -37,6 +66,15 @@ class ProceduralPass {
   std::size_t render_mapped(const UvMesh& mesh, std::uint32_t positions, std::span<const ProceduralTexture> textures,
                             const RenderTarget& target, bool restrict_to_bounds = true) const;
 
+  /// The same union from a position map, each mask shading only the tiles of `tiles` (made from
+  /// that map) that reach its bounds: equal to render_mapped(), for less work. Masks that are 0
+  /// everywhere (threshold above 1) are skipped. Returns the number of texels shaded.
+  /// With `channel` ≥ 0 the target is not cleared and only that channel is written (the caller
+  /// clears it once): several unions share one RGBA target, a channel each.
+  std::size_t render_tiles(std::uint32_t positions, const PositionTiles& tiles,
+                           std::span<const ProceduralTexture> textures, const RenderTarget& target,
+                           int channel = -1) const;
+
  private:
   ProceduralPass() = default;
   struct Program {
@@ -49,7 +87,11 @@ class ProceduralPass {
   // [distorted]: masks with distortion need the second noise, the others are built without it.
   Program mesh_[2];
   Program mapped_[2];
+  Program tiled_[2];
   gl::VertexArray empty_;
+  gl::VertexArray quad_array_;
+  gl::Buffer quad_buffer_;  // re-specified per render_tiles (orphaned, so no wait on earlier draws)
+  mutable std::vector<glm::vec2> quads_;
 };
 
 /// A mesh's bind-pose positions rasterised in UV space into an rgba32f target (alpha = 1 on the

@@ -7,7 +7,8 @@
 //   intermediate --assign(owner)--> assigned          assigned --assign(other)--> assigned
 //   intermediate | assigned --release--> idle         (handle goes stale, release time stamped)
 //   idle --acquire of the same key--> intermediate | assigned     (a hit; youngest idle first)
-//   idle --update(), idle for >= lifetime (500 ms)--> free stack, or deleted if the stack is full
+//   idle --update(), idle for >= lifetime (500 ms)--> free stack (top); a full stack first
+//       deletes its bottom target, the one that has waited longest
 //   free stack --acquire of the same key--> intermediate | assigned (a hit; topmost match first)
 //   idle | free stack --trim()--> deleted              everything --~ResourceManager--> deleted
 // acquire() looks at idle targets, then the free stack, and allocates only when neither has the
@@ -146,7 +147,8 @@ class ResourceManager {
   [[nodiscard]] OwnerId owner(TargetHandle handle) const;
 
   /// Expires idle targets whose idle time has reached the lifetime (now − released ≥ lifetime):
-  /// onto the free stack, or deleted when the stack is full. Returns how many expired.
+  /// onto the top of the free stack, deleting the bottom one when the stack is full. Returns how many
+  /// expired.
   std::size_t update();
   /// Deletes every idle and free-stack target now. Returns how many.
   std::size_t trim();

@@ -29,6 +29,9 @@ enum class MaskRole : std::uint8_t {
 struct BlendInput {
   std::uint32_t texture = 0;
   MaskRole role = MaskRole::unite;
+  /// The channel holding the mask (0 = red). Only the colour filter's fused blend reads other
+  /// channels; the TextureBlender reads red.
+  int channel = 0;
 };
 
 /// Passes needed for n inputs with m units: 0 for n ≤ 1, else ceil((n − 1)/(m − 1)); m ≥ 2.

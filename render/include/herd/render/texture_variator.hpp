@@ -1,10 +1,13 @@
 #pragma once
 // The TextureVariator (seed 4.2): one horse's texture from a prepared model and an ordered list
 // of texture modifiers, through the passes
-//   (a) procedural masks in UV space, restricted to their bounds, fused per modifier (GL_MAX),
-//   (c) the TextureBlender joining them with the modifier's image masks,
+//   (a) procedural masks in UV space, restricted to the tiles inside their bounds, fused per
+//       modifier (GL_MAX),
+//   (c) the TextureBlender joining them with the modifier's image masks (inside the filter pass
+//       where the texture units allow),
 //   (d) the colour filters, fused (up to ColourFilterPass::max_layers modifiers per draw),
-//   (b) seam dilation of the result, (e) its mipmaps.
+//   (b) seam dilation of the result (through a DilationMap precomputed per size: folded into the
+//       last filter draw), (e) its mipmaps.
 // Every target comes from the ResourceManager; intermediates go back as soon as they are
 // consumed; the output (RGBA8, full mip chain) is acquired assigned to the caller's owner id.
 
@@ -34,7 +37,9 @@ namespace herd::render {
 /// Settings; zero means the default.
 struct VariatorConfig {
   int texture_units = 0;        ///< units per blend/filter pass; 0 = GL_MAX_TEXTURE_IMAGE_UNITS
-  int dilation_iterations = 0;  ///< 0 = default_dilation_iterations (8); negative = no dilation
+  /// Seam dilation margin in texels (the iterations of the iterative rule it replaces);
+  /// 0 = default_dilation_iterations (8); negative = no dilation.
+  int dilation_iterations = 0;
   int mask_downscale = 0;       ///< procedural masks at size / this (1, 2, 4); 0 = 1
   bool restrict_to_bounds = true;  ///< draw each mask's triangles inside its bounds only
   bool fuse_procedural = true;     ///< one target per modifier (GL_MAX) instead of one per mask
@@ -58,8 +63,8 @@ struct VariationStats {
 };
 
 /// A model uploaded once for any number of variations: its UV mesh, base texture and masks, and
-/// per texture size its position map (a render target assigned to cache_owner) and dilation
-/// tiles. Must not outlive the ResourceManager of the variator that prepared it.
+/// per texture size its position map (a render target assigned to cache_owner), its tiles for the
+/// masks and its dilation map. Must not outlive the ResourceManager of the variator that prepared it.
 class PreparedModel {
  public:
   /// The owner id of the position maps a prepared model keeps in the resource manager.
@@ -86,6 +91,8 @@ class PreparedModel {
   struct SizeCache {
     TargetHandle positions;                // rgba32f, xyz = bind-pose position, a = coverage
     std::unique_ptr<DilationTiles> tiles;  // for the dilation at this size, once needed
+    std::unique_ptr<DilationMap> dilation;      // the precomputed dilation, once needed
+    std::unique_ptr<PositionTiles> mask_tiles;  // per-tile position boxes, once needed
   };
   struct Cache {
     ResourceManager* resources = nullptr;
@@ -141,10 +148,11 @@ class TextureVariator {
         config_(config),
         max_texture_size_(max_texture_size) {}
 
-  // The position map (and, with `tiles`, the dilation tiles) of `size`, made on first use;
-  // `dilated`: positions extrapolated past the charts (for masks sampled at a smaller size).
-  Result<const PreparedModel::SizeCache*> size_cache(const PreparedModel& model, int size, bool tiles,
-                                                     bool dilated) const;
+  // The position map of `size`, made on first use, with (when asked) its dilation map and its
+  // tiles for the masks; `dilated`: positions extrapolated past the charts (for masks sampled at
+  // a smaller size).
+  Result<const PreparedModel::SizeCache*> size_cache(const PreparedModel& model, int size, bool dilation_map,
+                                                     bool mask_tiles, bool dilated) const;
 
   ResourceManager* resources_;
   ProceduralPass procedural_;

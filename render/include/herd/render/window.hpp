@@ -23,7 +23,7 @@ struct WindowConfig {
 /// and use it on the main thread.
 class Window : public Context {
  public:
-  /// Whether the user asked to close the window.
+  /// Whether the user asked to close the window (its close button or Esc).
   [[nodiscard]] virtual bool should_close() const = 0;
   /// Presents the default framebuffer.
   virtual void swap_buffers() = 0;
