@@ -10,6 +10,7 @@ target_sources(herd_systems PRIVATE
   src/recipe.cpp
   src/horse_roll.cpp
   src/movement_system.cpp src/recycle_system.cpp src/skin_system.cpp src/animation_system.cpp src/simulation.cpp
+  src/variation_system.cpp src/render_system.cpp
 )
 target_link_libraries(herd_systems PUBLIC herd::ecs herd::anim herd::render nlohmann_json::nlohmann_json)
 

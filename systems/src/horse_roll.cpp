@@ -27,6 +27,14 @@ void apply_bound(const BoundParameter& b, const std::vector<double>& values, glm
   }
 }
 
+// True when the bounds leave no room on some axis (min above max).
+bool empty_bounds(const render::ProceduralTexture& t) {
+  for (int axis = 0; axis < 3; ++axis) {
+    if (t.bounds_min[axis] > t.bounds_max[axis]) return true;
+  }
+  return false;
+}
+
 bool enabled(ParameterId flag, const std::vector<double>& values) { return values[flag] >= 0.5; }
 
 void add_operations(const std::vector<SkeletonModifierSpec>& modifiers, const std::vector<double>& values,
@@ -118,8 +126,15 @@ HorseRoll roll_horse(const Recipe& recipe, std::uint64_t seed) {
       apply_bound(p.bounds_min, values, t.bounds_min);
       apply_bound(p.bounds_max, values, t.bounds_max);
       t.bounds_falloff = as_float(values[p.bounds_falloff]);
+      // Bounds bound to other rolled values can come out empty (a sock reaching above the dark
+      // legs that start at its top): such a mask covers nothing, and the union loses nothing
+      // without it.
+      if (empty_bounds(t)) continue;
       m.procedural.push_back(t);
     }
+    // A modifier whose every procedural mask is empty paints nothing: without procedural masks
+    // it would paint its whole image mask instead.
+    if (!spec.procedural.empty() && m.procedural.empty()) m.enabled = false;
     for (int r = 1; r < spec.repeat; ++r) roll.texture.modifiers.push_back(m);
     roll.texture.modifiers.push_back(std::move(m));
   }

@@ -1,6 +1,8 @@
 // Embedding (issue 5 §6): the systems run unchanged on a registry written here, with its own
 // entity ids and storage (ordered maps keyed by scrambled ids, so it visits entities in an order
-// unrelated to creation), and give bit-identical results to herd::ecs::Registry.
+// unrelated to creation), and give bit-identical results to herd::ecs::Registry. The
+// VariationSystem too, on the GPU: the same coats (bit for bit), made on the same frames.
+#include <chrono>
 #include <cstdint>
 #include <cstring>
 #include <map>
@@ -13,9 +15,11 @@
 
 #include <gtest/gtest.h>
 
+#include "gpu_test_support.hpp"
 #include "herd/ecs/concept.hpp"
 #include "herd/ecs/registry.hpp"
 #include "herd/systems/simulation.hpp"
+#include "herd/systems/variation_system.hpp"
 #include "simulation_state.hpp"
 
 namespace {
@@ -153,6 +157,63 @@ TEST(Embedding, SystemsGiveBitIdenticalResultsOnAnotherRegistry) {
   }
   EXPECT_GT(ours.recycled(), 5u);
   EXPECT_EQ(ours.recycled(), theirs.recycled());
+}
+
+// The coats by slot: serial, state and a hash of the texture (0 for none).
+struct Coat {
+  std::uint64_t serial = 0;
+  ComponentState state = ComponentState::pending;
+  std::uint64_t texture = 0;
+  friend bool operator==(const Coat&, const Coat&) = default;
+};
+
+class EmbeddingGpu : public gpu_test::GpuSystemsTest {
+ protected:
+  template <class R>
+  std::vector<Coat> coats(R& registry, const Simulation& sim, const VariationSystem& variation) {
+    std::vector<Coat> out(sim.horses());
+    registry.template view<VariationComponent, AnimationComponent>().each(
+        [&](auto, VariationComponent& v, AnimationComponent& a) {
+          const herd::render::RenderTarget* texture = variation.texture(v.texture);
+          out.at(a.slot) = Coat{v.serial, v.state, texture != nullptr ? texture_hash(texture->texture) : 0};
+        });
+    return out;
+  }
+};
+
+TEST_F(EmbeddingGpu, TheVariationSystemMakesTheSameCoatsOnAnotherRegistry) {
+  Simulation ours = gpu_test::make_simulation(gpu_test::short_scene(99));
+  Simulation theirs = gpu_test::make_simulation(gpu_test::short_scene(99));
+  herd::ecs::Registry ecs_registry;
+  MapRegistry map_registry;
+  ours.spawn(ecs_registry, 6);
+  theirs.spawn(map_registry, 6);
+  ASSERT_NE(visit_order(ecs_registry), visit_order(map_registry));
+  auto ours_variation = make_variation(99, VariationBudget{2, 1000.0, 2});
+  auto theirs_variation = make_variation(99, VariationBudget{2, 1000.0, 2});
+
+  int textures_compared = 0;
+  for (int frame = 0; frame < 80; ++frame) {
+    ASSERT_TRUE(ours.step(ecs_registry, 0.8f));
+    ASSERT_TRUE(theirs.step(map_registry, 0.8f));
+    const VariationFrameStats a = ours_variation->update(ecs_registry, ours.next_serial());
+    const VariationFrameStats b = theirs_variation->update(map_registry, theirs.next_serial());
+    ASSERT_EQ(a.generated, b.generated) << "frame " << frame;
+    ASSERT_EQ(a.pregenerated, b.pregenerated) << "frame " << frame;
+    ASSERT_EQ(a.adopted_from_lookahead, b.adopted_from_lookahead) << "frame " << frame;
+    ASSERT_EQ(a.failed, b.failed) << "frame " << frame;
+    ASSERT_EQ(a.pending, b.pending) << "frame " << frame;
+    clock.advance(std::chrono::milliseconds(16));
+    if (frame % 20 != 19) continue;
+    const std::vector<Coat> ca = coats(ecs_registry, ours, *ours_variation);
+    const std::vector<Coat> cb = coats(map_registry, theirs, *theirs_variation);
+    ASSERT_EQ(ca, cb) << "frame " << frame;
+    for (const Coat& c : ca) textures_compared += c.texture != 0 ? 1 : 0;
+  }
+  EXPECT_GT(ours.recycled(), 5u);
+  EXPECT_GT(textures_compared, 15);
+  EXPECT_EQ(ours_variation->totals().lookahead_hits, theirs_variation->totals().lookahead_hits);
+  EXPECT_GT(ours_variation->totals().lookahead_hits, 0u);
 }
 
 }  // namespace

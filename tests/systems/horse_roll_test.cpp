@@ -240,6 +240,26 @@ TEST(HorseRoll, PointsStartWhereTheSockEnds) {
   EXPECT_GT(bare, socks);
 }
 
+TEST(HorseRoll, MasksWithEmptyBoundsAreDropped) {
+  // A sock taller than the dark points of its leg leaves that leg's points mask empty (its min y
+  // is the sock's top, above the points' max y). The roll drops such masks, so every variation
+  // the parade hands the variator has bounds it accepts.
+  const Recipe& r = parade();
+  int dropped = 0;
+  for (std::uint64_t serial = 0; serial < 3000; ++serial) {
+    const HorseRoll roll = roll_horse(r, horse_seed(5, serial));
+    for (const render::TextureModifier& m : roll.texture.modifiers) {
+      for (const render::ProceduralTexture& t : m.procedural) {
+        for (int axis = 0; axis < 3; ++axis) ASSERT_LE(t.bounds_min[axis], t.bounds_max[axis]) << serial;
+      }
+    }
+    if (roll.subsystem != "bay") continue;
+    // The bay's modifier 3 (the points, four legs) comes third after body, patches, mane.
+    if (roll.texture.modifiers[3].procedural.size() < 4) ++dropped;
+  }
+  EXPECT_GT(dropped, 0);
+}
+
 TEST(HorseRoll, DisabledSkeletonModifiersAddNoOperations) {
   Result<Recipe> r = parse_recipe(R"({
     "skeleton_modifiers": [

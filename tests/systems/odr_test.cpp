@@ -7,9 +7,11 @@
 #include "herd/systems/random.hpp"
 #include "herd/systems/recipe.hpp"
 #include "herd/systems/recycle_system.hpp"
+#include "herd/systems/render_system.hpp"
 #include "herd/systems/scene_config.hpp"
 #include "herd/systems/simulation.hpp"
 #include "herd/systems/skin_system.hpp"
+#include "herd/systems/variation_system.hpp"
 
 #include <gtest/gtest.h>
 

@@ -8,6 +8,7 @@
 //   MovementSystem  Transform::position, AnimationComponent::rate (cadence follows real speed)
 //   AnimationSystem AnimationComponent::phase and the caller's palette buffer
 //   VariationSystem VariationComponent::texture / state (texture generation on the GPU)
+//   RenderSystem    VariationComponent::texture (adopts ready textures into its layers: {} after)
 
 #include <cstdint>
 #include <string>
@@ -45,7 +46,8 @@ struct VariationComponent {
   std::vector<RolledValue> values;     ///< every rolled parameter (reports)
   render::TextureVariation variation;  ///< what the VariationSystem renders
   /// The texture on show. While state is pending it is the previous roll's (or none): the
-  /// VariationSystem swaps the new one in and gives the old one back.
+  /// VariationSystem swaps the new one in and gives the old one back. None while ready means the
+  /// base coat, or that a renderer adopted the texture (RenderSystem: copied into its layer).
   TextureId texture;
   ComponentState state = ComponentState::pending;
 };

@@ -6,6 +6,10 @@
 // A frame: RecycleSystem (horses past the edge become new horses) → SkinSystem (new shapes) →
 // MovementSystem → AnimationSystem (phases and palettes). The VariationSystem and RenderSystem
 // slot in after the recycling and at the end.
+// They need a GL context and are the caller's (variation_system.hpp, render_system.hpp): after
+// step(), VariationSystem::update(registry, next_serial()) (new coats, the next serials' made
+// ahead, so a horse recycled in this step gets its coat now), then RenderSystem::draw(registry,
+// palettes(), ...).
 
 #include <algorithm>
 #include <cstddef>

@@ -1,0 +1,163 @@
+#pragma once
+// Coat textures on the GPU (issue 5 §4; seed ch. 8): the VariationSystem turns pending
+// VariationComponents into textures through a render::TextureVariator, within a per-frame budget,
+// and pre-generates the textures of the horses that come next, so a recycled horse gets its new
+// coat on the frame it is recycled and recycling causes no frame hitch.
+//
+// Ownership of a coat texture: generate() makes a render target assigned to owner serial + 1; its
+// handle goes into VariationComponent::texture (state ready). The horse's previous texture, if
+// still held, goes back to the ResourceManager at the swap. A renderer may adopt a ready texture
+// (copy it, release the handle, set texture = {}; see render_system.hpp); a game that draws by
+// itself keeps the handles, and this system releases what it still holds in clear() and its
+// destructor.
+//
+// A frame's order of work (update()):
+//   1. pending horses whose serial has a pre-generated texture take it, at no cost;
+//   2. the other pending horses, lowest serial first, while the budget lasts;
+//   3. pre-generation of serials next_serial .. next_serial + lookahead - 1, with what is left.
+// The budget: at most max_per_frame generations (steps 2 and 3 together), and no generation
+// starts once update() has spent `milliseconds` by the injected clock (the first one of a frame
+// always may, so a frame always makes progress while max_per_frame > 0).
+//
+// Determinism: a texture depends only on the horse's variation (rolled from its seed) and the
+// texture size, so the same run seed gives the same textures bit for bit; the budget decides
+// only on which frame a texture arrives (with a ManualClock, that too is fixed).
+//
+// A failed generation (a variation naming a mask the model lacks, a size past the GPU's limit)
+// is logged once (a warning naming the horse's serial and the reason); the horse becomes ready
+// with no texture (the base coat) and is not retried until it is rolled again.
+
+#include <cstddef>
+#include <cstdint>
+#include <map>
+#include <span>
+#include <vector>
+
+#include "herd/ecs/concept.hpp"
+#include "herd/render/clock.hpp"
+#include "herd/render/log.hpp"
+#include "herd/render/resource_manager.hpp"
+#include "herd/render/texture_variator.hpp"
+#include "herd/systems/components.hpp"
+#include "herd/systems/recycle_system.hpp"
+
+namespace herd::systems {
+
+/// How much texture work one update() may do.
+struct VariationBudget {
+  int max_per_frame = 1;       ///< generations started per update(), at most (>= 0)
+  double milliseconds = 12.0;  ///< no new generation starts once update() has spent this long (clock)
+  int lookahead = 2;           ///< textures pre-generated for the next serials (0 = none)
+};
+
+/// What one update() did.
+struct VariationFrameStats {
+  int generated = 0;               ///< textures generated for pending horses
+  int pregenerated = 0;            ///< textures generated ahead for upcoming serials
+  int adopted_from_lookahead = 0;  ///< pending horses that took a pre-generated texture
+  int failed = 0;                  ///< generations that failed (horses made ready on the base coat)
+  int disabled = 0;                ///< pending horses made ready on the base coat (enabled == false)
+  int pending = 0;                 ///< pending horses left for later frames
+  double milliseconds = 0.0;       ///< time update() took, by the injected clock
+  /// Generations started, failed ones included (the quantity max_per_frame bounds).
+  [[nodiscard]] int generations() const { return generated + pregenerated + failed; }
+};
+
+/// Counters over the system's life (clear() keeps them).
+struct VariationTotals {
+  std::uint64_t frames = 0;           ///< update() calls
+  std::uint64_t generated = 0;        ///< for pending horses
+  std::uint64_t pregenerated = 0;     ///< ahead of time
+  std::uint64_t lookahead_hits = 0;   ///< pending horses served by a pre-generated texture
+  std::uint64_t lookahead_waste = 0;  ///< pre-generated textures released unused
+  std::uint64_t failed = 0;           ///< failed generations (each logged once)
+  std::uint64_t released = 0;         ///< textures this system gave back to the ResourceManager
+  double milliseconds = 0.0;          ///< time spent in update()
+};
+
+/// Generates the horses' coat textures (VariationComponent) within a per-frame budget.
+class VariationSystem {
+ public:
+  /// A system generating `texture_size`² textures of `model` through `variator`; `resources` is
+  /// the variator's ResourceManager. `roll` and `run_seed` roll the upcoming serials
+  /// (roll(horse_seed(run_seed, serial)), as the RecycleSystem does) for pre-generation.
+  /// `clock` times the budget; `logger` gets the failures. All references must outlive the
+  /// system, and the GL context must be current whenever it is used (destructor included).
+  /// `enabled == false`: nothing is generated, every horse shows the base coat.
+  VariationSystem(render::TextureVariator& variator, const render::PreparedModel& model,
+                  render::ResourceManager& resources, render::Clock& clock, render::Logger& logger,
+                  int texture_size, RollFunction roll, std::uint64_t run_seed, VariationBudget budget = {},
+                  bool enabled = true);
+  VariationSystem(const VariationSystem&) = delete;
+  VariationSystem& operator=(const VariationSystem&) = delete;
+  /// clear().
+  ~VariationSystem();
+
+  /// Runs one frame's texture work over every VariationComponent of `registry` (see the header
+  /// comment); `next_serial` is the number the next new horse gets (Simulation::next_serial(),
+  /// after this frame's recycling).
+  template <class R>
+  requires ecs::RegistryFor<R, VariationComponent> VariationFrameStats update(R& registry,
+                                                                              std::uint64_t next_serial) {
+    pending_.clear();
+    registry.template view<VariationComponent>().each([this](auto, VariationComponent& v) {
+      if (v.state == ComponentState::pending) pending_.push_back(&v);
+    });
+    return update_pending(pending_, next_serial);
+  }
+
+  /// update()'s work on the pending horses `pending` (any order; every one must be pending),
+  /// for callers that keep their components elsewhere.
+  VariationFrameStats update_pending(std::span<VariationComponent* const> pending, std::uint64_t next_serial);
+
+  /// Releases every texture this system holds: the pre-generated ones and those it gave to
+  /// horses that are still held (handles adopted by a renderer are already released). Horses
+  /// keep their TextureIds, which then look up as null.
+  void clear();
+
+  /// The render target of a texture, nullptr when `id` is none or no longer held.
+  [[nodiscard]] const render::RenderTarget* texture(TextureId id) const;
+
+  /// Whether textures are generated at all.
+  [[nodiscard]] bool enabled() const { return enabled_; }
+  /// The budget.
+  [[nodiscard]] const VariationBudget& budget() const { return budget_; }
+  /// Edge of the generated textures in texels.
+  [[nodiscard]] int texture_size() const { return texture_size_; }
+  /// Pre-generated textures waiting for their horse.
+  [[nodiscard]] std::size_t pregenerated_count() const;
+  /// Counters so far.
+  [[nodiscard]] const VariationTotals& totals() const { return totals_; }
+
+ private:
+  // A texture made ahead for an upcoming serial (handle 0 when its generation failed, so the
+  // failure is neither retried nor logged twice).
+  struct Ahead {
+    std::uint64_t seed = 0;
+    render::TargetHandle handle;
+  };
+
+  [[nodiscard]] bool budget_left(int started, render::Microseconds start) const;
+  void give(VariationComponent& horse, render::TargetHandle handle);
+  bool release(render::TargetHandle handle);
+  void prune_issued();
+
+  render::TextureVariator* variator_;
+  const render::PreparedModel* model_;
+  render::ResourceManager* resources_;
+  render::Clock* clock_;
+  render::Logger* logger_;
+  int texture_size_;
+  RollFunction roll_;
+  std::uint64_t run_seed_;
+  VariationBudget budget_;
+  bool enabled_;
+  std::map<std::uint64_t, Ahead> ahead_;      // by serial
+  std::vector<render::TargetHandle> issued_;  // handed to horses, maybe adopted since
+  std::size_t issued_pruned_size_ = 0;        // issued_.size() after the last prune
+  std::vector<VariationComponent*> pending_;  // update()'s scratch
+  std::vector<VariationComponent*> order_;    // update_pending()'s, by serial
+  VariationTotals totals_;
+};
+
+}  // namespace herd::systems

@@ -1,0 +1,244 @@
+#include "herd/systems/render_system.hpp"
+
+#include <chrono>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "gpu_test_support.hpp"
+#include "herd/ecs/registry.hpp"
+#include "herd/render/crowd_renderer.hpp"
+#include "herd/systems/simulation.hpp"
+#include "herd/systems/variation_system.hpp"
+
+namespace {
+
+using namespace herd;
+using namespace herd::systems;
+using gpu_test::GpuSystemsTest;
+
+constexpr float kDt = 1.2f;  // long steps: horses recycle within a few frames
+constexpr int kWidth = 192;
+constexpr int kHeight = 108;
+
+/// Every horse's coat component, by palette slot.
+std::vector<VariationComponent*> by_slot(ecs::Registry& registry, std::size_t horses) {
+  std::vector<VariationComponent*> out(horses, nullptr);
+  registry.view<VariationComponent, AnimationComponent>().each(
+      [&](auto, VariationComponent& v, AnimationComponent& a) { out.at(a.slot) = &v; });
+  return out;
+}
+
+class RenderSystemTest : public GpuSystemsTest {
+ protected:
+  void SetUp() override {
+    GpuSystemsTest::SetUp();
+    if (HasFatalFailure()) return;
+    auto target = render::OffscreenTarget::create(kWidth, kHeight);
+    ASSERT_TRUE(target.has_value()) << target.error().message;
+    target_ = std::make_unique<render::OffscreenTarget>(std::move(target).value());
+    render::SideCameraConfig camera;
+    camera.aspect = static_cast<float>(kWidth) / static_cast<float>(kHeight);
+    camera_ = render::side_camera(camera);
+  }
+  void TearDown() override {
+    target_.reset();
+    GpuSystemsTest::TearDown();
+  }
+
+  std::unique_ptr<render::CrowdRenderer> make_renderer(int slots) {
+    render::CrowdRendererConfig config;
+    config.texture_slots = slots;
+    auto renderer = render::CrowdRenderer::create(gpu_test::small_horse(), log, config);
+    EXPECT_TRUE(renderer.has_value()) << renderer.error().message;
+    if (!renderer) return nullptr;
+    return std::make_unique<render::CrowdRenderer>(std::move(renderer).value());
+  }
+
+  // One frame of the parade: simulation, coats, drawing; time moves 16 ms.
+  void frame(Simulation& sim, ecs::Registry& registry, VariationSystem& variation, RenderSystem& render) {
+    ASSERT_TRUE(sim.step(registry, kDt));
+    variation.update(registry, sim.next_serial());
+    const Status drawn = render.draw(registry, sim.palettes(), target_->frame_target(), camera_, light_);
+    ASSERT_TRUE(drawn) << drawn.error().message;
+    clock.advance(std::chrono::milliseconds(16));
+  }
+
+  [[nodiscard]] std::uint64_t frame_hash() const {
+    auto image = target_->read();
+    EXPECT_TRUE(image.has_value());
+    return image.has_value() ? gpu_test::fnv(image->pixels) : 0;
+  }
+
+  // The hash of frame `frames` of a 4-horse parade seeded `seed`, all from scratch.
+  std::uint64_t parade_hash(std::uint64_t seed, int frames, bool enabled) {
+    Simulation sim = gpu_test::make_simulation(gpu_test::short_scene(seed));
+    ecs::Registry registry;
+    sim.spawn(registry, 4);
+    auto renderer = make_renderer(8);
+    if (!renderer) return 0;
+    auto variation = make_variation(seed, VariationBudget{4, 1000.0, 2}, enabled);
+    RenderSystem render(*renderer, *resources);
+    for (int f = 0; f < frames; ++f) frame(sim, registry, *variation, render);
+    return frame_hash();
+  }
+
+  std::unique_ptr<render::OffscreenTarget> target_;
+  render::Camera camera_;
+  render::Light light_;
+};
+
+TEST_F(RenderSystemTest, AdoptedTexturesLeaveNoHeldTargets) {
+  Simulation sim = gpu_test::make_simulation(gpu_test::short_scene(61));
+  ecs::Registry registry;
+  sim.spawn(registry, 4);
+  auto renderer = make_renderer(8);
+  ASSERT_NE(renderer, nullptr);
+  auto variation = make_variation(61, VariationBudget{2, 1000.0, 2});
+  RenderSystem render(*renderer, *resources);
+  for (int f = 0; f < 24; ++f) {
+    frame(sim, registry, *variation, render);
+    if (HasFatalFailure()) return;
+    // Only the textures made ahead are still held; every horse's went into its layer.
+    EXPECT_EQ(held_textures(), variation->pregenerated_count()) << "frame " << f;
+    const auto horses = by_slot(registry, sim.horses());
+    const auto layers = render.last_layers();
+    ASSERT_EQ(layers.size(), horses.size());
+    for (std::size_t slot = 0; slot < horses.size(); ++slot) {
+      const VariationComponent& horse = *horses[slot];
+      EXPECT_FALSE(horse.texture) << "slot " << slot;
+      if (horse.state != ComponentState::ready) continue;
+      EXPECT_EQ(layers[slot], slot + 1);
+      EXPECT_EQ(render.layer_serial(static_cast<std::uint32_t>(slot + 1)), horse.serial);
+    }
+  }
+  EXPECT_GT(sim.recycled(), 2u);
+  EXPECT_EQ(render.stats().frames, 24u);
+  EXPECT_EQ(render.stats().layers_in_use, sim.horses());
+  // Every texture handed to a horse was copied exactly once.
+  const VariationTotals& totals = variation->totals();
+  EXPECT_EQ(render.stats().copies, totals.generated + totals.lookahead_hits);
+  EXPECT_EQ(render.stats().copy_failures, 0u);
+  variation->clear();
+  EXPECT_EQ(held_textures(), 0u);
+  EXPECT_EQ(log.count(render::LogLevel::warning), 0u);
+}
+
+TEST_F(RenderSystemTest, TheSameSeedDrawsTheSameFrameTwiceAndCoatsShow) {
+  const std::uint64_t a = parade_hash(71, 5, true);
+  const std::uint64_t b = parade_hash(71, 5, true);
+  EXPECT_EQ(a, b);
+  // The same run on the base coat alone: only the coats differ, and they show.
+  const std::uint64_t base = parade_hash(71, 5, false);
+  EXPECT_NE(a, base);
+}
+
+TEST_F(RenderSystemTest, DifferentSeedsDrawDifferentFrames) {
+  EXPECT_NE(parade_hash(71, 5, true), parade_hash(72, 5, true));
+}
+
+TEST_F(RenderSystemTest, HorsesBeyondTheLayerCapacityUseTheBaseLayer) {
+  Simulation sim = gpu_test::make_simulation(gpu_test::short_scene(81));
+  ecs::Registry registry;
+  sim.spawn(registry, 5);
+  auto renderer = make_renderer(2);  // layers 0, 1, 2
+  ASSERT_NE(renderer, nullptr);
+  auto variation = make_variation(81, VariationBudget{5, 1000.0, 0});
+  RenderSystem render(*renderer, *resources);
+  EXPECT_EQ(render.layer_of_slot(1), 2u);
+  EXPECT_EQ(render.layer_of_slot(2), render::CrowdRenderer::base_layer);
+  frame(sim, registry, *variation, render);
+  const auto horses = by_slot(registry, 5);
+  for (const VariationComponent* horse : horses) EXPECT_EQ(horse->state, ComponentState::ready);
+  const std::vector<std::uint32_t> expected{1, 2, 0, 0, 0};
+  EXPECT_EQ(std::vector<std::uint32_t>(render.last_layers().begin(), render.last_layers().end()), expected);
+  EXPECT_EQ(render.layer_serial(1), horses[0]->serial);
+  EXPECT_EQ(render.layer_serial(2), horses[1]->serial);
+  EXPECT_EQ(render.stats().copies, 2u);
+  EXPECT_EQ(render.stats().layers_in_use, 2u);
+  // The extra horses' textures went back too: they could not be shown.
+  EXPECT_EQ(held_textures(), 0u);
+}
+
+TEST_F(RenderSystemTest, APendingHorseKeepsItsLayerAndACoatlessOneShowsTheBase) {
+  Simulation sim = gpu_test::make_simulation(gpu_test::short_scene(92));
+  ecs::Registry registry;
+  sim.spawn(registry, 2);
+  auto renderer = make_renderer(4);
+  ASSERT_NE(renderer, nullptr);
+  auto variation = make_variation(92, VariationBudget{2, 1000.0, 0});
+  RenderSystem render(*renderer, *resources);
+  ASSERT_TRUE(sim.step(registry, kDt));
+  const auto draw = [&] {
+    const Status drawn = render.draw(registry, sim.palettes(), target_->frame_target(), camera_, light_);
+    EXPECT_TRUE(drawn);
+  };
+  // Nothing generated yet: pending horses that never had a coat show the base.
+  draw();
+  EXPECT_EQ(render.last_layers()[0], 0u);
+  EXPECT_EQ(render.last_layers()[1], 0u);
+  ASSERT_EQ(variation->update(registry, sim.next_serial()).generated, 2);
+  draw();
+  EXPECT_EQ(render.last_layers()[0], 1u);
+  EXPECT_EQ(render.last_layers()[1], 2u);
+  const std::uint64_t with_coats = frame_hash();
+
+  // Horse 0 is rolled again: while its new coat is pending it shows the old one.
+  auto horses = by_slot(registry, 2);
+  SkinComponent skin;
+  const std::uint64_t serial = sim.next_serial();
+  assign_roll(sim.roll()(horse_seed(sim.scene().seed, serial)), serial, *horses[0], skin);
+  draw();
+  EXPECT_EQ(render.last_layers()[0], 1u);
+  EXPECT_EQ(frame_hash(), with_coats);
+  // Ready without a texture (as after a failed generation): the base coat, not the old one.
+  horses[0]->state = ComponentState::ready;
+  draw();
+  EXPECT_EQ(render.last_layers()[0], 0u);
+  EXPECT_NE(frame_hash(), with_coats);
+  EXPECT_EQ(render.last_layers()[1], 2u);
+}
+
+TEST_F(RenderSystemTest, BadInputIsAnErrorThatTouchesNothing) {
+  Simulation sim = gpu_test::make_simulation(gpu_test::short_scene(95));
+  ecs::Registry registry;
+  sim.spawn(registry, 3);
+  auto renderer = make_renderer(4);
+  ASSERT_NE(renderer, nullptr);
+  auto variation = make_variation(95, VariationBudget{3, 1000.0, 0});
+  RenderSystem render(*renderer, *resources);
+  ASSERT_TRUE(sim.step(registry, kDt));
+  variation->update(registry, sim.next_serial());
+  // Palettes for two slots only.
+  const auto short_palettes = sim.palettes().first(2 * sim.joints());
+  const Status drawn = render.draw(registry, short_palettes, target_->frame_target(), camera_, light_);
+  ASSERT_FALSE(drawn);
+  EXPECT_NE(drawn.error().message.find("slot 2"), std::string::npos) << drawn.error().message;
+  EXPECT_EQ(render.stats().copies, 0u);
+  EXPECT_EQ(held_textures(), 3u);  // nothing adopted
+  variation->clear();
+}
+
+TEST_F(RenderSystemTest, ATextureOfTheWrongSizeIsReleasedAndItsHorseShowsTheBase) {
+  Simulation sim = gpu_test::make_simulation(gpu_test::short_scene(96));
+  ecs::Registry registry;
+  sim.spawn(registry, 2);
+  auto renderer = make_renderer(4);
+  ASSERT_NE(renderer, nullptr);
+  auto variation = make_variation(96, VariationBudget{2, 1000.0, 0}, true, gpu_test::kTextureSize / 2);
+  RenderSystem render(*renderer, *resources);
+  ASSERT_TRUE(sim.step(registry, kDt));
+  variation->update(registry, sim.next_serial());
+  const Status drawn = render.draw(registry, sim.palettes(), target_->frame_target(), camera_, light_);
+  ASSERT_FALSE(drawn);
+  EXPECT_NE(drawn.error().message.find("RenderSystem: horse"), std::string::npos) << drawn.error().message;
+  EXPECT_EQ(render.stats().copy_failures, 2u);
+  EXPECT_EQ(render.stats().frames, 1u);  // the frame was drawn all the same
+  EXPECT_EQ(render.last_layers()[0], 0u);
+  EXPECT_EQ(render.last_layers()[1], 0u);
+  EXPECT_EQ(held_textures(), 0u);
+}
+
+}  // namespace
