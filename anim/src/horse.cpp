@@ -9,9 +9,9 @@
 
 namespace herd::anim {
 
-Model build_horse() {
+Model build_horse(int coat_size) {
   HorseBody body = build_horse_body();
-  HorseCoat coat = paint_horse_coat(body, 1024);
+  HorseCoat coat = paint_horse_coat(body, coat_size);
   Result<RawClip> walk = build_walk_clip(body.skeleton);
   // The walk is built for this very skeleton; failing here is a bug in the builders, not bad data.
   assert(walk.has_value() && "build_horse: the walk clip must build on the built-in skeleton");

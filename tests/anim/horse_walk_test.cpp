@@ -82,7 +82,7 @@ TEST(HorseWalk, Has130FramesOn25Bones) {
   for (const RawSkeleton& raw : horses()) {
     const Walk walk(raw);
     EXPECT_EQ(walk.raw_clip.name, "walk");
-    EXPECT_FLOAT_EQ(walk.raw_clip.duration, 130.0f / 30.0f);
+    EXPECT_FLOAT_EQ(walk.raw_clip.duration, 1.3f);  // 130 frames at 100 fps
     ASSERT_EQ(walk.raw_clip.channels.size(), 25u);
     std::set<std::string> animated;
     for (const RawChannel& channel : walk.raw_clip.channels) {

@@ -61,8 +61,9 @@ HorseBody build_horse_body();
 /// Builds the horse's skeleton alone (the 48-joint contract, bind pose, inverse binds).
 RawSkeleton build_horse_skeleton();
 
-/// The complete built-in horse: body + coat texture and masks + walk clip, one mesh and one
-/// material. Deterministic: every call returns the same model.
-Model build_horse();
+/// The complete built-in horse: body + coat texture and masks (coat_size² texels) + walk clip, one
+/// mesh and one material. Deterministic: every call returns the same model. A smaller coat builds
+/// much faster (tests use 128).
+Model build_horse(int coat_size = 1024);
 
 }  // namespace herd::anim

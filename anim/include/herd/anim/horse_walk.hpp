@@ -1,10 +1,11 @@
 #pragma once
 // The built-in horse's walk cycle, built from the skeleton's rest pose so the hooves really reach
 // the ground: a four-beat walk in lateral sequence (left hind, left fore, right hind, right fore,
-// a quarter cycle apart), 130 frames at 30 fps, with head nod and tail sway.
+// a quarter cycle apart), 130 frames at 100 fps (a 1.3 s cycle, the cadence of a calm walk), with
+// head nod and tail sway.
 //
 // Root motion: the root joint moves forward (+Z) at the walk speed, one stride per cycle (0.75 ×
-// the shoulder height: about 0.87 m, 0.2 m/s for the built-in horse; root_velocity() measures
+// the shoulder height: about 0.87 m, 0.67 m/s for the built-in horse; root_velocity() measures
 // it), and bobs vertically with the body, which walks a little crouched so the stance legs
 // reach over the whole stride (the bend shows at elbow and stifle); the clip's last key
 // (frame 130) is the first pose one stride further on, so a looping player sees a seamless cycle
@@ -21,8 +22,9 @@ namespace herd::anim {
 
 /// Frames in one walk cycle.
 inline constexpr int walk_frames = 130;
-/// Frames per second the walk is authored at.
-inline constexpr float walk_fps = 30.0f;
+/// Frames per second the walk is authored at: 130 frames make a 1.3 s cycle, about a real horse's
+/// walking cadence (a 4.3 s cycle at 30 fps looked like slow motion).
+inline constexpr float walk_fps = 100.0f;
 /// Duration of one walk cycle in seconds.
 inline constexpr float walk_duration = static_cast<float>(walk_frames) / walk_fps;
 
