@@ -1,4 +1,5 @@
 // `herd info FILE`: what a glTF model holds, as text or JSON.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <ostream>
@@ -13,7 +14,13 @@
 namespace herd::cli {
 namespace {
 
-constexpr double frames_per_second = 30.0;
+// A clip's frames: the key intervals of its most densely keyed channel (glTF stores times, not a
+// frame rate).
+std::size_t frame_count(const anim::RawClip& clip) {
+  std::size_t keys = 0;
+  for (const anim::RawChannel& channel : clip.channels) keys = std::max(keys, channel.times.size());
+  return keys > 1 ? keys - 1 : keys;
+}
 
 std::size_t key_count(const anim::RawClip& clip) {
   std::size_t keys = 0;
@@ -51,7 +58,8 @@ nlohmann::json describe(const std::string& file, const anim::Model& model,
   for (const anim::RawClip& clip : model.clips) {
     out["clips"].push_back({{"name", clip.name},
                             {"duration", clip.duration},
-                            {"frames", std::lround(double(clip.duration) * frames_per_second)},
+                            {"frames", frame_count(clip)},
+                            {"fps", clip.duration > 0.0f ? double(frame_count(clip)) / clip.duration : 0.0},
                             {"channels", clip.channels.size()},
                             {"keys", key_count(clip)}});
   }
@@ -95,8 +103,9 @@ void print_text(const nlohmann::json& info, std::ostream& out) {
   for (const auto& clip : info["clips"]) {
     char duration[32];
     std::snprintf(duration, sizeof duration, "%.3f", clip["duration"].get<double>());
-    out << "  " << clip["name"].get<std::string>() << ": " << duration << " s, " << clip["frames"]
-        << " frames at 30 fps, " << clip["channels"] << " channels, " << clip["keys"] << " keys\n";
+    out << "  " << clip["name"].get<std::string>() << ": " << duration << " s, " << clip["frames"] << " frames at "
+        << std::lround(clip["fps"].get<double>()) << " fps, " << clip["channels"] << " channels, " << clip["keys"]
+        << " keys\n";
   }
   for (const char* kind : {"textures", "masks"}) {
     out << kind << ": " << info[kind].size() << '\n';
@@ -139,7 +148,7 @@ const Command& info_command() {
       "FILE",
       "Loads FILE (.glb, or .gltf with its external or embedded buffers and images) as herd does\n"
       "and prints its meshes (vertices, triangles), joints (count and names), clips (duration,\n"
-      "frames at 30 fps, keys), textures and masks (size, channels). Problems that leave a usable\n"
+      "frames and frame rate, keys), textures and masks (size, channels). Problems that leave a usable\n"
       "model are printed as warnings; an unusable file is one error line and exit status 1.",
       info_options,
       1,

@@ -1,4 +1,13 @@
-herd_test_executable(herd_scenes_tests SOURCES cli_test.cpp LIBS herd_cli)
+# One test source per line: each command appends its own.
+herd_test_executable(herd_scenes_tests
+  SOURCES
+    cli_test.cpp
+    soak_test.cpp
+    plot_test.cpp
+    parade_test.cpp
+    vary_test.cpp
+  LIBS herd_cli
+)
 
 # The real executable, as scripts call it.
 add_test(NAME herd.help COMMAND herd --help)
@@ -19,7 +28,7 @@ add_test(NAME herd.info.setup COMMAND herd horse --out ${herd_info_dir}/horse.gl
 set_tests_properties(herd.info.setup PROPERTIES FIXTURES_SETUP herd_info_model TIMEOUT 120)
 add_test(NAME herd.info.text COMMAND herd info ${herd_info_dir}/horse.glb)
 set_tests_properties(herd.info.text PROPERTIES FIXTURES_REQUIRED herd_info_model TIMEOUT 60
-  PASS_REGULAR_EXPRESSION "joints: 48\n  root pelvis spine_1.*clips: 1\n  [^:]+: 4.333 s, 130 frames at 30 fps")
+  PASS_REGULAR_EXPRESSION "joints: 48\n  root pelvis spine_1.*clips: 1\n  [^:]+: 1.300 s, 130 frames at 100 fps")
 add_test(NAME herd.info.json COMMAND herd info --json ${herd_info_dir}/horse.glb)
 set_tests_properties(herd.info.json PROPERTIES FIXTURES_REQUIRED herd_info_model TIMEOUT 60
   PASS_REGULAR_EXPRESSION "\"frames\": 130,.*\"joints\": {\n *\"count\": 48,")
@@ -45,3 +54,157 @@ foreach(bad missing truncated corrupt broken)
   set_tests_properties(herd.info.${bad}_message PROPERTIES TIMEOUT 30
     PASS_REGULAR_EXPRESSION "^herd info: [^\n]*${bad}[^\n]*: ${reason}[^\n]*\n$")
 endforeach()
+
+# `herd soak`: a short real soak (5 s with variations off, 5 s on, fixed by --seconds whatever the
+# build) that must run to its verdict line (PASS or FAIL: on a loaded llvmpipe machine the verdict
+# fails, see the soak's report), the files it writes, and its usage and I/O errors.
+set(herd_soak_dir ${CMAKE_CURRENT_BINARY_DIR}/soak)
+add_test(NAME herd.soak.short
+         COMMAND herd soak --seconds 10 --horses 9 --recycle-rate 6 --texture-size 128 --out ${herd_soak_dir})
+set_tests_properties(herd.soak.short PROPERTIES FIXTURES_SETUP herd_soak_output TIMEOUT 600
+  PASS_REGULAR_EXPRESSION "herd soak: wrote [^\n]*summary.json\nherd soak: (PASS|FAIL) off: rss [^\n]* \\| on: rss [^\n]* \\| per horse: [^\n]*\n$")
+add_test(NAME herd.soak.csv COMMAND ${CMAKE_COMMAND} -E cat ${herd_soak_dir}/samples.csv)
+set_tests_properties(herd.soak.csv PROPERTIES FIXTURES_REQUIRED herd_soak_output TIMEOUT 30
+  PASS_REGULAR_EXPRESSION "^run,seconds,frame,gl_textures,[^\n]*,variations\nvariations_off,0[.][0-9]+,.*\nvariations_on,")
+add_test(NAME herd.soak.summary COMMAND ${CMAKE_COMMAND} -E cat ${herd_soak_dir}/summary.json)
+set_tests_properties(herd.soak.summary PROPERTIES FIXTURES_REQUIRED herd_soak_output TIMEOUT 30
+  PASS_REGULAR_EXPRESSION "\"memory_per_horse\": {.*\"pass\": (true|false),.*\"variations_on\": {.*\"verdict\": \"herd soak: ")
+add_test(NAME herd.soak.plot COMMAND ${CMAKE_COMMAND} -E md5sum ${herd_soak_dir}/soak.png)
+set_tests_properties(herd.soak.plot PROPERTIES FIXTURES_REQUIRED herd_soak_output TIMEOUT 30)
+add_test(NAME herd.soak.no_seconds COMMAND herd soak --out ${herd_soak_dir}-unused)
+set_tests_properties(herd.soak.no_seconds PROPERTIES TIMEOUT 30
+  PASS_REGULAR_EXPRESSION "^herd soak: --seconds is required[^\n]*\n$")
+add_test(NAME herd.soak.no_seconds_exit COMMAND herd soak --horses 3)
+set_tests_properties(herd.soak.no_seconds_exit PROPERTIES WILL_FAIL TRUE TIMEOUT 30)
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/soak_not_a_folder "a file where the output folder should be")
+add_test(NAME herd.soak.bad_out COMMAND herd soak --seconds 2 --out ${CMAKE_CURRENT_BINARY_DIR}/soak_not_a_folder)
+set_tests_properties(herd.soak.bad_out PROPERTIES TIMEOUT 30
+  PASS_REGULAR_EXPRESSION "^herd soak: [^\n]*soak_not_a_folder: cannot create folder[^\n]*\n$")
+add_test(NAME herd.soak.bad_out_exit COMMAND herd soak --seconds 2 --out ${CMAKE_CURRENT_BINARY_DIR}/soak_not_a_folder)
+set_tests_properties(herd.soak.bad_out_exit PROPERTIES WILL_FAIL TRUE TIMEOUT 30)
+
+# `herd parade`: 60 headless frames with stats.json (smaller frames and coats than the default so
+# the run stays short; two simulated seconds a frame, so horses cross the edge and come back as
+# new ones), the same seed giving the same frame twice and another seed another, and
+# a bad recipe and a bad model: each exits 1 with one "herd parade: FILE: ..." line and leaves no
+# output folder.
+set(herd_parade_dir ${CMAKE_CURRENT_BINARY_DIR}/parade)
+file(MAKE_DIRECTORY ${herd_parade_dir})
+file(WRITE ${herd_parade_dir}/bad_recipe.json "{\"version\": 1, \"subsystems\": [")
+file(WRITE ${herd_parade_dir}/bad_model.glb "glTFnot a binary glTF at all")
+file(WRITE ${herd_parade_dir}/absent.cmake
+  "if(EXISTS \"\${DIR}\")\n  message(FATAL_ERROR \"\${DIR} exists\")\nendif()\n")
+add_test(NAME herd.parade.headless_60
+         COMMAND herd parade --headless --frames 60 --size 640x360 --texture-size 256 --time-scale 60
+                 --out ${herd_parade_dir}/frames)
+set_tests_properties(herd.parade.headless_60 PROPERTIES FIXTURES_SETUP herd_parade_frames TIMEOUT 300
+  PASS_REGULAR_EXPRESSION "herd parade: wrote 60 frames and stats.json to [^\n]*frames\n$")
+add_test(NAME herd.parade.stats COMMAND ${CMAKE_COMMAND} -E cat ${herd_parade_dir}/frames/stats.json)
+set_tests_properties(herd.parade.stats PROPERTIES FIXTURES_REQUIRED herd_parade_frames TIMEOUT 30
+  PASS_REGULAR_EXPRESSION "\"frame_ms\": {[^}]*\"median\": [0-9.e+-]+,[^}]*\"p99\": [0-9.e+-]+.*\"frames\": 60,.*\"recycles\": [1-9][0-9]*,.*\"texture_memory\": {[^}]*\"total_bytes\": [1-9][0-9]*.*\"variations_generated\": [1-9][0-9]*")
+add_test(NAME herd.parade.last_frame COMMAND ${CMAKE_COMMAND} -E md5sum ${herd_parade_dir}/frames/frame_00059.png)
+set_tests_properties(herd.parade.last_frame PROPERTIES FIXTURES_REQUIRED herd_parade_frames TIMEOUT 30)
+foreach(run a b c)
+  set(seed 3)
+  if(run STREQUAL "c")
+    set(seed 4)
+  endif()
+  add_test(NAME herd.parade.seed_${run}
+           COMMAND herd parade --headless --quiet --frames 8 --size 320x180 --texture-size 128 --horses 4
+                   --seed ${seed} --out ${herd_parade_dir}/seed_${run})
+  set_tests_properties(herd.parade.seed_${run} PROPERTIES FIXTURES_SETUP herd_parade_seeds TIMEOUT 120)
+endforeach()
+add_test(NAME herd.parade.same_seed_same_frame
+         COMMAND ${CMAKE_COMMAND} -E compare_files ${herd_parade_dir}/seed_a/frame_00007.png
+                 ${herd_parade_dir}/seed_b/frame_00007.png)
+set_tests_properties(herd.parade.same_seed_same_frame PROPERTIES FIXTURES_REQUIRED herd_parade_seeds TIMEOUT 30)
+add_test(NAME herd.parade.other_seed_other_frame
+         COMMAND ${CMAKE_COMMAND} -E compare_files ${herd_parade_dir}/seed_a/frame_00007.png
+                 ${herd_parade_dir}/seed_c/frame_00007.png)
+set_tests_properties(herd.parade.other_seed_other_frame PROPERTIES FIXTURES_REQUIRED herd_parade_seeds
+  WILL_FAIL TRUE TIMEOUT 30)
+foreach(bad recipe model)
+  if(bad STREQUAL "recipe")
+    set(args --recipe ${herd_parade_dir}/bad_recipe.json)
+    set(reason "bad_recipe.json:[0-9]+:[0-9]+: parse error")
+  else()
+    set(args --model ${herd_parade_dir}/bad_model.glb)
+    set(reason "bad_model.glb: GLB version [0-9]+ \\(2 expected\\)")
+  endif()
+  add_test(NAME herd.parade.bad_${bad}_exit
+           COMMAND herd parade --headless --frames 2 --out ${herd_parade_dir}/bad_${bad} ${args})
+  set_tests_properties(herd.parade.bad_${bad}_exit PROPERTIES WILL_FAIL TRUE TIMEOUT 60
+    FIXTURES_SETUP herd_parade_bad_${bad})
+  add_test(NAME herd.parade.bad_${bad}_message
+           COMMAND herd parade --headless --frames 2 --out ${herd_parade_dir}/bad_${bad} ${args})
+  set_tests_properties(herd.parade.bad_${bad}_message PROPERTIES TIMEOUT 60
+    PASS_REGULAR_EXPRESSION "^herd parade: [^\n]*${reason}[^\n]*\n$")
+  add_test(NAME herd.parade.bad_${bad}_writes_nothing
+           COMMAND ${CMAKE_COMMAND} -DDIR=${herd_parade_dir}/bad_${bad} -P ${herd_parade_dir}/absent.cmake)
+  set_tests_properties(herd.parade.bad_${bad}_writes_nothing PROPERTIES TIMEOUT 30
+    FIXTURES_REQUIRED herd_parade_bad_${bad})
+endforeach()
+add_test(NAME herd.parade.bad_size COMMAND herd parade --headless --frames 1 --size 0x720)
+set_tests_properties(herd.parade.bad_size PROPERTIES TIMEOUT 30
+  PASS_REGULAR_EXPRESSION "^herd parade: size 0x720: [^\n]*\n$")
+add_test(NAME herd.parade.bad_size_exit COMMAND herd parade --headless --frames 1 --size 0x720)
+set_tests_properties(herd.parade.bad_size_exit PROPERTIES WILL_FAIL TRUE TIMEOUT 30)
+
+# `herd vary`: two horses at 256 px as scripts run it (files and report checked), one of its GLBs
+# through the Khronos glTF validator when node and the validator from tools/gltf-validator are
+# installed, and failures that exit 1 (bad recipe, bad model) or 2 (usage) writing nothing.
+set(herd_vary_dir ${CMAKE_CURRENT_BINARY_DIR}/vary)
+set(herd_vary_script ${CMAKE_CURRENT_SOURCE_DIR}/vary_command.cmake)
+file(MAKE_DIRECTORY ${herd_vary_dir})
+file(WRITE ${herd_vary_dir}/bad_recipe.json "{\"version\": 1, \"name\": }")
+file(WRITE ${herd_vary_dir}/bad_model.glb "glTFnot a binary glTF at all")
+add_test(NAME herd.vary.two_horses
+         COMMAND ${CMAKE_COMMAND} -DMODE=run -DHERD=$<TARGET_FILE:herd> "-DARGS=--count;2;--texture-size;256"
+                 -DCOUNT=2 -DOUT=${herd_vary_dir}/two -P ${herd_vary_script})
+set_tests_properties(herd.vary.two_horses PROPERTIES FIXTURES_SETUP herd_vary_files TIMEOUT 120)
+find_program(HERD_NODE node)
+set(herd_gltf_validator ${PROJECT_SOURCE_DIR}/tools/gltf-validator)
+if(HERD_NODE AND EXISTS ${herd_gltf_validator}/node_modules/gltf-validator/package.json)
+  add_test(NAME herd.vary.gltf_validator
+           COMMAND ${CMAKE_COMMAND} -DMODE=validate -DNODE=${HERD_NODE} -DVALIDATE=${herd_gltf_validator}/validate.js
+                   -DFILE=${herd_vary_dir}/two/horse_0001.glb -P ${herd_vary_script})
+  set_tests_properties(herd.vary.gltf_validator PROPERTIES FIXTURES_REQUIRED herd_vary_files TIMEOUT 120)
+endif()
+foreach(bad recipe model count)
+  if(bad STREQUAL "recipe")
+    set(args "--count;2;--recipe;${herd_vary_dir}/bad_recipe.json")
+    set(status 1)
+    set(reason "herd vary: [^:]*bad_recipe.json:1:[0-9]+: parse error")
+  elseif(bad STREQUAL "model")
+    set(args "--count;2;--model;${herd_vary_dir}/bad_model.glb")
+    set(status 1)
+    set(reason "herd vary: [^:]*bad_model.glb: GLB version [0-9]+ \\(2 expected\\)")
+  else()
+    set(args "--count;0")
+    set(status 2)
+    set(reason "herd vary: --count: expected an integer from 1")
+  endif()
+  add_test(NAME herd.vary.bad_${bad}
+           COMMAND ${CMAKE_COMMAND} -DMODE=fail -DHERD=$<TARGET_FILE:herd> "-DARGS=${args}" -DSTATUS=${status}
+                   "-DMESSAGE=${reason}" -DOUT=${herd_vary_dir}/bad_${bad} -P ${herd_vary_script})
+  set_tests_properties(herd.vary.bad_${bad} PROPERTIES TIMEOUT 60)
+endforeach()
+# The windowed parade under a virtual X server: asked for, and found by the automatic mode. In
+# the sanitizer build LeakSanitizer sees a small allocation libopenvdb (pulled in by OpenImageIO)
+# never frees when the GLX path runs; it is not ours, so it is suppressed for these two runs.
+find_program(HERD_XVFB_RUN xvfb-run)
+file(WRITE ${herd_parade_dir}/lsan.supp "leak:libopenvdb.so\n")
+if(HERD_XVFB_RUN)
+  add_test(NAME herd.parade.window_under_xvfb
+           COMMAND ${HERD_XVFB_RUN} -a $<TARGET_FILE:herd> parade --window --frames 5 --size 320x180
+                   --texture-size 128 --horses 3 --out ${herd_parade_dir}/window)
+  set_tests_properties(herd.parade.window_under_xvfb PROPERTIES TIMEOUT 120
+    ENVIRONMENT "LSAN_OPTIONS=suppressions=${herd_parade_dir}/lsan.supp"
+    PASS_REGULAR_EXPRESSION "3 horses, window, 320x180.*wrote 5 frames and stats.json")
+  add_test(NAME herd.parade.auto_under_xvfb
+           COMMAND ${HERD_XVFB_RUN} -a $<TARGET_FILE:herd> parade --frames 3 --size 320x180 --texture-size 128
+                   --horses 3)
+  set_tests_properties(herd.parade.auto_under_xvfb PROPERTIES TIMEOUT 120
+    ENVIRONMENT "LSAN_OPTIONS=suppressions=${herd_parade_dir}/lsan.supp"
+    PASS_REGULAR_EXPRESSION "3 horses, window, 320x180")
+endif()

@@ -1,4 +1,5 @@
 #include "cli.hpp"
+#include "run_herd.hpp"
 
 #include <gtest/gtest.h>
 
@@ -7,18 +8,8 @@
 namespace herd::cli {
 namespace {
 
-struct Outcome {
-  int status;
-  std::string out;
-  std::string err;
-};
-
-Outcome run_herd(std::vector<std::string> args) {
-  std::ostringstream out;
-  std::ostringstream err;
-  int status = run(args, out, err);
-  return {status, out.str(), err.str()};
-}
+using test_support::Outcome;
+using test_support::run_herd;
 
 TEST(Cli, HelpListsEveryCommand) {
   Outcome result = run_herd({"--help"});

@@ -1,0 +1,3 @@
+# The parade's benchmarks: headless frame time (median, p99) for 9, 100 and 1,000 horses and the
+# frame time spread while horses recycle. The runner lives in the herd executable's library.
+herd_benchmark(herd_scenes_bench SOURCES parade_bench.cpp LIBS herd_cli)

@@ -1,0 +1,108 @@
+// The parade's frame time, headless at 1280x720 on whatever GL the machine has (llvmpipe here):
+// one Parade::step() per iteration (simulation, texture work within the budget, the instanced
+// draw and the frame read back, which waits for the GPU like a swap would), for 9, 100 and 1,000
+// horses. Counters: median_ms and p99_ms of the iterations (FrameTimeHistogram, within 0.5 %),
+// recycles and variations during the run, the coat size the parade chose for that crowd.
+// BM_ParadeRecycling runs nine horses with the walk sped up so one is recycled every ~20
+// frames and its coat is made within the per-frame budget: p99_over_median is the hitch figure
+// (target <= 1.5).
+//
+// The parades are built once per argument, outside the timing (the first herd's coats are made
+// in Parade::create). llvmpipe is slow: pick iterations with --benchmark_min_time or keep the
+// fixed ones below.
+//   herd_scenes_bench --benchmark_out=scenes.json --benchmark_out_format=json
+#include <cstdint>
+#include <cstdio>
+#include <map>
+#include <memory>
+#include <string>
+
+#include <benchmark/benchmark.h>
+
+#include "herd/render/log.hpp"
+#include "parade.hpp"
+
+namespace {
+
+using herd::scenes::FrameTimeHistogram;
+using herd::scenes::Parade;
+using herd::scenes::ParadeOptions;
+
+herd::render::StderrLogger logger(herd::render::LogLevel::warning);
+
+ParadeOptions bench_options(int horses, double time_scale) {
+  ParadeOptions options;
+  options.display = herd::scenes::DisplayMode::headless;
+  options.horses = horses;
+  options.seed = 20261212;
+  options.size = {1280, 720};
+  options.time_scale = time_scale;
+  return options;
+}
+
+// One parade per (horses, time scale), kept for the whole program.
+Parade* parade_for(int horses, double time_scale) {
+  static std::map<std::pair<int, double>, std::unique_ptr<Parade>> parades;
+  auto& slot = parades[{horses, time_scale}];
+  if (!slot) {
+    auto created = Parade::create(bench_options(horses, time_scale), logger);
+    if (!created) {
+      std::fprintf(stderr, "parade_bench: %s\n", created.error().message.c_str());
+      return nullptr;
+    }
+    slot = std::move(created).value();
+    // A few frames first: the layer copies of the first coats and the first draws' shader work.
+    for (int i = 0; i < 3; ++i) (void)slot->step();
+  }
+  return slot.get();
+}
+
+void run_frames(benchmark::State& state, Parade& parade) {
+  FrameTimeHistogram frames;
+  const herd::scenes::ParadeCounters before = parade.counters();
+  for (auto _ : state) {
+    herd::Result<herd::scenes::FrameTimings> step = parade.step();
+    if (!step) {
+      state.SkipWithError(step.error().message.c_str());
+      return;
+    }
+    frames.add(step->total_ms);
+  }
+  const herd::scenes::ParadeCounters after = parade.counters();
+  state.counters["horses"] = parade.options().horses;
+  state.counters["texture_size"] = parade.options().texture_size;
+  state.counters["median_ms"] = frames.quantile(0.5);
+  state.counters["p99_ms"] = frames.quantile(0.99);
+  state.counters["max_ms"] = frames.max();
+  state.counters["p99_over_median"] = frames.quantile(0.99) / frames.quantile(0.5);
+  state.counters["recycles"] = static_cast<double>(after.recycles - before.recycles);
+  state.counters["variations"] = static_cast<double>(after.variations_generated - before.variations_generated);
+}
+
+void BM_ParadeFrame(benchmark::State& state) {
+  Parade* parade = parade_for(static_cast<int>(state.range(0)), 1.0);
+  if (parade == nullptr) {
+    state.SkipWithError("the parade could not be created");
+    return;
+  }
+  run_frames(state, *parade);
+}
+BENCHMARK(BM_ParadeFrame)->Arg(9)->Iterations(100)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ParadeFrame)->Arg(100)->Iterations(20)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ParadeFrame)->Arg(1000)->Iterations(5)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The walk at 20x (0.67 simulated seconds a frame): a horse crosses the 24 m scene in ~180
+// frames, so with nine one is recycled about every 20 frames.
+void BM_ParadeRecycling(benchmark::State& state) {
+  Parade* parade = parade_for(static_cast<int>(state.range(0)), 20.0);
+  if (parade == nullptr) {
+    state.SkipWithError("the parade could not be created");
+    return;
+  }
+  run_frames(state, *parade);
+}
+BENCHMARK(BM_ParadeRecycling)->Arg(9)->Iterations(200)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,235 @@
+// `herd parade`: the endless parade (issue 5 §5). With no arguments, nine horses in a window when
+// a display exists, headless otherwise, until Esc / the window is closed / SIGINT or SIGTERM.
+// `--frames N --out DIR` writes frame_00000.png ... and stats.json.
+#include <array>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <ostream>
+#include <string>
+#include <system_error>
+
+#include "commands.hpp"
+#include "herd/render/image_io.hpp"
+#include "herd/render/log.hpp"
+#include "parade.hpp"
+
+namespace herd::cli {
+namespace {
+
+volatile std::sig_atomic_t stop_signal = 0;
+
+extern "C" void request_stop(int signal) { stop_signal = signal; }
+
+// Installs the stop handlers for SIGINT and SIGTERM and puts the previous ones back.
+class StopOnSignal {
+ public:
+  StopOnSignal() {
+    stop_signal = 0;
+    previous_int_ = std::signal(SIGINT, request_stop);
+    previous_term_ = std::signal(SIGTERM, request_stop);
+  }
+  StopOnSignal(const StopOnSignal&) = delete;
+  StopOnSignal& operator=(const StopOnSignal&) = delete;
+  ~StopOnSignal() {
+    std::signal(SIGINT, previous_int_ == SIG_ERR ? SIG_DFL : previous_int_);
+    std::signal(SIGTERM, previous_term_ == SIG_ERR ? SIG_DFL : previous_term_);
+  }
+  [[nodiscard]] bool stopped() const { return stop_signal != 0; }
+
+ private:
+  void (*previous_int_)(int) = SIG_DFL;
+  void (*previous_term_)(int) = SIG_DFL;
+};
+
+constexpr std::array<OptionSpec, 14> options = {{
+    {"--headless", "", "render offscreen (EGL), even when a display exists"},
+    {"--window", "", "open a window (fails without a display)"},
+    {"--horses", "N", "horses in the parade (default 9)"},
+    {"--seed", "S", "run seed: the same seed gives the same parade (default 1)"},
+    {"--frames", "N", "stop after N frames (default: endless)"},
+    {"--out", "DIR", "write frame_00000.png ... and stats.json to DIR (needs --frames)"},
+    {"--model", "FILE.glb", "a skinned glTF with a walk clip (default: the built-in horse)"},
+    {"--recipe", "FILE.json", "variation recipe (default: the built-in parade recipe)"},
+    {"--size", "WxH", "frame size in pixels (default 1280x720)"},
+    {"--texture-size", "PX", "coat texture edge, a power of two (default 1024, lower for big crowds)"},
+    {"--time-scale", "X", "simulated seconds per frame x 30: above 1 horses walk and recycle faster"},
+    {"--variations-per-frame", "N", "texture generations a frame may start (default 1)"},
+    {"--no-variations", "", "every horse keeps the base coat"},
+    {"--quiet", "", "no status lines"},
+}};
+
+// Writes `text` to `file` through a temporary beside it.
+Status write_text(const std::filesystem::path& file, const std::string& text) {
+  std::filesystem::path partial = file;
+  partial += ".partial";
+  {
+    std::ofstream out(partial, std::ios::binary | std::ios::trunc);
+    if (!out) return Error{file.string() + ": cannot write"};
+    out << text << '\n';
+    if (!out.flush()) return Error{file.string() + ": write failed"};
+  }
+  std::error_code error;
+  std::filesystem::rename(partial, file, error);
+  if (error) {
+    std::filesystem::remove(partial, error);
+    return Error{file.string() + ": cannot write: " + error.message()};
+  }
+  return Ok{};
+}
+
+std::string frame_name(std::uint64_t frame) {
+  char name[32];
+  std::snprintf(name, sizeof name, "frame_%05llu.png", static_cast<unsigned long long>(frame));
+  return name;
+}
+
+void print_status(std::ostream& out, const scenes::Parade& parade, const char* prefix) {
+  const scenes::ParadeStats stats = parade.stats();
+  char line[256];
+  std::snprintf(line, sizeof line,
+                "%sframe %llu: %.1f ms median, %.1f ms p99, %llu recycles, %llu variations, %.0f MiB textures",
+                prefix, static_cast<unsigned long long>(stats.frames), stats.frame_ms_median, stats.frame_ms_p99,
+                static_cast<unsigned long long>(stats.counters.recycles),
+                static_cast<unsigned long long>(stats.counters.variations_generated),
+                static_cast<double>(stats.texture_bytes) / (1024.0 * 1024.0));
+  out << line << std::endl;
+}
+
+int run_parade(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
+  scenes::ParadeOptions o;
+  if (args.has("--headless") && args.has("--window")) throw UsageError("--headless and --window exclude each other");
+  if (args.has("--headless")) o.display = scenes::DisplayMode::headless;
+  if (args.has("--window")) o.display = scenes::DisplayMode::window;
+  o.horses = static_cast<int>(args.integer("--horses", 9, 1, 100000));
+  o.seed = static_cast<std::uint64_t>(args.integer("--seed", 1, 0, std::numeric_limits<std::int64_t>::max()));
+  o.frames = static_cast<std::uint64_t>(args.integer("--frames", 0, 1, 100000000));
+  if (auto dir = args.value("--out")) {
+    if (dir->empty()) throw UsageError("--out: expected a directory");
+    if (!args.has("--frames")) throw UsageError("--out needs --frames N (the frames go to DIR)");
+    o.out = *dir;
+  }
+  if (auto model = args.value("--model")) o.model = *model;
+  if (auto recipe = args.value("--recipe")) o.recipe = *recipe;
+  if (auto size = args.value("--size")) {
+    Result<scenes::FrameSize> parsed = scenes::parse_frame_size(*size);
+    if (!parsed) throw UsageError("--size: " + parsed.error().message);
+    o.size = *parsed;
+  }
+  o.texture_size = static_cast<int>(args.integer("--texture-size", 0, 16, 4096));
+  o.time_scale = args.number("--time-scale", 1.0, 0.001, 1000.0);
+  o.budget.max_per_frame = static_cast<int>(args.integer("--variations-per-frame", 1, 0, 64));
+  o.variations = !args.has("--no-variations");
+  const bool quiet = args.has("--quiet");
+  // A window shows the frames; reading them back is only needed to save them.
+  o.capture = o.display == scenes::DisplayMode::headless || !o.out.empty();
+
+  render::StderrLogger logger(render::LogLevel::warning);
+  Result<std::unique_ptr<scenes::Parade>> created = scenes::Parade::create(o, logger);
+  if (!created) {
+    err << "herd parade: " << created.error().message << '\n';
+    return 1;
+  }
+  scenes::Parade& parade = **created;
+  const scenes::ParadeOptions& resolved = parade.options();
+
+  // The output folder appears only now that everything checked out. A new folder is filled
+  // under a temporary name and renamed when complete.
+  std::filesystem::path frames_dir;
+  std::filesystem::path partial_dir;
+  if (!o.out.empty()) {
+    std::error_code error;
+    if (std::filesystem::exists(o.out, error) && !std::filesystem::is_directory(o.out, error)) {
+      err << "herd parade: " << o.out.string() << ": not a directory\n";
+      return 1;
+    }
+    if (std::filesystem::is_directory(o.out, error)) {
+      frames_dir = o.out;
+    } else {
+      partial_dir = o.out;
+      partial_dir += ".partial";
+      std::filesystem::remove_all(partial_dir, error);
+      std::filesystem::create_directories(partial_dir, error);
+      if (error) {
+        err << "herd parade: " << o.out.string() << ": cannot create: " << error.message() << '\n';
+        return 1;
+      }
+      frames_dir = partial_dir;
+    }
+  }
+  const auto fail = [&](const std::string& message) {
+    err << "herd parade: " << message << '\n';
+    if (!partial_dir.empty()) {
+      std::error_code ignored;
+      std::filesystem::remove_all(partial_dir, ignored);
+    }
+    return 1;
+  };
+
+  if (!quiet) {
+    out << "herd parade: " << resolved.horses << " horses, " << to_string(resolved.display) << ", "
+        << resolved.size.width << "x" << resolved.size.height << ", textures " << resolved.texture_size << "px on "
+        << parade.context_info().renderer
+        << (o.frames == 0 ? " (endless: Ctrl-C to stop)" : "") << std::endl;
+  }
+  StopOnSignal signals;
+  auto last_status = std::chrono::steady_clock::now();
+  std::uint64_t frame = 0;
+  while ((o.frames == 0 || frame < o.frames) && !signals.stopped() && !parade.should_close()) {
+    Result<scenes::FrameTimings> step = parade.step();
+    if (!step) return fail(step.error().message);
+    if (!frames_dir.empty()) {
+      const std::filesystem::path file = frames_dir / frame_name(frame);
+      if (Status written = render::write_image(parade.last_frame(), file); !written) {
+        return fail(written.error().message);
+      }
+    }
+    ++frame;
+    const auto now = std::chrono::steady_clock::now();
+    if (!quiet && now - last_status >= std::chrono::seconds(2)) {
+      print_status(out, parade, "herd parade: ");
+      last_status = now;
+    }
+  }
+  if (!frames_dir.empty()) {
+    if (Status written = write_text(frames_dir / "stats.json", scenes::parade_report_json(parade)); !written)
+      return fail(written.error().message);
+    if (!partial_dir.empty()) {
+      std::error_code error;
+      std::filesystem::rename(partial_dir, o.out, error);
+      if (error) return fail(o.out.string() + ": cannot write: " + error.message());
+    }
+  }
+  if (!quiet) {
+    print_status(out, parade, signals.stopped() ? "herd parade: stopped by signal, " : "herd parade: done, ");
+    if (!o.out.empty()) out << "herd parade: wrote " << frame << " frames and stats.json to " << o.out.string() << '\n';
+  }
+  return 0;
+}
+
+}  // namespace
+
+const Command& parade_command() {
+  static const Command command{
+      "parade",
+      "the endless parade: horses walking across the screen, each one different",
+      "",
+      "Runs the parade: horses (9 by default) walk across a side view in three lanes; one that\n"
+      "leaves the scene comes back as a new horse, with a fresh coat made on the GPU and a fresh\n"
+      "shape. With no arguments it runs forever, in a window when a display exists (Esc or closing\n"
+      "the window stops it), headless otherwise (SIGINT/SIGTERM stops it; a status line every 2 s).\n"
+      "--frames N stops after N frames; with --out DIR it writes every frame as frame_00000.png ...\n"
+      "and stats.json (frame time median and p99, variations generated, recycles, texture memory,\n"
+      "the options and the renderer). The same --seed gives the same frames. A bad recipe, model or\n"
+      "size is one error line and exit status 1, with nothing written.",
+      options,
+      0,
+      &run_parade,
+  };
+  return command;
+}
+
+}  // namespace herd::cli

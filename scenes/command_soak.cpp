@@ -1,0 +1,203 @@
+// `herd soak --seconds T [--horses N] [--recycle-rate R] [--out DIR]`: the memory-stability soak
+// (issue 6). Runs the parade headless with recycling sped up, first with variations off, then on,
+// each for half of T, sampling memory every 100 ms; writes samples.csv, soak.png and summary.json
+// and prints the verdict as its last line (exit 1 when it fails).
+#include <array>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <ostream>
+#include <string>
+#include <system_error>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "plot.hpp"
+#include "soak.hpp"
+#include "soak_runner.hpp"
+
+namespace herd::cli {
+
+namespace {
+
+constexpr std::array<OptionSpec, 9> options = {{
+    {"--seconds", "T", "wall time of both runs together, split evenly (required)"},
+    {"--horses", "N", "horses in the parade (default 9)"},
+    {"--recycle-rate", "R", "target recycles per second (default 4)"},
+    {"--texture-size", "PX", "coat texture edge, a power of two (default 1024)"},
+    {"--seed", "S", "run seed (default 1)"},
+    {"--interval", "S", "seconds between samples (default 0.1)"},
+    {"--fps", "F", "frames per second the runs are paced to (default 30)"},
+    {"--prime", "S", "seconds each run steps unsampled before its clock starts (default 2)"},
+    {"--out", "DIR", "where samples.csv, soak.png and summary.json go (default herd-soak)"},
+}};
+
+struct Category {
+  const char* label;
+  scenes::Rgb colour;
+  double (*value)(const scenes::SoakSample&);
+};
+
+double mb(std::uint64_t bytes) { return static_cast<double>(bytes) / 1e6; }
+
+const std::array<Category, 7> categories = {{
+    {"host rss", {31, 119, 180}, [](const scenes::SoakSample& s) { return mb(s.rss_bytes); }},
+    {"tracked gpu", {255, 127, 14}, [](const scenes::SoakSample& s) { return mb(s.tracked_gpu_bytes()); }},
+    {"coat layers", {127, 127, 127}, [](const scenes::SoakSample& s) { return mb(s.fixed_gpu_bytes); }},
+    {"assigned", {44, 160, 44}, [](const scenes::SoakSample& s) { return mb(s.assigned_bytes); }},
+    {"intermediate", {214, 39, 40}, [](const scenes::SoakSample& s) { return mb(s.intermediate_bytes); }},
+    {"idle", {148, 103, 189}, [](const scenes::SoakSample& s) { return mb(s.idle_bytes); }},
+    {"free stack", {140, 86, 75}, [](const scenes::SoakSample& s) { return mb(s.free_stack_bytes); }},
+}};
+
+anim::Image plot(const scenes::SoakOptions& options, const scenes::SoakSummary& summary,
+                 const std::vector<scenes::SoakRun>& runs) {
+  std::vector<scenes::PlotPanel> panels;
+  for (std::size_t r = 0; r < runs.size(); ++r) {
+    const scenes::SoakRun& run = runs[r];
+    scenes::PlotPanel panel;
+    panel.title = std::string(run.variations ? "variations on" : "variations off") + ": " +
+                  (summary.runs[r].pass() ? "pass" : "fail");
+    for (const Category& category : categories) {
+      scenes::PlotSeries series{category.label, category.colour, {}, {}};
+      for (const scenes::SoakSample& s : run.samples) {
+        series.x.push_back(s.seconds);
+        series.y.push_back(category.value(s));
+      }
+      panel.series.push_back(std::move(series));
+    }
+    const bool driver = !run.samples.empty() && run.samples.front().driver_total_bytes.has_value();
+    if (driver) {
+      scenes::PlotSeries series{"driver used", {227, 119, 194}, {}, {}};
+      for (const scenes::SoakSample& s : run.samples) {
+        series.x.push_back(s.seconds);
+        series.y.push_back(s.driver_total_bytes && s.driver_free_bytes
+                               ? mb(*s.driver_total_bytes - *s.driver_free_bytes)
+                               : std::numeric_limits<double>::quiet_NaN());
+      }
+      panel.series.push_back(std::move(series));
+    }
+    panels.push_back(std::move(panel));
+  }
+  scenes::ChartConfig chart;
+  chart.width = 1600;
+  chart.height = 720;
+  char title[160];
+  std::snprintf(title, sizeof title, "herd soak: memory over time (%d horses, %d px coats, %.1f recycles/s)",
+                options.horses, options.texture_size, options.recycle_rate);
+  chart.title = title;
+  chart.x_label = "time (s)";
+  chart.y_label = "MB";
+  return scenes::draw_chart(chart, panels);
+}
+
+int run_soak_command(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
+  scenes::SoakOptions options;
+  if (!args.has("--seconds")) throw UsageError("--seconds is required");
+  options.seconds = args.number("--seconds", 0.0, 0.0, 86400.0 * 7);
+  if (!(options.seconds >= 1.0)) throw UsageError("--seconds: expected at least 1");
+  options.horses = static_cast<int>(args.integer("--horses", 9, 1, 2047));
+  options.recycle_rate = args.number("--recycle-rate", 4.0, 0.01, 1000.0);
+  options.texture_size = static_cast<int>(args.integer("--texture-size", 1024, 16, 4096));
+  if ((options.texture_size & (options.texture_size - 1)) != 0)
+    throw UsageError("--texture-size: expected a power of two from 16 to 4096, got '" +
+                     std::to_string(options.texture_size) + "'");
+  options.seed =
+      static_cast<std::uint64_t>(args.integer("--seed", 1, 0, std::numeric_limits<std::int64_t>::max()));
+  options.sample_interval = args.number("--interval", 0.1, 0.01, 60.0);
+  if (options.sample_interval * 4.0 > options.seconds / 2.0)
+    throw UsageError("--interval: expected at most a quarter of each run (" +
+                     std::to_string(options.seconds / 8.0) + " s)");
+  options.frame_rate = args.number("--fps", 30.0, 1.0, 1000.0);
+  options.prime_seconds = args.number("--prime", 2.0, 0.0, 3600.0);
+  const std::filesystem::path folder = args.value("--out").value_or("herd-soak");
+  if (folder.empty()) throw UsageError("--out: expected a folder name");
+
+  std::error_code made;
+  std::filesystem::create_directories(folder, made);
+  if (made || !std::filesystem::is_directory(folder)) {
+    err << "herd soak: " << folder.string() << ": cannot create folder"
+        << (made ? ": " + made.message() : std::string()) << '\n';
+    return 1;
+  }
+
+  render::StderrLogger logger;
+  Result<scenes::SoakOutcome> outcome = scenes::run_soak(options, logger, [&out](const std::string& line) {
+    out << line << '\n' << std::flush;
+  });
+  if (!outcome) {
+    err << "herd soak: " << outcome.error().message << '\n';
+    return 1;
+  }
+  scenes::VerdictLimits limits;
+  limits.object_band = outcome->object_band;
+  const scenes::SoakSummary summary = scenes::summarise(
+      outcome->runs, static_cast<std::size_t>(options.horses), outcome->layer_bytes, limits);
+
+  const nlohmann::json settings = {
+      {"seconds", options.seconds},
+      {"seconds_per_run", options.seconds / 2.0},
+      {"horses", options.horses},
+      {"recycle_rate_target", options.recycle_rate},
+      {"texture_size", options.texture_size},
+      {"seed", options.seed},
+      {"sample_interval", options.sample_interval},
+      {"frame_rate", options.frame_rate},
+      {"prime_seconds", options.prime_seconds},
+      {"frame_size", {options.frame.width, options.frame.height}},
+      {"time_scale", outcome->time_scale},
+      {"calibrated_recycles_per_simulated_second", outcome->calibrated_rate},
+      {"texture_array_bytes", outcome->texture_array_bytes},
+      {"driver", outcome->driver},
+      {"driver_memory_extension", outcome->driver_memory},
+  };
+  const std::filesystem::path csv = folder / "samples.csv";
+  const std::filesystem::path png = folder / "soak.png";
+  const std::filesystem::path json = folder / "summary.json";
+  if (Status written = scenes::write_text_file(csv, scenes::soak_csv(outcome->runs)); !written) {
+    err << "herd soak: " << written.error().message << '\n';
+    return 1;
+  }
+  if (Status written = scenes::write_png(plot(options, summary, outcome->runs), png); !written) {
+    err << "herd soak: " << written.error().message << '\n';
+    return 1;
+  }
+  if (Status written = scenes::write_text_file(json, scenes::soak_json(summary, settings).dump(2) + "\n");
+      !written) {
+    err << "herd soak: " << written.error().message << '\n';
+    return 1;
+  }
+  out << "herd soak: wrote " << csv.string() << ", " << png.string() << ", " << json.string() << '\n';
+  out << summary.verdict_line() << '\n';
+  return summary.pass() ? 0 : 1;
+}
+
+}  // namespace
+
+const Command& soak_command() {
+  static const Command command{
+      "soak",
+      "memory over time with endless variation: CSV, PNG plot, summary JSON, verdict",
+      "",
+      "Runs the parade headless (a small offscreen frame, no readback) with recycling sped up to about\n"
+      "--recycle-rate horses a second, first with variations off (every horse shows the base coat),\n"
+      "then with variations on, each for half of --seconds after --prime seconds unsampled (shader\n"
+      "compilation, the pool's first targets), and samples every --interval seconds: GL\n"
+      "textures and framebuffers alive, the resource manager's bytes by category, pool hits and misses,\n"
+      "process RSS and the driver's own memory figure where it offers one (GL_NVX_gpu_memory_info,\n"
+      "GL_ATI_meminfo). A short calibration first measures how fast the scene recycles. Writes\n"
+      "samples.csv, soak.png (memory over time, both runs side by side) and summary.json (peak, mean,\n"
+      "drift over the second half, pool hit rate, recycles, variations per second, memory per horse)\n"
+      "into --out. The last line is the verdict: after the first 10% of each run, RSS and tracked GPU\n"
+      "bytes within 2% of their mean, GL object counts within the free stack's bound, pool hit rate at\n"
+      "least 95%. Exits 1 when it fails.",
+      options,
+      0,
+      run_soak_command,
+  };
+  return command;
+}
+
+}  // namespace herd::cli

@@ -1,0 +1,329 @@
+// `herd vary --count N --out DIR`: N horses of a run, each as its coat texture (PNG) and as a GLB
+// with its own skeleton shape and the walk as it plays it, plus report.json with the rolls and
+// the time each variation took. Horse i is serial i of the run, rolled exactly as the parade
+// rolls it, so `herd vary --seed S` shows the parade's horses of seed S.
+#include <algorithm>
+#include <charconv>
+#include <chrono>
+#include <cstdint>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <limits>
+#include <memory>
+#include <numeric>
+#include <ostream>
+#include <span>
+#include <string>
+#include <system_error>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "herd/anim/gltf.hpp"
+#include "herd/anim/horse.hpp"
+#include "herd/anim/image_io.hpp"
+#include "herd/render/clock.hpp"
+#include "herd/render/context.hpp"
+#include "herd/render/image_io.hpp"
+#include "herd/render/log.hpp"
+#include "herd/render/resource_manager.hpp"
+#include "herd/render/texture_variator.hpp"
+#include "herd/systems/horse_roll.hpp"
+#include "herd/systems/random.hpp"
+#include "herd/systems/recipe.hpp"
+#include "herd/systems/scene_config.hpp"
+#include "progress.hpp"
+#include "vary.hpp"
+
+namespace herd::cli {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+constexpr std::int64_t max_count = 100'000;
+constexpr std::int64_t default_texture_size = 1024;
+constexpr const char* builtin_model_name = "built-in horse";
+
+constexpr OptionSpec options[] = {
+    {"--count", "N", "how many horses to write (required, at least 1)"},
+    {"--seed", "S", "run seed; horse i is the parade's horse i of this seed (default 1)"},
+    {"--model", "FILE.glb", "skinned, textured glTF model with a walk (default: the built-in horse)"},
+    {"--recipe", "FILE.json", "variation recipe (default: the built-in parade recipe)"},
+    {"--texture-size", "PX", "width and height of each coat texture (default 1024)"},
+    {"--out", "DIR", "folder for the PNGs, GLBs and report.json (required; made if missing)"},
+};
+
+// GL messages worth a look (warnings and errors) go to the command's error stream.
+class StreamLogger final : public render::Logger {
+ public:
+  explicit StreamLogger(std::ostream& err) : err_(err) {}
+  void log(render::LogLevel level, std::string_view message) override {
+    if (level >= render::LogLevel::warning)
+      err_ << "herd vary: " << to_string(level) << ": " << message << '\n';
+  }
+
+ private:
+  std::ostream& err_;
+};
+
+std::uint64_t parse_seed(const ParsedArgs& args) {
+  const auto text = args.value("--seed");
+  if (!text) return systems::SceneConfig{}.seed;  // the parade's default seed
+  std::uint64_t seed = 0;
+  auto [end, error] = std::from_chars(text->data(), text->data() + text->size(), seed);
+  if (error != std::errc{} || end != text->data() + text->size() || text->empty()) {
+    throw UsageError("--seed: expected an integer from 0 to " +
+                     std::to_string(std::numeric_limits<std::uint64_t>::max()) + ", got '" + *text + "'");
+  }
+  return seed;
+}
+
+// Bytes to `path` through a temporary file in the same folder, renamed over it when complete.
+Status write_file(const fs::path& path, std::span<const std::uint8_t> bytes) {
+  fs::path partial = path;
+  partial += ".partial";
+  {
+    std::ofstream file(partial, std::ios::binary | std::ios::trunc);
+    if (file)
+      file.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+    if (file) file.close();
+    if (!file) {
+      std::error_code ignored;
+      fs::remove(partial, ignored);
+      return Error{path.string() + ": cannot write"};
+    }
+  }
+  std::error_code renamed;
+  fs::rename(partial, path, renamed);
+  if (renamed) {
+    std::error_code ignored;
+    fs::remove(partial, ignored);
+    return Error{path.string() + ": cannot write (" + renamed.message() + ")"};
+  }
+  return Ok{};
+}
+
+Status write_text(const fs::path& path, const std::string& text) {
+  return write_file(path, {reinterpret_cast<const std::uint8_t*>(text.data()), text.size()});
+}
+
+double milliseconds_since(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+double median(std::vector<double> values) {
+  if (values.empty()) return 0.0;
+  std::ranges::sort(values);
+  const std::size_t half = values.size() / 2;
+  return values.size() % 2 == 1 ? values[half] : 0.5 * (values[half - 1] + values[half]);
+}
+
+double mean(const std::vector<double>& values) {
+  if (values.empty()) return 0.0;
+  return std::accumulate(values.begin(), values.end(), 0.0) / static_cast<double>(values.size());
+}
+
+// Milliseconds rounded to microseconds: enough for a report, short to read.
+double rounded(double ms) { return std::round(ms * 1000.0) / 1000.0; }
+
+nlohmann::ordered_json summary(const std::vector<double>& ms) {
+  return {{"mean", rounded(mean(ms))},
+          {"median", rounded(median(ms))},
+          {"min", rounded(ms.empty() ? 0.0 : *std::ranges::min_element(ms))},
+          {"max", rounded(ms.empty() ? 0.0 : *std::ranges::max_element(ms))}};
+}
+
+// "horse_0007": zero-padded so the files sort by serial.
+std::string horse_stem(std::uint64_t serial, std::int64_t count) {
+  std::string digits = std::to_string(serial);
+  const std::size_t width = std::max<std::size_t>(4, std::to_string(count - 1).size());
+  if (digits.size() < width) digits.insert(0, width - digits.size(), '0');
+  return "horse_" + digits;
+}
+
+int fail(std::ostream& err, const std::string& message) {
+  err << "herd vary: " << message << '\n';
+  return 1;
+}
+
+int run_vary(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
+  // Everything is checked before the first file is written: arguments, recipe, model, every
+  // horse's shape and coat, the GL limits and the output folder.
+  if (!args.has("--count")) throw UsageError("--count is required");
+  const std::int64_t count = args.integer("--count", 0, 1, max_count);
+  const std::uint64_t seed = parse_seed(args);
+  const auto texture_size =
+      static_cast<int>(args.integer("--texture-size", default_texture_size, 1, 1 << 16));
+  const fs::path out_dir = args.required("--out");
+  if (out_dir.empty()) throw UsageError("--out: expected a folder name");
+
+  const auto recipe_file = args.value("--recipe");
+  Result<systems::Recipe> recipe =
+      recipe_file ? systems::load_recipe(*recipe_file) : systems::builtin_recipe();
+  if (!recipe) return fail(err, recipe.error().message);
+
+  const auto model_file = args.value("--model");
+  std::vector<std::string> warnings;
+  Result<anim::Model> loaded = model_file ? anim::load_gltf(*model_file, &warnings) : anim::build_horse();
+  if (!loaded) return fail(err, loaded.error().message);
+  for (const std::string& warning : warnings) err << "herd vary: warning: " << warning << '\n';
+  Result<scenes::VaryModel> source =
+      scenes::prepare_vary_model(std::move(*loaded), model_file ? *model_file : builtin_model_name, *recipe);
+  if (!source) return fail(err, source.error().message);
+
+  // Horse i is serial i of the run, as the parade numbers its horses. Rolls are cheap and
+  // deterministic: made once to check them (below, with the coat's GL limits), and again when
+  // each horse is written.
+  const auto roll_of = [&](std::uint64_t serial) {
+    return systems::roll_horse(*recipe, systems::horse_seed(seed, serial));
+  };
+  const auto horse_label = [](std::uint64_t serial, const systems::HorseRoll& roll) {
+    return "horse " + std::to_string(serial) + " (seed " + std::to_string(roll.seed) + "): ";
+  };
+
+  StreamLogger logger(err);
+  render::ContextConfig context_config;
+  context_config.debug = false;  // the debug layer slows llvmpipe down and says nothing vary acts on
+  Result<std::unique_ptr<render::Context>> context = render::create_headless_context(logger, context_config);
+  if (!context) return fail(err, "cannot create a GL context: " + context.error().message);
+  const render::ContextInfo& info = (*context)->info();
+  if (texture_size > info.max_texture_size) {
+    throw UsageError("--texture-size: " + std::to_string(texture_size) +
+                     " is larger than this GPU's largest texture (" + std::to_string(info.max_texture_size) +
+                     ")");
+  }
+  render::SteadyClock clock;
+  render::ResourceManager resources(clock, logger);
+  Result<render::TextureVariator> variator = render::TextureVariator::create(resources, info);
+  if (!variator) return fail(err, variator.error().message);
+  Result<render::PreparedModel> prepared = variator->prepare(source->model);
+  if (!prepared) return fail(err, scenes::name_model(prepared.error().message, source->name));
+  for (std::uint64_t serial = 0; serial < static_cast<std::uint64_t>(count); ++serial) {
+    const systems::HorseRoll roll = roll_of(serial);
+    if (Result<scenes::HorseShape> shape = scenes::shape_horse(source->skeleton, roll.skeleton); !shape) {
+      return fail(err, horse_label(serial, roll) + shape.error().message);
+    }
+    if (Status valid = variator->validate(*prepared, roll.texture); !valid) {
+      return fail(err, horse_label(serial, roll) + "coat: " + valid.error().message);
+    }
+  }
+
+  std::error_code made;
+  fs::create_directories(out_dir, made);
+  if (made || !fs::is_directory(out_dir)) {
+    return fail(err,
+                out_dir.string() + ": cannot make the folder" + (made ? " (" + made.message() + ")" : ""));
+  }
+
+  const anim::Image& base = source->model.images[static_cast<std::size_t>(source->base_image)];
+  const int channels = base.channels == 4 ? 4 : 3;
+  const bool terminal = &err == &std::cerr && scenes::stderr_is_terminal();
+  scenes::Progress progress(err, "herd vary", static_cast<std::size_t>(count),
+                            terminal ? scenes::ProgressStyle::terminal : scenes::ProgressStyle::plain,
+                            terminal ? scenes::stderr_columns() : 80);
+  std::vector<double> total_ms;
+  std::vector<double> texture_ms;
+  nlohmann::ordered_json horses = nlohmann::ordered_json::array();
+  for (std::uint64_t i = 0; i < static_cast<std::uint64_t>(count); ++i) {
+    const Clock::time_point start = Clock::now();
+    const systems::HorseRoll roll = roll_of(i);
+    const std::string stem = horse_stem(i, count);
+
+    Result<render::TargetHandle> target =
+        variator->generate(*prepared, roll.texture, texture_size, static_cast<render::OwnerId>(i) + 1);
+    if (!target) return fail(err, stem + ": coat: " + target.error().message);
+    Result<anim::Image> texture = render::read_texture(resources.get(*target)->texture, channels);
+    resources.release(*target);
+    if (!texture) return fail(err, stem + ": coat: " + texture.error().message);
+    texture->name = stem;
+    const double coat_ms = milliseconds_since(start);
+
+    Result<std::vector<std::uint8_t>> png = anim::encode_png(*texture);
+    if (!png) return fail(err, stem + ": " + png.error().message);
+    if (Status written = write_file(out_dir / (stem + ".png"), *png); !written) {
+      return fail(err, written.error().message);
+    }
+
+    Result<scenes::HorseShape> shape = scenes::shape_horse(source->skeleton, roll.skeleton);
+    if (!shape) return fail(err, stem + ": " + shape.error().message);
+    Result<anim::RawClip> walk = scenes::horse_walk_clip(source->skeleton, source->walk, *shape);
+    if (!walk) return fail(err, stem + ": " + walk.error().message);
+    const anim::Model horse = scenes::horse_model(*source, *shape, std::move(*walk), std::move(*texture));
+    if (Status saved = anim::save_glb(horse, out_dir / (stem + ".glb")); !saved) {
+      return fail(err, saved.error().message);
+    }
+    const double ms = milliseconds_since(start);
+    total_ms.push_back(ms);
+    texture_ms.push_back(coat_ms);
+
+    nlohmann::ordered_json entry;
+    entry["serial"] = i;
+    const nlohmann::ordered_json rolled = nlohmann::ordered_json::parse(systems::roll_report_json(roll));
+    for (const auto& [key, value] : rolled.items()) entry[key] = value;
+    const anim::Locomotion& locomotion = shape->locomotion;
+    entry["locomotion"] = {{"front_ratio", locomotion.front_ratio},
+                           {"hind_ratio", locomotion.hind_ratio},
+                           {"ground_offset", locomotion.ground_offset},
+                           {"pitch", locomotion.pitch},
+                           {"stride_scale", locomotion.stride_scale}};
+    entry["files"] = {{"texture", stem + ".png"}, {"model", stem + ".glb"}};
+    entry["ms"] = {{"total", rounded(ms)}, {"texture", rounded(coat_ms)}};
+    horses.push_back(std::move(entry));
+
+    char note[64];
+    std::snprintf(note, sizeof note, " %.0f ms", ms);
+    progress.step(stem + " " + roll.subsystem + note);
+  }
+  progress.finish();
+
+  nlohmann::ordered_json report;
+  report["command"] = "vary";
+  report["seed"] = seed;
+  report["count"] = count;
+  report["texture_size"] = texture_size;
+  report["model"] = source->name;
+  report["recipe"] = recipe_file ? *recipe_file : std::string(systems::builtin_recipe_name) + " (built-in)";
+  report["renderer"] = info.renderer;
+  nlohmann::ordered_json per_variation = summary(total_ms);
+  per_variation["each"] = nlohmann::ordered_json::array();
+  for (double ms : total_ms) per_variation["each"].push_back(rounded(ms));
+  report["ms_per_variation"] = std::move(per_variation);
+  report["texture_ms"] = summary(texture_ms);
+  report["horses"] = std::move(horses);
+  if (Status written = write_text(out_dir / "report.json", report.dump(2) + "\n"); !written) {
+    return fail(err, written.error().message);
+  }
+
+  char figures[128];
+  std::snprintf(figures, sizeof figures, "%.1f ms per variation (median %.1f ms)", mean(total_ms),
+                median(total_ms));
+  out << "herd vary: wrote " << count << (count == 1 ? " horse" : " horses") << " to " << out_dir.string()
+      << ", " << figures << '\n';
+  return 0;
+}
+
+}  // namespace
+
+const Command& vary_command() {
+  static const Command command{
+      "vary",
+      "write N horse variations: coat PNGs, GLBs and a report",
+      "",
+      "Rolls horses 0..N-1 of the run seeded S from the recipe, exactly as the parade does, and\n"
+      "writes each one's coat texture (horse_NNNN.png, PX x PX) and the horse as a GLB\n"
+      "(horse_NNNN.glb: its own skeleton shape, the walk as it plays it with its hooves on the\n"
+      "ground, the coat as its base colour), then report.json: the seed, each horse's subsystem,\n"
+      "rolled values, files and milliseconds, and the mean and median per variation. Everything\n"
+      "is checked before the first file is written; files appear only once complete.",
+      options,
+      0,
+      run_vary,
+  };
+  return command;
+}
+
+}  // namespace herd::cli

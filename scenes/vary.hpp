@@ -1,0 +1,71 @@
+#pragma once
+// The pieces of `herd vary` that make one horse's files: its shape (the rolled skeleton modifier
+// on the model's rest pose, and the locomotion of that pose), the walk clip as that horse plays
+// it, and the model written as its GLB (modified rest pose, that clip, its own coat texture).
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "herd/anim/clip.hpp"
+#include "herd/anim/locomotion.hpp"
+#include "herd/anim/model.hpp"
+#include "herd/anim/result.hpp"
+#include "herd/anim/skeleton.hpp"
+#include "herd/anim/skeleton_modifier.hpp"
+#include "herd/systems/recipe.hpp"
+
+namespace herd::scenes {
+
+/// A model checked for variation, with the runtime skeleton and walk clip built from it.
+struct VaryModel {
+  anim::Model model;          ///< as loaded (or built)
+  std::string name;           ///< file name (or "built-in horse") for messages
+  anim::Skeleton skeleton;    ///< built from model.skeleton
+  anim::Clip walk;            ///< built from model.clips[walk_clip]
+  std::size_t walk_clip = 0;  ///< index of the walk in model.clips
+  int base_image = -1;        ///< index in model.images of the base-colour texture the coats replace
+};
+
+/// Checks `model` for `herd vary` and builds its runtime parts: a skeleton that builds and has the
+/// horse contract's legs and root (anim::compute_locomotion works on its rest pose), a clip named
+/// "walk" (or else the first clip), a base-colour texture, and the bones and masks `recipe` uses.
+/// Errors are one line "NAME: field: reason" (the recipe's own file name for what the recipe
+/// asks of the model).
+[[nodiscard]] Result<VaryModel> prepare_vary_model(anim::Model model, std::string name,
+                                                   const systems::Recipe& recipe);
+
+/// `message` about a model (render/ calls it "model: ...") as "NAME: ...".
+[[nodiscard]] std::string name_model(const std::string& message, const std::string& name);
+
+/// One horse's shape: its modified rest pose and the locomotion of that pose.
+struct HorseShape {
+  std::vector<anim::Transform> rest;  ///< one per joint: the skeleton's rest pose, modified
+  anim::Locomotion locomotion;        ///< ground offset, pitch and stride scale of that pose
+};
+
+/// Applies `modifier` to the skeleton's rest pose (anim::SkeletonModifier::apply) and computes
+/// its locomotion (anim::compute_locomotion), as the parade's SkinSystem does. An Error instead of
+/// the parade's fallback to the unmodified horse: a file should not claim a shape it lacks.
+[[nodiscard]] Result<HorseShape> shape_horse(const anim::Skeleton& skeleton,
+                                             const anim::SkeletonModifier& modifier);
+
+/// The walk as the horse of `shape` plays it, as an absolute glTF clip: sampled at each of its
+/// frames (round(duration · 30) frames, plus the closing key at the duration) on the horse's own
+/// rest pose with `walk`'s authored rest pose as the reference (anim::SamplingJob), then
+/// anim::apply_locomotion (hooves on the ground on its own leg lengths, stride scaled). Linear
+/// channels for every track of `walk` and for every joint property locomotion moves off the
+/// rest pose; rotation keys sign-aligned so linear interpolation takes the short way.
+[[nodiscard]] Result<anim::RawClip> horse_walk_clip(const anim::Skeleton& skeleton, const anim::Clip& walk,
+                                                    const HorseShape& shape);
+
+/// Frames of the clip horse_walk_clip() makes from `walk`.
+[[nodiscard]] int walk_clip_frames(const anim::Clip& walk);
+
+/// The horse as a model to save: the source's meshes and materials, its skeleton with `shape`'s
+/// rest pose (inverse binds unchanged: the mesh stays bound as modelled, so the modified bones
+/// deform it), `walk` as the only clip, `texture` in place of the base-colour image, no masks.
+[[nodiscard]] anim::Model horse_model(const VaryModel& source, const HorseShape& shape, anim::RawClip walk,
+                                      anim::Image texture);
+
+}  // namespace herd::scenes

@@ -1,0 +1,382 @@
+#include "parade.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "cli.hpp"
+#include "run_herd.hpp"
+#include "herd/systems/recipe.hpp"
+
+namespace herd::scenes {
+namespace {
+
+// Small enough for the sanitizer build: 320x180 frames, 128² coats, three horses.
+ParadeOptions small_options(std::uint64_t seed = 7) {
+  ParadeOptions options;
+  options.display = DisplayMode::headless;
+  options.horses = 3;
+  options.seed = seed;
+  options.size = {320, 180};
+  options.texture_size = 128;
+  return options;
+}
+
+std::unique_ptr<Parade> make(const ParadeOptions& options, render::Logger& logger) {
+  Result<std::unique_ptr<Parade>> parade = Parade::create(options, logger);
+  EXPECT_TRUE(parade.has_value()) << parade.error().message;
+  return parade ? std::move(parade).value() : nullptr;
+}
+
+// The frame hashes of `frames` steps.
+std::vector<std::uint64_t> hashes(Parade& parade, int frames) {
+  std::vector<std::uint64_t> out;
+  for (int i = 0; i < frames; ++i) {
+    Result<FrameTimings> step = parade.step();
+    EXPECT_TRUE(step.has_value()) << step.error().message;
+    out.push_back(frame_hash(parade.last_frame()));
+  }
+  return out;
+}
+
+class TempDir {
+ public:
+  explicit TempDir(const std::string& name)
+      : path_(std::filesystem::temp_directory_path() /
+              ("herd_parade_test_" + name + "_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()))) {
+    std::filesystem::remove_all(path_);
+    std::filesystem::create_directories(path_);
+  }
+  ~TempDir() {
+    std::error_code ignored;
+    std::filesystem::remove_all(path_, ignored);
+  }
+  [[nodiscard]] const std::filesystem::path& path() const { return path_; }
+
+ private:
+  std::filesystem::path path_;
+};
+
+void write_file(const std::filesystem::path& file, const std::string& text) {
+  std::ofstream out(file, std::ios::binary);
+  out << text;
+}
+
+TEST(ParseFrameSize, ReadsWidthByHeight) {
+  Result<FrameSize> size = parse_frame_size("1280x720");
+  ASSERT_TRUE(size.has_value());
+  EXPECT_EQ(size->width, 1280);
+  EXPECT_EQ(size->height, 720);
+  for (const char* bad : {"", "1280", "x720", "1280x", "12a0x720", "1280x720x3", "-5x10"}) {
+    Result<FrameSize> parsed = parse_frame_size(bad);
+    if (std::string(bad) == "-5x10") {
+      // Parsed; the range is create()'s business.
+      ASSERT_TRUE(parsed.has_value());
+      EXPECT_EQ(parsed->width, -5);
+      continue;
+    }
+    ASSERT_FALSE(parsed.has_value()) << bad;
+    EXPECT_NE(parsed.error().message.find("expected WxH"), std::string::npos);
+  }
+}
+
+TEST(FrameTimeHistogram, QuantilesWithinHalfAPercentOfTheExactOnes) {
+  FrameTimeHistogram histogram;
+  std::vector<double> values;
+  for (int i = 1; i <= 1000; ++i) {
+    const double v = 5.0 + 40.0 * std::fmod(i * 0.618034, 1.0);  // scattered over [5, 45)
+    values.push_back(v);
+    histogram.add(v);
+  }
+  std::sort(values.begin(), values.end());
+  EXPECT_EQ(histogram.count(), 1000u);
+  EXPECT_NEAR(histogram.quantile(0.5), values[499], values[499] * 0.005);
+  EXPECT_NEAR(histogram.quantile(0.99), values[989], values[989] * 0.005);
+  EXPECT_DOUBLE_EQ(histogram.min(), values.front());
+  EXPECT_DOUBLE_EQ(histogram.max(), values.back());
+  EXPECT_DOUBLE_EQ(histogram.quantile(1.0), values.back());
+  EXPECT_EQ(FrameTimeHistogram{}.quantile(0.5), 0.0);
+}
+
+TEST(ResizeSquare, KeepsTheMeanAndTheSize) {
+  anim::Image image{"coat", 8, 8, 3, {}};
+  for (int i = 0; i < 8 * 8 * 3; ++i) image.pixels.push_back(static_cast<std::uint8_t>((i * 37) % 256));
+  const auto mean = [](const anim::Image& im) {
+    double sum = 0;
+    for (std::uint8_t p : im.pixels) sum += p;
+    return sum / static_cast<double>(im.pixels.size());
+  };
+  const anim::Image half = resize_square(image, 4);
+  EXPECT_EQ(half.width, 4);
+  EXPECT_EQ(half.height, 4);
+  EXPECT_EQ(half.channels, 3);
+  EXPECT_EQ(half.pixels.size(), 4u * 4u * 3u);
+  EXPECT_NEAR(mean(half), mean(image), 1.0);
+  const anim::Image twice = resize_square(image, 16);
+  EXPECT_EQ(twice.pixels.size(), 16u * 16u * 3u);
+  EXPECT_NEAR(mean(twice), mean(image), 6.0);
+}
+
+TEST(FrameHash, OnePixelChangesIt) {
+  anim::Image image{"frame", 4, 2, 4, std::vector<std::uint8_t>(32, 9)};
+  const std::uint64_t before = frame_hash(image);
+  EXPECT_EQ(frame_hash(image), before);
+  image.pixels[13] = 10;
+  EXPECT_NE(frame_hash(image), before);
+  EXPECT_EQ(mipmapped_rgba8_bytes(4), (16u + 4u + 1u) * 4u);
+}
+
+TEST(Parade, SameSeedGivesTheSameFramesTwice) {
+  render::NullLogger logger;
+  std::vector<std::uint64_t> first;
+  std::vector<std::uint64_t> second;
+  {
+    auto parade = make(small_options(7), logger);
+    ASSERT_TRUE(parade);
+    first = hashes(*parade, 4);
+  }
+  {
+    auto parade = make(small_options(7), logger);
+    ASSERT_TRUE(parade);
+    second = hashes(*parade, 4);
+  }
+  EXPECT_EQ(first, second);
+  // And the horses move: consecutive frames differ.
+  EXPECT_NE(first.front(), first.back());
+}
+
+TEST(Parade, DifferentSeedsGiveDifferentFrames) {
+  render::NullLogger logger;
+  auto a = make(small_options(7), logger);
+  auto b = make(small_options(8), logger);
+  ASSERT_TRUE(a && b);
+  ASSERT_TRUE(a->step().has_value());
+  ASSERT_TRUE(b->step().has_value());
+  EXPECT_NE(frame_hash(a->last_frame()), frame_hash(b->last_frame()));
+}
+
+TEST(Parade, CoatsChangeTheFrame) {
+  // Variations off: every horse shows the base coat, and nothing is generated.
+  render::NullLogger logger;
+  ParadeOptions off = small_options(7);
+  off.variations = false;
+  auto plain = make(off, logger);
+  auto varied = make(small_options(7), logger);
+  ASSERT_TRUE(plain && varied);
+  ASSERT_TRUE(plain->step().has_value());
+  ASSERT_TRUE(varied->step().has_value());
+  EXPECT_EQ(plain->counters().variations_generated, 0u);
+  EXPECT_EQ(varied->counters().generated, 3u);  // the warm start: one coat per horse
+  EXPECT_EQ(varied->counters().pending, 0u);
+  EXPECT_NE(frame_hash(plain->last_frame()), frame_hash(varied->last_frame()));
+}
+
+TEST(Parade, RecyclingHappensAndTheStatsAddUp) {
+  render::MemoryLogger logger;
+  ParadeOptions options = small_options(11);
+  // Three seconds of walking per frame (the walk goes about 0.67 m/s): the 24 m scene takes a
+  // horse about 12 frames.
+  options.time_scale = 90.0;
+  options.budget.max_per_frame = 1;
+  options.budget.lookahead = 2;
+  options.capture = false;  // no readback needed here
+  auto parade = make(options, logger);
+  ASSERT_TRUE(parade);
+  constexpr int frames = 40;
+  std::uint64_t recycled = 0;
+  std::uint64_t generations = 0;
+  for (int i = 0; i < frames; ++i) {
+    Result<FrameTimings> step = parade->step();
+    ASSERT_TRUE(step.has_value()) << step.error().message;
+    EXPECT_LE(step->variation.generations(), options.budget.max_per_frame) << "frame " << i;
+    EXPECT_GE(step->total_ms, step->simulation_ms + step->variation_ms);
+    recycled += step->recycled;
+    generations += static_cast<std::uint64_t>(step->variation.generations());
+  }
+  const ParadeCounters c = parade->counters();
+  EXPECT_EQ(c.frames, static_cast<std::uint64_t>(frames));
+  EXPECT_GE(c.recycles, 3u) << "every horse should have crossed the edge at least once";
+  EXPECT_EQ(c.recycles, recycled);
+  EXPECT_EQ(c.variations_generated, c.generated + c.pregenerated);
+  // The warm start made the first three coats; the frames made the rest.
+  EXPECT_EQ(c.variations_generated, 3u + generations);
+  // Every horse that ever existed got its coat from a generation or the lookahead, or waits.
+  EXPECT_EQ(c.generated + c.lookahead_hits + c.pending, 3u + c.recycles);
+  EXPECT_GT(c.lookahead_hits, 0u) << "recycled horses should find their coat made ahead";
+  EXPECT_EQ(c.failed, 0u);
+  const ParadeStats stats = parade->stats();
+  EXPECT_EQ(stats.frames, static_cast<std::uint64_t>(frames));
+  EXPECT_GT(stats.frame_ms_median, 0.0);
+  EXPECT_GE(stats.frame_ms_p99, stats.frame_ms_median);
+  EXPECT_GE(stats.frame_ms_max, stats.frame_ms_p99);
+  EXPECT_EQ(stats.texture_array_bytes, 4u * mipmapped_rgba8_bytes(128));  // three horses + the base layer
+  EXPECT_EQ(stats.texture_bytes, stats.texture_array_bytes + stats.resource_bytes);
+  EXPECT_EQ(stats.resource_bytes, stats.resources.assigned.bytes + stats.resources.intermediate.bytes +
+                                      stats.resources.idle.bytes + stats.resources.free_stack.bytes);
+  EXPECT_GE(stats.resource_bytes_peak, stats.resource_bytes);
+  EXPECT_GT(stats.resources.hits, 0u) << "recycled coats should reuse pooled targets";
+  EXPECT_EQ(logger.count(render::LogLevel::warning), 0u);
+
+  const nlohmann::json report = nlohmann::json::parse(parade_report_json(*parade));
+  EXPECT_EQ(report["frames"], frames);
+  EXPECT_EQ(report["recycles"], c.recycles);
+  EXPECT_EQ(report["variations_generated"], c.variations_generated);
+  EXPECT_EQ(report["texture_memory"]["total_bytes"], stats.texture_bytes);
+  EXPECT_EQ(report["options"]["horses"], 3);
+  EXPECT_FALSE(report["renderer"]["renderer"].get<std::string>().empty());
+}
+
+TEST(Parade, ABadRecipeIsAnErrorNamingTheFile) {
+  render::NullLogger logger;
+  TempDir dir("recipe");
+  const std::filesystem::path broken = dir.path() / "broken.json";
+  write_file(broken, "{\"version\": 1, \"subsystems\": [");
+  ParadeOptions options = small_options();
+  options.recipe = broken;
+  Result<std::unique_ptr<Parade>> parade = Parade::create(options, logger);
+  ASSERT_FALSE(parade.has_value());
+  EXPECT_NE(parade.error().message.find("broken.json"), std::string::npos) << parade.error().message;
+  EXPECT_EQ(parade.error().message.find('\n'), std::string::npos);
+
+  // Valid JSON naming a bone the horse does not have: checked against the model.
+  std::string text(systems::builtin_recipe_json());
+  const std::size_t at = text.find("\"belly\"");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, 7, "\"wing_l\"");
+  const std::filesystem::path winged = dir.path() / "winged.json";
+  write_file(winged, text);
+  options.recipe = winged;
+  parade = Parade::create(options, logger);
+  ASSERT_FALSE(parade.has_value());
+  EXPECT_NE(parade.error().message.find("winged.json"), std::string::npos) << parade.error().message;
+  EXPECT_NE(parade.error().message.find("wing_l"), std::string::npos) << parade.error().message;
+
+  options.recipe = dir.path() / "missing.json";
+  parade = Parade::create(options, logger);
+  ASSERT_FALSE(parade.has_value());
+  EXPECT_NE(parade.error().message.find("missing.json"), std::string::npos) << parade.error().message;
+}
+
+TEST(Parade, ABadModelIsAnErrorNamingTheFile) {
+  render::NullLogger logger;
+  TempDir dir("model");
+  const std::filesystem::path truncated = dir.path() / "truncated.glb";
+  write_file(truncated, "glTF");
+  ParadeOptions options = small_options();
+  options.model = truncated;
+  Result<std::unique_ptr<Parade>> parade = Parade::create(options, logger);
+  ASSERT_FALSE(parade.has_value());
+  EXPECT_NE(parade.error().message.find("truncated.glb"), std::string::npos) << parade.error().message;
+  options.model = dir.path() / "missing.glb";
+  parade = Parade::create(options, logger);
+  ASSERT_FALSE(parade.has_value());
+  EXPECT_NE(parade.error().message.find("missing.glb"), std::string::npos) << parade.error().message;
+}
+
+TEST(Parade, BadSizesAreErrorsBeforeAnythingStarts) {
+  render::NullLogger logger;
+  ParadeOptions options = small_options();
+  options.size = {0, 180};
+  Result<std::unique_ptr<Parade>> parade = Parade::create(options, logger);
+  ASSERT_FALSE(parade.has_value());
+  EXPECT_NE(parade.error().message.find("size 0x180"), std::string::npos) << parade.error().message;
+  options = small_options();
+  options.texture_size = 100;
+  parade = Parade::create(options, logger);
+  ASSERT_FALSE(parade.has_value());
+  EXPECT_NE(parade.error().message.find("power of two"), std::string::npos) << parade.error().message;
+  // A thousand 1024² layers do not fit the default texture memory.
+  options = small_options();
+  options.horses = 1000;
+  options.texture_size = 1024;
+  parade = Parade::create(options, logger);
+  ASSERT_FALSE(parade.has_value());
+  EXPECT_NE(parade.error().message.find("texture memory"), std::string::npos) << parade.error().message;
+  options.horses = 0;
+  parade = Parade::create(options, logger);
+  ASSERT_FALSE(parade.has_value());
+  EXPECT_NE(parade.error().message.find("horses"), std::string::npos) << parade.error().message;
+}
+
+TEST(Parade, AutomaticTextureSizeShrinksForBigCrowds) {
+  render::NullLogger logger;
+  ParadeOptions options = small_options();
+  options.texture_size = 0;
+  options.horses = 2;
+  options.texture_memory = 64ull << 20;  // three 1024² layers (17 MB) fit
+  auto parade = make(options, logger);
+  ASSERT_TRUE(parade);
+  EXPECT_EQ(parade->options().texture_size, 1024);
+  EXPECT_EQ(parade->texture_layers(), 3);
+  parade.reset();
+  options.texture_memory = 8ull << 20;  // three 1024² layers do not; three 512² (4.2 MB) do
+  parade = make(options, logger);
+  ASSERT_TRUE(parade);
+  EXPECT_EQ(parade->options().texture_size, 512);
+  ASSERT_TRUE(parade->step().has_value());
+}
+
+using cli::test_support::Outcome;
+using cli::test_support::run_herd;
+
+TEST(ParadeCommand, WritesFramesAndStats) {
+  TempDir dir("command");
+  const std::filesystem::path out = dir.path() / "run";
+  const Outcome result = run_herd({"parade", "--headless", "--frames", "3", "--out", out.string(), "--horses", "2",
+                                   "--size", "320x180", "--texture-size", "128", "--seed", "5"});
+  ASSERT_EQ(result.status, 0) << result.err;
+  for (const char* name : {"frame_00000.png", "frame_00001.png", "frame_00002.png", "stats.json"}) {
+    EXPECT_TRUE(std::filesystem::is_regular_file(out / name)) << name;
+  }
+  EXPECT_FALSE(std::filesystem::exists(out / "frame_00003.png"));
+  std::ifstream in(out / "stats.json");
+  const nlohmann::json stats = nlohmann::json::parse(in);
+  EXPECT_EQ(stats["frames"], 3);
+  for (const char* key : {"median", "p99"}) EXPECT_GT(stats["frame_ms"][key].get<double>(), 0.0) << key;
+  EXPECT_GE(stats["variations_generated"].get<int>(), 2);  // two coats, and maybe some made ahead
+  EXPECT_EQ(stats["recycles"], 0);
+  EXPECT_GT(stats["texture_memory"]["total_bytes"].get<std::uint64_t>(), 0u);
+  EXPECT_EQ(stats["options"]["size"], "320x180");
+  EXPECT_EQ(stats["options"]["seed"], 5);
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "run.partial"));
+}
+
+TEST(ParadeCommand, BadInputWritesNothing) {
+  TempDir dir("bad");
+  const std::filesystem::path out = dir.path() / "run";
+  Outcome result = run_herd({"parade", "--headless", "--frames", "2", "--out", out.string(), "--recipe",
+                             (dir.path() / "nope.json").string()});
+  EXPECT_EQ(result.status, 1);
+  EXPECT_EQ(result.err.rfind("herd parade: ", 0), 0u) << result.err;
+  EXPECT_NE(result.err.find("nope.json"), std::string::npos) << result.err;
+  EXPECT_EQ(std::count(result.err.begin(), result.err.end(), '\n'), 1);
+  EXPECT_FALSE(std::filesystem::exists(out));
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "run.partial"));
+
+  // Usage errors exit 2.
+  EXPECT_EQ(run_herd({"parade", "--size", "big"}).status, 2);
+  EXPECT_EQ(run_herd({"parade", "--headless", "--window"}).status, 2);
+  EXPECT_EQ(run_herd({"parade", "--out", out.string()}).status, 2);
+  EXPECT_EQ(run_herd({"parade", "--horses", "0"}).status, 2);
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+TEST(ParadeCommand, HelpNamesTheContractFlags) {
+  const Outcome result = run_herd({"parade", "--help"});
+  EXPECT_EQ(result.status, 0);
+  for (const char* flag : {"--headless", "--window", "--horses", "--seed", "--frames", "--out", "--model", "--recipe",
+                           "--size"}) {
+    EXPECT_NE(result.out.find(flag), std::string::npos) << flag;
+  }
+}
+
+}  // namespace
+}  // namespace herd::scenes
