@@ -9,6 +9,7 @@ add_library(herd_cli STATIC
   commands.cpp
   command_horse.cpp
   command_info.cpp
+  output_file.cpp
   command_vary.cpp
   vary.cpp
   progress.cpp

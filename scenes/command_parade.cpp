@@ -13,6 +13,7 @@
 #include <system_error>
 
 #include "commands.hpp"
+#include "output_file.hpp"
 #include "herd/render/image_io.hpp"
 #include "herd/render/log.hpp"
 #include "parade.hpp"
@@ -61,25 +62,6 @@ constexpr std::array<OptionSpec, 14> options = {{
     {"--no-variations", "", "every horse keeps the base coat"},
     {"--quiet", "", "no status lines"},
 }};
-
-// Writes `text` to `file` through a temporary beside it.
-Status write_text(const std::filesystem::path& file, const std::string& text) {
-  std::filesystem::path partial = file;
-  partial += ".partial";
-  {
-    std::ofstream out(partial, std::ios::binary | std::ios::trunc);
-    if (!out) return Error{file.string() + ": cannot write"};
-    out << text << '\n';
-    if (!out.flush()) return Error{file.string() + ": write failed"};
-  }
-  std::error_code error;
-  std::filesystem::rename(partial, file, error);
-  if (error) {
-    std::filesystem::remove(partial, error);
-    return Error{file.string() + ": cannot write: " + error.message()};
-  }
-  return Ok{};
-}
 
 std::string frame_name(std::uint64_t frame) {
   char name[32];
@@ -195,7 +177,7 @@ int run_parade(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
     }
   }
   if (!frames_dir.empty()) {
-    if (Status written = write_text(frames_dir / "stats.json", scenes::parade_report_json(parade)); !written)
+    if (Status written = scenes::write_text_file(frames_dir / "stats.json", scenes::parade_report_json(parade) + "\n"); !written)
       return fail(written.error().message);
     if (!partial_dir.empty()) {
       std::error_code error;

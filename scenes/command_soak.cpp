@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "output_file.hpp"
 #include "plot.hpp"
 #include "soak.hpp"
 #include "soak_runner.hpp"

@@ -22,6 +22,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "output_file.hpp"
 #include "herd/anim/gltf.hpp"
 #include "herd/anim/horse.hpp"
 #include "herd/anim/image_io.hpp"
@@ -80,35 +81,6 @@ std::uint64_t parse_seed(const ParsedArgs& args) {
                      std::to_string(std::numeric_limits<std::uint64_t>::max()) + ", got '" + *text + "'");
   }
   return seed;
-}
-
-// Bytes to `path` through a temporary file in the same folder, renamed over it when complete.
-Status write_file(const fs::path& path, std::span<const std::uint8_t> bytes) {
-  fs::path partial = path;
-  partial += ".partial";
-  {
-    std::ofstream file(partial, std::ios::binary | std::ios::trunc);
-    if (file)
-      file.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
-    if (file) file.close();
-    if (!file) {
-      std::error_code ignored;
-      fs::remove(partial, ignored);
-      return Error{path.string() + ": cannot write"};
-    }
-  }
-  std::error_code renamed;
-  fs::rename(partial, path, renamed);
-  if (renamed) {
-    std::error_code ignored;
-    fs::remove(partial, ignored);
-    return Error{path.string() + ": cannot write (" + renamed.message() + ")"};
-  }
-  return Ok{};
-}
-
-Status write_text(const fs::path& path, const std::string& text) {
-  return write_file(path, {reinterpret_cast<const std::uint8_t*>(text.data()), text.size()});
 }
 
 double milliseconds_since(Clock::time_point start) {
@@ -244,7 +216,7 @@ int run_vary(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
 
     Result<std::vector<std::uint8_t>> png = anim::encode_png(*texture);
     if (!png) return fail(err, stem + ": " + png.error().message);
-    if (Status written = write_file(out_dir / (stem + ".png"), *png); !written) {
+    if (Status written = scenes::write_file(out_dir / (stem + ".png"), *png); !written) {
       return fail(err, written.error().message);
     }
 
@@ -294,7 +266,7 @@ int run_vary(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
   report["ms_per_variation"] = std::move(per_variation);
   report["texture_ms"] = summary(texture_ms);
   report["horses"] = std::move(horses);
-  if (Status written = write_text(out_dir / "report.json", report.dump(2) + "\n"); !written) {
+  if (Status written = scenes::write_text_file(out_dir / "report.json", report.dump(2) + "\n"); !written) {
     return fail(err, written.error().message);
   }
 

@@ -343,30 +343,6 @@ nlohmann::json soak_json(const SoakSummary& summary, const nlohmann::json& setti
   };
 }
 
-Status write_text_file(const std::filesystem::path& file, std::string_view text) {
-  std::filesystem::path partial = file;
-  partial += ".partial";
-  {
-    std::ofstream stream(partial, std::ios::binary | std::ios::trunc);
-    if (!stream) return Error{file.string() + ": cannot write"};
-    stream.write(text.data(), static_cast<std::streamsize>(text.size()));
-    stream.close();
-    if (!stream) {
-      std::error_code ignored;
-      std::filesystem::remove(partial, ignored);
-      return Error{file.string() + ": write failed"};
-    }
-  }
-  std::error_code renamed;
-  std::filesystem::rename(partial, file, renamed);
-  if (renamed) {
-    std::error_code ignored;
-    std::filesystem::remove(partial, ignored);
-    return Error{file.string() + ": cannot write: " + renamed.message()};
-  }
-  return Ok{};
-}
-
 std::uint64_t resident_set_bytes() {
   // statm: size resident shared text lib data dt, in pages.
   std::ifstream statm("/proc/self/statm");

@@ -141,9 +141,6 @@ struct SoakSummary {
 /// The summary as JSON (`settings` is copied in as "settings").
 [[nodiscard]] nlohmann::json soak_json(const SoakSummary& summary, const nlohmann::json& settings);
 
-/// Writes `text` to `file` through a temporary beside it, renamed into place when complete.
-[[nodiscard]] Status write_text_file(const std::filesystem::path& file, std::string_view text);
-
 /// This process's resident set in bytes (from /proc/self/statm); 0 when it cannot be read.
 [[nodiscard]] std::uint64_t resident_set_bytes();
 
