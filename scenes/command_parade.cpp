@@ -46,7 +46,7 @@ class StopOnSignal {
   void (*previous_term_)(int) = SIG_DFL;
 };
 
-constexpr std::array<OptionSpec, 14> options = {{
+constexpr std::array<OptionSpec, 15> options = {{
     {"--headless", "", "render offscreen (EGL), even when a display exists"},
     {"--window", "", "open a window (fails without a display)"},
     {"--horses", "N", "horses in the parade (default 9)"},
@@ -59,6 +59,8 @@ constexpr std::array<OptionSpec, 14> options = {{
     {"--texture-size", "PX", "coat texture edge, a power of two (default 1024, lower for big crowds)"},
     {"--time-scale", "X", "simulated seconds per frame x 30: above 1 horses walk and recycle faster"},
     {"--variations-per-frame", "N", "texture generations a frame may start (default 1)"},
+    {"--variation-steps", "N",
+     "coat passes a frame may run (default 2): a coat is spread over frames; 0 = whole coats"},
     {"--no-variations", "", "every horse keeps the base coat"},
     {"--quiet", "", "no status lines"},
 }};
@@ -104,6 +106,8 @@ int run_parade(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
   o.texture_size = static_cast<int>(args.integer("--texture-size", 0, 16, 4096));
   o.time_scale = args.number("--time-scale", 1.0, 0.001, 1000.0);
   o.budget.max_per_frame = static_cast<int>(args.integer("--variations-per-frame", 1, 0, 64));
+  o.budget.steps_per_frame =
+      static_cast<int>(args.integer("--variation-steps", o.budget.steps_per_frame, 0, 1024));
   o.variations = !args.has("--no-variations");
   const bool quiet = args.has("--quiet");
   // A window shows the frames; reading them back is only needed to save them.

@@ -308,8 +308,9 @@ Result<std::unique_ptr<Parade>> Parade::create(const ParadeOptions& requested, r
     return Error{"time scale: expected a number above 0, at most 1000"};
   if (!std::isfinite(o.frame_rate) || !(o.frame_rate >= 1.0) || o.frame_rate > 1000.0)
     return Error{"frame rate: expected 1 to 1000"};
-  if (o.budget.max_per_frame < 0 || o.budget.lookahead < 0 || !(o.budget.milliseconds >= 0.0))
-    return Error{"variation budget: max_per_frame, lookahead and milliseconds must not be negative"};
+  if (o.budget.max_per_frame < 0 || o.budget.lookahead < 0 || o.budget.steps_per_frame < 0 ||
+      !(o.budget.milliseconds >= 0.0))
+    return Error{"variation budget: max_per_frame, steps_per_frame, lookahead and milliseconds must not be negative"};
 
   // The recipe.
   Result<systems::Recipe> recipe =
@@ -432,7 +433,7 @@ Result<std::unique_ptr<Parade>> Parade::create(const ParadeOptions& requested, r
       o.budget, o.variations);
   s.simulation->spawn(s.registry, static_cast<std::size_t>(o.horses));
   if (o.warm_start && o.budget.max_per_frame > 0) {
-    // Each update() makes at least one coat while any is pending, so this ends.
+    // Each update() runs at least one coat step while any horse is pending, so this ends.
     for (;;) {
       const systems::VariationFrameStats made = s.variation->update(s.registry, s.simulation->next_serial());
       if (made.pending == 0) break;
@@ -630,6 +631,7 @@ std::string parade_report_json(const Parade& parade, int indent) {
                        {"budget",
                         {{"max_per_frame", o.budget.max_per_frame},
                          {"milliseconds", o.budget.milliseconds},
+                         {"steps_per_frame", o.budget.steps_per_frame},
                          {"lookahead", o.budget.lookahead}}}};
   report["renderer"] = {{"platform", std::string(render::to_string(info.platform))},
                         {"vendor", info.vendor},

@@ -76,7 +76,8 @@ struct ParadeOptions {
   bool warm_start = true;
   bool vsync = true;           ///< window mode: swap interval 1
   bool debug_context = false;  ///< GL debug context, debug output to the logger
-  systems::VariationBudget budget;
+  /// Coats spread over frames, two passes a frame: a recycle costs no frame a whole coat.
+  systems::VariationBudget budget{.steps_per_frame = 2};
 };
 
 /// What one step() took (milliseconds of wall time) and did.

@@ -3,9 +3,9 @@
 // draw and the frame read back, which waits for the GPU like a swap would), for 9, 100 and 1,000
 // horses. Counters: median_ms and p99_ms of the iterations (FrameTimeHistogram, within 0.5 %),
 // recycles and variations during the run, the coat size the parade chose for that crowd.
-// BM_ParadeRecycling runs nine horses with the walk sped up so one is recycled every ~20
-// frames and its coat is made within the per-frame budget: p99_over_median is the hitch figure
-// (target <= 1.5).
+// BM_ParadeRecycling/9/S runs nine horses with the walk sped up so one is recycled every ~6
+// frames, its coat made within the per-frame budget of S coat steps (0: whole coats, each within
+// one frame; 2: the parade's default): p99_over_median is the hitch figure (target <= 1.5).
 //
 // The parades are built once per argument, outside the timing (the first herd's coats are made
 // in Parade::create). llvmpipe is slow: pick iterations with --benchmark_min_time or keep the
@@ -16,6 +16,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <tuple>
 
 #include <benchmark/benchmark.h>
 
@@ -30,22 +31,23 @@ using herd::scenes::ParadeOptions;
 
 herd::render::StderrLogger logger(herd::render::LogLevel::warning);
 
-ParadeOptions bench_options(int horses, double time_scale) {
+ParadeOptions bench_options(int horses, double time_scale, int steps_per_frame) {
   ParadeOptions options;
   options.display = herd::scenes::DisplayMode::headless;
   options.horses = horses;
   options.seed = 20261212;
   options.size = {1280, 720};
   options.time_scale = time_scale;
+  if (steps_per_frame >= 0) options.budget.steps_per_frame = steps_per_frame;
   return options;
 }
 
-// One parade per (horses, time scale), kept for the whole program.
-Parade* parade_for(int horses, double time_scale) {
-  static std::map<std::pair<int, double>, std::unique_ptr<Parade>> parades;
-  auto& slot = parades[{horses, time_scale}];
+// One parade per (horses, time scale, steps a frame; -1 = the default), kept for the whole program.
+Parade* parade_for(int horses, double time_scale, int steps_per_frame = -1) {
+  static std::map<std::tuple<int, double, int>, std::unique_ptr<Parade>> parades;
+  auto& slot = parades[{horses, time_scale, steps_per_frame}];
   if (!slot) {
-    auto created = Parade::create(bench_options(horses, time_scale), logger);
+    auto created = Parade::create(bench_options(horses, time_scale, steps_per_frame), logger);
     if (!created) {
       std::fprintf(stderr, "parade_bench: %s\n", created.error().message.c_str());
       return nullptr;
@@ -76,6 +78,8 @@ void run_frames(benchmark::State& state, Parade& parade) {
   state.counters["max_ms"] = frames.max();
   state.counters["p99_over_median"] = frames.quantile(0.99) / frames.quantile(0.5);
   state.counters["recycles"] = static_cast<double>(after.recycles - before.recycles);
+  state.counters["lookahead_hits"] = static_cast<double>(after.lookahead_hits - before.lookahead_hits);
+  state.counters["steps_per_frame"] = parade.options().budget.steps_per_frame;
   state.counters["variations"] = static_cast<double>(after.variations_generated - before.variations_generated);
 }
 
@@ -94,14 +98,14 @@ BENCHMARK(BM_ParadeFrame)->Arg(1000)->Iterations(5)->Unit(benchmark::kMillisecon
 // The walk at 20x (0.67 simulated seconds a frame): a horse crosses the 24 m scene in ~180
 // frames, so with nine one is recycled about every 20 frames.
 void BM_ParadeRecycling(benchmark::State& state) {
-  Parade* parade = parade_for(static_cast<int>(state.range(0)), 20.0);
+  Parade* parade = parade_for(static_cast<int>(state.range(0)), 20.0, static_cast<int>(state.range(1)));
   if (parade == nullptr) {
     state.SkipWithError("the parade could not be created");
     return;
   }
   run_frames(state, *parade);
 }
-BENCHMARK(BM_ParadeRecycling)->Arg(9)->Iterations(200)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ParadeRecycling)->Args({9, 0})->Args({9, 1})->Args({9, 2})->Args({9, 3})->Iterations(300)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 

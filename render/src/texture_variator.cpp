@@ -61,14 +61,15 @@ class HeldTargets {
   std::vector<TargetHandle> held_;
 };
 
-// Accumulates per-pass wall time, waiting for the GPU at each mark when timing.
+// Accumulates per-pass wall time, waiting for the GPU at the start of a step and at each mark
+// when timing (a job's steps may lie frames apart: only the time inside a step counts).
 class PassClock {
  public:
-  PassClock(VariationStats* stats, bool timed) : stats_(stats), timed_(timed && stats != nullptr) {
-    if (timed_) {
-      glFinish();
-      last_ = std::chrono::steady_clock::now();
-    }
+  PassClock(VariationStats* stats, bool timed) : stats_(stats), timed_(timed && stats != nullptr) {}
+  void start() {
+    if (!timed_) return;
+    glFinish();
+    last_ = std::chrono::steady_clock::now();
   }
   void mark(VariationPass pass, int draws = 1) {
     if (stats_ == nullptr) return;
@@ -266,8 +267,124 @@ Status TextureVariator::validate(const PreparedModel& model, const TextureVariat
   return Ok{};
 }
 
+// A job's state. Stages run in order: for each chunk of at most per_pass layers (modifiers),
+// one mask step per layer with procedural masks, then its filter step; then the dilation gather
+// (mesh passes only) and the mipmaps.
+struct VariationJob::State {
+  enum class Stage : std::uint8_t { masks, filter, dilation, mipmaps, finished, failed };
+
+  State(const TextureVariator& variator, ResourceManager& resources, bool timed)
+      : variator(&variator), resources(&resources), output(resources), spare(resources), masks(resources),
+        clock(&stats, timed) {}
+
+  const TextureVariator* variator;
+  ResourceManager* resources;
+  const PreparedModel* model = nullptr;
+  std::vector<TextureModifier> layers;  // the enabled modifiers, in order
+  int size = 0;
+  int mask_size = 0;
+  bool full_screen = false;
+  bool tiled_masks = false;
+  bool dilate = false;
+  int per_pass = 1;      // layers per filter draw
+  int chunks = 1;        // filter draws
+  int after_filters = 0; // 1: the last filter lands in the spare and a gather dilates it
+  const PreparedModel::SizeCache* cache = nullptr;       // the output size's
+  const PreparedModel::SizeCache* mask_cache = nullptr;  // the masks' size's
+  HeldTargets output;
+  TargetHandle output_handle;
+  HeldTargets spare;
+  TargetHandle spare_handle;
+  std::uint32_t source = 0;  // what the next filter draw reads
+  Stage stage = Stage::masks;
+
+  // The chunk under way: layers [begin, end), its mask targets and blend inputs.
+  int chunk = 0;
+  bool chunk_started = false;
+  std::size_t begin = 0;
+  std::size_t end = 0;
+  std::size_t next_layer = 0;  // the next layer whose masks are to be drawn
+  HeldTargets masks;
+  TargetHandle shared;  // up to 4 layers' procedural unions, a channel each
+  int next_channel = 0;
+  std::vector<std::vector<BlendInput>> inputs_of;      // per layer of the chunk
+  std::vector<std::vector<TargetHandle>> procedural_of;  // per layer: its own procedural targets
+
+  VariationStats stats;
+  PassClock clock;
+  int steps_done = 0;
+  int steps_total = 0;
+
+  // Sets up chunk `c`: its layers, and whether it starts with a mask step.
+  void enter_chunk(int c) {
+    chunk = c;
+    chunk_started = false;
+    begin = static_cast<std::size_t>(c) * static_cast<std::size_t>(per_pass);
+    end = std::min(layers.size(), begin + static_cast<std::size_t>(per_pass));
+    next_layer = begin;
+    stage = next_mask_layer() < end ? Stage::masks : Stage::filter;
+  }
+  // The first layer at or after next_layer with procedural masks (end if none).
+  [[nodiscard]] std::size_t next_mask_layer() const {
+    std::size_t l = next_layer;
+    while (l < end && layers[l].procedural.empty()) ++l;
+    return l;
+  }
+  // Lets go of everything: a failed job holds nothing.
+  void fail() {
+    masks.release_all();
+    spare.release_all();
+    output.release_all();
+    output_handle = {};
+    stage = Stage::failed;
+  }
+};
+
+VariationJob::VariationJob(std::unique_ptr<State> state) : state_(std::move(state)) {}
+VariationJob::VariationJob(VariationJob&&) noexcept = default;
+VariationJob& VariationJob::operator=(VariationJob&&) noexcept = default;
+VariationJob::~VariationJob() = default;
+
+Status VariationJob::step() {
+  assert(state_ && !done() && "VariationJob::step: the job is finished, failed or moved from");
+  return state_->variator->advance(*state_);
+}
+
+bool VariationJob::done() const {
+  return !state_ || state_->stage == State::Stage::finished || state_->stage == State::Stage::failed;
+}
+
+bool VariationJob::failed() const { return state_ && state_->stage == State::Stage::failed; }
+int VariationJob::steps_done() const { return state_ ? state_->steps_done : 0; }
+int VariationJob::steps_total() const { return state_ ? state_->steps_total : 0; }
+
+TargetHandle VariationJob::take() {
+  if (!state_ || state_->stage != State::Stage::finished) return {};
+  const TargetHandle handle = state_->output_handle;
+  state_->output.dismiss();
+  state_->output_handle = {};
+  return handle;
+}
+
+const VariationStats& VariationJob::stats() const {
+  assert(state_ && "VariationJob::stats: a moved-from job");
+  return state_->stats;
+}
+
 Result<TargetHandle> TextureVariator::generate(const PreparedModel& model, const TextureVariation& variation,
                                                int size, OwnerId owner, VariationStats* stats, bool timed) const {
+  if (stats != nullptr) *stats = VariationStats{};
+  auto job = begin(model, variation, size, owner, timed);
+  if (!job) return job.error();
+  while (!job->done()) {
+    if (Status status = job->step(); !status) return status.error();
+  }
+  if (stats != nullptr) *stats = job->stats();
+  return job->take();
+}
+
+Result<VariationJob> TextureVariator::begin(const PreparedModel& model, const TextureVariation& variation, int size,
+                                            OwnerId owner, bool timed) const {
   if (size <= 0) return Error{"texture variation: size: " + std::to_string(size) + " (must be positive)"};
   if (max_texture_size_ > 0 && size > max_texture_size_) {
     return Error{"texture variation: size: " + std::to_string(size) + " exceeds the GPU's maximum of " +
@@ -275,208 +392,265 @@ Result<TargetHandle> TextureVariator::generate(const PreparedModel& model, const
   }
   if (owner == 0) return Error{"texture variation: owner: 0 (the output texture needs an owner)"};
   if (Status status = validate(model, variation); !status) return status.error();
-  if (stats != nullptr) *stats = VariationStats{};
 
   ResourceManager& resources = *resources_;
-  std::vector<const TextureModifier*> modifiers;
+  auto job = std::make_unique<VariationJob::State>(*this, resources, timed);
+  VariationJob::State& j = *job;
+  j.model = &model;
+  j.size = size;
   for (const TextureModifier& modifier : variation.modifiers) {
-    if (modifier.enabled) modifiers.push_back(&modifier);
+    if (modifier.enabled) j.layers.push_back(modifier);
   }
-  const int per_pass = config_.fuse_filters ? filter_.layers_per_pass() : 1;
-  const int chunks = std::max(1, (static_cast<int>(modifiers.size()) + per_pass - 1) / per_pass);
-  const bool dilate = config_.dilation_iterations > 0;
-  const int mask_size = std::max(1, size / config_.mask_downscale);
-  const bool full_screen = config_.full_screen_passes;
-  const bool tiled_masks = full_screen && config_.restrict_to_bounds;
-  const PreparedModel::SizeCache* cache = nullptr;
-  const PreparedModel::SizeCache* mask_cache = nullptr;
-  if (full_screen || dilate) {
-    auto made = size_cache(model, size, dilate, false, false);
+  j.per_pass = config_.fuse_filters ? filter_.layers_per_pass() : 1;
+  j.chunks = std::max(1, (static_cast<int>(j.layers.size()) + j.per_pass - 1) / j.per_pass);
+  j.dilate = config_.dilation_iterations > 0;
+  j.mask_size = std::max(1, size / config_.mask_downscale);
+  j.full_screen = config_.full_screen_passes;
+  j.tiled_masks = j.full_screen && config_.restrict_to_bounds;
+  if (j.full_screen || j.dilate) {
+    auto made = size_cache(model, size, j.dilate, false, false);
     if (!made) return made.error();
-    cache = *made;
+    j.cache = *made;
   }
-  if (full_screen) {
-    bool needs_masks = false;
-    for (const TextureModifier* m : modifiers) needs_masks = needs_masks || !m->procedural.empty();
-    if (needs_masks) {
-      auto for_masks = size_cache(model, mask_size, false, tiled_masks, mask_size != size);
-      if (!for_masks) return for_masks.error();
-      mask_cache = *for_masks;
-    }
+  bool needs_masks = false;
+  for (const TextureModifier& m : j.layers) needs_masks = needs_masks || !m.procedural.empty();
+  if (j.full_screen && needs_masks) {
+    auto for_masks = size_cache(model, j.mask_size, false, j.tiled_masks, j.mask_size != size);
+    if (!for_masks) return for_masks.error();
+    j.mask_cache = *for_masks;
   }
 
   auto output = resources.acquire(TargetKey{size, size, TextureFormat::rgba8, true}, owner);
   if (!output) return output.error();
-  HeldTargets output_guard(resources);
-  output_guard.add(*output);
+  j.output.add(*output);
+  j.output_handle = *output;
   // Full-screen, the last filter draw dilates as it goes and lands in the output; drawn over the
   // mesh, the last draw lands in the spare and one gather dilates it into the output.
-  const int after_filters = (!full_screen && dilate) ? 1 : 0;
-  TargetHandle spare_handle;
-  HeldTargets spare_guard(resources);
-  if (after_filters > 0 || chunks > 1) {
+  j.after_filters = (!j.full_screen && j.dilate) ? 1 : 0;
+  if (j.after_filters > 0 || j.chunks > 1) {
     auto spare = resources.acquire(TargetKey{size, size, TextureFormat::rgba8, false});
     if (!spare) return spare.error();
-    spare_handle = *spare;
-    spare_guard.add(spare_handle);
+    j.spare.add(*spare);
+    j.spare_handle = *spare;
   }
-  const RenderTarget* surfaces[2] = {resources.get(*output), spare_handle ? resources.get(spare_handle) : nullptr};
-  PassClock clock(stats, timed);
+  j.source = model.base_texture();
 
-  std::uint32_t source = model.base_texture();
-  for (int chunk = 0; chunk < chunks; ++chunk) {
-    HeldTargets masks(resources);
-    std::vector<std::vector<BlendInput>> inputs_of;
-    std::vector<std::vector<TargetHandle>> procedural_of;
-    const std::size_t begin = static_cast<std::size_t>(chunk) * static_cast<std::size_t>(per_pass);
-    const std::size_t end = std::min(modifiers.size(), begin + static_cast<std::size_t>(per_pass));
-    // Up to 4 modifiers' unions share one RGBA target, a channel each, when the filter blends
-    // every layer itself: one pass and one texture to read instead of one per modifier.
-    TargetHandle shared;
-    int next_channel = 0;
-    if (tiled_masks && config_.fuse_procedural) {
-      int with_masks = 0;
-      bool fits = true;
-      std::vector<std::uint32_t> images;
-      for (std::size_t m = begin; m < end; ++m) {
-        const TextureModifier& modifier = *modifiers[m];
-        with_masks += modifier.procedural.empty() ? 0 : 1;
-        const std::size_t count = (modifier.procedural.empty() ? 0 : 1) + modifier.image_masks.size();
-        fits = fits && static_cast<int>(count) <= blender_.units();
-        for (const std::string& name : modifier.image_masks) {
-          const std::uint32_t t = model.mask_texture(name);
-          if (std::find(images.begin(), images.end(), t) == images.end()) images.push_back(t);
-        }
+  for (const TextureModifier& m : j.layers) j.steps_total += m.procedural.empty() ? 0 : 1;
+  j.steps_total += j.chunks + j.after_filters + 1;
+  j.enter_chunk(0);
+  return VariationJob(std::move(job));
+}
+
+Status TextureVariator::advance(VariationJob::State& j) const {
+  using Stage = VariationJob::State::Stage;
+  j.clock.start();
+  Status status = Ok{};
+  switch (j.stage) {
+    case Stage::masks: {
+      if (!j.chunk_started) status = start_chunk(j);
+      const std::size_t layer = j.next_mask_layer();
+      if (status) status = draw_masks(j, layer);
+      if (status) {
+        j.next_layer = layer + 1;
+        if (j.next_mask_layer() >= j.end) j.stage = Stage::filter;
       }
-      if (fits && with_masks >= 2 && with_masks <= 4 && 1 + static_cast<int>(images.size()) <= filter_.mask_units()) {
-        auto target = resources.acquire(TargetKey{mask_size, mask_size, TextureFormat::rgba8, false});
-        if (!target) return target.error();
-        masks.add(*target);
-        shared = *target;
-        detail::bind_target(*resources.get(shared));
-        detail::clear_bound_target();
-      }
+      break;
     }
-    for (std::size_t m = begin; m < end; ++m) {
-      const TextureModifier& modifier = *modifiers[m];
-      std::vector<BlendInput> inputs;
-      std::vector<TargetHandle> procedural_targets;
-      if (shared && !modifier.procedural.empty()) {
-        const RenderTarget& rt = *resources.get(shared);
-        const std::size_t drawn = procedural_.render_tiles(resources.get(mask_cache->positions)->texture,
-                                                           *mask_cache->mask_tiles, modifier.procedural, rt, next_channel);
-        if (stats != nullptr) stats->procedural_triangles += drawn;
-        inputs.push_back({rt.texture, MaskRole::unite, next_channel++});
-        clock.mark(VariationPass::procedural);
-      }
-      const std::size_t targets_needed =
-          (modifier.procedural.empty() || shared) ? 0 : (config_.fuse_procedural ? 1 : modifier.procedural.size());
-      for (std::size_t t = 0; t < targets_needed; ++t) {
-        auto target = resources.acquire(TargetKey{mask_size, mask_size, TextureFormat::r8, false});
-        if (!target) return target.error();
-        masks.add(*target);
-        procedural_targets.push_back(*target);
-        const RenderTarget& rt = *resources.get(*target);
-        const std::span<const ProceduralTexture> all(modifier.procedural);
-        const std::span<const ProceduralTexture> drawn_here = config_.fuse_procedural ? all : all.subspan(t, 1);
-        const std::uint32_t positions = full_screen ? resources.get(mask_cache->positions)->texture : 0;
-        std::size_t drawn = 0;
-        if (tiled_masks) {
-          drawn = procedural_.render_tiles(positions, *mask_cache->mask_tiles, drawn_here, rt);
-        } else if (full_screen) {
-          drawn = procedural_.render_mapped(model.mesh(), positions, drawn_here, rt, config_.restrict_to_bounds);
+    case Stage::filter: {
+      if (!j.chunk_started) status = start_chunk(j);
+      if (status) status = filter_chunk(j);
+      if (status) {
+        if (j.chunk + 1 < j.chunks) {
+          j.enter_chunk(j.chunk + 1);
         } else {
-          drawn = procedural_.render(model.mesh(), drawn_here, rt, config_.restrict_to_bounds);
+          j.stage = j.after_filters > 0 ? Stage::dilation : Stage::mipmaps;
         }
-        if (stats != nullptr) stats->procedural_triangles += drawn;
-        inputs.push_back({rt.texture, MaskRole::unite});
       }
-      if (targets_needed > 0) clock.mark(VariationPass::procedural, static_cast<int>(targets_needed));
-      for (const std::string& name : modifier.image_masks) inputs.push_back({model.mask_texture(name), MaskRole::restrict});
-      inputs_of.push_back(std::move(inputs));
-      procedural_of.push_back(std::move(procedural_targets));
+      break;
     }
+    case Stage::dilation: {
+      const RenderTarget& output = *resources_->get(j.output_handle);
+      dilation_.gather(j.source, *j.cache->dilation, output);
+      j.clock.mark(VariationPass::dilation);
+      j.stage = Stage::mipmaps;
+      break;
+    }
+    case Stage::mipmaps: {
+      glGenerateTextureMipmap(resources_->get(j.output_handle)->texture);
+      j.clock.mark(VariationPass::mipmaps);
+      j.spare.release_all();
+      j.stage = Stage::finished;
+      break;
+    }
+    case Stage::finished:
+    case Stage::failed: assert(false && "VariationJob::step: nothing left to do"); break;
+  }
+  ++j.steps_done;
+  if (!status) j.fail();
+  return status;
+}
 
-    // Which layers the filter blends itself (full-screen only): those the blender would do in one
-    // pass, as long as their distinct textures fit the filter's units; the others, most inputs
-    // first, go through the blender.
-    std::vector<bool> fused(inputs_of.size(), false);
-    if (full_screen) {
-      for (std::size_t l = 0; l < inputs_of.size(); ++l) {
-        fused[l] = inputs_of[l].size() <= 1 || static_cast<int>(inputs_of[l].size()) <= blender_.units();
-      }
-      const auto distinct = [&] {
-        std::vector<std::uint32_t> seen;
-        for (std::size_t l = 0; l < inputs_of.size(); ++l) {
-          // A layer left to the blender reads one texture, its result (or its single input).
-          const std::size_t n = fused[l] ? inputs_of[l].size() : 1;
-          for (std::size_t k = 0; k < n; ++k) {
-            const std::uint32_t t = fused[l] ? inputs_of[l][k].texture : 0x80000000u + static_cast<std::uint32_t>(l);
-            if (std::find(seen.begin(), seen.end(), t) == seen.end()) seen.push_back(t);
-          }
-        }
-        return static_cast<int>(seen.size());
-      };
-      while (distinct() > filter_.mask_units()) {
-        std::size_t widest = inputs_of.size();
-        for (std::size_t l = 0; l < inputs_of.size(); ++l) {
-          if (fused[l] && inputs_of[l].size() > 1 &&
-              (widest == inputs_of.size() || inputs_of[l].size() > inputs_of[widest].size())) {
-            widest = l;
-          }
-        }
-        if (widest == inputs_of.size()) break;  // single inputs only: they fit by layers_per_pass
-        fused[widest] = false;
+Status TextureVariator::start_chunk(VariationJob::State& j) const {
+  ResourceManager& resources = *resources_;
+  j.chunk_started = true;
+  j.inputs_of.assign(j.end - j.begin, {});
+  j.procedural_of.assign(j.end - j.begin, {});
+  j.shared = {};
+  j.next_channel = 0;
+  // Up to 4 modifiers' unions share one RGBA target, a channel each, when the filter blends
+  // every layer itself: one pass and one texture to read instead of one per modifier.
+  if (j.tiled_masks && config_.fuse_procedural) {
+    int with_masks = 0;
+    bool fits = true;
+    std::vector<std::uint32_t> images;
+    for (std::size_t m = j.begin; m < j.end; ++m) {
+      const TextureModifier& modifier = j.layers[m];
+      with_masks += modifier.procedural.empty() ? 0 : 1;
+      const std::size_t count = (modifier.procedural.empty() ? 0 : 1) + modifier.image_masks.size();
+      fits = fits && static_cast<int>(count) <= blender_.units();
+      for (const std::string& name : modifier.image_masks) {
+        const std::uint32_t t = j.model->mask_texture(name);
+        if (std::find(images.begin(), images.end(), t) == images.end()) images.push_back(t);
       }
     }
-    std::vector<FusedFilterLayer> layers;
-    for (std::size_t l = 0; l < inputs_of.size(); ++l) {
-      const TextureModifier& modifier = *modifiers[begin + l];
-      FusedFilterLayer layer{modifier.lightness, modifier.saturation, {}};
-      if (fused[l] || inputs_of[l].empty()) {
-        layer.masks = inputs_of[l];
+    if (fits && with_masks >= 2 && with_masks <= 4 && 1 + static_cast<int>(images.size()) <= filter_.mask_units()) {
+      auto target = resources.acquire(TargetKey{j.mask_size, j.mask_size, TextureFormat::rgba8, false});
+      if (!target) return target.error();
+      j.masks.add(*target);
+      j.shared = *target;
+      detail::bind_target(*resources.get(j.shared));
+      detail::clear_bound_target();
+    }
+  }
+  // Layers without procedural masks have only their image masks.
+  for (std::size_t m = j.begin; m < j.end; ++m) {
+    if (!j.layers[m].procedural.empty()) continue;
+    for (const std::string& name : j.layers[m].image_masks) {
+      j.inputs_of[m - j.begin].push_back({j.model->mask_texture(name), MaskRole::restrict});
+    }
+  }
+  return Ok{};
+}
+
+Status TextureVariator::draw_masks(VariationJob::State& j, std::size_t layer) const {
+  ResourceManager& resources = *resources_;
+  const TextureModifier& modifier = j.layers[layer];
+  std::vector<BlendInput>& inputs = j.inputs_of[layer - j.begin];
+  VariationStats& stats = j.stats;
+  if (j.shared) {
+    const RenderTarget& rt = *resources.get(j.shared);
+    stats.procedural_triangles += procedural_.render_tiles(resources.get(j.mask_cache->positions)->texture,
+                                                           *j.mask_cache->mask_tiles, modifier.procedural, rt,
+                                                           j.next_channel);
+    inputs.push_back({rt.texture, MaskRole::unite, j.next_channel++});
+    j.clock.mark(VariationPass::procedural);
+  } else {
+    const std::size_t targets_needed = config_.fuse_procedural ? 1 : modifier.procedural.size();
+    for (std::size_t t = 0; t < targets_needed; ++t) {
+      auto target = resources.acquire(TargetKey{j.mask_size, j.mask_size, TextureFormat::r8, false});
+      if (!target) return target.error();
+      j.masks.add(*target);
+      j.procedural_of[layer - j.begin].push_back(*target);
+      const RenderTarget& rt = *resources.get(*target);
+      const std::span<const ProceduralTexture> all(modifier.procedural);
+      const std::span<const ProceduralTexture> drawn_here = config_.fuse_procedural ? all : all.subspan(t, 1);
+      const std::uint32_t positions = j.full_screen ? resources.get(j.mask_cache->positions)->texture : 0;
+      if (j.tiled_masks) {
+        stats.procedural_triangles += procedural_.render_tiles(positions, *j.mask_cache->mask_tiles, drawn_here, rt);
+      } else if (j.full_screen) {
+        stats.procedural_triangles +=
+            procedural_.render_mapped(j.model->mesh(), positions, drawn_here, rt, config_.restrict_to_bounds);
       } else {
-        auto blended = blender_.blend(resources, inputs_of[l], size, size);
-        if (!blended) return blended.error();
-        layer.masks.push_back({blended->texture, MaskRole::unite});
-        if (blended->passes > 0) {
-          masks.add(blended->target);
-          // The procedural masks are consumed: back to the manager before the next modifier's.
-          for (TargetHandle handle : procedural_of[l]) masks.release(handle);
-          clock.mark(VariationPass::blend, blended->passes);
+        stats.procedural_triangles += procedural_.render(j.model->mesh(), drawn_here, rt, config_.restrict_to_bounds);
+      }
+      inputs.push_back({rt.texture, MaskRole::unite});
+    }
+    j.clock.mark(VariationPass::procedural, static_cast<int>(targets_needed));
+  }
+  for (const std::string& name : modifier.image_masks) {
+    inputs.push_back({j.model->mask_texture(name), MaskRole::restrict});
+  }
+  return Ok{};
+}
+
+Status TextureVariator::filter_chunk(VariationJob::State& j) const {
+  ResourceManager& resources = *resources_;
+  std::vector<std::vector<BlendInput>>& inputs_of = j.inputs_of;
+  // Which layers the filter blends itself (full-screen only): those the blender would do in one
+  // pass, as long as their distinct textures fit the filter's units; the others, most inputs
+  // first, go through the blender.
+  std::vector<bool> fused(inputs_of.size(), false);
+  if (j.full_screen) {
+    for (std::size_t l = 0; l < inputs_of.size(); ++l) {
+      fused[l] = inputs_of[l].size() <= 1 || static_cast<int>(inputs_of[l].size()) <= blender_.units();
+    }
+    const auto distinct = [&] {
+      std::vector<std::uint32_t> seen;
+      for (std::size_t l = 0; l < inputs_of.size(); ++l) {
+        // A layer left to the blender reads one texture, its result (or its single input).
+        const std::size_t n = fused[l] ? inputs_of[l].size() : 1;
+        for (std::size_t k = 0; k < n; ++k) {
+          const std::uint32_t t = fused[l] ? inputs_of[l][k].texture : 0x80000000u + static_cast<std::uint32_t>(l);
+          if (std::find(seen.begin(), seen.end(), t) == seen.end()) seen.push_back(t);
         }
       }
-      layers.push_back(std::move(layer));
-    }
-    const int remaining = chunks - 1 - chunk;
-    const RenderTarget* destination = surfaces[(after_filters + remaining) % 2];
-    Status filtered = Ok{};
-    if (full_screen) {
-      const bool last = remaining == 0;
-      filtered = filter_.apply_fused(resources.get(cache->positions)->texture,
-                                     last && dilate ? cache->dilation.get() : nullptr, source, layers, *destination);
-    } else {
-      std::vector<FilterLayer> plain;
-      for (const FusedFilterLayer& layer : layers) {
-        plain.push_back({layer.lightness, layer.saturation, layer.masks.empty() ? 0u : layer.masks[0].texture});
+      return static_cast<int>(seen.size());
+    };
+    while (distinct() > filter_.mask_units()) {
+      std::size_t widest = inputs_of.size();
+      for (std::size_t l = 0; l < inputs_of.size(); ++l) {
+        if (fused[l] && inputs_of[l].size() > 1 &&
+            (widest == inputs_of.size() || inputs_of[l].size() > inputs_of[widest].size())) {
+          widest = l;
+        }
       }
-      filtered = filter_.apply(model.mesh(), source, plain, *destination);
+      if (widest == inputs_of.size()) break;  // single inputs only: they fit by layers_per_pass
+      fused[widest] = false;
     }
-    if (!filtered) return filtered.error();
-    source = destination->texture;
-    clock.mark(VariationPass::filter);
-    masks.release_all();
   }
-
-  if (after_filters > 0) {
-    dilation_.gather(source, *cache->dilation, *surfaces[0]);
-    clock.mark(VariationPass::dilation);
+  std::vector<FusedFilterLayer> layers;
+  for (std::size_t l = 0; l < inputs_of.size(); ++l) {
+    const TextureModifier& modifier = j.layers[j.begin + l];
+    FusedFilterLayer layer{modifier.lightness, modifier.saturation, {}};
+    if (fused[l] || inputs_of[l].empty()) {
+      layer.masks = inputs_of[l];
+    } else {
+      auto blended = blender_.blend(resources, inputs_of[l], j.size, j.size);
+      if (!blended) return blended.error();
+      layer.masks.push_back({blended->texture, MaskRole::unite});
+      if (blended->passes > 0) {
+        j.masks.add(blended->target);
+        // The procedural masks are consumed: back to the manager before the next modifier's.
+        for (TargetHandle handle : j.procedural_of[l]) j.masks.release(handle);
+        j.clock.mark(VariationPass::blend, blended->passes);
+      }
+    }
+    layers.push_back(std::move(layer));
   }
-  glGenerateTextureMipmap(surfaces[0]->texture);
-  clock.mark(VariationPass::mipmaps);
-  spare_guard.release_all();
-  output_guard.dismiss();
-  return *output;
+  const RenderTarget* surfaces[2] = {resources.get(j.output_handle),
+                                     j.spare_handle ? resources.get(j.spare_handle) : nullptr};
+  const int remaining = j.chunks - 1 - j.chunk;
+  const RenderTarget* destination = surfaces[(j.after_filters + remaining) % 2];
+  Status filtered = Ok{};
+  if (j.full_screen) {
+    const bool last = remaining == 0;
+    filtered = filter_.apply_fused(resources.get(j.cache->positions)->texture,
+                                   last && j.dilate ? j.cache->dilation.get() : nullptr, j.source, layers,
+                                   *destination);
+  } else {
+    std::vector<FilterLayer> plain;
+    for (const FusedFilterLayer& layer : layers) {
+      plain.push_back({layer.lightness, layer.saturation, layer.masks.empty() ? 0u : layer.masks[0].texture});
+    }
+    filtered = filter_.apply(j.model->mesh(), j.source, plain, *destination);
+  }
+  if (!filtered) return filtered.error();
+  j.source = destination->texture;
+  j.clock.mark(VariationPass::filter);
+  j.masks.release_all();
+  j.inputs_of.clear();
+  j.procedural_of.clear();
+  return Ok{};
 }
 
 }  // namespace herd::render

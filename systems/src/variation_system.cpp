@@ -43,12 +43,16 @@ VariationSystem::VariationSystem(render::TextureVariator& variator, const render
 
 VariationSystem::~VariationSystem() { clear(); }
 
-bool VariationSystem::budget_left(int started, render::Microseconds start) const {
-  if (started >= budget_.max_per_frame) return false;
-  // The first generation of a frame always may start, or a budget shorter than one generation
-  // would leave every horse pending forever.
-  if (started == 0) return true;
+bool VariationSystem::may_step(int steps, render::Microseconds start) const {
+  if (budget_.steps_per_frame > 0 && steps >= budget_.steps_per_frame) return false;
+  // The first step of a frame always may run, or a budget shorter than one step would leave
+  // every horse pending forever.
+  if (steps == 0) return true;
   return elapsed_ms(start, clock_->now()) < budget_.milliseconds;
+}
+
+bool VariationSystem::may_start(int started, int steps, render::Microseconds start) const {
+  return started < budget_.max_per_frame && may_step(steps, start);
 }
 
 bool VariationSystem::release(render::TargetHandle handle) {
@@ -57,6 +61,14 @@ bool VariationSystem::release(render::TargetHandle handle) {
   resources_->release(handle);
   ++totals_.released;
   return true;
+}
+
+void VariationSystem::drop(Work& work) {
+  // A coat in the making releases what it holds when its job goes.
+  if (work.job) ++totals_.lookahead_waste;
+  work.job.reset();
+  if (release(work.handle)) ++totals_.lookahead_waste;
+  work.handle = {};
 }
 
 void VariationSystem::give(VariationComponent& horse, render::TargetHandle handle) {
@@ -71,6 +83,58 @@ void VariationSystem::prune_issued() {
   if (issued_.size() < 2 * issued_pruned_size_ + 16) return;
   std::erase_if(issued_, [this](render::TargetHandle h) { return resources_->get(h) == nullptr; });
   issued_pruned_size_ = issued_.size();
+}
+
+void VariationSystem::log_failure(std::uint64_t serial, bool ahead, const std::string& reason) const {
+  logger_->log(render::LogLevel::warning, "VariationSystem: horse " + std::to_string(serial) +
+                                              (ahead ? " (made ahead): " : ": ") + reason +
+                                              (ahead ? "; it will keep the base coat" : "; it keeps the base coat"));
+}
+
+VariationSystem::WorkMap::iterator VariationSystem::begin_work(std::uint64_t serial, std::uint64_t seed,
+                                                               const render::TextureVariation& variation, bool ahead,
+                                                               VariationFrameStats& frame) {
+  ++frame.started;
+  Work work{seed, ahead, std::nullopt, {}};
+  Result<render::VariationJob> job = variator_->begin(*model_, variation, texture_size_, owner_of(serial));
+  if (!job) {
+    log_failure(serial, ahead, job.error().message);
+    ++frame.failed;
+    ++totals_.failed;
+    work_[serial] = std::move(work);  // made, on the base coat
+    return work_.end();
+  }
+  work.job.emplace(std::move(job).value());
+  return work_.insert_or_assign(serial, std::move(work)).first;
+}
+
+bool VariationSystem::run_work(std::uint64_t serial, Work& work, int& steps, render::Microseconds start,
+                               VariationFrameStats& frame) {
+  while (!work.job->done()) {
+    // Without a step limit a coat begun in a frame is finished in it.
+    if (budget_.steps_per_frame > 0 && !may_step(steps, start)) return false;
+    Status stepped = work.job->step();
+    ++steps;
+    ++frame.steps;
+    ++totals_.steps;
+    if (!stepped) {
+      log_failure(serial, work.ahead, stepped.error().message);
+      work.job.reset();
+      ++frame.failed;
+      ++totals_.failed;
+      return true;
+    }
+  }
+  work.handle = work.job->take();
+  work.job.reset();
+  if (work.ahead) {
+    ++frame.pregenerated;
+    ++totals_.pregenerated;
+  } else {
+    ++frame.generated;
+    ++totals_.generated;
+  }
+  return true;
 }
 
 VariationFrameStats VariationSystem::update_pending(std::span<VariationComponent* const> pending,
@@ -89,74 +153,77 @@ VariationFrameStats VariationSystem::update_pending(std::span<VariationComponent
       ++frame.disabled;
     }
   } else {
-    // 1. Horses whose texture was made ahead take it at no cost.
-    for (VariationComponent* horse : order_) {
-      assert(horse->state == ComponentState::pending && "VariationSystem: a horse that is not pending");
-      const auto it = ahead_.find(horse->serial);
-      if (it == ahead_.end()) continue;
-      const Ahead ahead = it->second;
-      ahead_.erase(it);
-      if (ahead.seed != horse->seed) {
-        // Rolled otherwise than this system expected (another roll function or run seed).
-        if (release(ahead.handle)) ++totals_.lookahead_waste;
-        continue;
-      }
-      give(*horse, ahead.handle);  // a failed pre-generation: the base coat, already logged
-      if (ahead.handle) {
+    // A made coat goes to its pending horse.
+    const auto hand_over = [&](VariationComponent& horse, Work& work) {
+      give(horse, work.handle);  // a failed generation: the base coat, already logged
+      if (work.handle && work.ahead) {
         ++frame.adopted_from_lookahead;
         ++totals_.lookahead_hits;
       }
-    }
-    // 2. The other pending horses, lowest serial first.
-    int started = 0;
+      work_.erase(horse.serial);
+    };
+    // 1. Pending horses whose coat is made take it at no cost.
     for (VariationComponent* horse : order_) {
-      if (horse->state != ComponentState::pending) continue;
-      if (!budget_left(started, start)) {
-        ++frame.pending;
+      assert(horse->state == ComponentState::pending && "VariationSystem: a horse that is not pending");
+      const auto it = work_.find(horse->serial);
+      if (it == work_.end()) continue;
+      if (it->second.seed != horse->seed) {
+        // Rolled otherwise than this system expected (another roll function or run seed).
+        drop(it->second);
+        work_.erase(it);
         continue;
       }
-      ++started;
-      Result<render::TargetHandle> made =
-          variator_->generate(*model_, horse->variation, texture_size_, owner_of(horse->serial));
-      if (made) {
-        give(*horse, *made);
-        ++frame.generated;
-        ++totals_.generated;
-      } else {
-        logger_->log(render::LogLevel::warning, "VariationSystem: horse " + std::to_string(horse->serial) +
-                                                    ": " + made.error().message + "; it keeps the base coat");
-        give(*horse, {});
-        ++frame.failed;
-        ++totals_.failed;
-      }
+      if (!it->second.job) hand_over(*horse, it->second);
     }
-    // 3. Textures made ahead for horses that have come and gone are of no use any more.
-    for (auto it = ahead_.begin(); it != ahead_.end() && it->first < next_serial;) {
-      if (release(it->second.handle)) ++totals_.lookahead_waste;
-      it = ahead_.erase(it);
+    // 2. Coats for serials that have come and gone (no horse of theirs is pending) are of no use.
+    for (auto it = work_.begin(); it != work_.end() && it->first < next_serial;) {
+      const bool wanted = std::any_of(order_.begin(), order_.end(), [&](const VariationComponent* horse) {
+        return horse->serial == it->first && horse->state == ComponentState::pending;
+      });
+      if (wanted) {
+        ++it;
+        continue;
+      }
+      drop(it->second);
+      it = work_.erase(it);
+    }
+    // 3. The other pending horses, lowest serial first.
+    int started = 0;
+    int steps = 0;
+    for (VariationComponent* horse : order_) {
+      if (horse->state != ComponentState::pending) continue;
+      auto it = work_.find(horse->serial);
+      if (it == work_.end()) {
+        if (!may_start(started, steps, start)) {
+          ++frame.pending;
+          continue;
+        }
+        ++started;
+        it = begin_work(horse->serial, horse->seed, horse->variation, false, frame);
+        if (it == work_.end()) {
+          hand_over(*horse, work_.at(horse->serial));
+          continue;
+        }
+      }
+      if (run_work(horse->serial, it->second, steps, start, frame)) {
+        hand_over(*horse, it->second);
+      } else {
+        ++frame.pending;
+      }
     }
     // 4. Pre-generation of the upcoming serials with what is left of the budget.
     for (int k = 0; k < budget_.lookahead; ++k) {
       const std::uint64_t serial = next_serial + static_cast<std::uint64_t>(k);
-      if (ahead_.count(serial) != 0) continue;
-      if (!budget_left(started, start)) break;
-      ++started;
-      const std::uint64_t seed = horse_seed(run_seed_, serial);
-      const HorseRoll roll = roll_(seed);
-      Result<render::TargetHandle> made =
-          variator_->generate(*model_, roll.texture, texture_size_, owner_of(serial));
-      if (made) {
-        ahead_[serial] = Ahead{roll.seed, *made};
-        ++frame.pregenerated;
-        ++totals_.pregenerated;
-      } else {
-        logger_->log(render::LogLevel::warning, "VariationSystem: horse " + std::to_string(serial) +
-                                                    " (made ahead): " + made.error().message +
-                                                    "; it will keep the base coat");
-        ahead_[serial] = Ahead{roll.seed, {}};
-        ++frame.failed;
-        ++totals_.failed;
+      auto it = work_.find(serial);
+      if (it != work_.end() && !it->second.job) continue;  // made already
+      if (it == work_.end()) {
+        if (!may_start(started, steps, start)) break;
+        ++started;
+        const HorseRoll roll = roll_(horse_seed(run_seed_, serial));
+        it = begin_work(serial, roll.seed, roll.texture, true, frame);
+        if (it == work_.end()) continue;
       }
+      if (!run_work(serial, it->second, steps, start, frame)) break;
     }
   }
 
@@ -167,8 +234,11 @@ VariationFrameStats VariationSystem::update_pending(std::span<VariationComponent
 }
 
 void VariationSystem::clear() {
-  for (const auto& entry : ahead_) release(entry.second.handle);
-  ahead_.clear();
+  for (auto& entry : work_) {
+    entry.second.job.reset();
+    release(entry.second.handle);
+  }
+  work_.clear();
   for (render::TargetHandle handle : issued_) release(handle);
   issued_.clear();
   issued_pruned_size_ = 0;
@@ -179,8 +249,14 @@ const render::RenderTarget* VariationSystem::texture(TextureId id) const {
 }
 
 std::size_t VariationSystem::pregenerated_count() const {
-  return static_cast<std::size_t>(std::count_if(ahead_.begin(), ahead_.end(),
-                                                [](const auto& entry) { return bool(entry.second.handle); }));
+  return static_cast<std::size_t>(std::count_if(work_.begin(), work_.end(), [](const auto& entry) {
+    return entry.second.ahead && !entry.second.job && bool(entry.second.handle);
+  }));
+}
+
+std::size_t VariationSystem::in_progress_count() const {
+  return static_cast<std::size_t>(
+      std::count_if(work_.begin(), work_.end(), [](const auto& entry) { return entry.second.job.has_value(); }));
 }
 
 }  // namespace herd::systems

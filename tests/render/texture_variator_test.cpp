@@ -403,5 +403,101 @@ TEST_F(TextureVariatorTest, BadInputsAreClearErrors) {
   EXPECT_FALSE(variator_->prepare(empty_mask).has_value());
 }
 
+// What a frame of the caller's own drawing might leave behind between two steps of a job.
+void scribble_between_steps(ResourceManager& resources) {
+  auto other = resources.acquire(TargetKey{16, 16, TextureFormat::rgba8, false});
+  ASSERT_TRUE(other.has_value());
+  glBindFramebuffer(GL_FRAMEBUFFER, resources.get(*other)->framebuffer);
+  glViewport(0, 0, 16, 16);
+  const float red[4] = {1.0f, 0.0f, 0.0f, 1.0f};
+  glClearBufferfv(GL_COLOR, 0, red);
+  glEnable(GL_BLEND);
+  glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+  glEnable(GL_DEPTH_TEST);
+  glEnable(GL_CULL_FACE);
+  glEnable(GL_SCISSOR_TEST);
+  glScissor(0, 0, 3, 3);
+  glColorMask(GL_TRUE, GL_FALSE, GL_TRUE, GL_FALSE);
+  resources.release(*other);
+}
+
+TEST_F(TextureVariatorTest, AJobSpreadOverStepsGivesTheSameTextureAsGenerate) {
+  // Masks in two layers (one shared RGBA mask target); then one filter draw per modifier (several
+  // chunks, a spare target); then the mesh passes (a separate dilation step).
+  TextureVariation variation = test_variation();
+  ProceduralTexture blotch;
+  blotch.frequency = glm::vec3(2.2f);
+  blotch.threshold = 0.0f;
+  blotch.sharpness = 4.0f;
+  variation.modifiers[3].procedural.push_back(blotch);
+  const VariatorConfig configs[] = {{}, {.fuse_filters = false}, {.full_screen_passes = false}};
+  const int expected_steps[] = {2 + 1 + 1, 2 + 3 + 1, 2 + 1 + 1 + 1};
+  for (int c = 0; c < 3; ++c) {
+    SCOPED_TRACE(c);
+    make(configs[c]);
+    const anim::Image whole = generate(variation);
+    VariationStats whole_stats;
+    auto counted = variator_->generate(*prepared_, variation, kSize, 42, &whole_stats);
+    ASSERT_TRUE(counted.has_value());
+    resources().release(*counted);
+    const std::size_t held_before = resources().held().size();
+    auto job = variator_->begin(*prepared_, variation, kSize, 42);
+    ASSERT_TRUE(job.has_value()) << job.error().message;
+    EXPECT_EQ(job->steps_total(), expected_steps[c]);
+    EXPECT_FALSE(job->take()) << "nothing to take before the last step";
+    int steps = 0;
+    while (!job->done()) {
+      ASSERT_TRUE(job->step());
+      ++steps;
+      EXPECT_EQ(job->steps_done(), steps);
+      scribble_between_steps(resources());
+    }
+    EXPECT_FALSE(job->failed());
+    EXPECT_EQ(steps, job->steps_total());
+    const TargetHandle texture = job->take();
+    ASSERT_TRUE(texture);
+    EXPECT_FALSE(job->take()) << "a texture is taken once";
+    EXPECT_EQ(resources().owner(texture), 42u);
+    EXPECT_EQ(job->stats().draws, whole_stats.draws) << "the same passes, each drawn once";
+    EXPECT_EQ(job->stats().draws[static_cast<int>(VariationPass::procedural)], 2);
+    EXPECT_EQ(resources().held().size(), held_before + 1) << "the job holds only its output once finished";
+    auto image = read_texture(resources().get(texture)->texture, 4, 0);
+    ASSERT_TRUE(image.has_value());
+    EXPECT_EQ(image->pixels, whole.pixels);
+    resources().release(texture);
+  }
+}
+
+TEST_F(TextureVariatorTest, AJobLeftHalfWayReleasesWhatItHolds) {
+  (void)generate(test_variation());  // the size's caches, kept by the prepared model
+  const std::size_t held_before = resources().held().size();
+  {
+    auto job = variator_->begin(*prepared_, test_variation(), kSize, 9);
+    ASSERT_TRUE(job.has_value()) << job.error().message;
+    ASSERT_TRUE(job->step());  // the masks: a mask target and the output are held now
+    EXPECT_GT(resources().held().size(), held_before);
+    VariationJob moved = std::move(job).value();
+    EXPECT_FALSE(moved.done());
+  }
+  EXPECT_EQ(resources().held().size(), held_before);
+  EXPECT_EQ(resources().stats().intermediate.targets, 0u);
+
+  auto finished = variator_->begin(*prepared_, test_variation(), kSize, 9);
+  ASSERT_TRUE(finished.has_value());
+  while (!finished->done()) ASSERT_TRUE(finished->step());
+  finished = variator_->begin(*prepared_, test_variation(), kSize, 10);  // the untaken output goes back
+  ASSERT_TRUE(finished.has_value());
+  EXPECT_EQ(resources().held().size(), held_before + 1);
+}
+
+TEST_F(TextureVariatorTest, BeginChecksWhatGenerateChecks) {
+  auto zero = variator_->begin(*prepared_, test_variation(), 0, 1);
+  ASSERT_FALSE(zero.has_value());
+  EXPECT_EQ(zero.error().message, "texture variation: size: 0 (must be positive)");
+  auto no_owner = variator_->begin(*prepared_, test_variation(), kSize, 0);
+  ASSERT_FALSE(no_owner.has_value());
+  EXPECT_EQ(resources().held().size(), 0u);
+}
+
 }  // namespace
 }  // namespace herd::render

@@ -190,24 +190,26 @@ TEST(Parade, RecyclingHappensAndTheStatsAddUp) {
   options.capture = false;  // no readback needed here
   auto parade = make(options, logger);
   ASSERT_TRUE(parade);
+  const ParadeCounters warm = parade->counters();
+  EXPECT_EQ(warm.generated, 3u) << "the warm start: one coat per horse";
   constexpr int frames = 40;
   std::uint64_t recycled = 0;
-  std::uint64_t generations = 0;
+  std::uint64_t finished = 0;
   for (int i = 0; i < frames; ++i) {
     Result<FrameTimings> step = parade->step();
     ASSERT_TRUE(step.has_value()) << step.error().message;
     EXPECT_LE(step->variation.generations(), options.budget.max_per_frame) << "frame " << i;
+    EXPECT_LE(step->variation.steps, options.budget.steps_per_frame) << "frame " << i;
     EXPECT_GE(step->total_ms, step->simulation_ms + step->variation_ms);
     recycled += step->recycled;
-    generations += static_cast<std::uint64_t>(step->variation.generations());
+    finished += static_cast<std::uint64_t>(step->variation.generated + step->variation.pregenerated);
   }
   const ParadeCounters c = parade->counters();
   EXPECT_EQ(c.frames, static_cast<std::uint64_t>(frames));
   EXPECT_GE(c.recycles, 3u) << "every horse should have crossed the edge at least once";
   EXPECT_EQ(c.recycles, recycled);
   EXPECT_EQ(c.variations_generated, c.generated + c.pregenerated);
-  // The warm start made the first three coats; the frames made the rest.
-  EXPECT_EQ(c.variations_generated, 3u + generations);
+  EXPECT_EQ(c.variations_generated, warm.variations_generated + finished);
   // Every horse that ever existed got its coat from a generation or the lookahead, or waits.
   EXPECT_EQ(c.generated + c.lookahead_hits + c.pending, 3u + c.recycles);
   EXPECT_GT(c.lookahead_hits, 0u) << "recycled horses should find their coat made ahead";

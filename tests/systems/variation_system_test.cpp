@@ -124,6 +124,54 @@ TEST_F(VariationSystemTest, NoGenerationStartsOnceTheTimeBudgetIsSpent) {
   EXPECT_EQ(tight.update(registry2, sim2.next_serial()).generated, 0);
 }
 
+TEST_F(VariationSystemTest, AStepBudgetSpreadsCoatsOverFramesAndGivesTheSameTextures) {
+  Simulation sim = gpu_test::make_simulation(gpu_test::short_scene(14));
+  ecs::Registry registry;
+  sim.spawn(registry, 5);
+  // One step a frame: every coat takes several frames.
+  auto variation = make_variation(14, VariationBudget{.max_per_frame = 1, .milliseconds = 1000.0, .lookahead = 2,
+                                                      .steps_per_frame = 1});
+  int frames = 0;
+  int frames_with_a_coat_under_way = 0;
+  std::uint64_t finished = 0;
+  for (; frames < 200; ++frames) {
+    const VariationFrameStats stats = variation->update(registry, sim.next_serial());
+    EXPECT_LE(stats.steps, 1) << "frame " << frames;
+    EXPECT_LE(stats.started, 1) << "frame " << frames;
+    EXPECT_GE(stats.steps, stats.started) << "a begun coat takes its first step in its frame";
+    finished += static_cast<std::uint64_t>(stats.generated + stats.pregenerated);
+    if (variation->in_progress_count() > 0) ++frames_with_a_coat_under_way;
+    clock.advance(milliseconds(16));
+    if (stats.pending == 0 && variation->pregenerated_count() == 2 && variation->in_progress_count() == 0) break;
+  }
+  EXPECT_EQ(finished, 7u);  // five horses and two made ahead
+  EXPECT_GT(frames, 2 * 7) << "at one step a frame, a coat needs at least a masks, filter and mipmap step";
+  EXPECT_GT(frames_with_a_coat_under_way, 7);
+  EXPECT_EQ(variation->totals().steps, static_cast<std::uint64_t>(frames + 1));  // one step every frame
+  for (VariationComponent* horse : by_slot(registry, sim.horses())) {
+    ASSERT_EQ(horse->state, ComponentState::ready);
+    const render::RenderTarget* target = variation->texture(horse->texture);
+    ASSERT_NE(target, nullptr);
+    EXPECT_EQ(texture_hash(target->texture), fresh_hash(*horse)) << "horse " << horse->serial;
+  }
+
+  // Then with recycling: recycled horses find coats made ahead, a step at a time.
+  const std::uint64_t recycled_before = sim.recycled();
+  int hits = 0;
+  for (int f = 0; f < 120 || variation->in_progress_count() == 0; ++f) {
+    ASSERT_LT(f, 400);
+    EXPECT_TRUE(sim.step(registry, kDt));
+    const VariationFrameStats stats = variation->update(registry, sim.next_serial());
+    EXPECT_LE(stats.steps, 1);
+    hits += stats.adopted_from_lookahead;
+    clock.advance(milliseconds(16));
+  }
+  EXPECT_GT(sim.recycled(), recycled_before);
+  EXPECT_GT(hits, 0);
+  variation->clear();
+  EXPECT_EQ(held_textures(), 0u) << "clear() also lets go of coats in the making";
+}
+
 TEST_F(VariationSystemTest, ARecycledHorseGetsItsPregeneratedCoatOnItsRecycleFrame) {
   Simulation sim = gpu_test::make_simulation(gpu_test::short_scene(21));
   ecs::Registry registry;

@@ -10,6 +10,11 @@
 //       last filter draw), (e) its mipmaps.
 // Every target comes from the ResourceManager; intermediates go back as soon as they are
 // consumed; the output (RGBA8, full mip chain) is acquired assigned to the caller's owner id.
+//
+// generate() makes a texture at once. begin() returns the same work as a VariationJob whose
+// step() runs one pass at a time (one modifier's masks, one filter draw, the mipmaps), so a
+// caller with a frame budget can spread a texture over several frames; the texels are the same
+// bit for bit however the steps are spread.
 
 #include <array>
 #include <map>
@@ -83,6 +88,7 @@ class PreparedModel {
 
  private:
   friend class TextureVariator;
+  friend class VariationJob;
   std::unique_ptr<UvMesh> mesh_;
   gl::Texture base_;
   int base_width_ = 0;
@@ -105,6 +111,45 @@ class PreparedModel {
     }
   };
   std::unique_ptr<Cache> cache_;
+};
+
+class TextureVariator;
+
+/// One texture in the making (TextureVariator::begin). It holds its targets (the output and the
+/// intermediates of the pass under way) until it is finished and taken, fails, or is destroyed,
+/// and releases what it still holds then. Between steps the caller may use the GL context for
+/// anything else; each pass sets the state it needs. Movable, not copyable; the variator and the
+/// prepared model must outlive it, and the GL context must be current whenever it is used.
+class VariationJob {
+ public:
+  VariationJob(VariationJob&&) noexcept;
+  VariationJob& operator=(VariationJob&&) noexcept;
+  VariationJob(const VariationJob&) = delete;
+  VariationJob& operator=(const VariationJob&) = delete;
+  /// Releases every target the job still holds (the output too, unless taken).
+  ~VariationJob();
+
+  /// Runs the next pass. An Error (the job then holds nothing and is failed) when a target cannot
+  /// be acquired or a pass fails; calling it on a finished or failed job is a contract violation.
+  Status step();
+  /// Whether no step is left: finished (take() gives the texture) or failed.
+  [[nodiscard]] bool done() const;
+  /// Whether a step failed.
+  [[nodiscard]] bool failed() const;
+  /// Steps run so far, and in all (fixed when the job begins).
+  [[nodiscard]] int steps_done() const;
+  [[nodiscard]] int steps_total() const;
+  /// The finished texture, assigned to the job's owner: the caller releases it through the
+  /// ResourceManager. Once, after the last step; a zero handle before that or after a failure.
+  [[nodiscard]] TargetHandle take();
+  /// What the steps so far did (timed per pass when begun with `timed`).
+  [[nodiscard]] const VariationStats& stats() const;
+
+ private:
+  friend class TextureVariator;
+  struct State;
+  explicit VariationJob(std::unique_ptr<State> state);
+  std::unique_ptr<State> state_;
 };
 
 /// Generates variation textures. Needs the GL context current for its whole life, on one thread;
@@ -132,10 +177,18 @@ class TextureVariator {
                                               int size, OwnerId owner, VariationStats* stats = nullptr,
                                               bool timed = false) const;
 
+  /// The same texture as generate() as a job of steps (see VariationJob). Checks everything
+  /// generate() checks, makes the size's caches on first use and acquires the output now, so the
+  /// steps fail only when a later target cannot be had. With `timed`, each pass is timed in the
+  /// job's stats (waiting for the GPU at the start and end of each step).
+  [[nodiscard]] Result<VariationJob> begin(const PreparedModel& model, const TextureVariation& variation, int size,
+                                           OwnerId owner, bool timed = false) const;
+
   /// The settings with defaults filled in.
   [[nodiscard]] const VariatorConfig& config() const { return config_; }
 
  private:
+  friend class VariationJob;
   TextureVariator(ResourceManager& resources, ProceduralPass procedural, PositionMapPass positions,
                   TextureBlender blender, ColourFilterPass filter, DilationPass dilation, VariatorConfig config,
                   int max_texture_size)
@@ -147,6 +200,15 @@ class TextureVariator {
         dilation_(std::move(dilation)),
         config_(config),
         max_texture_size_(max_texture_size) {}
+
+  // One step of `job` (VariationJob::step).
+  Status advance(VariationJob::State& job) const;
+  // The first mask step of a chunk of layers: its shared mask target, the image-mask-only layers.
+  Status start_chunk(VariationJob::State& job) const;
+  // One modifier's procedural masks.
+  Status draw_masks(VariationJob::State& job, std::size_t layer) const;
+  // A chunk's filter draw (and the blender passes of layers the filter cannot blend itself).
+  Status filter_chunk(VariationJob::State& job) const;
 
   // The position map of `size`, made on first use, with (when asked) its dilation map and its
   // tiles for the masks; `dilated`: positions extrapolated past the charts (for masks sampled at

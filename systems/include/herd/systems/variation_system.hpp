@@ -11,17 +11,26 @@
 // itself keeps the handles, and this system releases what it still holds in clear() and its
 // destructor.
 //
+// A coat is a render::VariationJob of a few steps (one modifier's masks, a filter draw, the
+// mipmaps). With VariationBudget::steps_per_frame == 0 a coat started in a frame is finished in
+// it; with N > 0 at most N steps run a frame, so one coat is spread over several frames and no
+// frame pays for a whole one (the recycle hitch of issue 5 §8).
+//
 // A frame's order of work (update()):
-//   1. pending horses whose serial has a pre-generated texture take it, at no cost;
-//   2. the other pending horses, lowest serial first, while the budget lasts;
+//   1. pending horses whose coat is made (pre-generated, or finished on an earlier frame) take it,
+//      at no cost;
+//   2. the other pending horses, lowest serial first: their coat's next steps, starting it if
+//      needed, while the budget lasts;
 //   3. pre-generation of serials next_serial .. next_serial + lookahead - 1, with what is left.
-// The budget: at most max_per_frame generations (steps 2 and 3 together), and no generation
-// starts once update() has spent `milliseconds` by the injected clock (the first one of a frame
-// always may, so a frame always makes progress while max_per_frame > 0).
+// The budget: at most max_per_frame coats started a frame (steps 2 and 3 together), at most
+// steps_per_frame steps (when non-zero), and no step or coat starts once update() has spent
+// `milliseconds` by the injected clock (the frame's first step always may, so a frame always
+// makes progress while max_per_frame > 0).
 //
 // Determinism: a texture depends only on the horse's variation (rolled from its seed) and the
-// texture size, so the same run seed gives the same textures bit for bit; the budget decides
-// only on which frame a texture arrives (with a ManualClock, that too is fixed).
+// texture size, so the same run seed gives the same textures bit for bit, however its steps
+// are spread; the budget decides only on which frame a texture arrives (with a ManualClock,
+// that too is fixed).
 //
 // A failed generation (a variation naming a mask the model lacks, a size past the GPU's limit)
 // is logged once (a warning naming the horse's serial and the reason); the horse becomes ready
@@ -30,7 +39,9 @@
 #include <cstddef>
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "herd/ecs/concept.hpp"
@@ -45,22 +56,27 @@ namespace herd::systems {
 
 /// How much texture work one update() may do.
 struct VariationBudget {
-  int max_per_frame = 1;       ///< generations started per update(), at most (>= 0)
-  double milliseconds = 12.0;  ///< no new generation starts once update() has spent this long (clock)
+  int max_per_frame = 1;       ///< coats started per update(), at most (>= 0)
+  double milliseconds = 12.0;  ///< no coat or step starts once update() has spent this long (clock)
   int lookahead = 2;           ///< textures pre-generated for the next serials (0 = none)
+  /// Steps of coats (render passes: a modifier's masks, a filter draw, the mipmaps) per update(),
+  /// at most; 0 = no limit: a coat started in a frame is finished in it.
+  int steps_per_frame = 0;
 };
 
 /// What one update() did.
 struct VariationFrameStats {
-  int generated = 0;               ///< textures generated for pending horses
-  int pregenerated = 0;            ///< textures generated ahead for upcoming serials
-  int adopted_from_lookahead = 0;  ///< pending horses that took a pre-generated texture
+  int started = 0;                 ///< coats begun (the quantity max_per_frame bounds)
+  int steps = 0;                   ///< coat steps run (the quantity steps_per_frame bounds)
+  int generated = 0;               ///< textures finished for horses that were pending when begun
+  int pregenerated = 0;            ///< textures finished that were begun ahead, for upcoming serials
+  int adopted_from_lookahead = 0;  ///< pending horses that took a texture begun ahead
   int failed = 0;                  ///< generations that failed (horses made ready on the base coat)
   int disabled = 0;                ///< pending horses made ready on the base coat (enabled == false)
   int pending = 0;                 ///< pending horses left for later frames
   double milliseconds = 0.0;       ///< time update() took, by the injected clock
-  /// Generations started, failed ones included (the quantity max_per_frame bounds).
-  [[nodiscard]] int generations() const { return generated + pregenerated + failed; }
+  /// Coats started, failed ones included.
+  [[nodiscard]] int generations() const { return started; }
 };
 
 /// Counters over the system's life (clear() keeps them).
@@ -68,6 +84,7 @@ struct VariationTotals {
   std::uint64_t frames = 0;           ///< update() calls
   std::uint64_t generated = 0;        ///< for pending horses
   std::uint64_t pregenerated = 0;     ///< ahead of time
+  std::uint64_t steps = 0;            ///< coat steps run
   std::uint64_t lookahead_hits = 0;   ///< pending horses served by a pre-generated texture
   std::uint64_t lookahead_waste = 0;  ///< pre-generated textures released unused
   std::uint64_t failed = 0;           ///< failed generations (each logged once)
@@ -126,18 +143,31 @@ class VariationSystem {
   [[nodiscard]] int texture_size() const { return texture_size_; }
   /// Pre-generated textures waiting for their horse.
   [[nodiscard]] std::size_t pregenerated_count() const;
+  /// Coats begun and not finished yet.
+  [[nodiscard]] std::size_t in_progress_count() const;
   /// Counters so far.
   [[nodiscard]] const VariationTotals& totals() const { return totals_; }
 
  private:
-  // A texture made ahead for an upcoming serial (handle 0 when its generation failed, so the
-  // failure is neither retried nor logged twice).
-  struct Ahead {
+  // A coat for one serial: in the making (job) or made (handle; 0 when its generation failed, so
+  // the failure is neither retried nor logged twice).
+  struct Work {
     std::uint64_t seed = 0;
+    bool ahead = false;  // begun before its horse was pending (pre-generation)
+    std::optional<render::VariationJob> job;
     render::TargetHandle handle;
   };
+  using WorkMap = std::map<std::uint64_t, Work>;
 
-  [[nodiscard]] bool budget_left(int started, render::Microseconds start) const;
+  [[nodiscard]] bool may_step(int steps, render::Microseconds start) const;
+  [[nodiscard]] bool may_start(int started, int steps, render::Microseconds start) const;
+  // Begins serial's coat; the entry, or work_.end() when it could not begin (made failed).
+  WorkMap::iterator begin_work(std::uint64_t serial, std::uint64_t seed, const render::TextureVariation& variation,
+                               bool ahead, VariationFrameStats& frame);
+  // Runs the entry's steps while the budget lasts; true when the coat is made (or failed).
+  bool run_work(std::uint64_t serial, Work& work, int& steps, render::Microseconds start, VariationFrameStats& frame);
+  void log_failure(std::uint64_t serial, bool ahead, const std::string& reason) const;
+  void drop(Work& work);
   void give(VariationComponent& horse, render::TargetHandle handle);
   bool release(render::TargetHandle handle);
   void prune_issued();
@@ -152,7 +182,7 @@ class VariationSystem {
   std::uint64_t run_seed_;
   VariationBudget budget_;
   bool enabled_;
-  std::map<std::uint64_t, Ahead> ahead_;      // by serial
+  WorkMap work_;                              // by serial: coats in the making or made ahead
   std::vector<render::TargetHandle> issued_;  // handed to horses, maybe adopted since
   std::size_t issued_pruned_size_ = 0;        // issued_.size() after the last prune
   std::vector<VariationComponent*> pending_;  // update()'s scratch
