@@ -24,6 +24,7 @@ target_sources(herd_render PRIVATE
   src/colour_filter.cpp
   src/texture_blender.cpp
   src/dilation_pass.cpp
+  src/mipmap_pass.cpp
   src/texture_variator.cpp
   src/crowd_renderer.cpp
   src/driver_memory.cpp

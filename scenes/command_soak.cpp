@@ -23,7 +23,7 @@ namespace herd::cli {
 
 namespace {
 
-constexpr std::array<OptionSpec, 9> options = {{
+constexpr std::array<OptionSpec, 10> options = {{
     {"--seconds", "T", "wall time of both runs together, split evenly (required)"},
     {"--horses", "N", "horses in the parade (default 9)"},
     {"--recycle-rate", "R", "target recycles per second (default 4)"},
@@ -33,6 +33,7 @@ constexpr std::array<OptionSpec, 9> options = {{
     {"--fps", "F", "frames per second the runs are paced to (default 30)"},
     {"--prime", "S", "seconds each run steps unsampled before its clock starts (default 2)"},
     {"--out", "DIR", "where samples.csv, soak.png and summary.json go (default herd-soak)"},
+    {"--default-malloc", "", "keep the C library's allocator defaults (no fixed mmap threshold)"},
 }};
 
 struct Category {
@@ -124,6 +125,18 @@ int run_soak_command(const ParsedArgs& args, std::ostream& out, std::ostream& er
     return 1;
   }
 
+  // Before anything large is allocated: see tune_allocator() for why the soak fixes glibc's mmap
+  // threshold. --default-malloc measures the untuned process, for comparison.
+  const scenes::AllocatorSettings allocator =
+      args.has("--default-malloc") ? scenes::AllocatorSettings{} : scenes::tune_allocator();
+
+  if (allocator.tuned) {
+    out << "herd soak: allocator: mmap threshold " << allocator.mmap_threshold / 1024
+        << " KiB, trim threshold " << allocator.trim_threshold / (1024 * 1024) << " MiB\n";
+  } else {
+    out << "herd soak: allocator: not tuned (the C library's defaults, or a sanitizer's allocator)\n";
+  }
+
   render::StderrLogger logger;
   Result<scenes::SoakOutcome> outcome = scenes::run_soak(options, logger, [&out](const std::string& line) {
     out << line << '\n' << std::flush;
@@ -153,6 +166,10 @@ int run_soak_command(const ParsedArgs& args, std::ostream& out, std::ostream& er
       {"texture_array_bytes", outcome->texture_array_bytes},
       {"driver", outcome->driver},
       {"driver_memory_extension", outcome->driver_memory},
+      {"allocator", allocator.tuned ? nlohmann::json{{"tuned", true},
+                                                     {"mmap_threshold", allocator.mmap_threshold},
+                                                     {"trim_threshold", allocator.trim_threshold}}
+                                    : nlohmann::json{{"tuned", false}}},
   };
   const std::filesystem::path csv = folder / "samples.csv";
   const std::filesystem::path png = folder / "soak.png";
@@ -193,7 +210,9 @@ const Command& soak_command() {
       "drift over the second half, pool hit rate, recycles, variations per second, memory per horse)\n"
       "into --out. The last line is the verdict: after the first 10% of each run, RSS and tracked GPU\n"
       "bytes within 2% of their mean, GL object counts within the free stack's bound, pool hit rate at\n"
-      "least 95%. Exits 1 when it fails.",
+      "least 95%. Exits 1 when it fails. The soak fixes glibc's mmap threshold at 256 KiB (and its trim\n"
+      "threshold at 64 MiB) so that freed texture storage goes back to the system instead of\n"
+      "fragmenting the heap; --default-malloc keeps the defaults (summary.json settings.allocator).",
       options,
       0,
       run_soak_command,

@@ -505,6 +505,12 @@ Result<FrameTimings> Parade::step() {
   }
   // Expiry also happens on frames that acquire nothing.
   s.resources->update();
+  if (s.frames == 0 && s.options.warm_start && s.options.render) {
+    // The warm start made a whole herd's coats at once and this first draw adopted them: their
+    // targets are idle now, many more than one coat at a time needs. Give the burst back, so the
+    // pool starts from its steady working set instead of shedding the surplus over seconds.
+    s.resources->trim();
+  }
   const auto end = std::chrono::steady_clock::now();
 
   timings.simulation_ms = Milliseconds(simulated - start).count();

@@ -13,6 +13,18 @@
 
 #include <nlohmann/json.hpp>
 
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
+
+// glibc's allocator is the one in use: not under AddressSanitizer, which brings its own (its
+// mallopt does nothing and glibc's figures would describe a heap nobody allocates from).
+#if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__)
+#define HERD_GLIBC_MALLOC 1
+#else
+#define HERD_GLIBC_MALLOC 0
+#endif
+
 namespace herd::scenes {
 
 namespace {
@@ -115,6 +127,19 @@ nlohmann::json series_json(const SeriesStats& stats) {
           {"drift_per_second", stats.drift_per_second}};
 }
 
+nlohmann::json keys_json(std::span<const SoakKeyCounts> keys) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const SoakKeyCounts& k : keys) {
+    list.push_back({{"key", k.key},
+                    {"target_bytes", k.target_bytes},
+                    {"hits", k.hits},
+                    {"misses", k.misses},
+                    {"expired", k.expired},
+                    {"evicted", k.evicted}});
+  }
+  return list;
+}
+
 template <class T>
 nlohmann::json optional_json(const std::optional<T>& value) {
   return value ? nlohmann::json(*value) : nlohmann::json(nullptr);
@@ -181,6 +206,7 @@ RunSummary summarise_run(const SoakRun& run, const VerdictLimits& limits) {
     });
   }
 
+  summary.keys = run.keys;
   summary.hits = last.pool_hits;
   summary.misses = last.pool_misses;
   if (last.pool_hits + last.pool_misses > 0) {
@@ -245,7 +271,7 @@ std::string SoakSummary::verdict_line() const {
 }
 
 std::span<const std::string_view> soak_csv_columns() {
-  static const std::array<std::string_view, 18> names = {"run",
+  static const std::array<std::string_view, 21> names = {"run",
                                                          "seconds",
                                                          "frame",
                                                          "gl_textures",
@@ -261,6 +287,9 @@ std::span<const std::string_view> soak_csv_columns() {
                                                          "rss_bytes",
                                                          "driver_free_bytes",
                                                          "driver_total_bytes",
+                                                         "heap_in_use_bytes",
+                                                         "heap_free_bytes",
+                                                         "heap_mmapped_bytes",
                                                          "recycles",
                                                          "variations"};
   return names;
@@ -282,7 +311,9 @@ std::string soak_csv(std::span<const SoakRun> runs) {
           << ',' << s.assigned_bytes << ',' << s.intermediate_bytes << ',' << s.idle_bytes << ','
           << s.free_stack_bytes << ',' << s.fixed_gpu_bytes << ',' << s.tracked_gpu_bytes() << ','
           << s.pool_hits << ',' << s.pool_misses << ',' << s.rss_bytes << ',' << optional(s.driver_free_bytes)
-          << ',' << optional(s.driver_total_bytes) << ',' << s.recycles << ',' << s.variations << '\n';
+          << ',' << optional(s.driver_total_bytes) << ',' << optional(s.heap_in_use_bytes) << ','
+          << optional(s.heap_free_bytes) << ',' << optional(s.heap_mmapped_bytes) << ',' << s.recycles << ','
+          << s.variations << '\n';
     }
   }
   return csv.str();
@@ -316,7 +347,8 @@ nlohmann::json soak_json(const SoakSummary& summary, const nlohmann::json& setti
           {"misses", run.misses},
           {"hit_rate", optional_json(run.hit_rate)},
           {"steady_acquires", run.steady_acquires},
-          {"steady_hit_rate", optional_json(run.steady_hit_rate)}}},
+          {"steady_hit_rate", optional_json(run.steady_hit_rate)},
+          {"keys", keys_json(run.keys)}}},
         {"checks",
          {{"rss_within_tolerance", run.rss_ok},
           {"tracked_gpu_within_tolerance", run.tracked_ok},
@@ -351,6 +383,26 @@ std::uint64_t resident_set_bytes() {
   if (!(statm >> size >> resident)) return 0;
   const long page = sysconf(_SC_PAGESIZE);
   return resident * static_cast<std::uint64_t>(page > 0 ? page : 4096);
+}
+
+AllocatorSettings tune_allocator() {
+#if HERD_GLIBC_MALLOC
+  constexpr int mmap_threshold = 256 * 1024;
+  constexpr int trim_threshold = 64 * 1024 * 1024;
+  if (mallopt(M_MMAP_THRESHOLD, mmap_threshold) == 1 && mallopt(M_TRIM_THRESHOLD, trim_threshold) == 1) {
+    return {true, mmap_threshold, trim_threshold};
+  }
+#endif
+  return {};
+}
+
+std::optional<HeapFigures> heap_figures() {
+#if HERD_GLIBC_MALLOC && (__GLIBC__ > 2 || (__GLIBC__ == 2 && __GLIBC_MINOR__ >= 33))
+  const struct mallinfo2 info = mallinfo2();
+  return HeapFigures{info.uordblks, info.fordblks, info.hblkhd};
+#else
+  return std::nullopt;
+#endif
 }
 
 }  // namespace herd::scenes

@@ -35,6 +35,9 @@ struct SoakSample {
   std::optional<std::uint64_t> driver_total_bytes;  ///< the driver's total video memory, if it says
   std::uint64_t recycles = 0;                       ///< horses recycled since the start
   std::uint64_t variations = 0;                     ///< coat textures generated since the start
+  std::optional<std::uint64_t> heap_in_use_bytes;   ///< the C library's heap: allocated, every arena
+  std::optional<std::uint64_t> heap_free_bytes;     ///< free inside the heap (kept from the system)
+  std::optional<std::uint64_t> heap_mmapped_bytes;  ///< allocations served by their own mmap
 
   /// GPU bytes the project accounts for: the pool's four categories plus the fixed allocations.
   [[nodiscard]] std::uint64_t tracked_gpu_bytes() const {
@@ -42,11 +45,23 @@ struct SoakSample {
   }
 };
 
+/// One render-target key's pool counters over a run (from the run's start, after priming): which
+/// acquires allocate, and which targets the full free stack pushes off.
+struct SoakKeyCounts {
+  std::string key;                 ///< e.g. "1024x1024 rgba8 mipmapped"
+  std::uint64_t target_bytes = 0;  ///< one target of this key
+  std::uint64_t hits = 0;          ///< acquires served by an idle or free-stack target
+  std::uint64_t misses = 0;        ///< acquires that allocated
+  std::uint64_t expired = 0;       ///< idle targets that reached the lifetime (onto the free stack)
+  std::uint64_t evicted = 0;       ///< deleted to make room on the full free stack
+};
+
 /// The samples of one run and what it was.
 struct SoakRun {
   std::string name;  ///< "variations_off" or "variations_on"
   bool variations = false;
   std::vector<SoakSample> samples;
+  std::vector<SoakKeyCounts> keys;  ///< every key acquired during the run, in first-acquired order
 };
 
 /// Peak, mean and drift of one quantity over a run.
@@ -95,6 +110,7 @@ struct RunSummary {
   std::optional<double> hit_rate;         ///< over the whole run; none when nothing was acquired
   std::uint64_t steady_acquires = 0;      ///< acquires after the warm-up
   std::optional<double> steady_hit_rate;  ///< after the warm-up; none when nothing was acquired
+  std::vector<SoakKeyCounts> keys;        ///< the run's per-key counters
   // The verdict's checks.
   bool rss_ok = false;
   bool tracked_ok = false;
@@ -143,5 +159,32 @@ struct SoakSummary {
 
 /// This process's resident set in bytes (from /proc/self/statm); 0 when it cannot be read.
 [[nodiscard]] std::uint64_t resident_set_bytes();
+
+/// The C library's heap, summed over its arenas.
+struct HeapFigures {
+  std::uint64_t in_use_bytes = 0;   ///< allocated from the heap (not counting own-mmap blocks)
+  std::uint64_t free_bytes = 0;     ///< free chunks inside the heap: memory kept, not given back
+  std::uint64_t mmapped_bytes = 0;  ///< blocks the allocator mapped on their own (freed = unmapped)
+};
+/// The heap's figures (glibc's mallinfo2); none with another allocator (or under AddressSanitizer).
+[[nodiscard]] std::optional<HeapFigures> heap_figures();
+
+/// The C library allocator's settings a soak runs under (see tune_allocator()).
+struct AllocatorSettings {
+  bool tuned = false;                ///< false: the C library's defaults (or no glibc)
+  std::uint64_t mmap_threshold = 0;  ///< blocks of at least this get their own mapping (tuned only)
+  std::uint64_t trim_threshold = 0;  ///< free heap top kept before it is given back (tuned only)
+};
+/// The soak's allocator settings for this process (glibc's allocator only; else untuned): a fixed
+/// mmap threshold of 256 KiB and a trim threshold of 64 MiB. Why: glibc raises its mmap threshold
+/// to the size of every mmapped block freed (up to 32 MiB), so after the first render target is
+/// deleted, llvmpipe's texture storage (5.6 MB per 1024² coat) comes from the heap, between the
+/// driver's transient scene memory; freed there it is not given back, and the resident set creeps
+/// up and swings with variations on. With a fixed threshold a block from 256 KiB up that the heap
+/// has no free room for gets its own mapping, returned when freed (one the heap has room for still
+/// comes from the heap). Fixing it also stops glibc's dynamic trim threshold; 64 MiB is where that
+/// rule ends (twice its largest mmap threshold), so the heap keeps its working set as glibc would.
+/// Call once, before the soak allocates. Any process can do the same (mallopt or GLIBC_TUNABLES).
+AllocatorSettings tune_allocator();
 
 }  // namespace herd::scenes

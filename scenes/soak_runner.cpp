@@ -5,7 +5,9 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <string>
 #include <thread>
+#include <vector>
 
 #include "herd/render/driver_memory.hpp"
 #include "herd/render/resource_manager.hpp"
@@ -80,10 +82,32 @@ struct Baseline {
   ParadeCounters counters;
   std::uint64_t hits = 0;
   std::uint64_t misses = 0;
+  std::vector<render::KeyStats> keys;
 };
 
 Baseline baseline_of(const Parade& parade) {
-  return {parade.counters(), parade.resource_stats().hits, parade.resource_stats().misses};
+  const render::ResourceStats& stats = parade.resource_stats();
+  return {parade.counters(), stats.hits, stats.misses, stats.keys};
+}
+
+std::string describe(const render::TargetKey& key) {
+  return std::to_string(key.width) + "x" + std::to_string(key.height) + " " +
+         std::string(render::to_string(key.format)) + (key.mipmapped ? " mipmapped" : "");
+}
+
+// Each key's counters since the baseline; keys untouched during the run are left out.
+std::vector<SoakKeyCounts> key_counts(const Parade& parade, const Baseline& base) {
+  std::vector<SoakKeyCounts> counts;
+  for (const render::KeyStats& now : parade.resource_stats().keys) {
+    render::KeyStats before{now.key};
+    for (const render::KeyStats& k : base.keys) {
+      if (k.key == now.key) before = k;
+    }
+    SoakKeyCounts c{describe(now.key),          render::target_bytes(now.key), now.hits - before.hits,
+                    now.misses - before.misses, now.expired - before.expired,  now.evicted - before.evicted};
+    if (c.hits + c.misses + c.expired + c.evicted > 0) counts.push_back(std::move(c));
+  }
+  return counts;
 }
 
 // The counters count from the run's start (after priming); the gauges are as they are.
@@ -109,6 +133,11 @@ SoakSample sample_of(const Parade& parade, const Baseline& base, double seconds,
       s.driver_free_bytes = driver->free_bytes;
       s.driver_total_bytes = driver->total_bytes;
     }
+  }
+  if (const std::optional<HeapFigures> heap = heap_figures()) {
+    s.heap_in_use_bytes = heap->in_use_bytes;
+    s.heap_free_bytes = heap->free_bytes;
+    s.heap_mmapped_bytes = heap->mmapped_bytes;
   }
   s.recycles = counters.recycles - base.counters.recycles;
   s.variations = counters.variations_generated - base.counters.variations_generated;
@@ -177,6 +206,7 @@ Result<SoakRun> run_once(const SoakOptions& options, bool variations, double tim
     // Behind schedule (a slow frame): carry on from now rather than rushing frames to catch up.
     if (next_frame + frame_period < SteadyClock::now()) next_frame = SteadyClock::now();
   }
+  run.keys = key_counts(parade, base);
   return run;
 }
 
@@ -191,7 +221,15 @@ std::string describe_run(const SoakRun& run) {
       static_cast<unsigned long long>(last.recycles), static_cast<unsigned long long>(last.variations),
       run.samples.size(), static_cast<double>(last.rss_bytes) / 1e6,
       static_cast<double>(last.tracked_gpu_bytes()) / 1e6);
-  return line;
+  std::string text = line;
+  for (const SoakKeyCounts& k : run.keys) {
+    std::snprintf(line, sizeof line, "\n  %s: %llu hits, %llu misses, %llu expired, %llu evicted",
+                  k.key.c_str(), static_cast<unsigned long long>(k.hits),
+                  static_cast<unsigned long long>(k.misses), static_cast<unsigned long long>(k.expired),
+                  static_cast<unsigned long long>(k.evicted));
+    text += line;
+  }
+  return text;
 }
 
 }  // namespace

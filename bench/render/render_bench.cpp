@@ -289,3 +289,275 @@ int main(int argc, char** argv) {
   benchmark::Shutdown();
   return 0;
 }
+
+// Filter-pass benchmarks (the colour filter, its tiles, the mipmaps).
+#include <ctime>
+
+#include "herd/render/colour_filter.hpp"
+#include "herd/render/mipmap_pass.hpp"
+#include "herd/render/uv_mesh.hpp"
+
+namespace {
+
+using namespace herd;
+using namespace herd::render;
+
+// CPU time of the whole process (llvmpipe's threads included): less disturbed by other load on a
+// shared machine than wall time.
+double process_cpu_ms() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return 1e3 * static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_nsec);
+}
+
+// The fused colour-filter draw of the recipe alone (4 layers: the coat mask, the spots' union
+// restricted by it, the legs' and the face's unions, three unions sharing one RGBA target, as the
+// variator does it), dilated through the DilationMap into a mipmapped RGBA8 target. The second
+// argument picks how the map's tiles are drawn: 0 every live tile through the map, 1 interior
+// tiles without it, 2 also margin-only tiles by a gather of the filtered texels (the default),
+// 3 that with the coat mask kept in the base texture's alpha (one fetch less per texel).
+// --benchmark_enable_random_interleaving=true interleaves the variants.
+struct FilterSetup {
+  std::unique_ptr<UvMesh> mesh;
+  std::unique_ptr<DilationMap> map;
+  gl::Texture base, coat, base_with_coat;  // the last: base RGB, coat mask in alpha
+  TargetHandle positions, shared, output;
+  std::vector<FusedFilterLayer> layers;
+};
+
+bool make_filter_setup(Bench& b, int size, FilterSetup& s) {
+  auto data = collect_uv_mesh(b.horse);
+  if (!data) return false;
+  auto mesh = UvMesh::create(std::move(data).value());
+  auto positions_pass = PositionMapPass::create();
+  auto procedural = ProceduralPass::create();
+  if (!mesh || !positions_pass || !procedural) return false;
+  s.mesh = std::make_unique<UvMesh>(std::move(mesh).value());
+  auto positions = b.resources->acquire({size, size, TextureFormat::rgba32f, false});
+  auto shared = b.resources->acquire({size, size, TextureFormat::rgba8, false});
+  auto output = b.resources->acquire({size, size, TextureFormat::rgba8, true});
+  if (!positions || !shared || !output) return false;
+  s.positions = *positions;
+  s.shared = *shared;
+  s.output = *output;
+  positions_pass->render(*s.mesh, *b.resources->get(s.positions));
+  auto read = read_texture_float(b.resources->get(s.positions)->texture, 4);
+  if (!read) return false;
+  anim::Image coverage{"coverage", size, size, 1, std::vector<std::uint8_t>(static_cast<std::size_t>(size) * size)};
+  for (std::size_t i = 0; i < coverage.pixels.size(); ++i) coverage.pixels[i] = read->pixels[4 * i + 3] >= 0.5f ? 255 : 0;
+  auto map = DilationMap::create(coverage, default_dilation_iterations);
+  auto tiles = PositionTiles::create(*read, 8);
+  if (!map || !tiles) return false;
+  s.map = std::make_unique<DilationMap>(std::move(map).value());
+  const int material = b.horse.meshes[0].primitives[0].material;
+  const anim::Image& base_image = b.horse.images[static_cast<std::size_t>(b.horse.materials[static_cast<std::size_t>(material)].base_color_texture)];
+  const anim::Image* coat_image = nullptr;
+  for (const anim::Image& m : b.horse.masks) coat_image = m.name == "coat" ? &m : coat_image;
+  if (coat_image == nullptr || base_image.width != size) return false;
+  auto base = upload_texture(base_image);
+  auto coat = upload_texture(*coat_image);
+  if (coat_image->channels != 1 || coat_image->width != size || base_image.channels < 3) return false;
+  anim::Image packed{"base_with_coat", size, size, 4, std::vector<std::uint8_t>(coat_image->pixels.size() * 4)};
+  for (std::size_t i = 0; i < coat_image->pixels.size(); ++i) {
+    const auto n = static_cast<std::size_t>(base_image.channels);
+    for (std::size_t c = 0; c < 3; ++c) packed.pixels[4 * i + c] = base_image.pixels[n * i + c];
+    packed.pixels[4 * i + 3] = coat_image->pixels[i];
+  }
+  auto base_with_coat = upload_texture(packed);
+  if (!base || !coat || !base_with_coat) return false;
+  s.base_with_coat = std::move(base_with_coat).value();
+  s.base = std::move(base).value();
+  s.coat = std::move(coat).value();
+  const TextureVariation v = recipe(b);
+  const RenderTarget& rt = *b.resources->get(s.shared);
+  glBindFramebuffer(GL_FRAMEBUFFER, rt.framebuffer);
+  const float zero[4] = {0.0f, 0.0f, 0.0f, 0.0f};
+  glClearBufferfv(GL_COLOR, 0, zero);
+  for (int m = 1; m < 4; ++m) {
+    procedural->render_tiles(b.resources->get(s.positions)->texture, *tiles, v.modifiers[static_cast<std::size_t>(m)].procedural, rt, m - 1);
+  }
+  const std::uint32_t coat_id = s.coat.id();
+  s.layers.push_back({v.modifiers[0].lightness, v.modifiers[0].saturation, {{coat_id, MaskRole::restrict}}});
+  s.layers.push_back({v.modifiers[1].lightness, v.modifiers[1].saturation, {{rt.texture, MaskRole::unite, 0}, {coat_id, MaskRole::restrict}}});
+  s.layers.push_back({v.modifiers[2].lightness, v.modifiers[2].saturation, {{rt.texture, MaskRole::unite, 1}}});
+  s.layers.push_back({v.modifiers[3].lightness, v.modifiers[3].saturation, {{rt.texture, MaskRole::unite, 2}}});
+  glFinish();
+  return true;
+}
+
+void BM_FusedFilterTiles(benchmark::State& state) {
+  Bench& b = Bench::get();
+  const int size = static_cast<int>(state.range(0));
+  const int variant = static_cast<int>(state.range(1));
+  FilterSetup s;
+  auto pass = ColourFilterPass::create(b.context->info().max_texture_image_units);
+  if (!pass || !make_filter_setup(b, size, s)) {
+    for (TargetHandle handle : {s.positions, s.shared, s.output}) {
+      if (handle) b.resources->release(handle);
+    }
+    state.SkipWithError("fused filter setup failed");
+    return;
+  }
+  pass->set_split_tiles(variant >= 1);
+  pass->set_gather_margin(variant >= 2);
+  std::uint32_t source = s.base.id();
+  if (variant == 3) {
+    // The coat mask read from the source's alpha instead of a texture of its own.
+    source = s.base_with_coat.id();
+    for (FusedFilterLayer& layer : s.layers) {
+      for (BlendInput& mask : layer.masks) {
+        if (mask.texture == s.coat.id()) mask = {source, mask.role, 3};
+      }
+    }
+  }
+  const RenderTarget& out = *b.resources->get(s.output);
+  for (int i = 0; i < 2; ++i) {
+    if (!pass->apply_fused(0, s.map.get(), source, s.layers, out)) {
+      state.SkipWithError("fused filter failed");
+      return;
+    }
+  }
+  glFinish();
+  const double cpu_start = process_cpu_ms();
+  for (auto _ : state) {
+    (void)pass->apply_fused(0, s.map.get(), source, s.layers, out);
+    glFinish();
+  }
+  state.counters["process_cpu_ms"] = (process_cpu_ms() - cpu_start) / static_cast<double>(state.iterations());
+  using Kind = DilationMap::TileKind;
+  state.counters["tiles_interior"] = static_cast<double>(s.map->live_tiles(Kind::interior));
+  state.counters["tiles_edge"] = static_cast<double>(s.map->live_tiles(Kind::edge));
+  state.counters["tiles_margin"] = static_cast<double>(s.map->live_tiles(Kind::margin));
+  b.resources->release(s.positions);
+  b.resources->release(s.shared);
+  b.resources->release(s.output);
+  b.resources->trim();
+}
+// The mip chain of a 1024² RGBA8 target holding the horse's base coat: second argument 0
+// glGenerateTextureMipmap, 1 MipmapPass (box filter in compute shaders).
+void BM_Mipmaps(benchmark::State& state) {
+  Bench& b = Bench::get();
+  const int size = static_cast<int>(state.range(0));
+  const bool ours = state.range(1) == 1;
+  auto pass = MipmapPass::create();
+  auto target = b.resources->acquire({size, size, TextureFormat::rgba8, true});
+  if (!pass || !target) {
+    state.SkipWithError("mipmap setup failed");
+    return;
+  }
+  const RenderTarget& rt = *b.resources->get(*target);
+  const int material = b.horse.meshes[0].primitives[0].material;
+  const anim::Image& base = b.horse.images[static_cast<std::size_t>(b.horse.materials[static_cast<std::size_t>(material)].base_color_texture)];
+  if (base.width == size && base.height == size && base.channels == 4) {
+    glTextureSubImage2D(rt.texture, 0, 0, 0, size, size, GL_RGBA, GL_UNSIGNED_BYTE, base.pixels.data());
+  }
+  // With the third argument 1, level 0 is rendered again before each chain (a clear through the
+  // framebuffer, not timed), as in a variation.
+  const bool redraw = state.range(2) == 1;
+  const auto generate = [&] {
+    if (ours) {
+      pass->generate(rt);
+    } else {
+      glGenerateTextureMipmap(rt.texture);
+    }
+    glFinish();
+  };
+  const auto render_level_0 = [&] {
+    glBindFramebuffer(GL_FRAMEBUFFER, rt.framebuffer);
+    glViewport(0, 0, size, size);
+    const float colour[4] = {0.5f, 0.25f, 0.75f, 1.0f};
+    glClearBufferfv(GL_COLOR, 0, colour);
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    glFinish();
+  };
+  generate();
+  double cpu = 0.0;
+  for (auto _ : state) {
+    if (redraw) {
+      state.PauseTiming();
+      render_level_0();
+      state.ResumeTiming();
+    }
+    const double start = process_cpu_ms();
+    generate();
+    cpu += process_cpu_ms() - start;
+  }
+  state.counters["process_cpu_ms"] = cpu / static_cast<double>(state.iterations());
+  b.resources->release(*target);
+  b.resources->trim();
+}
+BENCHMARK(BM_Mipmaps)->Args({1024, 0, 0})->Args({1024, 1, 0})->Args({1024, 0, 1})->Args({1024, 1, 1})->Unit(benchmark::kMillisecond)->UseRealTime();
+
+BENCHMARK(BM_FusedFilterTiles)->Args({1024, 0})->Args({1024, 1})->Args({1024, 2})->Args({1024, 3})->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
+
+// Procedural-mask benchmarks (pass (a) alone).
+namespace {
+
+using namespace herd;
+using namespace herd::render;
+
+// CPU time of the whole process, llvmpipe's threads included (steadier than wall time on a shared
+// machine).
+double mask_cpu_ms() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return 1e3 * static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_nsec);
+}
+
+// Pass (a) alone, as the variator draws it: the recipe's three procedural modifiers' unions into
+// one RGBA target (a channel each) over the horse's position map and its 8² tiles, at the size
+// of the argument. Counter texels_shaded: the texels the tiles cover, summed over the masks.
+void BM_MaskPassTiles(benchmark::State& state) {
+  Bench& b = Bench::get();
+  const int size = static_cast<int>(state.range(0));
+  auto pass = ProceduralPass::create();
+  auto positions_pass = PositionMapPass::create();
+  auto data = collect_uv_mesh(b.horse);
+  if (!pass || !positions_pass || !data) {
+    state.SkipWithError("mask pass setup failed");
+    return;
+  }
+  auto mesh = UvMesh::create(std::move(data).value());
+  auto positions = b.resources->acquire({size, size, TextureFormat::rgba32f, false});
+  auto target = b.resources->acquire({size, size, TextureFormat::rgba8, false});
+  if (!mesh || !positions || !target) {
+    state.SkipWithError("mask pass targets failed");
+    return;
+  }
+  const RenderTarget& map = *b.resources->get(*positions);
+  const RenderTarget& rt = *b.resources->get(*target);
+  positions_pass->render(*mesh, map);
+  auto read = read_texture_float(map.texture, 4);
+  auto tiles = read ? PositionTiles::create(*read, 8) : Result<PositionTiles>(Error{"read failed"});
+  if (!tiles) {
+    state.SkipWithError(tiles.error().message.c_str());
+    return;
+  }
+  const TextureVariation variation = recipe(b);
+  std::size_t shaded = 0;
+  const auto draw = [&] {
+    const float zero[4] = {0.0f, 0.0f, 0.0f, 0.0f};
+    glClearNamedFramebufferfv(rt.framebuffer, GL_COLOR, 0, zero);
+    shaded = 0;
+    int channel = 0;
+    for (const TextureModifier& m : variation.modifiers) {
+      if (m.procedural.empty()) continue;
+      shaded += pass->render_tiles(map.texture, *tiles, m.procedural, rt, channel++);
+    }
+    glFinish();
+  };
+  draw();
+  draw();
+  const double cpu_start = mask_cpu_ms();
+  for (auto _ : state) draw();
+  state.counters["process_cpu_ms"] = (mask_cpu_ms() - cpu_start) / static_cast<double>(state.iterations());
+  state.counters["texels_shaded"] = static_cast<double>(shaded);
+  b.resources->release(*positions);
+  b.resources->release(*target);
+  b.resources->trim();
+}
+BENCHMARK(BM_MaskPassTiles)->Arg(1024)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace

@@ -1,2 +1,4 @@
 # herd::systems benchmarks: the simulation's per-frame cost without rendering.
 herd_benchmark(herd_systems_bench SOURCES simulation_bench.cpp LIBS herd::systems)
+# Coats of the parade recipe through the TextureVariator, whole and as VariationJob steps.
+herd_benchmark(herd_coat_bench SOURCES coat_bench.cpp LIBS herd::systems herd::render)

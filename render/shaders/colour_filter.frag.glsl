@@ -16,23 +16,28 @@ uniform sampler2D u_source;                 // unit 0
 uniform sampler2D u_coverage;               // unit 1 (full-screen without dilation)
 uniform usampler2D u_dilation;              // unit 1 (with HERD_DILATE): DilationMap, rg16ui
 uniform sampler2D u_masks[HERD_MASK_UNITS];  // units 2, 3, ...
-uniform float u_lightness[HERD_FILTER_LAYERS];
+uniform float u_contrast[HERD_FILTER_LAYERS];  // 0.40·lightness + 1
+uniform float u_offset[HERD_FILTER_LAYERS];    // 0.5 + 0.25·lightness − 0.5·contrast
 uniform float u_saturation[HERD_FILTER_LAYERS];
 layout(location = 0) out vec4 o_colour;
 
 // The program is specialised by defines (ColourFilterPass compiles one per combination in use):
-// a software rasteriser runs both sides of a branch unless a whole block of texels agrees, so how
-// each input is read is decided here, not per texel.
-//   HERD_SOURCE     how the source is read at `texel` / `uv`: texelFetch when it has the target's
+// a software rasteriser runs both sides of a branch (lane masks), so how each input is read, and
+// which tiles need the dilation map at all, is decided here, not per texel.
+//   HERD_SOURCE     how the source (RGBA: a mask may sit in a channel of it, read as `source`) is
+//                   read at `texel` / `uv`: texelFetch when it has the target's
 //                   size, else texture()
 //   HERD_COVERAGE   where alpha comes from: a position map's alpha (full-screen) or 1 (mesh drawn)
 //   HERD_DILATE     read every input at the texel the DilationMap names (itself on the charts, the
 //                   nearest covered texel in the margin): the seam dilation folded into this pass
+//   HERD_INTERIOR   a DilationMap tile wholly inside a chart: no map to read, every texel covered
+//   HERD_GATHER     a DilationMap tile of margin only, drawn after the others behind a texture
+//                   barrier: copy the filtered texel the map names from the target itself
 //   HERD_MASK_i     layer i's mask value (1.0 without a mask); layer i exists when it is defined.
 //                   A mask joining several textures (the TextureBlender's job, fused here) ends in
 //                   herd_r8(), the rounding of the blender's r8 target, so both paths agree.
 #ifndef HERD_SOURCE
-#define HERD_SOURCE texture(u_source, uv).rgb
+#define HERD_SOURCE texture(u_source, uv)
 #endif
 #ifndef HERD_COVERAGE
 #define HERD_COVERAGE 1.0
@@ -40,31 +45,41 @@ layout(location = 0) out vec4 o_colour;
 
 float herd_r8(float v) { return roundEven(clamp(v, 0.0, 1.0) * 255.0) / 255.0; }
 
-vec3 herd_filter(vec3 c, float lightness, float saturation) {
-  float brightness = 0.25 * lightness;
-  float contrast = 0.40 * lightness + 1.0;
-  vec3 bc = clamp((c - 0.5) * contrast + 0.5 + brightness, 0.0, 1.0);
-  // S += saturation in HSV without the round trip: hue and value stay, so every channel's
-  // distance below V scales by S'/S. A grey texel has hue 0 in the round trip (rgb_to_hsv, hsv_to_rgb of
-  // the CPU reference), which gives V·(1, 1 − S', 1 − S').
+// The filter with brightness and contrast folded into c·contrast + offset (offset = 0.5 +
+// brightness − 0.5·contrast, from the CPU), then S += saturation in HSV without the round trip:
+// hue and value stay, so every channel's distance below V scales by k = S'/S, and with
+// r = V/Δ = 1/S that is clamp(S + saturation, 0, 1)·r = clamp(1 + saturation·r, 0, r): one
+// division. A grey texel has hue 0 in the round trip (rgb_to_hsv, hsv_to_rgb of the CPU
+// reference), which gives V·(1, 1 − S', 1 − S').
+vec3 herd_filter(vec3 c, float contrast, float offset, float saturation) {
+  vec3 bc = clamp(c * contrast + offset, 0.0, 1.0);
   float v = max(bc.r, max(bc.g, bc.b));
   float delta = v - min(bc.r, min(bc.g, bc.b));
-  float s = v > 0.0 ? delta / v : 0.0;
-  float s2 = clamp(s + saturation, 0.0, 1.0);
-  vec3 out_rgb = delta > 0.0 ? v - (v - bc) * (s2 * v / delta) : v * vec3(1.0, 1.0 - s2, 1.0 - s2);
+  float r = v / delta;
+  float k = clamp(1.0 + saturation * r, 0.0, r);
+  float grey = 1.0 - clamp(saturation, 0.0, 1.0);
+  vec3 out_rgb = delta > 0.0 ? v - (v - bc) * k : v * vec3(1.0, grey, grey);
   return clamp(out_rgb, 0.0, 1.0);
 }
 
-// A layer whose mask is 0 leaves the colour as it is (mix(c, f, 0) = c): skipped, so a texel
-// block outside every mask costs only the mask reads.
-#define HERD_APPLY(i, mask)                                                 \
-  {                                                                         \
-    float m = mask;                                                         \
-    if (m > 0.0) c = mix(c, herd_filter(c, u_lightness[i], u_saturation[i]), m); \
-  }
+// Every layer is computed everywhere and blended by its mask (mix(c, f, 0) = c): llvmpipe runs
+// both sides of a branch with lane masks, so skipping where the mask is 0 costs more than it saves.
+#define HERD_APPLY(i, mask) c = mix(c, herd_filter(c, u_contrast[i], u_offset[i], u_saturation[i]), mask);
 
 void main() {
-#ifdef HERD_DILATE
+#if defined(HERD_GATHER)
+  // A margin-only tile, drawn after the tiles holding charts: u_source is the target itself
+  // (behind a texture barrier), and each texel copies the filtered texel the map names.
+  uvec2 source_texel = texelFetch(u_dilation, ivec2(gl_FragCoord.xy), 0).xy;
+  o_colour = source_texel.x == 0xffffu ? vec4(0.0) : vec4(texelFetch(u_source, ivec2(source_texel), 0).rgb, 1.0);
+  return;
+#endif
+#if defined(HERD_INTERIOR)
+  // A tile wholly inside a chart: every texel maps to itself and is covered.
+  ivec2 texel = ivec2(gl_FragCoord.xy);
+  vec2 uv = v_uv;
+  float coverage = 1.0;
+#elif defined(HERD_DILATE)
   ivec2 self = ivec2(gl_FragCoord.xy);
   uvec2 mapped = texelFetch(u_dilation, self, 0).xy;
   bool beyond = mapped.x == 0xffffu;
@@ -77,7 +92,8 @@ void main() {
   vec2 uv = v_uv;
   float coverage = HERD_COVERAGE;
 #endif
-  vec3 c = HERD_SOURCE;
+  vec4 source = HERD_SOURCE;
+  vec3 c = source.rgb;
 #ifdef HERD_MASK_0
   HERD_APPLY(0, HERD_MASK_0);
 #endif
@@ -102,5 +118,10 @@ void main() {
 #ifdef HERD_MASK_7
   HERD_APPLY(7, HERD_MASK_7);
 #endif
+#if defined(HERD_DILATE)
+  // Past the margin the texel stays as cleared (0), as the margin gather leaves it.
+  o_colour = beyond ? vec4(0.0) : vec4(c, coverage);
+#else
   o_colour = vec4(c, coverage);
+#endif
 }

@@ -109,13 +109,16 @@ Status ColourFilterPass::apply_full_screen(std::uint32_t coverage, std::uint32_t
 }
 
 Status ColourFilterPass::apply_fused(std::uint32_t coverage, const DilationMap* dilation, std::uint32_t source,
-                                     std::span<const FusedFilterLayer> layers, const RenderTarget& target) const {
-  return draw(nullptr, coverage, dilation, source, layers, target);
+                                     std::span<const FusedFilterLayer> layers, const RenderTarget& target, int slice,
+                                     int slices) const {
+  assert(slices >= 1 && slice >= 0 && slice < slices && "ColourFilterPass::apply_fused: no such slice");
+  assert((slices == 1 || can_slice(dilation)) && "ColourFilterPass::apply_fused: slices need a map and split tiles");
+  return draw(nullptr, coverage, dilation, source, layers, target, slice, slices);
 }
 
 Status ColourFilterPass::draw(const UvMesh* mesh, std::uint32_t coverage, const DilationMap* dilation,
                               std::uint32_t source, std::span<const FusedFilterLayer> layers,
-                              const RenderTarget& target) const {
+                              const RenderTarget& target, int slice, int slices) const {
   assert(static_cast<int>(layers.size()) <= layers_per_pass_ && "ColourFilterPass: too many layers");
   assert((dilation == nullptr || (mesh == nullptr && dilation->texture() != 0 &&
                                   dilation->width() == target.key.width && dilation->height() == target.key.height)) &&
@@ -128,18 +131,14 @@ Status ColourFilterPass::draw(const UvMesh* mesh, std::uint32_t coverage, const 
     textures.push_back(texture);
     return static_cast<int>(textures.size()) - 1;
   };
-  // The variant key: M/S (mesh or screen), D (dilated), the source's F/S, then per layer its
-  // masks (unit, fetch or sample, role) between brackets.
-  std::string key = mesh != nullptr ? "M" : "S";
+  // The variant key: the variant's letter (program_of below), the source's F/S, then per layer
+  // its masks (unit, fetch or sample, role; 's' for a channel of the source) between brackets.
+  std::string key;
   std::string defines;
-  if (dilation != nullptr) {
-    key += 'D';  // drawn over the map's live tiles only (the target cleared first)
-    defines += "#define HERD_DILATE\n";
-  }
   const bool fetch_source = same_size(source, target);
   key += fetch_source ? 'F' : 'S';
-  defines += fetch_source ? "#define HERD_SOURCE texelFetch(u_source, texel, 0).rgb\n"
-                          : "#define HERD_SOURCE texture(u_source, uv).rgb\n";
+  defines += fetch_source ? "#define HERD_SOURCE texelFetch(u_source, texel, 0)\n"
+                          : "#define HERD_SOURCE texture(u_source, uv)\n";
   defines += mesh != nullptr ? "#define HERD_COVERAGE 1.0\n" : "#define HERD_COVERAGE texelFetch(u_coverage, texel, 0).a\n";
   for (std::size_t i = 0; i < layers.size(); ++i) {
     const std::string n = std::to_string(i);
@@ -151,13 +150,21 @@ Status ColourFilterPass::draw(const UvMesh* mesh, std::uint32_t coverage, const 
     for (std::size_t k = 0; k < ordered.size(); ++k) {
       assert(ordered[k].texture != 0 && "ColourFilterPass: a mask without a texture");
       assert(ordered[k].channel >= 0 && ordered[k].channel < 4 && "ColourFilterPass: a mask channel outside 0..3");
-      const std::string unit = std::to_string(unit_of(ordered[k].texture));
-      const bool fetch = same_size(ordered[k].texture, target);
       const char channel = "rgba"[ordered[k].channel];
-      const std::string read = (fetch ? "texelFetch(u_masks[" + unit + "], texel, 0)." : "texture(u_masks[" + unit + "], uv).") + channel;
       const bool unite = ordered[k].role == MaskRole::unite;
+      std::string read;
+      if (ordered[k].texture == source) {
+        // A mask in a channel of the source (its alpha, say): read with the source, no fetch.
+        read = std::string("source.") + channel;
+        key += std::string("s") + channel + (unite ? "u" : "r");
+      } else {
+        const std::string unit = std::to_string(unit_of(ordered[k].texture));
+        const bool fetch = same_size(ordered[k].texture, target);
+        read = (fetch ? "texelFetch(u_masks[" + unit + "], texel, 0)." : "texture(u_masks[" + unit + "], uv).") +
+               std::string(1, channel);
+        key += unit + (fetch ? "F" : "S") + channel + (unite ? "u" : "r");
+      }
       value = k == 0 ? read : (unite ? "max(" + value + ", " + read + ")" : "(" + value + " * " + read + ")");
-      key += unit + (fetch ? "F" : "S") + channel + (unite ? "u" : "r");
     }
     if (ordered.size() >= 2) value = "herd_r8(" + value + ")";
     key += ']';
@@ -166,49 +173,101 @@ Status ColourFilterPass::draw(const UvMesh* mesh, std::uint32_t coverage, const 
   assert(static_cast<int>(textures.size()) <= mask_units_ && "ColourFilterPass: more mask textures than units");
   const int mask_units = std::max(max_layers, static_cast<int>(textures.size()));
   defines += "#define HERD_MASK_UNITS " + std::to_string(mask_units) + "\n";
-  auto found = programs_.find(key);
-  if (found == programs_.end()) {
-    const std::string_view vertex = mesh != nullptr        ? "uv_mesh.vert.glsl"
-                                    : dilation != nullptr ? "tile_quad_uv.vert.glsl"
-                                                          : "pass_quad_uv.vert.glsl";
-    auto built = build_program({vertex, "colour_filter.frag.glsl"}, defines);
+  // The program of one variant ('M' mesh, 'S' screen, 'D' dilated through the map, 'I' interior
+  // tiles, 'G' margin gather), built on first use.
+  const auto program_of = [&](char variant) -> Result<const gl::Program*> {
+    const std::string full_key = variant + key;
+    auto found = programs_.find(full_key);
+    if (found != programs_.end()) return &found->second;
+    std::string variant_defines;
+    if (variant == 'D') variant_defines = "#define HERD_DILATE\n";
+    if (variant == 'I') variant_defines = "#define HERD_INTERIOR\n";
+    if (variant == 'G') variant_defines = "#define HERD_GATHER\n";
+    const std::string_view vertex = variant == 'M' ? "uv_mesh.vert.glsl"
+                                    : variant == 'S' ? "pass_quad_uv.vert.glsl"
+                                                     : "tile_quad_uv.vert.glsl";
+    auto built = build_program({vertex, "colour_filter.frag.glsl"}, variant_defines + defines);
     if (!built) return built.error();
-    const gl::Program& program = *built;
-    const GLuint p = program.id();
-    glProgramUniform1i(p, detail::uniform_location(program, "u_source"), 0);
-    glProgramUniform1i(p, detail::uniform_location(program, "u_coverage"), 1);
-    glProgramUniform1i(p, detail::uniform_location(program, "u_dilation"), 1);
+    const GLuint p = built->id();
+    glProgramUniform1i(p, detail::uniform_location(*built, "u_source"), 0);
+    glProgramUniform1i(p, detail::uniform_location(*built, "u_coverage"), 1);
+    glProgramUniform1i(p, detail::uniform_location(*built, "u_dilation"), 1);
     for (int i = 0; i < mask_units; ++i) {
-      glProgramUniform1i(p, detail::uniform_location(program, "u_masks[" + std::to_string(i) + "]"), i + 2);
+      glProgramUniform1i(p, detail::uniform_location(*built, "u_masks[" + std::to_string(i) + "]"), i + 2);
     }
-    found = programs_.emplace(key, std::move(built).value()).first;
-  }
-  const gl::Program& program = found->second;
+    return &programs_.emplace(full_key, std::move(built).value()).first->second;
+  };
 
-  detail::bind_target(target);
-  if (mesh != nullptr || dilation != nullptr) detail::clear_bound_target();
-  std::array<float, max_layers> lightness{};
+  std::array<float, max_layers> contrast{};
+  std::array<float, max_layers> offset{};
   std::array<float, max_layers> saturation{};
-  glBindTextureUnit(0, source);
   for (std::size_t i = 0; i < layers.size(); ++i) {
-    lightness[i] = layers[i].lightness;
+    const float brightness = 0.25f * layers[i].lightness;
+    contrast[i] = 0.40f * layers[i].lightness + 1.0f;
+    offset[i] = 0.5f + brightness - 0.5f * contrast[i];
     saturation[i] = layers[i].saturation;
   }
+  const auto use = [&](const gl::Program& program) {
+    const GLuint p = program.id();
+    glProgramUniform1fv(p, detail::uniform_location(program, "u_contrast"), max_layers, contrast.data());
+    glProgramUniform1fv(p, detail::uniform_location(program, "u_offset"), max_layers, offset.data());
+    glProgramUniform1fv(p, detail::uniform_location(program, "u_saturation"), max_layers, saturation.data());
+    glUseProgram(p);
+  };
+  const bool split = dilation != nullptr && split_tiles_;
+  const bool gather = split && gather_margin_ && dilation->live_tiles(DilationMap::TileKind::margin) > 0;
+  // Every variant is built before anything is drawn: a build error leaves the target untouched.
+  auto main_program = program_of(mesh != nullptr ? 'M' : dilation != nullptr ? 'D' : 'S');
+  if (!main_program) return main_program.error();
+  const gl::Program* interior_program = nullptr;
+  const gl::Program* gather_program = nullptr;
+  if (split) {
+    auto built = program_of('I');
+    if (!built) return built.error();
+    interior_program = *built;
+  }
+  if (gather) {
+    auto built = program_of('G');
+    if (!built) return built.error();
+    gather_program = *built;
+  }
+
+  const bool last_slice = slice + 1 == slices;
+  detail::bind_target(target);
+  if ((mesh != nullptr || dilation != nullptr) && slice == 0) detail::clear_bound_target();
+  glBindTextureUnit(0, source);
   for (std::size_t k = 0; k < textures.size(); ++k) glBindTextureUnit(static_cast<GLuint>(k + 2), textures[k]);
   if (dilation != nullptr) {
     glBindTextureUnit(1, dilation->texture());
   } else if (mesh == nullptr) {
     glBindTextureUnit(1, coverage);
   }
-  const GLuint p = program.id();
-  glProgramUniform1fv(p, detail::uniform_location(program, "u_lightness"), max_layers, lightness.data());
-  glProgramUniform1fv(p, detail::uniform_location(program, "u_saturation"), max_layers, saturation.data());
-  glUseProgram(p);
   if (mesh != nullptr) {
+    use(**main_program);
     mesh->draw();
+  } else if (split) {
+    // Interior tiles need neither the map nor a coverage test; the others go through the map.
+    const auto share = static_cast<std::size_t>(slice);
+    const auto shares = static_cast<std::size_t>(slices);
+    use(*interior_program);
+    dilation->draw_live_tiles(DilationMap::TileKind::interior, share, shares);
+    use(**main_program);
+    dilation->draw_live_tiles(DilationMap::TileKind::edge, share, shares);
+    if (last_slice) {
+      if (gather) {
+        // Margin-only tiles copy texels the draws above (and earlier slices) wrote: read back
+        // after a barrier.
+        glTextureBarrier();
+        glBindTextureUnit(0, target.texture);
+        use(*gather_program);
+      }
+      dilation->draw_live_tiles(DilationMap::TileKind::margin);
+    }
   } else if (dilation != nullptr) {
+    use(**main_program);
     dilation->draw_live_tiles();
   } else {
+    use(**main_program);
     glBindVertexArray(empty_.id());
     glDrawArrays(GL_TRIANGLES, 0, 3);
     glBindVertexArray(0);

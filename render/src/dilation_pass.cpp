@@ -218,32 +218,52 @@ Result<DilationMap> DilationMap::create(const anim::Image& coverage, int margin)
   const int h = map->height_;
   const int tiles_x = (w + tile - 1) / tile;
   const int tiles_y = (h + tile - 1) / tile;
-  std::vector<std::uint8_t> live(static_cast<std::size_t>(tiles_x) * tiles_y, 0);
+  // Per tile: covered and filled texels, then its kind (-1: not live).
+  std::vector<int> covered(static_cast<std::size_t>(tiles_x) * tiles_y, 0);
+  std::vector<int> filled(covered.size(), 0);
   for (int y = 0; y < h; ++y) {
     for (int x = 0; x < w; ++x) {
-      if (map->texels_[2 * (static_cast<std::size_t>(y) * w + x)] != beyond) {
-        live[static_cast<std::size_t>(y / tile) * tiles_x + x / tile] = 1;
+      const std::size_t i = static_cast<std::size_t>(y) * w + x;
+      if (map->texels_[2 * i] == beyond) continue;
+      const bool self = map->texels_[2 * i] == x && map->texels_[2 * i + 1] == y;
+      ++(self ? covered : filled)[static_cast<std::size_t>(y / tile) * tiles_x + x / tile];
+    }
+  }
+  std::vector<int> kind(covered.size(), -1);
+  for (int ty = 0; ty < tiles_y; ++ty) {
+    for (int tx = 0; tx < tiles_x; ++tx) {
+      const std::size_t t = static_cast<std::size_t>(ty) * tiles_x + tx;
+      const int area = (std::min(w, (tx + 1) * tile) - tx * tile) * (std::min(h, (ty + 1) * tile) - ty * tile);
+      if (covered[t] == area) {
+        kind[t] = static_cast<int>(TileKind::interior);
+      } else if (covered[t] > 0) {
+        kind[t] = static_cast<int>(TileKind::edge);
+      } else if (filled[t] > 0) {
+        kind[t] = static_cast<int>(TileKind::margin);
       }
     }
   }
   std::vector<glm::vec2> vertices;
   auto ndc = [](int texel, int size) { return 2.0f * static_cast<float>(texel) / static_cast<float>(size) - 1.0f; };
-  std::size_t live_tiles = 0;
-  for (int ty = 0; ty < tiles_y; ++ty) {
-    // One quad per run of live tiles in a row: fewer triangles for the rasteriser to set up.
-    int run = -1;
-    for (int tx = 0; tx <= tiles_x; ++tx) {
-      const bool is_live = tx < tiles_x && live[static_cast<std::size_t>(ty) * tiles_x + tx];
-      live_tiles += is_live ? 1 : 0;
-      if (is_live && run < 0) run = tx;
-      if (is_live || run < 0) continue;
-      const float x0 = ndc(run * tile, w), x1 = ndc(std::min(w, tx * tile), w);
-      const float y0 = ndc(ty * tile, h), y1 = ndc(std::min(h, (ty + 1) * tile), h);
-      vertices.insert(vertices.end(), {{x0, y0}, {x1, y0}, {x0, y1}, {x1, y0}, {x1, y1}, {x0, y1}});
-      run = -1;
+  for (int k = 0; k < 3; ++k) {
+    map->kind_first_[k] = vertices.size() / 6;
+    for (int ty = 0; ty < tiles_y; ++ty) {
+      // One quad per run of tiles of this kind in a row: fewer triangles to set up.
+      int run = -1;
+      for (int tx = 0; tx <= tiles_x; ++tx) {
+        const bool in_run = tx < tiles_x && kind[static_cast<std::size_t>(ty) * tiles_x + tx] == k;
+        map->kind_tiles_[k] += in_run ? 1 : 0;
+        if (in_run && run < 0) run = tx;
+        if (in_run || run < 0) continue;
+        const float x0 = ndc(run * tile, w), x1 = ndc(std::min(w, tx * tile), w);
+        const float y0 = ndc(ty * tile, h), y1 = ndc(std::min(h, (ty + 1) * tile), h);
+        vertices.insert(vertices.end(), {{x0, y0}, {x1, y0}, {x0, y1}, {x1, y0}, {x1, y1}, {x0, y1}});
+        run = -1;
+      }
     }
+    map->kind_quads_[k] = vertices.size() / 6 - map->kind_first_[k];
   }
-  map->live_tiles_ = live_tiles;
+  map->live_tiles_ = map->kind_tiles_[0] + map->kind_tiles_[1] + map->kind_tiles_[2];
   map->live_quads_ = vertices.size() / 6;
   map->tile_vertices_ = gl::create_buffer();
   map->tile_array_ = gl::create_vertex_array();
@@ -263,6 +283,17 @@ void DilationMap::draw_live_tiles() const {
   if (live_quads_ == 0) return;
   glBindVertexArray(tile_array_.id());
   glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(live_quads_ * 6));
+  glBindVertexArray(0);
+}
+
+void DilationMap::draw_live_tiles(TileKind kind, std::size_t slice, std::size_t slices) const {
+  assert(slices > 0 && slice < slices && "DilationMap::draw_live_tiles: no such slice");
+  const auto k = static_cast<std::size_t>(kind);
+  const std::size_t begin = kind_quads_[k] * slice / slices;
+  const std::size_t end = kind_quads_[k] * (slice + 1) / slices;
+  if (begin == end) return;
+  glBindVertexArray(tile_array_.id());
+  glDrawArrays(GL_TRIANGLES, static_cast<GLint>((kind_first_[k] + begin) * 6), static_cast<GLsizei>((end - begin) * 6));
   glBindVertexArray(0);
 }
 

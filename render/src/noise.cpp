@@ -24,10 +24,27 @@ float gradient_dot(std::uint32_t h, glm::vec3 d) {
   return ((h & 1u) != 0u ? -u : u) + ((h & 2u) != 0u ? -v : v);
 }
 
-float corner_contribution(glm::ivec3 corner, glm::vec3 d) {
+// The lattice corner c hashes to mix32(c · K) (mod 2^32); a simplex's corners c0 + o, o in
+// {0, 1}³, share c0 · K and add o · K: the same hashes (unsigned arithmetic wraps exactly) for
+// fewer multiplies, as noise.glsl computes them.
+constexpr std::uint32_t key_x = 0x8da6b343u;
+constexpr std::uint32_t key_y = 0xd8163841u;
+constexpr std::uint32_t key_z = 0xcb1ab31fu;
+
+std::uint32_t lattice_key(glm::ivec3 c) {
+  return static_cast<std::uint32_t>(c.x) * key_x + static_cast<std::uint32_t>(c.y) * key_y +
+         static_cast<std::uint32_t>(c.z) * key_z;
+}
+
+std::uint32_t offset_key(glm::vec3 o) {
+  return (o.x != 0.0f ? key_x : 0u) + (o.y != 0.0f ? key_y : 0u) + (o.z != 0.0f ? key_z : 0u);
+}
+
+// `key` is the corner's c · K.
+float corner_contribution(std::uint32_t key, glm::vec3 d) {
   float t = std::max(0.5f - (d.x * d.x + d.y * d.y + d.z * d.z), 0.0f);
   t *= t;
-  return t * t * gradient_dot(lattice_hash(corner), d);
+  return t * t * gradient_dot(mix32(key), d);
 }
 
 float smoothstep01(float edge0, float edge1, float x) {
@@ -37,11 +54,7 @@ float smoothstep01(float edge0, float edge1, float x) {
 
 }  // namespace
 
-std::uint32_t lattice_hash(glm::ivec3 corner) {
-  return mix32(static_cast<std::uint32_t>(corner.x) * 0x8da6b343u +
-               static_cast<std::uint32_t>(corner.y) * 0xd8163841u +
-               static_cast<std::uint32_t>(corner.z) * 0xcb1ab31fu);
-}
+std::uint32_t lattice_hash(glm::ivec3 corner) { return mix32(lattice_key(corner)); }
 
 float simplex_noise(glm::vec3 p) {
   constexpr float f3 = 1.0f / 3.0f;
@@ -62,9 +75,10 @@ float simplex_noise(glm::vec3 p) {
   const glm::vec3 d2{d0.x - o2.x + 2.0f * g3, d0.y - o2.y + 2.0f * g3, d0.z - o2.z + 2.0f * g3};
   const glm::vec3 d3{d0.x - 1.0f + 3.0f * g3, d0.y - 1.0f + 3.0f * g3, d0.z - 1.0f + 3.0f * g3};
   const glm::ivec3 c{static_cast<int>(cell.x), static_cast<int>(cell.y), static_cast<int>(cell.z)};
-  const float n = corner_contribution(c, d0) + corner_contribution(c + glm::ivec3(o1), d1) +
-                  corner_contribution(c + glm::ivec3(o2), d2) +
-                  corner_contribution(c + glm::ivec3(1), d3);
+  const std::uint32_t key = lattice_key(c);
+  const float n = corner_contribution(key, d0) + corner_contribution(key + offset_key(o1), d1) +
+                  corner_contribution(key + offset_key(o2), d2) +
+                  corner_contribution(key + (key_x + key_y + key_z), d3);
   return std::clamp(simplex_scale * n, -1.0f, 1.0f);
 }
 
@@ -75,6 +89,21 @@ glm::vec3 procedural_noise_input(const ProceduralTexture& texture, glm::vec3 p) 
     q += glm::vec3(texture.distortion * w);
   }
   return q;
+}
+
+bool has_constant_noise(const ProceduralTexture& texture) { return texture.frequency == glm::vec3(0.0f); }
+
+float constant_noise(const ProceduralTexture& texture) {
+  // frequency · p + displacement is the displacement for every finite p.
+  return simplex_noise(procedural_noise_input(texture, glm::vec3(0.0f)));
+}
+
+bool is_zero_everywhere(const ProceduralTexture& texture) {
+  if (texture.threshold > 1.0f) return true;
+  if (!has_constant_noise(texture)) return false;
+  // effective_threshold() never falls below the threshold.
+  const float n = constant_noise(texture);
+  return n < texture.threshold || !(texture.sharpness * n > 0.0f);
 }
 
 float bounds_depth(const ProceduralTexture& texture, glm::vec3 p) {

@@ -8,6 +8,7 @@
 #include <string_view>
 #include <utility>
 
+#include "herd/render/noise.hpp"
 #include "herd/render/shader.hpp"
 #include "pass_gl.hpp"
 
@@ -24,7 +25,13 @@ ProceduralPass::Program ProceduralPass::locate(gl::Program program) {
   p.bounds_min = detail::uniform_location(p.program, "u_bounds_min");
   p.bounds_max = detail::uniform_location(p.program, "u_bounds_max");
   p.bounds_falloff = detail::uniform_location(p.program, "u_bounds_falloff");
+  p.constant_noise = detail::uniform_location(p.program, "u_constant_noise");
   return p;
+}
+
+int ProceduralPass::variant(const ProceduralTexture& t) {
+  if (has_constant_noise(t)) return 2;
+  return t.distortion != 0.0f ? 1 : 0;
 }
 
 void ProceduralPass::set(const Program& program, const ProceduralTexture& t) {
@@ -37,22 +44,25 @@ void ProceduralPass::set(const Program& program, const ProceduralTexture& t) {
   glProgramUniform3fv(p, program.bounds_min, 1, &t.bounds_min.x);
   glProgramUniform3fv(p, program.bounds_max, 1, &t.bounds_max.x);
   glProgramUniform1f(p, program.bounds_falloff, t.bounds_falloff);
+  if (program.constant_noise >= 0) glProgramUniform1f(p, program.constant_noise, constant_noise(t));
 }
 
 Result<ProceduralPass> ProceduralPass::create() {
   ProceduralPass pass;
-  for (int distorted = 0; distorted < 2; ++distorted) {
-    const std::string_view defines = distorted != 0 ? "" : "#define HERD_NO_DISTORTION\n";
+  for (int v = 0; v < 3; ++v) {
+    const std::string_view defines = v == 0   ? "#define HERD_NO_DISTORTION\n"
+                                     : v == 1 ? ""
+                                              : "#define HERD_NO_DISTORTION\n#define HERD_CONSTANT_NOISE\n";
     auto mesh = build_program({"uv_mesh.vert.glsl", "procedural.frag.glsl"}, defines);
     if (!mesh) return mesh.error();
     auto mapped = build_program({"pass_quad.vert.glsl", "procedural_map.frag.glsl"}, defines);
     if (!mapped) return mapped.error();
     auto tiled = build_program({"tile_quad.vert.glsl", "procedural_map.frag.glsl"}, defines);
     if (!tiled) return tiled.error();
-    pass.mesh_[distorted] = locate(std::move(mesh).value());
-    pass.mapped_[distorted] = locate(std::move(mapped).value());
-    pass.tiled_[distorted] = locate(std::move(tiled).value());
-    for (const Program* program : {&pass.mapped_[distorted], &pass.tiled_[distorted]}) {
+    pass.mesh_[v] = locate(std::move(mesh).value());
+    pass.mapped_[v] = locate(std::move(mapped).value());
+    pass.tiled_[v] = locate(std::move(tiled).value());
+    for (const Program* program : {&pass.mapped_[v], &pass.tiled_[v]}) {
       glProgramUniform1i(program->program.id(), detail::uniform_location(program->program, "u_positions"), 0);
     }
   }
@@ -92,7 +102,8 @@ std::size_t ProceduralPass::render(const UvMesh& mesh, std::span<const Procedura
   begin_union(target);
   std::size_t drawn = 0;
   for (const ProceduralTexture& t : textures) {
-    const Program& program = mesh_[t.distortion != 0.0f ? 1 : 0];
+    if (is_zero_everywhere(t)) continue;
+    const Program& program = mesh_[variant(t)];
     glUseProgram(program.program.id());
     set(program, t);
     if (restrict_to_bounds) {
@@ -116,6 +127,7 @@ std::size_t ProceduralPass::render_mapped(const UvMesh& mesh, std::uint32_t posi
   const int h = target.key.height;
   std::size_t shaded = 0;
   for (const ProceduralTexture& t : textures) {
+    if (is_zero_everywhere(t)) continue;
     if (restrict_to_bounds) {
       const UvMesh::UvRect rect = mesh.uv_rect_within(t.bounds_min, t.bounds_max);
       if (rect.empty()) continue;
@@ -132,7 +144,7 @@ std::size_t ProceduralPass::render_mapped(const UvMesh& mesh, std::uint32_t posi
       glDisable(GL_SCISSOR_TEST);
       shaded += static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
     }
-    const Program& program = mapped_[t.distortion != 0.0f ? 1 : 0];
+    const Program& program = mapped_[variant(t)];
     glUseProgram(program.program.id());
     set(program, t);
     glDrawArrays(GL_TRIANGLES, 0, 3);
@@ -153,8 +165,7 @@ std::size_t ProceduralPass::render_tiles(std::uint32_t positions, const Position
   std::size_t shaded = 0;
   for (const ProceduralTexture& t : textures) {
     const std::size_t first = quads_.size();
-    // snoise is clamped to [-1, 1]: above a threshold of 1 nothing is kept.
-    if (t.threshold <= 1.0f) shaded += tiles.quads_within(t.bounds_min, t.bounds_max, quads_);
+    if (!is_zero_everywhere(t)) shaded += tiles.quads_within(t.bounds_min, t.bounds_max, quads_);
     ranges.emplace_back(first, quads_.size() - first);
   }
   if (channel < 0) {
@@ -173,7 +184,7 @@ std::size_t ProceduralPass::render_tiles(std::uint32_t positions, const Position
     glBindVertexArray(quad_array_.id());
     for (std::size_t i = 0; i < textures.size(); ++i) {
       if (ranges[i].second == 0) continue;
-      const Program& program = tiled_[textures[i].distortion != 0.0f ? 1 : 0];
+      const Program& program = tiled_[variant(textures[i])];
       glUseProgram(program.program.id());
       set(program, textures[i]);
       glDrawArrays(GL_TRIANGLES, static_cast<GLint>(ranges[i].first), static_cast<GLsizei>(ranges[i].second));

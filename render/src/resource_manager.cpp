@@ -182,6 +182,7 @@ Result<TargetHandle> ResourceManager::acquire_as(const TargetKey& key, OwnerId o
                  std::to_string(max_texture_size_) + ")"};
   }
   update();
+  const std::uint32_t counted = key_index(key);
 
   std::uint32_t index = 0;
   bool found = false;
@@ -207,6 +208,7 @@ Result<TargetHandle> ResourceManager::acquire_as(const TargetKey& key, OwnerId o
   }
   if (found) {
     ++stats_.hits;
+    ++stats_.keys[counted].hits;
     Slot& slot = slots_[index];
     leave(slot);
     // Passes may have changed sampling state; a reused target starts like a new one.
@@ -230,6 +232,9 @@ Result<TargetHandle> ResourceManager::acquire_as(const TargetKey& key, OwnerId o
       return allocated.error();
     }
     ++stats_.misses;
+    slots_[index].key_index = counted;
+    ++stats_.keys[counted].misses;
+    ++stats_.keys[counted].live;
   }
   Slot& slot = slots_[index];
   slot.owner = owner;
@@ -348,12 +353,14 @@ std::size_t ResourceManager::update() {
     const std::uint32_t index = idle_[i];
     Slot& slot = slots_[index];
     ++stats_.expired;
-    // A full stack drops its bottom, the target that has waited longest: what expired last is
-    // what the current work last used, and the likeliest to be asked for again.
+    ++stats_.keys[slot.key_index].expired;
     if (free_stack_.size() == config_.free_stack_capacity) {
-      const std::uint32_t oldest = free_stack_.front();
-      free_stack_.erase(free_stack_.begin());
-      destroy(oldest);
+      const auto at = free_stack_.begin() + static_cast<std::ptrdiff_t>(eviction_victim(slot.key_index));
+      const std::uint32_t victim = *at;
+      free_stack_.erase(at);
+      ++stats_.evicted;
+      ++stats_.keys[slots_[victim].key_index].evicted;
+      destroy(victim);
     }
     leave(slot);
     enter(slot, TargetState::free);
@@ -363,6 +370,20 @@ std::size_t ResourceManager::update() {
   return expired;
 }
 
+std::size_t ResourceManager::eviction_victim(std::uint32_t incoming) {
+  // A key's second copy only serves a second target of that key held at once; its only copy
+  // serves any later acquire of it. So a full stack gives up a duplicate first (the copy that has
+  // waited longest), and only when every key on it is unique its bottom, the target that has
+  // waited longest: what expired last is what the current work last used.
+  stack_key_counts_.assign(stats_.keys.size(), 0);
+  for (std::uint32_t index : free_stack_) ++stack_key_counts_[slots_[index].key_index];
+  ++stack_key_counts_[incoming];
+  for (std::size_t at = 0; at < free_stack_.size(); ++at) {
+    if (stack_key_counts_[slots_[free_stack_[at]].key_index] > 1) return at;
+  }
+  return 0;
+}
+
 std::size_t ResourceManager::trim() {
   const std::size_t count = idle_.size() + free_stack_.size();
   for (std::uint32_t index : idle_) destroy(index);
@@ -370,6 +391,15 @@ std::size_t ResourceManager::trim() {
   idle_.clear();
   free_stack_.clear();
   return count;
+}
+
+std::uint32_t ResourceManager::key_index(const TargetKey& key) {
+  // A handful of keys in any real use: a linear search beats hashing.
+  for (std::uint32_t i = 0; i < stats_.keys.size(); ++i) {
+    if (stats_.keys[i].key == key) return i;
+  }
+  stats_.keys.push_back(KeyStats{key});
+  return static_cast<std::uint32_t>(stats_.keys.size() - 1);
 }
 
 std::vector<TargetHandle> ResourceManager::held() const {
@@ -447,6 +477,8 @@ void ResourceManager::destroy(std::uint32_t index) {
   --stats_.live_framebuffers;
   stats_.live_bytes -= target_bytes(slot.target.key);
   ++stats_.deleted;
+  ++stats_.keys[slot.key_index].deleted;
+  --stats_.keys[slot.key_index].live;
   slot.target = RenderTarget{};
   slot.owner = 0;
   if (++slot.generation == 0) slot.generation = 1;

@@ -128,6 +128,10 @@ Result<TextureVariator> TextureVariator::create(ResourceManager& resources, cons
   if (filled.dilation_iterations == 0) filled.dilation_iterations = default_dilation_iterations;
   if (filled.dilation_iterations < 0) filled.dilation_iterations = 0;
   if (filled.mask_downscale == 0) filled.mask_downscale = 1;
+  if (filled.filter_slices == 0) filled.filter_slices = default_filter_slices;
+  if (filled.filter_slices < 1 || filled.filter_slices > 64) {
+    return Error{"texture variator: filter_slices: " + std::to_string(filled.filter_slices) + " (must be 1 to 64)"};
+  }
   if (filled.mask_downscale != 1 && filled.mask_downscale != 2 && filled.mask_downscale != 4) {
     return Error{"texture variator: mask_downscale: " + std::to_string(filled.mask_downscale) + " (must be 1, 2 or 4)"};
   }
@@ -141,9 +145,12 @@ Result<TextureVariator> TextureVariator::create(ResourceManager& resources, cons
   if (!filter) return filter.error();
   auto dilation = DilationPass::create();
   if (!dilation) return dilation.error();
+  auto mipmaps = MipmapPass::create();
+  if (!mipmaps) return mipmaps.error();
   return TextureVariator(resources, std::move(procedural).value(), std::move(positions).value(),
                          std::move(blender).value(),
-                         std::move(filter).value(), std::move(dilation).value(), filled, info.max_texture_size);
+                         std::move(filter).value(), std::move(dilation).value(), std::move(mipmaps).value(), filled,
+                         info.max_texture_size);
 }
 
 Result<PreparedModel> TextureVariator::prepare(const anim::Model& model) const {
@@ -305,10 +312,13 @@ struct VariationJob::State {
   std::size_t end = 0;
   std::size_t next_layer = 0;  // the next layer whose masks are to be drawn
   HeldTargets masks;
-  TargetHandle shared;  // up to 4 layers' procedural unions, a channel each
-  int next_channel = 0;
+  std::vector<TargetHandle> shared;  // the layers' procedural unions, 4 to a target, a channel each
+  int next_channel = 0;              // over all of shared: target next_channel / 4, channel % 4
   std::vector<std::vector<BlendInput>> inputs_of;      // per layer of the chunk
   std::vector<std::vector<TargetHandle>> procedural_of;  // per layer: its own procedural targets
+  std::vector<FusedFilterLayer> filter_layers;  // the chunk's filter, made at its first slice
+  int filter_slice = 0;                         // the next slice of the chunk's filter draw
+  bool chunk_filtered = false;                  // the chunk's last filter slice is drawn
 
   VariationStats stats;
   PassClock clock;
@@ -319,6 +329,7 @@ struct VariationJob::State {
   void enter_chunk(int c) {
     chunk = c;
     chunk_started = false;
+    chunk_filtered = false;
     begin = static_cast<std::size_t>(c) * static_cast<std::size_t>(per_pass);
     end = std::min(layers.size(), begin + static_cast<std::size_t>(per_pass));
     next_layer = begin;
@@ -437,6 +448,7 @@ Result<VariationJob> TextureVariator::begin(const PreparedModel& model, const Te
 
   for (const TextureModifier& m : j.layers) j.steps_total += m.procedural.empty() ? 0 : 1;
   j.steps_total += j.chunks + j.after_filters + 1;
+  j.steps_total += filter_slices(j, j.chunks - 1) - 1;  // only the last chunk's filter dilates
   j.enter_chunk(0);
   return VariationJob(std::move(job));
 }
@@ -459,7 +471,7 @@ Status TextureVariator::advance(VariationJob::State& j) const {
     case Stage::filter: {
       if (!j.chunk_started) status = start_chunk(j);
       if (status) status = filter_chunk(j);
-      if (status) {
+      if (status && j.chunk_filtered) {
         if (j.chunk + 1 < j.chunks) {
           j.enter_chunk(j.chunk + 1);
         } else {
@@ -476,7 +488,7 @@ Status TextureVariator::advance(VariationJob::State& j) const {
       break;
     }
     case Stage::mipmaps: {
-      glGenerateTextureMipmap(resources_->get(j.output_handle)->texture);
+      mipmaps_.generate(*resources_->get(j.output_handle));
       j.clock.mark(VariationPass::mipmaps);
       j.spare.release_all();
       j.stage = Stage::finished;
@@ -495,10 +507,12 @@ Status TextureVariator::start_chunk(VariationJob::State& j) const {
   j.chunk_started = true;
   j.inputs_of.assign(j.end - j.begin, {});
   j.procedural_of.assign(j.end - j.begin, {});
-  j.shared = {};
+  j.shared.clear();
   j.next_channel = 0;
-  // Up to 4 modifiers' unions share one RGBA target, a channel each, when the filter blends
-  // every layer itself: one pass and one texture to read instead of one per modifier.
+  // Every modifier's union goes into a channel of an RGBA8 target (4 to a target) when the filter
+  // blends every layer itself: one texture to read per 4 modifiers, and, whatever the number of
+  // masked modifiers, one target key (the spare's at full mask size), so the pool keeps a few
+  // copies of one key instead of up to one r8 target per modifier that churn its free stack.
   if (j.tiled_masks && config_.fuse_procedural) {
     int with_masks = 0;
     bool fits = true;
@@ -513,13 +527,16 @@ Status TextureVariator::start_chunk(VariationJob::State& j) const {
         if (std::find(images.begin(), images.end(), t) == images.end()) images.push_back(t);
       }
     }
-    if (fits && with_masks >= 2 && with_masks <= 4 && 1 + static_cast<int>(images.size()) <= filter_.mask_units()) {
-      auto target = resources.acquire(TargetKey{j.mask_size, j.mask_size, TextureFormat::rgba8, false});
-      if (!target) return target.error();
-      j.masks.add(*target);
-      j.shared = *target;
-      detail::bind_target(*resources.get(j.shared));
-      detail::clear_bound_target();
+    const int targets = (with_masks + 3) / 4;
+    if (fits && with_masks >= 1 && targets + static_cast<int>(images.size()) <= filter_.mask_units()) {
+      for (int t = 0; t < targets; ++t) {
+        auto target = resources.acquire(TargetKey{j.mask_size, j.mask_size, TextureFormat::rgba8, false});
+        if (!target) return target.error();
+        j.masks.add(*target);
+        j.shared.push_back(*target);
+        detail::bind_target(*resources.get(*target));
+        detail::clear_bound_target();
+      }
     }
   }
   // Layers without procedural masks have only their image masks.
@@ -537,12 +554,13 @@ Status TextureVariator::draw_masks(VariationJob::State& j, std::size_t layer) co
   const TextureModifier& modifier = j.layers[layer];
   std::vector<BlendInput>& inputs = j.inputs_of[layer - j.begin];
   VariationStats& stats = j.stats;
-  if (j.shared) {
-    const RenderTarget& rt = *resources.get(j.shared);
+  if (!j.shared.empty()) {
+    const RenderTarget& rt = *resources.get(j.shared[static_cast<std::size_t>(j.next_channel / 4)]);
+    const int channel = j.next_channel++ % 4;
     stats.procedural_triangles += procedural_.render_tiles(resources.get(j.mask_cache->positions)->texture,
                                                            *j.mask_cache->mask_tiles, modifier.procedural, rt,
-                                                           j.next_channel);
-    inputs.push_back({rt.texture, MaskRole::unite, j.next_channel++});
+                                                           channel);
+    inputs.push_back({rt.texture, MaskRole::unite, channel});
     j.clock.mark(VariationPass::procedural);
   } else {
     const std::size_t targets_needed = config_.fuse_procedural ? 1 : modifier.procedural.size();
@@ -574,6 +592,47 @@ Status TextureVariator::draw_masks(VariationJob::State& j, std::size_t layer) co
 }
 
 Status TextureVariator::filter_chunk(VariationJob::State& j) const {
+  ResourceManager& resources = *resources_;
+  const int remaining = j.chunks - 1 - j.chunk;
+  const DilationMap* dilation = j.full_screen && remaining == 0 && j.dilate ? j.cache->dilation.get() : nullptr;
+  const int slices = filter_slices(j, j.chunk);
+  if (j.filter_slice == 0) {
+    if (Status prepared = prepare_filter(j); !prepared) return prepared;
+  }
+  const RenderTarget* surfaces[2] = {resources.get(j.output_handle),
+                                     j.spare_handle ? resources.get(j.spare_handle) : nullptr};
+  const RenderTarget* destination = surfaces[(j.after_filters + remaining) % 2];
+  Status filtered = Ok{};
+  if (j.full_screen) {
+    filtered = filter_.apply_fused(resources.get(j.cache->positions)->texture, dilation, j.source, j.filter_layers,
+                                   *destination, j.filter_slice, slices);
+  } else {
+    std::vector<FilterLayer> plain;
+    for (const FusedFilterLayer& layer : j.filter_layers) {
+      plain.push_back({layer.lightness, layer.saturation, layer.masks.empty() ? 0u : layer.masks[0].texture});
+    }
+    filtered = filter_.apply(j.model->mesh(), j.source, plain, *destination);
+  }
+  if (!filtered) return filtered.error();
+  j.clock.mark(VariationPass::filter, j.filter_slice == 0 ? 1 : 0);  // one filter pass, however sliced
+  if (++j.filter_slice < slices) return Ok{};
+  j.filter_slice = 0;
+  j.chunk_filtered = true;
+  j.source = destination->texture;
+  j.masks.release_all();
+  j.inputs_of.clear();
+  j.procedural_of.clear();
+  j.filter_layers.clear();
+  return Ok{};
+}
+
+int TextureVariator::filter_slices(const VariationJob::State& j, int chunk) const {
+  const bool last = chunk + 1 == j.chunks;
+  if (!j.full_screen || !last || !j.dilate || !filter_.can_slice(j.cache->dilation.get())) return 1;
+  return config_.filter_slices;
+}
+
+Status TextureVariator::prepare_filter(VariationJob::State& j) const {
   ResourceManager& resources = *resources_;
   std::vector<std::vector<BlendInput>>& inputs_of = j.inputs_of;
   // Which layers the filter blends itself (full-screen only): those the blender would do in one
@@ -627,29 +686,7 @@ Status TextureVariator::filter_chunk(VariationJob::State& j) const {
     }
     layers.push_back(std::move(layer));
   }
-  const RenderTarget* surfaces[2] = {resources.get(j.output_handle),
-                                     j.spare_handle ? resources.get(j.spare_handle) : nullptr};
-  const int remaining = j.chunks - 1 - j.chunk;
-  const RenderTarget* destination = surfaces[(j.after_filters + remaining) % 2];
-  Status filtered = Ok{};
-  if (j.full_screen) {
-    const bool last = remaining == 0;
-    filtered = filter_.apply_fused(resources.get(j.cache->positions)->texture,
-                                   last && j.dilate ? j.cache->dilation.get() : nullptr, j.source, layers,
-                                   *destination);
-  } else {
-    std::vector<FilterLayer> plain;
-    for (const FusedFilterLayer& layer : layers) {
-      plain.push_back({layer.lightness, layer.saturation, layer.masks.empty() ? 0u : layer.masks[0].texture});
-    }
-    filtered = filter_.apply(j.model->mesh(), j.source, plain, *destination);
-  }
-  if (!filtered) return filtered.error();
-  j.source = destination->texture;
-  j.clock.mark(VariationPass::filter);
-  j.masks.release_all();
-  j.inputs_of.clear();
-  j.procedural_of.clear();
+  j.filter_layers = std::move(layers);
   return Ok{};
 }
 

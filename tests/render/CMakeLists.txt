@@ -26,6 +26,7 @@ herd_test_executable(herd_render_tests
     colour_filter_test.cpp
     texture_blender_test.cpp
     dilation_pass_test.cpp
+    mipmap_pass_test.cpp
     texture_variator_test.cpp
     crowd_renderer_test.cpp
     driver_memory_test.cpp

@@ -190,6 +190,113 @@ TEST_F(ColourFilterGpu, MasksBlendedInTheFilterEqualTheBlenderThenTheFilter) {
   resources().release(blended->target);
 }
 
+// Random colours filtered through a union restricted by a third mask, a lone mask and no mask,
+// dilated through the map of charts_coverage(size) into a target cleared to stale junk first.
+anim::Image fused_dilated(const ColourFilterPass& pass, ResourceManager& resources, const DilationMap& map,
+                          std::uint32_t source, std::span<const FusedFilterLayer> layers, int size) {
+  auto target = resources.acquire({size, size, TextureFormat::rgba8, true});
+  EXPECT_TRUE(target.has_value());
+  const anim::Image junk = random_image(size, size, 4, 77);
+  glTextureSubImage2D(resources.get(*target)->texture, 0, 0, 0, size, size, GL_RGBA, GL_UNSIGNED_BYTE, junk.pixels.data());
+  EXPECT_TRUE(pass.apply_fused(0, &map, source, layers, *resources.get(*target)).has_value());
+  auto out = read_texture(resources.get(*target)->texture, 4);
+  EXPECT_TRUE(out.has_value());
+  resources.release(*target);
+  return std::move(out).value();
+}
+
+TEST_F(ColourFilterGpu, TilesDrawnWithoutTheMapGiveTheSameTexelsAsThroughIt) {
+  constexpr int size = 128;
+  const anim::Image coverage = charts_coverage(size);
+  auto map = DilationMap::create(coverage, default_dilation_iterations);
+  ASSERT_TRUE(map.has_value());
+  using Kind = DilationMap::TileKind;
+  ASSERT_GT(map->live_tiles(Kind::interior), 0u);
+  ASSERT_GT(map->live_tiles(Kind::edge), 0u);
+  ASSERT_GT(map->live_tiles(Kind::margin), 0u);
+  const anim::Image source = random_image(size, size, 4, 71);
+  auto source_texture = upload_texture(source);
+  auto a = upload_texture(random_image(size, size, 1, 72));
+  auto b = upload_texture(random_image(size, size, 1, 73));
+  auto c = upload_texture(random_image(size / 2, size / 2, 1, 74));  // sampled, not fetched
+  ASSERT_TRUE(source_texture && a && b && c);
+  glTextureParameteri(c->id(), GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+  const FusedFilterLayer layers[] = {
+      {0.7f, -0.4f, {{b->id(), MaskRole::restrict}, {a->id(), MaskRole::unite}, {c->id(), MaskRole::unite}}},
+      {-0.5f, 0.6f, {{b->id(), MaskRole::restrict}}},
+      {0.2f, 0.3f, {}}};
+  auto pass = ColourFilterPass::create(info().max_texture_image_units);
+  ASSERT_TRUE(pass.has_value());
+  // Every live tile through the map (the reference), interior tiles without it, and margin-only
+  // tiles gathered from the filtered texels.
+  pass->set_split_tiles(false);
+  const anim::Image through_map = fused_dilated(*pass, resources(), *map, source_texture->id(), layers, size);
+  pass->set_split_tiles(true);
+  pass->set_gather_margin(false);
+  const anim::Image interior = fused_dilated(*pass, resources(), *map, source_texture->id(), layers, size);
+  pass->set_gather_margin(true);
+  const anim::Image gathered = fused_dilated(*pass, resources(), *map, source_texture->id(), layers, size);
+  EXPECT_EQ(interior.pixels, through_map.pixels);
+  EXPECT_EQ(gathered.pixels, through_map.pixels);
+  // The same draw in slices, one call each (a VariationJob spreads them over frames).
+  ASSERT_TRUE(pass->can_slice(&*map));
+  for (int slices : {2, 3, 5}) {
+    auto target = resources().acquire({size, size, TextureFormat::rgba8, true});
+    ASSERT_TRUE(target.has_value());
+    for (int slice = 0; slice < slices; ++slice) {
+      ASSERT_TRUE(pass->apply_fused(0, &*map, source_texture->id(), layers, *resources().get(*target), slice, slices));
+    }
+    auto sliced = read_texture(resources().get(*target)->texture, 4);
+    ASSERT_TRUE(sliced.has_value());
+    EXPECT_EQ(sliced->pixels, through_map.pixels) << slices << " slices";
+    resources().release(*target);
+  }
+  // Charts opaque, the margin filled, past it the cleared 0 (the junk is gone everywhere).
+  std::size_t filled = 0;
+  for (int y = 0; y < size; ++y) {
+    for (int x = 0; x < size; ++x) {
+      const std::size_t i = static_cast<std::size_t>(y) * size + x;
+      const long from = map->source(x, y);
+      if (from < 0) {
+        for (int k = 0; k < 4; ++k) ASSERT_EQ(through_map.pixels[4 * i + k], 0) << x << ", " << y;
+        continue;
+      }
+      ASSERT_EQ(through_map.pixels[4 * i + 3], 255) << x << ", " << y;
+      if (static_cast<std::size_t>(from) == i) continue;
+      ++filled;
+      for (int k = 0; k < 3; ++k) {
+        ASSERT_EQ(through_map.pixels[4 * i + k], through_map.pixels[4 * static_cast<std::size_t>(from) + k]) << x << ", " << y;
+      }
+    }
+  }
+  EXPECT_EQ(filled, map->filled());
+}
+
+TEST_F(ColourFilterGpu, AMaskInTheSourcesAlphaEqualsTheSameMaskAsATexture) {
+  constexpr int size = 64;
+  const anim::Image coverage = charts_coverage(size);
+  auto map = DilationMap::create(coverage, default_dilation_iterations);
+  ASSERT_TRUE(map.has_value());
+  const anim::Image source = random_image(size, size, 4, 81);
+  anim::Image alpha{"alpha", size, size, 1, std::vector<std::uint8_t>(static_cast<std::size_t>(size) * size)};
+  for (std::size_t i = 0; i < alpha.pixels.size(); ++i) alpha.pixels[i] = source.pixels[4 * i + 3];
+  auto source_texture = upload_texture(source);
+  auto alpha_texture = upload_texture(alpha);
+  auto other = upload_texture(random_image(size, size, 1, 82));
+  ASSERT_TRUE(source_texture && alpha_texture && other);
+  auto pass = ColourFilterPass::create(info().max_texture_image_units);
+  ASSERT_TRUE(pass.has_value());
+  const std::uint32_t s = source_texture->id();
+  const FusedFilterLayer packed[] = {{0.5f, -0.3f, {{s, MaskRole::restrict, 3}}},
+                                     {-0.6f, 0.4f, {{other->id(), MaskRole::unite}, {s, MaskRole::restrict, 3}}}};
+  const FusedFilterLayer separate[] = {{0.5f, -0.3f, {{alpha_texture->id(), MaskRole::restrict}}},
+                                       {-0.6f, 0.4f, {{other->id(), MaskRole::unite}, {alpha_texture->id(), MaskRole::restrict}}}};
+  const anim::Image a = fused_dilated(*pass, resources(), *map, s, packed, size);
+  const anim::Image b = fused_dilated(*pass, resources(), *map, s, separate, size);
+  EXPECT_EQ(a.pixels, b.pixels);
+  EXPECT_NE(a.pixels, fused_dilated(*pass, resources(), *map, s, std::span<const FusedFilterLayer>(packed, 1), size).pixels);
+}
+
 TEST_F(ColourFilterGpu, TooFewUnitsIsAnError) {
   auto pass = ColourFilterPass::create(1);
   ASSERT_FALSE(pass.has_value());

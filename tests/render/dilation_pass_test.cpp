@@ -243,5 +243,50 @@ TEST_F(DilationGpu, GatherThroughTheMapEqualsItsCpuTwin) {
   }
 }
 
+
+TEST_F(DilationGpu, LiveTilesSplitIntoInteriorEdgeAndMarginTiles) {
+  constexpr int size = 96;
+  constexpr int tile = 16;
+  anim::Image image = charts_image(size);
+  // A solid block as well, so that some tiles lie wholly inside a chart.
+  for (int y = 40; y < 90; ++y) {
+    for (int x = 8; x < 60; ++x) image.pixels[4 * (static_cast<std::size_t>(y) * size + x) + 3] = 255;
+  }
+  auto map = DilationMap::create(image, default_dilation_iterations);
+  ASSERT_TRUE(map.has_value());
+  std::size_t expected[3] = {0, 0, 0};
+  for (int ty = 0; ty < size / tile; ++ty) {
+    for (int tx = 0; tx < size / tile; ++tx) {
+      int covered = 0;
+      int filled = 0;
+      for (int y = ty * tile; y < (ty + 1) * tile; ++y) {
+        for (int x = tx * tile; x < (tx + 1) * tile; ++x) {
+          const long from = map->source(x, y);
+          if (from == static_cast<long>(y) * size + x) {
+            ++covered;
+          } else if (from >= 0) {
+            ++filled;
+          }
+        }
+      }
+      if (covered == tile * tile) {
+        ++expected[0];
+      } else if (covered > 0) {
+        ++expected[1];
+      } else if (filled > 0) {
+        ++expected[2];
+      }
+    }
+  }
+  using Kind = DilationMap::TileKind;
+  EXPECT_EQ(map->live_tiles(Kind::interior), expected[0]);
+  EXPECT_EQ(map->live_tiles(Kind::edge), expected[1]);
+  EXPECT_EQ(map->live_tiles(Kind::margin), expected[2]);
+  EXPECT_GT(expected[0], 0u);
+  EXPECT_GT(expected[1], 0u);
+  EXPECT_GT(expected[2], 0u);
+  EXPECT_EQ(map->live_tiles(), expected[0] + expected[1] + expected[2]);
+}
+
 }  // namespace
 }  // namespace herd::render

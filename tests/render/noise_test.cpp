@@ -1,6 +1,8 @@
 #include "herd/render/noise.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <set>
 
 #include <gtest/gtest.h>
@@ -88,6 +90,87 @@ TEST(ProceduralValue, ThresholdSharpnessAndBounds) {
     const float th = effective_threshold(t, {0.7f + 0.003f * i, 0.0f, 0.0f});
     EXPECT_GE(th, previous);
     previous = th;
+  }
+}
+
+// The noise hashes each simplex corner from the shared c0 · K plus the offset's keys; the
+// textbook way hashes every corner on its own. Both must give the same noise, bit for bit.
+TEST(Noise, SharedCornerKeysEqualHashingEachCorner) {
+  const auto textbook = [](glm::vec3 p) {
+    const float s = (p.x + p.y + p.z) * (1.0f / 3.0f);
+    const glm::vec3 cell = glm::floor(glm::vec3(p.x + s, p.y + s, p.z + s));
+    const float t = (cell.x + cell.y + cell.z) * (1.0f / 6.0f);
+    const glm::vec3 d0{p.x - (cell.x - t), p.y - (cell.y - t), p.z - (cell.z - t)};
+    const glm::vec3 g{d0.x >= d0.y ? 1.0f : 0.0f, d0.y >= d0.z ? 1.0f : 0.0f, d0.z > d0.x ? 1.0f : 0.0f};
+    const glm::vec3 l = glm::vec3(1.0f) - g;
+    const glm::vec3 o[4] = {glm::vec3(0.0f), glm::min(g, glm::vec3(l.z, l.x, l.y)),
+                            glm::max(g, glm::vec3(l.z, l.x, l.y)), glm::vec3(1.0f)};
+    float n = 0.0f;
+    for (int k = 0; k < 4; ++k) {
+      const float unskew = static_cast<float>(k) * (1.0f / 6.0f);
+      const glm::vec3 d{d0.x - o[k].x + unskew, d0.y - o[k].y + unskew, d0.z - o[k].z + unskew};
+      float w = std::max(0.5f - (d.x * d.x + d.y * d.y + d.z * d.z), 0.0f);
+      w *= w;
+      std::uint32_t h = lattice_hash(glm::ivec3(cell) + glm::ivec3(o[k])) & 15u;
+      const float u = h < 8u ? d.x : d.y;
+      const float v = h < 4u ? d.y : ((h == 12u || h == 14u) ? d.x : d.z);
+      n += w * w * (((h & 1u) != 0u ? -u : u) + ((h & 2u) != 0u ? -v : v));
+    }
+    return std::clamp(simplex_scale * n, -1.0f, 1.0f);
+  };
+  int nonzero = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const glm::vec3 p{0.173f * i - 900.0f, -0.091f * i + 31.0f, 0.057f * i - 7.0f};
+    const float n = simplex_noise(p);
+    ASSERT_NEAR(n, textbook(p), 1e-6f) << "at step " << i;
+    nonzero += n != 0.0f ? 1 : 0;
+  }
+  EXPECT_GT(nonzero, 19000);
+}
+
+TEST(ProceduralValue, ConstantNoiseAndMasksThatAreZeroEverywhere) {
+  ProceduralTexture solid;
+  solid.frequency = glm::vec3(0.0f);
+  solid.displacement = {11.84f, 0.0f, 5.83f};
+  solid.threshold = -1.0f;
+  solid.distortion = 0.2f;
+  solid.bounds_min = glm::vec3(-1.0f);
+  solid.bounds_max = glm::vec3(1.0f);
+  solid.bounds_falloff = 0.3f;
+  ASSERT_TRUE(has_constant_noise(solid));
+  const float n = constant_noise(solid);
+  solid.sharpness = n > 0.0f ? 2.0f : -2.0f;  // a positive value inside, whatever the noise's sign
+  EXPECT_EQ(n, simplex_noise(procedural_noise_input(solid, {0.4f, -0.7f, 0.2f})));
+  EXPECT_NE(n, simplex_noise(solid.displacement));  // the distortion is part of it
+  for (int i = 0; i < 200; ++i) {
+    const glm::vec3 p{-0.99f + 0.01f * i, 0.1f, -0.2f};
+    const float expected =
+        n >= effective_threshold(solid, p) ? std::clamp(solid.sharpness * n, 0.0f, 1.0f) : 0.0f;
+    EXPECT_EQ(procedural_value(solid, p), expected);
+  }
+  EXPECT_FALSE(is_zero_everywhere(solid));
+
+  ProceduralTexture above = solid;  // the constant noise never reaches the threshold
+  above.threshold = n + 0.01f;
+  EXPECT_TRUE(is_zero_everywhere(above));
+  ProceduralTexture flat = solid;  // sharpness 0: clamp(0 · n) = 0
+  flat.sharpness = 0.0f;
+  EXPECT_TRUE(is_zero_everywhere(flat));
+  ProceduralTexture negative = solid;  // a negative value clamps to 0
+  negative.sharpness = -solid.sharpness;
+  EXPECT_TRUE(is_zero_everywhere(negative));
+  ProceduralTexture high;  // noise: above a threshold of 1 nothing is kept
+  high.threshold = 1.01f;
+  EXPECT_TRUE(is_zero_everywhere(high));
+  ProceduralTexture spots;
+  spots.threshold = 0.9f;
+  EXPECT_FALSE(has_constant_noise(spots));
+  EXPECT_FALSE(is_zero_everywhere(spots));
+  for (float threshold : {-1.0f, n - 0.01f}) {  // values of any sign, from the same noise
+    ProceduralTexture t = solid;
+    t.threshold = threshold;
+    EXPECT_FALSE(is_zero_everywhere(t)) << threshold;
+    EXPECT_GT(procedural_value(t, glm::vec3(0.0f)), 0.0f) << threshold;
   }
 }
 

@@ -215,6 +215,73 @@ TEST_F(ProceduralPassTest, TilesInsideTheBoundsEqualTheWholeMapForLessWork) {
   EXPECT_FALSE(PositionTiles::create(FloatImage{}, 16).has_value());
 }
 
+// Masks of frequency 0 take their (constant) noise from the CPU instead of evaluating it per
+// texel: the same mask as the noise path gives (a frequency too small to move the noise input),
+// in every render function; masks that are 0 everywhere draw nothing at all.
+TEST_F(ProceduralPassTest, ConstantNoiseMasksEqualTheNoisePathAndZeroMasksAreSkipped) {
+  for (float distortion : {0.0f, 0.2f}) {
+    ProceduralTexture solid;
+    solid.frequency = glm::vec3(0.0f);
+    solid.displacement = {11.84f, 0.0f, 5.83f};
+    solid.threshold = -1.0f;
+    solid.distortion = distortion;
+    solid.sharpness = constant_noise(solid) > 0.0f ? 1.0f : -1.0f;  // values inside (0, 1)
+    solid.bounds_min = {-0.3f, -1.0f, -0.5f};
+    solid.bounds_max = {0.5f, 2.0f, 0.6f};
+    solid.bounds_falloff = 0.15f;
+    ProceduralTexture noisy = solid;
+    noisy.frequency = glm::vec3(1e-30f);  // too small to change the noise
+    ASSERT_FALSE(has_constant_noise(noisy));
+    for (const glm::vec3 p : {kOrigin, kOrigin + kAxisU, kOrigin + kAxisV}) {
+      ASSERT_EQ(simplex_noise(procedural_noise_input(noisy, p)), constant_noise(solid));
+    }
+    int compared = 0;
+    const anim::Image constant = render(std::span(&solid, 1));
+    const anim::Image evaluated = render(std::span(&noisy, 1));
+    EXPECT_LE(worst_difference(constant, std::span(&solid, 1), 2e-3f, &compared), 1.0f / 255.0f + 1e-3f);
+    EXPECT_GT(compared, kSize * kSize * 9 / 10);
+    EXPECT_LE(worst_difference(evaluated, std::span(&solid, 1), 2e-3f, &compared), 1.0f / 255.0f + 1e-3f);
+    int differ = 0;
+    int nonzero = 0;
+    for (std::size_t i = 0; i < constant.pixels.size(); ++i) {
+      differ += std::abs(constant.pixels[i] - evaluated.pixels[i]) > 1 ? 1 : 0;
+      nonzero += constant.pixels[i] != 0 ? 1 : 0;
+    }
+    EXPECT_LE(differ, kSize);  // only texels where the noise meets the raised threshold
+    EXPECT_GT(nonzero, kSize * kSize / 4);
+
+    // Through the position map and its tiles too, including a mask that is 0 everywhere.
+    ProceduralTexture never = solid;
+    never.threshold = constant_noise(solid) + 0.05f;
+    ASSERT_TRUE(is_zero_everywhere(never));
+    const ProceduralTexture both[] = {solid, never};
+    auto positions_pass = PositionMapPass::create();
+    ASSERT_TRUE(positions_pass.has_value());
+    auto positions = resources().acquire({kSize, kSize, TextureFormat::rgba32f, false});
+    auto target = resources().acquire({kSize, kSize, TextureFormat::r8, false});
+    ASSERT_TRUE(positions && target);
+    const RenderTarget& map = *resources().get(*positions);
+    positions_pass->render(*mesh_, map);
+    auto read = read_texture_float(map.texture, 4);
+    ASSERT_TRUE(read.has_value());
+    auto tiles = PositionTiles::create(*read, 8);
+    ASSERT_TRUE(tiles.has_value());
+    const std::size_t shaded = pass_->render_tiles(map.texture, *tiles, both, *resources().get(*target));
+    std::vector<glm::vec2> quads;
+    // `never` costs nothing.
+    EXPECT_EQ(shaded, tiles->quads_within(solid.bounds_min, solid.bounds_max, quads));
+    auto tiled = read_texture(resources().get(*target)->texture, 1);
+    ASSERT_TRUE(tiled.has_value());
+    EXPECT_EQ(tiled->pixels, render(both).pixels);
+    EXPECT_EQ(pass_->render_tiles(map.texture, *tiles, std::span(&never, 1), *resources().get(*target)), 0u);
+    std::size_t triangles = 1;
+    for (auto v : render(std::span(&never, 1), true, &triangles).pixels) ASSERT_EQ(v, 0);
+    EXPECT_EQ(triangles, 0u);
+    resources().release(*positions);
+    resources().release(*target);
+  }
+}
+
 TEST_F(ProceduralPassTest, NoMasksClearsTheTarget) {
   auto target = resources().acquire({kSize, kSize, TextureFormat::r8, false});
   ASSERT_TRUE(target.has_value());

@@ -342,5 +342,110 @@ TEST_F(ResourceManagerTest, ReusedTargetsStartWithDefaultSampling) {
   manager.release(b);
 }
 
+// Releases `keys` in order, 1 ms apart, then lets them all expire onto the stack.
+std::vector<std::uint32_t> stack_up(ResourceManager& manager, ManualClock& clock,
+                                    const std::vector<TargetKey>& keys) {
+  std::vector<TargetHandle> handles;
+  std::vector<std::uint32_t> textures;
+  for (const TargetKey& key : keys) {
+    handles.push_back(manager.acquire(key).value());
+    textures.push_back(manager.get(handles.back())->texture);
+  }
+  for (TargetHandle h : handles) {
+    manager.release(h);
+    clock.advance(1ms);
+  }
+  clock.advance(500ms);
+  manager.update();
+  return textures;
+}
+
+TEST_F(ResourceManagerTest, AFullStackGivesUpADuplicateFirst) {
+  ResourceManager manager(clock, log, {Microseconds{0}, 3});
+  const TargetKey a{16, 16, TextureFormat::rgba8, false};
+  const TargetKey b{17, 16, TextureFormat::rgba8, false};
+  const TargetKey c{18, 16, TextureFormat::rgba8, false};
+  // a, b, b expire first (the stack is full), then c: the older b goes, not a at the bottom.
+  const std::vector<std::uint32_t> t = stack_up(manager, clock, {a, b, b, c});
+  EXPECT_EQ(manager.stats().free_stack.targets, 3u);
+  EXPECT_EQ(manager.stats().evicted, 1u);
+  EXPECT_EQ(manager.stats().deleted, 1u);
+  EXPECT_TRUE(glIsTexture(t[0]));
+  EXPECT_FALSE(glIsTexture(t[1]));
+  EXPECT_TRUE(glIsTexture(t[2]));
+  EXPECT_TRUE(glIsTexture(t[3]));
+  // Every key on the stack still has a copy: each is a hit.
+  std::vector<TargetHandle> again;
+  for (const TargetKey& key : {a, b, c}) again.push_back(manager.acquire(key).value());
+  EXPECT_EQ(manager.stats().stack_hits, 3u);
+  EXPECT_EQ(manager.stats().misses, 4u);
+  for (TargetHandle h : again) manager.release(h);
+}
+
+TEST_F(ResourceManagerTest, AFullStackGivesUpAnOlderCopyOfTheKeyComingIn) {
+  ResourceManager manager(clock, log, {Microseconds{0}, 3});
+  const TargetKey a{16, 16, TextureFormat::rgba8, false};
+  const TargetKey b{17, 16, TextureFormat::rgba8, false};
+  const TargetKey c{18, 16, TextureFormat::rgba8, false};
+  // a, b, c are unique on the full stack; another b comes in: the stack's b goes, a stays.
+  const std::vector<std::uint32_t> t = stack_up(manager, clock, {a, b, c, b});
+  EXPECT_EQ(manager.stats().evicted, 1u);
+  EXPECT_TRUE(glIsTexture(t[0]));
+  EXPECT_FALSE(glIsTexture(t[1]));
+  EXPECT_TRUE(glIsTexture(t[2]));
+  EXPECT_TRUE(glIsTexture(t[3]));
+  // With only unique keys, the bottom (the longest-waiting) goes: here a.
+  const TargetKey d{19, 16, TextureFormat::rgba8, false};
+  const std::vector<std::uint32_t> u = stack_up(manager, clock, {d});
+  EXPECT_EQ(manager.stats().evicted, 2u);
+  EXPECT_FALSE(glIsTexture(t[0]));
+  EXPECT_TRUE(glIsTexture(t[2]));
+  EXPECT_TRUE(glIsTexture(t[3]));
+  EXPECT_TRUE(glIsTexture(u[0]));
+}
+
+TEST_F(ResourceManagerTest, KeyStatsCountEachKey) {
+  ResourceManager manager(clock, log, {Microseconds{0}, 1});
+  EXPECT_TRUE(manager.stats().keys.empty());
+  const TargetHandle a = manager.acquire(r8_128).value();
+  const TargetHandle b = manager.acquire(rgba256).value();
+  const TargetHandle c = manager.acquire(rgba256).value();
+  manager.release(a);
+  manager.release(b);
+  manager.release(c);
+  const TargetHandle d = manager.acquire(rgba256).value();  // an idle hit
+  manager.release(d);
+  clock.advance(500ms);
+  manager.update();  // three expire onto a stack of one: two are evicted
+  const TargetHandle e = manager.acquire(r8_128).value();
+  manager.release(e);
+  EXPECT_EQ(manager.trim(), 2u);
+
+  const std::vector<KeyStats>& keys = manager.stats().keys;
+  ASSERT_EQ(keys.size(), 2u);
+  EXPECT_EQ(keys[0].key, r8_128);  // in the order each key was first acquired
+  EXPECT_EQ(keys[1].key, rgba256);
+  std::uint64_t hits = 0;
+  std::uint64_t misses = 0;
+  std::uint64_t evicted = 0;
+  std::uint64_t deleted = 0;
+  for (const KeyStats& k : keys) {
+    EXPECT_EQ(k.live, 0u);
+    EXPECT_EQ(k.deleted, k.misses);  // everything made was deleted in the end
+    hits += k.hits;
+    misses += k.misses;
+    evicted += k.evicted;
+    deleted += k.deleted;
+  }
+  EXPECT_EQ(keys[1].hits, 1u);
+  EXPECT_EQ(keys[1].misses, 2u);
+  EXPECT_EQ(keys[0].expired + keys[1].expired, 3u);
+  EXPECT_EQ(hits, manager.stats().hits);
+  EXPECT_EQ(misses, manager.stats().misses);
+  EXPECT_EQ(evicted, manager.stats().evicted);
+  EXPECT_EQ(evicted, 2u);
+  EXPECT_EQ(deleted, manager.stats().deleted);
+}
+
 }  // namespace
 }  // namespace herd::render

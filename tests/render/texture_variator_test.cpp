@@ -431,7 +431,8 @@ TEST_F(TextureVariatorTest, AJobSpreadOverStepsGivesTheSameTextureAsGenerate) {
   blotch.sharpness = 4.0f;
   variation.modifiers[3].procedural.push_back(blotch);
   const VariatorConfig configs[] = {{}, {.fuse_filters = false}, {.full_screen_passes = false}};
-  const int expected_steps[] = {2 + 1 + 1, 2 + 3 + 1, 2 + 1 + 1 + 1};
+  // Masks, filter draws (the dilating one in default_filter_slices steps), dilation, mipmaps.
+  const int expected_steps[] = {2 + 3 + 1, 2 + (2 + 3) + 1, 2 + 1 + 1 + 1};
   for (int c = 0; c < 3; ++c) {
     SCOPED_TRACE(c);
     make(configs[c]);
@@ -466,6 +467,19 @@ TEST_F(TextureVariatorTest, AJobSpreadOverStepsGivesTheSameTextureAsGenerate) {
     EXPECT_EQ(image->pixels, whole.pixels);
     resources().release(texture);
   }
+}
+
+TEST_F(TextureVariatorTest, TheFilterInSlicesGivesTheSameTexture) {
+  ASSERT_EQ(variator_->config().filter_slices, default_filter_slices);
+  const anim::Image sliced = generate(test_variation());
+  for (int slices : {1, 2, 7}) {
+    make(VariatorConfig{.filter_slices = slices});
+    auto job = variator_->begin(*prepared_, test_variation(), kSize, 42);
+    ASSERT_TRUE(job.has_value());
+    EXPECT_EQ(job->steps_total(), 1 + slices + 1) << "one mask step, the filter's slices, the mipmaps";
+    EXPECT_EQ(generate(test_variation()).pixels, sliced.pixels) << slices << " slices";
+  }
+  EXPECT_FALSE(TextureVariator::create(resources(), info(), {.filter_slices = -1}).has_value());
 }
 
 TEST_F(TextureVariatorTest, AJobLeftHalfWayReleasesWhatItHolds) {

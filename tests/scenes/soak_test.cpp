@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -226,14 +227,23 @@ TEST(Soak, CsvHasAColumnPerFigureAndEmptyDriverCells) {
   EXPECT_EQ(lines[0],
             "run,seconds,frame,gl_textures,gl_framebuffers,assigned_bytes,intermediate_bytes,idle_bytes,"
             "free_stack_bytes,fixed_gpu_bytes,tracked_gpu_bytes,pool_hits,pool_misses,rss_bytes,"
-            "driver_free_bytes,driver_total_bytes,recycles,variations");
+            "driver_free_bytes,driver_total_bytes,heap_in_use_bytes,heap_free_bytes,heap_mmapped_bytes,"
+            "recycles,variations");
   for (std::size_t i = 1; i + 1 < lines.size(); ++i)
     EXPECT_EQ(split(lines[i], ',').size(), columns.size()) << lines[i];
   EXPECT_EQ(lines[5],
             "variations_on,0.100,3,12,12,6000000,0,20000000,10000000,56000000,92000000,10,4,400000000,"
-            "70000000000,80000000000,0,0");
-  // No driver figure: both cells empty.
-  EXPECT_EQ(lines[4].substr(lines[4].size() - 6), ",,,0,0");
+            "70000000000,80000000000,,,,0,0");
+  // No driver figure: both cells empty; no heap figures: three empty cells.
+  EXPECT_EQ(lines[4].substr(lines[4].size() - 10), "0,,,,,,0,0");
+  SoakRun heap = flat_run(true, 1);
+  heap.samples[0].heap_in_use_bytes = 7;
+  heap.samples[0].heap_free_bytes = 8;
+  heap.samples[0].heap_mmapped_bytes = 9;
+  const std::vector<SoakRun> with_heap = {heap};
+  EXPECT_EQ(split(soak_csv(with_heap), '\n')[1].substr(0, 14), "variations_on,");
+  const std::string line = split(soak_csv(with_heap), '\n')[1];
+  EXPECT_EQ(line.substr(line.size() - 10), ",7,8,9,0,0");
 }
 
 TEST(Soak, JsonCarriesBothRunsAndTheVerdict) {
@@ -249,6 +259,66 @@ TEST(Soak, JsonCarriesBothRunsAndTheVerdict) {
   EXPECT_TRUE(json["runs"]["variations_on"]["memory"]["driver_used_bytes"].is_null());
   EXPECT_NEAR(json["memory_per_horse"]["rss_bytes"].get<double>(), 100.0 * mb / 9.0, 1.0);
   EXPECT_EQ(json["runs"]["variations_on"]["recycles"], 49);
+}
+
+TEST(Soak, JsonListsThePoolsCountersPerKey) {
+  std::vector<SoakRun> runs = {flat_run(false), flat_run(true)};
+  runs[1].keys = {{"1024x1024 rgba8 mipmapped", 5'592'404, 90, 1, 9, 1},
+                  {"1024x1024 rgba8", 4'194'304, 104, 0, 19, 0}};
+  const SoakSummary summary = summarise(runs, 9, 5.6e6);
+  ASSERT_EQ(summary.runs[1].keys.size(), 2u);
+  const nlohmann::json json = soak_json(summary, {});
+  const nlohmann::json& keys = json["runs"]["variations_on"]["pool"]["keys"];
+  ASSERT_EQ(keys.size(), 2u);
+  EXPECT_EQ(keys[0]["key"], "1024x1024 rgba8 mipmapped");
+  EXPECT_EQ(keys[0]["target_bytes"], 5'592'404);
+  EXPECT_EQ(keys[0]["hits"], 90);
+  EXPECT_EQ(keys[0]["misses"], 1);
+  EXPECT_EQ(keys[0]["expired"], 9);
+  EXPECT_EQ(keys[0]["evicted"], 1);
+  EXPECT_EQ(keys[1]["key"], "1024x1024 rgba8");
+  EXPECT_TRUE(json["runs"]["variations_off"]["pool"]["keys"].empty());
+}
+
+// glibc's allocator in use (AddressSanitizer brings its own): the same test as soak.cpp's.
+#if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__)
+constexpr bool glibc_malloc = true;
+#else
+constexpr bool glibc_malloc = false;
+#endif
+
+TEST(Soak, HeapFiguresFollowAllocations) {
+  if constexpr (glibc_malloc) {
+    const std::optional<HeapFigures> before = heap_figures();
+    ASSERT_TRUE(before.has_value());
+    std::vector<char*> blocks;
+    for (int i = 0; i < 64; ++i) blocks.push_back(new char[1000]);  // small: from the heap itself
+    const std::optional<HeapFigures> after = heap_figures();
+    ASSERT_TRUE(after.has_value());
+    EXPECT_GE(after->in_use_bytes, before->in_use_bytes + 60'000);
+    for (char* block : blocks) delete[] block;
+  } else {
+    EXPECT_FALSE(heap_figures().has_value());
+  }
+}
+
+TEST(Soak, TunedAllocatorMapsLargeBlocksOnTheirOwn) {
+  const AllocatorSettings settings = tune_allocator();
+  if constexpr (glibc_malloc) {
+    ASSERT_TRUE(settings.tuned);
+    EXPECT_EQ(settings.mmap_threshold, 256u * 1024u);
+    EXPECT_EQ(settings.trim_threshold, 64u * 1024u * 1024u);
+    // A block past the threshold that the heap has no free room for (8 MB here) gets its own
+    // mapping, given back when freed.
+    const std::uint64_t mapped = heap_figures()->mmapped_bytes;
+    std::vector<char> block(8u << 20, 1);
+    EXPECT_GE(heap_figures()->mmapped_bytes, mapped + (8u << 20));
+    block = {};
+    block.shrink_to_fit();
+    EXPECT_LT(heap_figures()->mmapped_bytes, mapped + (1u << 20));
+  } else {
+    EXPECT_FALSE(settings.tuned);
+  }
 }
 
 TEST(Soak, ResidentSetIsReadAndGrowsWithTouchedMemory) {

@@ -42,6 +42,8 @@ struct FilterLayer {
 /// A filter whose mask is blended inside the filter pass: the TextureBlender's single pass over
 /// `masks` (unite-first; max, then multiply; rounded to 8 bits as its r8 target does when there
 /// are two or more), without a target of its own. No masks: the filter applies everywhere.
+/// A mask whose texture is the pass's source is read with the source, no fetch of its own (the
+/// coat mask kept in the base texture's alpha, say).
 struct FusedFilterLayer {
   float lightness = 0.0f;
   float saturation = 0.0f;
@@ -77,19 +79,39 @@ class ColourFilterPass {
   /// Full-screen, with each layer's masks blended in the pass (at most layers_per_pass() layers,
   /// mask_units() distinct textures). With `dilation` (a GPU map of the target's size), every
   /// texel is computed at the texel the map names, so the margin comes out dilated and alpha is
-  /// the map's coverage; without, alpha is `coverage`'s (a position map of the target's size).
+  /// the map's coverage (texels past the margin stay 0; `coverage` is not read, 0 will do);
+  /// without, alpha is `coverage`'s (a position map of the target's size).
+  /// With a dilation map and split tiles the draw can be made in `slices` calls (slice 0 ..
+  /// slices − 1, in order, the same arguments otherwise): slice 0 clears the target, each slice
+  /// draws its share of the interior and edge tiles and the last also the margin. The texels
+  /// are the same as from one call; a caller spreads the work over frames this way. Otherwise
+  /// `slices` must be 1.
   [[nodiscard]] Status apply_fused(std::uint32_t coverage, const DilationMap* dilation, std::uint32_t source,
-                                   std::span<const FusedFilterLayer> layers, const RenderTarget& target) const;
+                                   std::span<const FusedFilterLayer> layers, const RenderTarget& target,
+                                   int slice = 0, int slices = 1) const;
+  /// Whether apply_fused() can be sliced with this map (a map, split tiles).
+  [[nodiscard]] bool can_slice(const DilationMap* dilation) const { return dilation != nullptr && split_tiles_; }
+
+  /// With a dilation map, draw its interior tiles with a variant that reads no map (on by
+  /// default; the output is the same either way).
+  void set_split_tiles(bool split) { split_tiles_ = split; }
+  /// With split tiles, fill the margin-only tiles by copying the texels just filtered (after a
+  /// texture barrier) instead of filtering their source texels again (on by default; the same
+  /// output).
+  void set_gather_margin(bool gather) { gather_margin_ = gather; }
 
  private:
   ColourFilterPass() = default;
   Status draw(const UvMesh* mesh, std::uint32_t coverage, const DilationMap* dilation, std::uint32_t source,
-              std::span<const FusedFilterLayer> layers, const RenderTarget& target) const;
+              std::span<const FusedFilterLayer> layers, const RenderTarget& target, int slice = 0,
+              int slices = 1) const;
   // Programs by variant key (how each input is read, which layers exist), built on first use.
   mutable std::map<std::string, gl::Program> programs_;
   gl::VertexArray empty_;
   int layers_per_pass_ = 0;
   int mask_units_ = 0;
+  bool split_tiles_ = true;
+  bool gather_margin_ = true;
 };
 
 }  // namespace herd::render

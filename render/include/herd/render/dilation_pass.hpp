@@ -84,6 +84,18 @@ class DilationMap {
   /// bound).
   void draw_live_tiles() const;
 
+  /// The kinds of live tiles: a pass can skip the map where it knows the answer.
+  enum class TileKind : std::uint8_t {
+    interior,  ///< every texel covered: each maps to itself
+    edge,      ///< covered and uncovered texels: the map is needed
+    margin,    ///< no covered texel, some filled: every texel there takes another tile's colour
+  };
+  /// Live tiles of one kind (create() only); the three add up to live_tiles().
+  [[nodiscard]] std::size_t live_tiles(TileKind kind) const { return kind_tiles_[static_cast<int>(kind)]; }
+  /// Draws the live tiles of one kind, as draw_live_tiles() does; with `slices` > 1 only slice
+  /// `slice` of them (the slices are disjoint and together cover the kind).
+  void draw_live_tiles(TileKind kind, std::size_t slice = 0, std::size_t slices = 1) const;
+
  private:
   DilationMap() = default;
   std::vector<std::uint16_t> texels_;  // x, y per texel
@@ -91,7 +103,10 @@ class DilationMap {
   gl::Buffer tile_vertices_;
   gl::VertexArray tile_array_;
   std::size_t live_tiles_ = 0;
-  std::size_t live_quads_ = 0;  // runs of live tiles in a row, one quad each
+  std::size_t live_quads_ = 0;  // runs of live tiles of one kind in a row, one quad each
+  std::size_t kind_tiles_[3] = {0, 0, 0};
+  std::size_t kind_first_[3] = {0, 0, 0};  // the quads sorted by kind: first quad and count per kind
+  std::size_t kind_quads_[3] = {0, 0, 0};
   int width_ = 0;
   int height_ = 0;
   int margin_ = 0;

@@ -30,6 +30,18 @@ inline constexpr glm::vec3 distortion_offset{19.1f, 47.3f, 73.7f};
 ///   q = frequency * p + displacement;  q += distortion * snoise(4 q + offset) * (1, 1, 1).
 glm::vec3 procedural_noise_input(const ProceduralTexture& texture, glm::vec3 p);
 
+/// Whether the noise input is the same at every point (frequency 0): the noise is then the
+/// constant constant_noise(texture) and only the bounds shape the mask.
+bool has_constant_noise(const ProceduralTexture& texture);
+
+/// The noise of a texture with constant noise (what the GPU gets instead of evaluating it).
+float constant_noise(const ProceduralTexture& texture);
+
+/// True when the mask is 0 at every point, for certain: a threshold above 1 (the noise is at
+/// most 1; the bounds only raise it), or a constant noise below the threshold or giving no
+/// positive value.
+bool is_zero_everywhere(const ProceduralTexture& texture);
+
 /// Signed distance from p to the nearest face of the bounds box (positive inside).
 float bounds_depth(const ProceduralTexture& texture, glm::vec3 p);
 

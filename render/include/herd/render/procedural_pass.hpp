@@ -55,7 +55,9 @@ class ProceduralPass {
 
   /// Clears `target` to 0 and draws the union (max) of `textures` into its red channel. With
   /// `restrict_to_bounds`, each mask draws only the triangles overlapping its bounds box (the
-  /// mask is 0 outside it). Returns the number of triangles drawn.
+  /// mask is 0 outside it). In every render function, masks that are 0 everywhere
+  /// (is_zero_everywhere()) are skipped, and masks of frequency 0 evaluate no noise per texel
+  /// (theirs is constant_noise()). Returns the number of triangles drawn.
   std::size_t render(const UvMesh& mesh, std::span<const ProceduralTexture> textures, const RenderTarget& target,
                      bool restrict_to_bounds = true) const;
 
@@ -67,8 +69,8 @@ class ProceduralPass {
                             const RenderTarget& target, bool restrict_to_bounds = true) const;
 
   /// The same union from a position map, each mask shading only the tiles of `tiles` (made from
-  /// that map) that reach its bounds: equal to render_mapped(), for less work. Masks that are 0
-  /// everywhere (threshold above 1) are skipped. Returns the number of texels shaded.
+  /// that map) that reach its bounds: equal to render_mapped(), for less work. Returns the number
+  /// of texels shaded.
   /// With `channel` ≥ 0 the target is not cleared and only that channel is written (the caller
   /// clears it once): several unions share one RGBA target, a channel each.
   std::size_t render_tiles(std::uint32_t positions, const PositionTiles& tiles,
@@ -80,14 +82,16 @@ class ProceduralPass {
   struct Program {
     gl::Program program;
     int frequency = -1, displacement = -1, threshold = -1, sharpness = -1, distortion = -1;
-    int bounds_min = -1, bounds_max = -1, bounds_falloff = -1;
+    int bounds_min = -1, bounds_max = -1, bounds_falloff = -1, constant_noise = -1;
   };
   static Program locate(gl::Program program);
   static void set(const Program& program, const ProceduralTexture& texture);
-  // [distorted]: masks with distortion need the second noise, the others are built without it.
-  Program mesh_[2];
-  Program mapped_[2];
-  Program tiled_[2];
+  // By variant(): [0] plain, [1] distorted (the second noise only where it is needed), [2] the
+  // constant noise of frequency 0 (no noise evaluated per texel).
+  static int variant(const ProceduralTexture& texture);
+  Program mesh_[3];
+  Program mapped_[3];
+  Program tiled_[3];
   gl::VertexArray empty_;
   gl::VertexArray quad_array_;
   gl::Buffer quad_buffer_;  // re-specified per render_tiles (orphaned, so no wait on earlier draws)

@@ -8,7 +8,8 @@
 //   intermediate | assigned --release--> idle         (handle goes stale, release time stamped)
 //   idle --acquire of the same key--> intermediate | assigned     (a hit; youngest idle first)
 //   idle --update(), idle for >= lifetime (500 ms)--> free stack (top); a full stack first
-//       deletes its bottom target, the one that has waited longest
+//       deletes one target: the lowest (longest-waiting) one whose key has another copy on the
+//       stack or is the key coming in, else, every key on it being unique, its bottom target
 //   free stack --acquire of the same key--> intermediate | assigned (a hit; topmost match first)
 //   idle | free stack --trim()--> deleted              everything --~ResourceManager--> deleted
 // acquire() looks at idle targets, then the free stack, and allocates only when neither has the
@@ -86,6 +87,17 @@ struct CategoryStats {
   std::uint64_t bytes = 0;
 };
 
+/// Counters of one key: which targets are asked for, which allocate, which churn.
+struct KeyStats {
+  TargetKey key;
+  std::uint64_t hits = 0;     ///< acquires served by an idle or free-stack target
+  std::uint64_t misses = 0;   ///< acquires that allocated a new target
+  std::uint64_t expired = 0;  ///< idle targets that reached the lifetime (onto the free stack)
+  std::uint64_t evicted = 0;  ///< targets deleted to make room on the full free stack
+  std::uint64_t deleted = 0;  ///< all deletions (evicted, trimmed, at shutdown)
+  std::uint64_t live = 0;     ///< targets of this key alive now, in any state
+};
+
 /// Counters, updated in place on every change (reading them costs nothing).
 struct ResourceStats {
   CategoryStats assigned;               ///< held, assigned to an owner
@@ -100,6 +112,8 @@ struct ResourceStats {
   std::uint64_t misses = 0;             ///< acquires that allocated a new target
   std::uint64_t expired = 0;            ///< idle targets that reached the lifetime
   std::uint64_t deleted = 0;            ///< targets deleted (past the stack cap, trimmed, or at shutdown)
+  std::uint64_t evicted = 0;            ///< of which to make room on the full free stack
+  std::vector<KeyStats> keys;           ///< per key, in the order each key was first acquired
 };
 
 /// Settings; zero means the default.
@@ -147,8 +161,8 @@ class ResourceManager {
   [[nodiscard]] OwnerId owner(TargetHandle handle) const;
 
   /// Expires idle targets whose idle time has reached the lifetime (now − released ≥ lifetime):
-  /// onto the top of the free stack, deleting the bottom one when the stack is full. Returns how many
-  /// expired.
+  /// onto the top of the free stack; a full stack first deletes its lowest duplicate (a target whose
+  /// key has another copy there or is the one coming in), else its bottom. Returns how many expired.
   std::size_t update();
   /// Deletes every idle and free-stack target now. Returns how many.
   std::size_t trim();
@@ -171,6 +185,7 @@ class ResourceManager {
     std::uint32_t generation = 1;
     OwnerId owner = 0;
     Microseconds released_at{0};
+    std::uint32_t key_index = 0;  // into stats_.keys
   };
 
   Result<TargetHandle> acquire_as(const TargetKey& key, OwnerId owner);
@@ -182,15 +197,18 @@ class ResourceManager {
   void leave(Slot& slot);
   void destroy(std::uint32_t index);
   Status allocate(Slot& slot, const TargetKey& key);
+  std::uint32_t key_index(const TargetKey& key);
+  std::size_t eviction_victim(std::uint32_t incoming);
 
   Clock& clock_;
   Logger& logger_;
   ResourceManagerConfig config_;
   int max_texture_size_ = 0;
-  std::deque<Slot> slots_;                  // deque: RenderTarget pointers survive growth
-  std::vector<std::uint32_t> empty_slots_;  // slots without GL objects, for reuse
-  std::vector<std::uint32_t> idle_;         // idle slots, oldest release first
-  std::vector<std::uint32_t> free_stack_;   // bottom first
+  std::deque<Slot> slots_;                       // deque: RenderTarget pointers survive growth
+  std::vector<std::uint32_t> empty_slots_;       // slots without GL objects, for reuse
+  std::vector<std::uint32_t> idle_;              // idle slots, oldest release first
+  std::vector<std::uint32_t> free_stack_;        // bottom first
+  std::vector<std::uint32_t> stack_key_counts_;  // eviction_victim()'s scratch, per key index
   ResourceStats stats_;
 };
 

@@ -7,12 +7,12 @@
 //       where the texture units allow),
 //   (d) the colour filters, fused (up to ColourFilterPass::max_layers modifiers per draw),
 //   (b) seam dilation of the result (through a DilationMap precomputed per size: folded into the
-//       last filter draw), (e) its mipmaps.
+//       last filter draw), (e) its mipmaps (MipmapPass: a box filter in compute shaders).
 // Every target comes from the ResourceManager; intermediates go back as soon as they are
 // consumed; the output (RGBA8, full mip chain) is acquired assigned to the caller's owner id.
 //
 // generate() makes a texture at once. begin() returns the same work as a VariationJob whose
-// step() runs one pass at a time (one modifier's masks, one filter draw, the mipmaps), so a
+// step() runs one pass at a time (one modifier's masks, a slice of a filter draw, the mipmaps), so a
 // caller with a frame budget can spread a texture over several frames; the texels are the same
 // bit for bit however the steps are spread.
 
@@ -31,6 +31,7 @@
 #include "herd/render/context.hpp"
 #include "herd/render/dilation_pass.hpp"
 #include "herd/render/gl.hpp"
+#include "herd/render/mipmap_pass.hpp"
 #include "herd/render/procedural_pass.hpp"
 #include "herd/render/resource_manager.hpp"
 #include "herd/render/texture_blender.hpp"
@@ -52,7 +53,13 @@ struct VariatorConfig {
   /// Draw the mesh once per size into a position map and run masks, filter and dilation as
   /// full-screen (scissored / tiled) passes over it, instead of redrawing the mesh every pass.
   bool full_screen_passes = true;
+  /// The last filter draw (through the dilation map) as this many steps of a VariationJob, each a
+  /// share of the tiles; 0 = default_filter_slices. The texels do not depend on it.
+  int filter_slices = 0;
 };
+
+/// The filter's slices when VariatorConfig::filter_slices is 0: the largest pass in thirds.
+inline constexpr int default_filter_slices = 3;
 
 /// The passes, for timings.
 enum class VariationPass : std::uint8_t { procedural, blend, filter, dilation, mipmaps };
@@ -190,14 +197,15 @@ class TextureVariator {
  private:
   friend class VariationJob;
   TextureVariator(ResourceManager& resources, ProceduralPass procedural, PositionMapPass positions,
-                  TextureBlender blender, ColourFilterPass filter, DilationPass dilation, VariatorConfig config,
-                  int max_texture_size)
+                  TextureBlender blender, ColourFilterPass filter, DilationPass dilation, MipmapPass mipmaps,
+                  VariatorConfig config, int max_texture_size)
       : resources_(&resources),
         procedural_(std::move(procedural)),
         positions_(std::move(positions)),
         blender_(std::move(blender)),
         filter_(std::move(filter)),
         dilation_(std::move(dilation)),
+        mipmaps_(std::move(mipmaps)),
         config_(config),
         max_texture_size_(max_texture_size) {}
 
@@ -207,8 +215,12 @@ class TextureVariator {
   Status start_chunk(VariationJob::State& job) const;
   // One modifier's procedural masks.
   Status draw_masks(VariationJob::State& job, std::size_t layer) const;
-  // A chunk's filter draw (and the blender passes of layers the filter cannot blend itself).
+  // A slice of a chunk's filter draw (the first slice also makes the blender passes of layers the
+  // filter cannot blend itself, in prepare_filter).
   Status filter_chunk(VariationJob::State& job) const;
+  Status prepare_filter(VariationJob::State& job) const;
+  // How many steps the filter draw of the job's chunk `chunk` takes.
+  [[nodiscard]] int filter_slices(const VariationJob::State& job, int chunk) const;
 
   // The position map of `size`, made on first use, with (when asked) its dilation map and its
   // tiles for the masks; `dilated`: positions extrapolated past the charts (for masks sampled at
@@ -222,6 +234,7 @@ class TextureVariator {
   TextureBlender blender_;
   ColourFilterPass filter_;
   DilationPass dilation_;
+  MipmapPass mipmaps_;
   VariatorConfig config_;
   int max_texture_size_ = 0;
 };

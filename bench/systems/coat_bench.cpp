@@ -1,0 +1,152 @@
+// Coats of the parade recipe (issue 4 §7 asks for the parade recipe once it exists): ms per
+// variation of the built-in horse, averaged over the rolls of horses 0..19 of one run seed, as
+// whole generate() calls and as VariationJob steps (the largest step is what a frame pays when
+// the VariationSystem spreads a coat, one step a frame). Arguments: the texture size and the
+// mask downscale (1: masks at full size, the default; 2: at half size).
+//   herd_coat_bench --benchmark_out=coats.json --benchmark_out_format=json
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+#include <vector>
+
+#include <benchmark/benchmark.h>
+#include <epoxy/gl.h>
+
+#include "herd/anim/horse.hpp"
+#include "herd/render/clock.hpp"
+#include "herd/render/context.hpp"
+#include "herd/render/log.hpp"
+#include "herd/render/resource_manager.hpp"
+#include "herd/render/texture_variator.hpp"
+#include "herd/systems/horse_roll.hpp"
+#include "herd/systems/random.hpp"
+#include "herd/systems/recipe.hpp"
+
+namespace {
+
+using namespace herd;
+using namespace herd::render;
+
+constexpr std::uint64_t kRunSeed = 20261212;
+constexpr int kRolls = 20;
+
+// One GL context, resource manager, horse and set of rolls for the whole run.
+struct Coats {
+  StderrLogger logger{LogLevel::warning};
+  SteadyClock clock;
+  std::unique_ptr<Context> context;
+  std::unique_ptr<ResourceManager> resources;
+  anim::Model horse;
+  std::vector<TextureVariation> rolls;
+
+  static Coats& get() {
+    static Coats coats;
+    return coats;
+  }
+
+ private:
+  Coats() {
+    auto created = create_headless_context(logger, ContextConfig{.debug = false, .prefer_device = true});
+    auto recipe = systems::builtin_recipe();
+    if (!created || !recipe) {
+      std::fprintf(stderr, "herd coat bench: %s\n",
+                   (!created ? created.error() : recipe.error()).message.c_str());
+      std::exit(1);
+    }
+    context = std::move(created).value();
+    resources = std::make_unique<ResourceManager>(clock, logger);
+    horse = anim::build_horse();
+    for (int i = 0; i < kRolls; ++i) {
+      rolls.push_back(systems::roll_horse(*recipe, systems::horse_seed(kRunSeed, static_cast<std::uint64_t>(i))).texture);
+    }
+  }
+};
+
+double since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
+
+void BM_ParadeCoat(benchmark::State& state) {
+  Coats& c = Coats::get();
+  const int size = static_cast<int>(state.range(0));
+  const bool stepped = state.range(2) != 0;
+  auto variator =
+      TextureVariator::create(*c.resources, c.context->info(), {.mask_downscale = static_cast<int>(state.range(1))});
+  if (!variator) {
+    state.SkipWithError(variator.error().message.c_str());
+    return;
+  }
+  auto prepared = variator->prepare(c.horse);
+  if (!prepared) {
+    state.SkipWithError(prepared.error().message.c_str());
+    return;
+  }
+  // Warm-up: every roll once (llvmpipe compiles shader variants at first use; the pool fills).
+  for (const TextureVariation& roll : c.rolls) {
+    auto made = variator->generate(*prepared, roll, size, 1);
+    if (!made) {
+      state.SkipWithError(made.error().message.c_str());
+      return;
+    }
+    c.resources->release(*made);
+  }
+  glFinish();
+  std::size_t next = 0;
+  double largest_step = 0.0;
+  double steps = 0.0;
+  std::uint64_t n = 0;
+  for (auto _ : state) {
+    const TextureVariation& roll = c.rolls[next];
+    next = (next + 1) % c.rolls.size();
+    if (!stepped) {
+      auto made = variator->generate(*prepared, roll, size, 1);
+      glFinish();
+      if (!made) {
+        state.SkipWithError(made.error().message.c_str());
+        return;
+      }
+      c.resources->release(*made);
+    } else {
+      auto job = variator->begin(*prepared, roll, size, 1);
+      if (!job) {
+        state.SkipWithError(job.error().message.c_str());
+        return;
+      }
+      while (!job->done()) {
+        const auto start = std::chrono::steady_clock::now();
+        if (!job->step()) {
+          state.SkipWithError("a coat step failed");
+          return;
+        }
+        glFinish();
+        largest_step = std::max(largest_step, since(start));
+      }
+      steps += job->steps_total();
+      c.resources->release(job->take());
+    }
+    ++n;
+  }
+  state.counters["variations_per_s"] = benchmark::Counter(static_cast<double>(n), benchmark::Counter::kIsRate);
+  if (stepped && n > 0) {
+    state.counters["steps_per_coat"] = steps / static_cast<double>(n);
+    state.counters["largest_step_ms"] = largest_step;
+  }
+  c.resources->trim();
+}
+
+// size, mask downscale, stepped
+BENCHMARK(BM_ParadeCoat)
+    ->Args({512, 1, 0})
+    ->Args({1024, 1, 0})
+    ->Args({2048, 1, 0})
+    ->Args({1024, 2, 0})
+    ->Args({1024, 1, 1})
+    ->Iterations(60)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+}  // namespace
+
+BENCHMARK_MAIN();
