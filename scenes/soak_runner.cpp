@@ -44,6 +44,10 @@ ParadeOptions parade_options(const SoakOptions& options, bool variations, double
   parade.render = true;    // the RenderSystem adopts each coat into its layer: the real ownership path
   parade.capture = false;  // no readback: the soak measures memory, not frames
   parade.simulated_clock = false;  // the 500 ms expiry runs on real time, as in a real parade
+  // Whole coats, each within its frame: at the soak's sped-up recycling a coat spread over frames
+  // falls behind (at 10 frames a second and two steps a frame, under 3 coats a second), and the
+  // soak is about every recycled horse getting a new coat, not about smooth frames.
+  parade.budget.steps_per_frame = 0;
   return parade;
 }
 
