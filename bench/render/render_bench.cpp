@@ -498,14 +498,6 @@ namespace {
 using namespace herd;
 using namespace herd::render;
 
-// CPU time of the whole process, llvmpipe's threads included (steadier than wall time on a shared
-// machine).
-double mask_cpu_ms() {
-  timespec t{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-  return 1e3 * static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_nsec);
-}
-
 // Pass (a) alone, as the variator draws it: the recipe's three procedural modifiers' unions into
 // one RGBA target (a channel each) over the horse's position map and its 8² tiles, at the size
 // of the argument. Counter texels_shaded: the texels the tiles cover, summed over the masks.
@@ -550,9 +542,9 @@ void BM_MaskPassTiles(benchmark::State& state) {
   };
   draw();
   draw();
-  const double cpu_start = mask_cpu_ms();
+  const double cpu_start = process_cpu_ms();
   for (auto _ : state) draw();
-  state.counters["process_cpu_ms"] = (mask_cpu_ms() - cpu_start) / static_cast<double>(state.iterations());
+  state.counters["process_cpu_ms"] = (process_cpu_ms() - cpu_start) / static_cast<double>(state.iterations());
   state.counters["texels_shaded"] = static_cast<double>(shaded);
   b.resources->release(*positions);
   b.resources->release(*target);
