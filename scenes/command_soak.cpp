@@ -4,6 +4,7 @@
 // and prints the verdict as its last line (exit 1 when it fails).
 #include <array>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <limits>
 #include <ostream>
@@ -23,7 +24,7 @@ namespace herd::cli {
 
 namespace {
 
-constexpr std::array<OptionSpec, 10> options = {{
+constexpr std::array<OptionSpec, 11> options = {{
     {"--seconds", "T", "wall time of both runs together, split evenly (required)"},
     {"--horses", "N", "horses in the parade (default 9)"},
     {"--recycle-rate", "R", "target recycles per second (default 4)"},
@@ -34,6 +35,7 @@ constexpr std::array<OptionSpec, 10> options = {{
     {"--prime", "S", "seconds each run steps unsampled before its clock starts (default 2)"},
     {"--out", "DIR", "where samples.csv, soak.png and summary.json go (default herd-soak)"},
     {"--default-malloc", "", "keep the C library's allocator defaults (no fixed mmap threshold)"},
+    {"--lp-threads", "N", "llvmpipe rasterizer threads (default 0: the rendering thread; -1: its default)"},
 }};
 
 struct Category {
@@ -114,6 +116,7 @@ int run_soak_command(const ParsedArgs& args, std::ostream& out, std::ostream& er
                      std::to_string(options.seconds / 8.0) + " s)");
   options.frame_rate = args.number("--fps", 30.0, 1.0, 1000.0);
   options.prime_seconds = args.number("--prime", 2.0, 0.0, 3600.0);
+  const std::int64_t threads = args.integer("--lp-threads", 0, -1, 64);
   const std::filesystem::path folder = args.value("--out").value_or("herd-soak");
   if (folder.empty()) throw UsageError("--out: expected a folder name");
 
@@ -136,6 +139,20 @@ int run_soak_command(const ParsedArgs& args, std::ostream& out, std::ostream& er
   } else {
     out << "herd soak: allocator: not tuned (the C library's defaults, or a sanitizer's allocator)\n";
   }
+
+  // Before the first GL context: llvmpipe reads LP_NUM_THREADS when it starts. A scene (the
+  // commands of a frame's draws, up to 36 MiB) is binned on the rendering thread and rasterized
+  // by the threads; with threads, how many full scenes are in flight at once depends on timing,
+  // and the C library's heap keeps the space of the most there ever were, so RSS steps up by a
+  // scene at moments that have nothing to do with herd. Rasterized on the rendering thread
+  // there is one scene at a time, and its space is reached on the first frames. An
+  // LP_NUM_THREADS already set is kept unless --lp-threads is given.
+  std::string rasterizer_threads = "llvmpipe's default";
+  if (threads >= 0 && (args.has("--lp-threads") || std::getenv("LP_NUM_THREADS") == nullptr)) {
+    setenv("LP_NUM_THREADS", std::to_string(threads).c_str(), 1);
+  }
+  if (const char* set = std::getenv("LP_NUM_THREADS"); set != nullptr) rasterizer_threads = set;
+  out << "herd soak: llvmpipe rasterizer threads: " << rasterizer_threads << '\n';
 
   render::StderrLogger logger;
   Result<scenes::SoakOutcome> outcome = scenes::run_soak(options, logger, [&out](const std::string& line) {
@@ -166,6 +183,7 @@ int run_soak_command(const ParsedArgs& args, std::ostream& out, std::ostream& er
       {"texture_array_bytes", outcome->texture_array_bytes},
       {"driver", outcome->driver},
       {"driver_memory_extension", outcome->driver_memory},
+      {"llvmpipe_threads", rasterizer_threads},
       {"allocator", allocator.tuned ? nlohmann::json{{"tuned", true},
                                                      {"mmap_threshold", allocator.mmap_threshold},
                                                      {"trim_threshold", allocator.trim_threshold}}
@@ -212,7 +230,10 @@ const Command& soak_command() {
       "bytes within 2% of their mean, GL object counts within the free stack's bound, pool hit rate at\n"
       "least 95%. Exits 1 when it fails. The soak fixes glibc's mmap threshold at 256 KiB (and its trim\n"
       "threshold at 64 MiB) so that freed texture storage goes back to the system instead of\n"
-      "fragmenting the heap; --default-malloc keeps the defaults (summary.json settings.allocator).",
+      "fragmenting the heap; --default-malloc keeps the defaults (summary.json settings.allocator).\n"
+      "On llvmpipe it rasterizes on the rendering thread (LP_NUM_THREADS=0, --lp-threads):\n"
+      "with rasterizer threads the number of 36 MiB scenes in flight, whose space the heap keeps,\n"
+      "depends on timing, and RSS would step up by a scene at random moments.",
       options,
       0,
       run_soak_command,

@@ -550,6 +550,7 @@ ParadeCounters Parade::counters() const {
   c.lookahead_hits = totals.lookahead_hits;
   c.failed = totals.failed;
   c.layer_copies = s.render_system ? s.render_system->stats().copies : 0;
+  c.filter_programs = s.variator ? s.variator->filter_programs() : 0;
   return c;
 }
 

@@ -101,6 +101,7 @@ struct ParadeCounters {
   std::uint64_t lookahead_hits = 0;        ///< recycled horses served by a pre-generated texture
   std::uint64_t failed = 0;                ///< failed generations
   std::uint64_t layer_copies = 0;          ///< textures copied into the renderer's layers
+  std::uint64_t filter_programs = 0;       ///< colour filter programs compiled (kept for the run)
 };
 
 /// Median and p99 of a series of frame times, in constant memory (log-spaced histogram: values

@@ -225,6 +225,8 @@ RunSummary summarise_run(const SoakRun& run, const VerdictLimits& limits) {
   if (summary.steady_acquires > 0) {
     summary.steady_hit_rate = static_cast<double>(hits) / static_cast<double>(summary.steady_acquires);
   }
+  summary.filter_programs_steady = start->filter_programs;
+  summary.filter_programs = last.filter_programs;
 
   summary.rss_ok = summary.rss.steady_deviation <= limits.tolerance;
   summary.tracked_ok = summary.tracked_gpu.steady_deviation <= limits.tolerance;
@@ -271,7 +273,7 @@ std::string SoakSummary::verdict_line() const {
 }
 
 std::span<const std::string_view> soak_csv_columns() {
-  static const std::array<std::string_view, 21> names = {"run",
+  static const std::array<std::string_view, 22> names = {"run",
                                                          "seconds",
                                                          "frame",
                                                          "gl_textures",
@@ -291,7 +293,8 @@ std::span<const std::string_view> soak_csv_columns() {
                                                          "heap_free_bytes",
                                                          "heap_mmapped_bytes",
                                                          "recycles",
-                                                         "variations"};
+                                                         "variations",
+                                                         "filter_programs"};
   return names;
 }
 
@@ -313,7 +316,7 @@ std::string soak_csv(std::span<const SoakRun> runs) {
           << s.pool_hits << ',' << s.pool_misses << ',' << s.rss_bytes << ',' << optional(s.driver_free_bytes)
           << ',' << optional(s.driver_total_bytes) << ',' << optional(s.heap_in_use_bytes) << ','
           << optional(s.heap_free_bytes) << ',' << optional(s.heap_mmapped_bytes) << ',' << s.recycles << ','
-          << s.variations << '\n';
+          << s.variations << ',' << s.filter_programs << '\n';
     }
   }
   return csv.str();
@@ -340,6 +343,7 @@ nlohmann::json soak_json(const SoakSummary& summary, const nlohmann::json& setti
         {"variations_generated", run.variations_generated},
         {"variations_per_second", run.variations_per_second},
         {"memory", memory},
+        {"filter_programs", {{"at_warm_up_end", run.filter_programs_steady}, {"at_end", run.filter_programs}}},
         {"gl_objects",
          {{"textures", series_json(run.gl_textures)}, {"framebuffers", series_json(run.gl_framebuffers)}}},
         {"pool",

@@ -38,6 +38,7 @@ struct SoakSample {
   std::optional<std::uint64_t> heap_in_use_bytes;   ///< the C library's heap: allocated, every arena
   std::optional<std::uint64_t> heap_free_bytes;     ///< free inside the heap (kept from the system)
   std::optional<std::uint64_t> heap_mmapped_bytes;  ///< allocations served by their own mmap
+  std::uint64_t filter_programs = 0;  ///< colour filter programs compiled (llvmpipe keeps each one's code)
 
   /// GPU bytes the project accounts for: the pool's four categories plus the fixed allocations.
   [[nodiscard]] std::uint64_t tracked_gpu_bytes() const {
@@ -111,6 +112,8 @@ struct RunSummary {
   std::uint64_t steady_acquires = 0;      ///< acquires after the warm-up
   std::optional<double> steady_hit_rate;  ///< after the warm-up; none when nothing was acquired
   std::vector<SoakKeyCounts> keys;        ///< the run's per-key counters
+  std::uint64_t filter_programs_steady = 0;  ///< colour filter programs compiled by the warm-up's end
+  std::uint64_t filter_programs = 0;         ///< by the run's end (each one's code stays in RSS)
   // The verdict's checks.
   bool rss_ok = false;
   bool tracked_ok = false;

@@ -145,6 +145,7 @@ SoakSample sample_of(const Parade& parade, const Baseline& base, double seconds,
   }
   s.recycles = counters.recycles - base.counters.recycles;
   s.variations = counters.variations_generated - base.counters.variations_generated;
+  s.filter_programs = counters.filter_programs;
   return s;
 }
 

@@ -374,7 +374,10 @@ bool make_filter_setup(Bench& b, int size, FilterSetup& s) {
   const float zero[4] = {0.0f, 0.0f, 0.0f, 0.0f};
   glClearBufferfv(GL_COLOR, 0, zero);
   for (int m = 1; m < 4; ++m) {
-    procedural->render_tiles(b.resources->get(s.positions)->texture, *tiles, v.modifiers[static_cast<std::size_t>(m)].procedural, rt, m - 1);
+    if (!procedural->render_tiles(b.resources->get(s.positions)->texture, *tiles,
+                                  v.modifiers[static_cast<std::size_t>(m)].procedural, rt, m - 1)) {
+      return false;
+    }
   }
   const std::uint32_t coat_id = s.coat.id();
   s.layers.push_back({v.modifiers[0].lightness, v.modifiers[0].saturation, {{coat_id, MaskRole::restrict}}});
@@ -536,7 +539,7 @@ void BM_MaskPassTiles(benchmark::State& state) {
     int channel = 0;
     for (const TextureModifier& m : variation.modifiers) {
       if (m.procedural.empty()) continue;
-      shaded += pass->render_tiles(map.texture, *tiles, m.procedural, rt, channel++);
+      shaded += pass->render_tiles(map.texture, *tiles, m.procedural, rt, channel++).value();
     }
     glFinish();
   };

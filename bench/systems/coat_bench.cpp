@@ -1,14 +1,19 @@
 // Coats of the parade recipe (issue 4 §7 asks for the parade recipe once it exists): ms per
 // variation of the built-in horse, averaged over the rolls of horses 0..19 of one run seed, as
 // whole generate() calls and as VariationJob steps (the largest step is what a frame pays when
-// the VariationSystem spreads a coat, one step a frame). Arguments: the texture size and the
-// mask downscale (1: masks at full size, the default; 2: at half size).
+// the VariationSystem spreads a coat, one step a frame). Arguments: the texture size, the mask
+// downscale (1: masks at full size, the default; 2: at half size), whole coats or steps, and
+// whether masks are packed ahead (VariatorConfig::pack_masks, the default) or blended in the
+// filter. The *_ms counters are each pass's share, from one timed generate() of every roll after
+// the timed loop (glFinish after each pass, so they add up to a little more than the time).
 //   herd_coat_bench --benchmark_out=coats.json --benchmark_out_format=json
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include <benchmark/benchmark.h>
@@ -72,8 +77,9 @@ void BM_ParadeCoat(benchmark::State& state) {
   Coats& c = Coats::get();
   const int size = static_cast<int>(state.range(0));
   const bool stepped = state.range(2) != 0;
-  auto variator =
-      TextureVariator::create(*c.resources, c.context->info(), {.mask_downscale = static_cast<int>(state.range(1))});
+  auto variator = TextureVariator::create(
+      *c.resources, c.context->info(),
+      {.mask_downscale = static_cast<int>(state.range(1)), .pack_masks = state.range(3) != 0});
   if (!variator) {
     state.SkipWithError(variator.error().message.c_str());
     return;
@@ -129,6 +135,19 @@ void BM_ParadeCoat(benchmark::State& state) {
     ++n;
   }
   state.counters["variations_per_s"] = benchmark::Counter(static_cast<double>(n), benchmark::Counter::kIsRate);
+  std::array<double, variation_pass_count> pass_ms{};
+  for (const TextureVariation& roll : c.rolls) {
+    VariationStats stats;
+    auto made = variator->generate(*prepared, roll, size, 1, &stats, true);
+    if (!made) break;
+    c.resources->release(*made);
+    for (int p = 0; p < variation_pass_count; ++p) {
+      pass_ms[p] += stats.milliseconds[p] / static_cast<double>(c.rolls.size());
+    }
+  }
+  for (int p = 0; p < variation_pass_count; ++p) {
+    state.counters[std::string(to_string(static_cast<VariationPass>(p))) + "_ms"] = pass_ms[p];
+  }
   if (stepped && n > 0) {
     state.counters["steps_per_coat"] = steps / static_cast<double>(n);
     state.counters["largest_step_ms"] = largest_step;
@@ -136,13 +155,14 @@ void BM_ParadeCoat(benchmark::State& state) {
   c.resources->trim();
 }
 
-// size, mask downscale, stepped
+// size, mask downscale, stepped, packed masks
 BENCHMARK(BM_ParadeCoat)
-    ->Args({512, 1, 0})
-    ->Args({1024, 1, 0})
-    ->Args({2048, 1, 0})
-    ->Args({1024, 2, 0})
-    ->Args({1024, 1, 1})
+    ->Args({512, 1, 0, 1})
+    ->Args({1024, 1, 0, 1})
+    ->Args({2048, 1, 0, 1})
+    ->Args({1024, 2, 0, 1})
+    ->Args({1024, 1, 1, 1})
+    ->Args({1024, 1, 0, 0})
     ->Iterations(60)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();

@@ -19,6 +19,10 @@ uniform sampler2D u_masks[HERD_MASK_UNITS];  // units 2, 3, ...
 uniform float u_contrast[HERD_FILTER_LAYERS];  // 0.40·lightness + 1
 uniform float u_offset[HERD_FILTER_LAYERS];    // 0.5 + 0.25·lightness − 0.5·contrast
 uniform float u_saturation[HERD_FILTER_LAYERS];
+#ifdef HERD_PACKED_IMAGE_0
+uniform vec4 u_image_select[HERD_FILTER_LAYERS];  // one-hot over the image masks, or 0
+uniform float u_image_only[HERD_FILTER_LAYERS];   // 1: the layer's mask is the image mask selected
+#endif
 layout(location = 0) out vec4 o_colour;
 
 // The program is specialised by defines (ColourFilterPass compiles one per combination in use):
@@ -36,11 +40,35 @@ layout(location = 0) out vec4 o_colour;
 //   HERD_MASK_i     layer i's mask value (1.0 without a mask); layer i exists when it is defined.
 //                   A mask joining several textures (the TextureBlender's job, fused here) ends in
 //                   herd_r8(), the rounding of the blender's r8 target, so both paths agree.
+//   HERD_PACKED_k   a chain whose masks are made ahead (TextureVariator), layer i's in channel
+//                   i % 4 of mask texture i / 4: how texture k is read, once; HERD_MASK_i then
+//                   names a channel of it. HERD_PACKED_IMAGE_k (k < 4): image masks (red) a
+//                   layer may take instead, picked by uniforms (u_image_select one-hot,
+//                   u_image_only 1). The program depends on the number of layers and image masks
+//                   only, not on which layer has which masks.
 #ifndef HERD_SOURCE
 #define HERD_SOURCE texture(u_source, uv)
 #endif
 #ifndef HERD_COVERAGE
 #define HERD_COVERAGE 1.0
+#endif
+// The packed image masks as one vector of as many components (HERD_PICK_IMAGE(i): layer i's).
+#if defined(HERD_PACKED_IMAGE_3)
+#define HERD_IMAGES vec4(HERD_PACKED_IMAGE_0, HERD_PACKED_IMAGE_1, HERD_PACKED_IMAGE_2, HERD_PACKED_IMAGE_3)
+#define HERD_PICK_IMAGE(i) dot(images, u_image_select[i])
+#define HERD_IMAGE_TYPE vec4
+#elif defined(HERD_PACKED_IMAGE_2)
+#define HERD_IMAGES vec3(HERD_PACKED_IMAGE_0, HERD_PACKED_IMAGE_1, HERD_PACKED_IMAGE_2)
+#define HERD_PICK_IMAGE(i) dot(images, u_image_select[i].xyz)
+#define HERD_IMAGE_TYPE vec3
+#elif defined(HERD_PACKED_IMAGE_1)
+#define HERD_IMAGES vec2(HERD_PACKED_IMAGE_0, HERD_PACKED_IMAGE_1)
+#define HERD_PICK_IMAGE(i) dot(images, u_image_select[i].xy)
+#define HERD_IMAGE_TYPE vec2
+#elif defined(HERD_PACKED_IMAGE_0)
+#define HERD_IMAGES HERD_PACKED_IMAGE_0
+#define HERD_PICK_IMAGE(i) images
+#define HERD_IMAGE_TYPE float
 #endif
 
 float herd_r8(float v) { return roundEven(clamp(v, 0.0, 1.0) * 255.0) / 255.0; }
@@ -50,7 +78,8 @@ float herd_r8(float v) { return roundEven(clamp(v, 0.0, 1.0) * 255.0) / 255.0; }
 // hue and value stay, so every channel's distance below V scales by k = S'/S, and with
 // r = V/Δ = 1/S that is clamp(S + saturation, 0, 1)·r = clamp(1 + saturation·r, 0, r): one
 // division. A grey texel has hue 0 in the round trip (rgb_to_hsv, hsv_to_rgb of the CPU
-// reference), which gives V·(1, 1 − S', 1 − S').
+// reference), which gives V·(1, 1 − S', 1 − S'). No clamp at the end: 0 ≤ k ≤ r keeps every
+// channel within [0, V] (to the last bit: the next layer clamps, and so does the 8-bit target).
 vec3 herd_filter(vec3 c, float contrast, float offset, float saturation) {
   vec3 bc = clamp(c * contrast + offset, 0.0, 1.0);
   float v = max(bc.r, max(bc.g, bc.b));
@@ -59,7 +88,7 @@ vec3 herd_filter(vec3 c, float contrast, float offset, float saturation) {
   float k = clamp(1.0 + saturation * r, 0.0, r);
   float grey = 1.0 - clamp(saturation, 0.0, 1.0);
   vec3 out_rgb = delta > 0.0 ? v - (v - bc) * k : v * vec3(1.0, grey, grey);
-  return clamp(out_rgb, 0.0, 1.0);
+  return out_rgb;
 }
 
 // Every layer is computed everywhere and blended by its mask (mix(c, f, 0) = c): llvmpipe runs
@@ -94,6 +123,15 @@ void main() {
 #endif
   vec4 source = HERD_SOURCE;
   vec3 c = source.rgb;
+#ifdef HERD_PACKED_0
+  vec4 packed0 = HERD_PACKED_0;
+#endif
+#ifdef HERD_PACKED_1
+  vec4 packed1 = HERD_PACKED_1;
+#endif
+#ifdef HERD_IMAGES
+  HERD_IMAGE_TYPE images = HERD_IMAGES;
+#endif
 #ifdef HERD_MASK_0
   HERD_APPLY(0, HERD_MASK_0);
 #endif

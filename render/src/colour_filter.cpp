@@ -116,37 +116,99 @@ Status ColourFilterPass::apply_fused(std::uint32_t coverage, const DilationMap* 
   return draw(nullptr, coverage, dilation, source, layers, target, slice, slices);
 }
 
-Status ColourFilterPass::draw(const UvMesh* mesh, std::uint32_t coverage, const DilationMap* dilation,
-                              std::uint32_t source, std::span<const FusedFilterLayer> layers,
-                              const RenderTarget& target, int slice, int slices) const {
-  assert(static_cast<int>(layers.size()) <= layers_per_pass_ && "ColourFilterPass: too many layers");
-  assert((dilation == nullptr || (mesh == nullptr && dilation->texture() != 0 &&
-                                  dilation->width() == target.key.width && dilation->height() == target.key.height)) &&
-         "ColourFilterPass: the dilation map must be a GPU map of the target's size, full-screen");
-  // Distinct mask textures, in order of first use: unit 2 + index.
-  std::vector<std::uint32_t> textures;
-  const auto unit_of = [&](std::uint32_t texture) {
-    const auto it = std::find(textures.begin(), textures.end(), texture);
-    if (it != textures.end()) return static_cast<int>(it - textures.begin());
-    textures.push_back(texture);
-    return static_cast<int>(textures.size()) - 1;
-  };
-  // The variant key: the variant's letter (program_of below), the source's F/S, then per layer
-  // its masks (unit, fetch or sample, role; 's' for a channel of the source) between brackets.
+namespace detail {
+struct PackedImages {
+  std::span<const std::uint32_t> images;
+  std::array<glm::vec4, ColourFilterPass::max_layers> select{};  // one-hot over images, per layer
+  std::array<float, ColourFilterPass::max_layers> only{};        // 1: the layer's mask is its image
+};
+}  // namespace detail
+
+Status ColourFilterPass::apply_packed(std::uint32_t coverage, const DilationMap* dilation, std::uint32_t source,
+                                      std::span<const PackedFilterLayer> layers,
+                                      std::span<const std::uint32_t> masks, std::span<const std::uint32_t> images,
+                                      const RenderTarget& target, int slice, int slices) const {
+  assert(masks.size() == (layers.size() + 3) / 4 && masks.size() <= 2 &&
+         "ColourFilterPass::apply_packed: one mask texture per four layers");
+  assert(images.size() <= static_cast<std::size_t>(max_packed_images) &&
+         "ColourFilterPass::apply_packed: too many image masks");
+  assert(slices >= 1 && slice >= 0 && slice < slices && "ColourFilterPass::apply_packed: no such slice");
+  assert((slices == 1 || can_slice(dilation)) && "ColourFilterPass::apply_packed: slices need a map and split tiles");
+  std::vector<FusedFilterLayer> plain;
+  detail::PackedImages picks;
+  picks.images = images;
+  for (std::size_t i = 0; i < layers.size(); ++i) {
+    plain.push_back({layers[i].lightness, layers[i].saturation, {}});
+    assert(layers[i].image < static_cast<int>(images.size()) && "ColourFilterPass::apply_packed: no such image mask");
+    if (layers[i].image >= 0) {
+      picks.select[i][layers[i].image] = 1.0f;
+      picks.only[i] = 1.0f;
+    }
+  }
+  return draw(nullptr, coverage, dilation, source, plain, target, slice, slices, masks, &picks);
+}
+
+namespace {
+
+// How one draw reads its masks: its part of the program key and of the defines, and the
+// textures it binds at units 2, 3, ...
+struct MaskReads {
   std::string key;
   std::string defines;
-  const bool fetch_source = same_size(source, target);
-  key += fetch_source ? 'F' : 'S';
-  defines += fetch_source ? "#define HERD_SOURCE texelFetch(u_source, texel, 0)\n"
-                          : "#define HERD_SOURCE texture(u_source, uv)\n";
-  defines += mesh != nullptr ? "#define HERD_COVERAGE 1.0\n" : "#define HERD_COVERAGE texelFetch(u_coverage, texel, 0).a\n";
+  std::vector<std::uint32_t> textures;
+};
+
+// apply_packed(): 'P', the number of layers, F/S per mask texture, 'i', F/S per image mask.
+MaskReads packed_reads(std::size_t layers, std::span<const std::uint32_t> packed, const detail::PackedImages* picks,
+                       const RenderTarget& target) {
+  MaskReads r;
+  r.key += 'P' + std::to_string(layers);
+  for (std::size_t k = 0; k < packed.size(); ++k) {
+    const std::string unit = std::to_string(k);
+    const bool fetch = same_size(packed[k], target);
+    r.key += fetch ? 'F' : 'S';
+    r.defines += "#define HERD_PACKED_" + unit + " " +
+               (fetch ? "texelFetch(u_masks[" + unit + "], texel, 0)\n" : "texture(u_masks[" + unit + "], uv)\n");
+    r.textures.push_back(packed[k]);
+  }
+  const std::size_t images = picks != nullptr ? picks->images.size() : 0;
+  r.key += 'i';
+  for (std::size_t k = 0; k < images; ++k) {
+    const std::string unit = std::to_string(r.textures.size());
+    const bool fetch = same_size(picks->images[k], target);
+    r.key += fetch ? 'F' : 'S';
+    r.defines += "#define HERD_PACKED_IMAGE_" + std::to_string(k) + " " +
+               (fetch ? "texelFetch(u_masks[" + unit + "], texel, 0).r\n" : "texture(u_masks[" + unit + "], uv).r\n");
+    r.textures.push_back(picks->images[k]);
+  }
+  for (std::size_t i = 0; i < layers; ++i) {
+    const std::string n = std::to_string(i);
+    const std::string channel = "packed" + std::to_string(i / 4) + "." + "rgba"[i % 4];
+    r.defines += "#define HERD_MASK_" + n + " " +
+               (images == 0 ? channel
+                            : "mix(" + channel + ", HERD_PICK_IMAGE(" + n + "), u_image_only[" + n + "])") +
+               "\n";
+  }
+  return r;
+}
+
+// apply_fused(): per layer its masks (unit, fetch or sample, role; 's' for a channel of the
+// source) between brackets.
+MaskReads fused_reads(std::span<const FusedFilterLayer> layers, std::uint32_t source, const RenderTarget& target) {
+  MaskReads r;
+  const auto unit_of = [&](std::uint32_t texture) {
+    const auto it = std::find(r.textures.begin(), r.textures.end(), texture);
+    if (it != r.textures.end()) return static_cast<int>(it - r.textures.begin());
+    r.textures.push_back(texture);
+    return static_cast<int>(r.textures.size()) - 1;
+  };
   for (std::size_t i = 0; i < layers.size(); ++i) {
     const std::string n = std::to_string(i);
     // Unite inputs first, as the blender orders them.
     std::vector<BlendInput> ordered(layers[i].masks.begin(), layers[i].masks.end());
     std::stable_partition(ordered.begin(), ordered.end(), [](const BlendInput& m) { return m.role == MaskRole::unite; });
     std::string value = "1.0";
-    key += '[';
+    r.key += '[';
     for (std::size_t k = 0; k < ordered.size(); ++k) {
       assert(ordered[k].texture != 0 && "ColourFilterPass: a mask without a texture");
       assert(ordered[k].channel >= 0 && ordered[k].channel < 4 && "ColourFilterPass: a mask channel outside 0..3");
@@ -156,27 +218,54 @@ Status ColourFilterPass::draw(const UvMesh* mesh, std::uint32_t coverage, const 
       if (ordered[k].texture == source) {
         // A mask in a channel of the source (its alpha, say): read with the source, no fetch.
         read = std::string("source.") + channel;
-        key += std::string("s") + channel + (unite ? "u" : "r");
+        r.key += std::string("s") + channel + (unite ? "u" : "r");
       } else {
         const std::string unit = std::to_string(unit_of(ordered[k].texture));
         const bool fetch = same_size(ordered[k].texture, target);
         read = (fetch ? "texelFetch(u_masks[" + unit + "], texel, 0)." : "texture(u_masks[" + unit + "], uv).") +
                std::string(1, channel);
-        key += unit + (fetch ? "F" : "S") + channel + (unite ? "u" : "r");
+        r.key += unit + (fetch ? "F" : "S") + channel + (unite ? "u" : "r");
       }
       value = k == 0 ? read : (unite ? "max(" + value + ", " + read + ")" : "(" + value + " * " + read + ")");
     }
     if (ordered.size() >= 2) value = "herd_r8(" + value + ")";
-    key += ']';
-    defines += "#define HERD_MASK_" + n + " " + value + "\n";
+    r.key += ']';
+    r.defines += "#define HERD_MASK_" + n + " " + value + "\n";
   }
+  return r;
+}
+
+}  // namespace
+
+Status ColourFilterPass::draw(const UvMesh* mesh, std::uint32_t coverage, const DilationMap* dilation,
+                              std::uint32_t source, std::span<const FusedFilterLayer> layers,
+                              const RenderTarget& target, int slice, int slices,
+                              std::span<const std::uint32_t> packed, const detail::PackedImages* picks) const {
+  assert(static_cast<int>(layers.size()) <= layers_per_pass_ && "ColourFilterPass: too many layers");
+  assert((dilation == nullptr || (mesh == nullptr && dilation->texture() != 0 &&
+                                  dilation->width() == target.key.width && dilation->height() == target.key.height)) &&
+         "ColourFilterPass: the dilation map must be a GPU map of the target's size, full-screen");
+  // The variant key: the variant's letter (program_of below), the source's F/S, then how the
+  // masks are read.
+  std::string key;
+  std::string defines;
+  const bool fetch_source = same_size(source, target);
+  key += fetch_source ? 'F' : 'S';
+  defines += fetch_source ? "#define HERD_SOURCE texelFetch(u_source, texel, 0)\n"
+                          : "#define HERD_SOURCE texture(u_source, uv)\n";
+  defines += mesh != nullptr ? "#define HERD_COVERAGE 1.0\n" : "#define HERD_COVERAGE texelFetch(u_coverage, texel, 0).a\n";
+  const MaskReads reads = !packed.empty() || layers.empty() ? packed_reads(layers.size(), packed, picks, target)
+                                                            : fused_reads(layers, source, target);
+  key += reads.key;
+  defines += reads.defines;
+  const std::vector<std::uint32_t>& textures = reads.textures;
   assert(static_cast<int>(textures.size()) <= mask_units_ && "ColourFilterPass: more mask textures than units");
   const int mask_units = std::max(max_layers, static_cast<int>(textures.size()));
   defines += "#define HERD_MASK_UNITS " + std::to_string(mask_units) + "\n";
   // The program of one variant ('M' mesh, 'S' screen, 'D' dilated through the map, 'I' interior
-  // tiles, 'G' margin gather), built on first use.
+  // tiles, 'G' margin gather, which reads no mask), built on first use.
   const auto program_of = [&](char variant) -> Result<const gl::Program*> {
-    const std::string full_key = variant + key;
+    const std::string full_key = variant == 'G' ? std::string("G") : variant + key;
     auto found = programs_.find(full_key);
     if (found != programs_.end()) return &found->second;
     std::string variant_defines;
@@ -186,7 +275,7 @@ Status ColourFilterPass::draw(const UvMesh* mesh, std::uint32_t coverage, const 
     const std::string_view vertex = variant == 'M' ? "uv_mesh.vert.glsl"
                                     : variant == 'S' ? "pass_quad_uv.vert.glsl"
                                                      : "tile_quad_uv.vert.glsl";
-    auto built = build_program({vertex, "colour_filter.frag.glsl"}, variant_defines + defines);
+    auto built = build_program({vertex, "colour_filter.frag.glsl"}, variant_defines + (variant == 'G' ? "" : defines));
     if (!built) return built.error();
     const GLuint p = built->id();
     glProgramUniform1i(p, detail::uniform_location(*built, "u_source"), 0);
@@ -212,6 +301,10 @@ Status ColourFilterPass::draw(const UvMesh* mesh, std::uint32_t coverage, const 
     glProgramUniform1fv(p, detail::uniform_location(program, "u_contrast"), max_layers, contrast.data());
     glProgramUniform1fv(p, detail::uniform_location(program, "u_offset"), max_layers, offset.data());
     glProgramUniform1fv(p, detail::uniform_location(program, "u_saturation"), max_layers, saturation.data());
+    if (picks != nullptr && !picks->images.empty()) {
+      glProgramUniform4fv(p, detail::uniform_location(program, "u_image_select"), max_layers, &picks->select[0].x);
+      glProgramUniform1fv(p, detail::uniform_location(program, "u_image_only"), max_layers, picks->only.data());
+    }
     glUseProgram(p);
   };
   const bool split = dilation != nullptr && split_tiles_;

@@ -4,8 +4,9 @@
 #include <cassert>
 #include <cmath>
 #include <limits>
-#include <vector>
+#include <string>
 #include <string_view>
+#include <vector>
 #include <utility>
 
 #include "herd/render/noise.hpp"
@@ -29,6 +30,12 @@ ProceduralPass::Program ProceduralPass::locate(gl::Program program) {
   return p;
 }
 
+std::string_view ProceduralPass::variant_defines(int variant) {
+  return variant == 0   ? "#define HERD_NO_DISTORTION\n"
+         : variant == 1 ? ""
+                        : "#define HERD_NO_DISTORTION\n#define HERD_CONSTANT_NOISE\n";
+}
+
 int ProceduralPass::variant(const ProceduralTexture& t) {
   if (has_constant_noise(t)) return 2;
   return t.distortion != 0.0f ? 1 : 0;
@@ -50,9 +57,7 @@ void ProceduralPass::set(const Program& program, const ProceduralTexture& t) {
 Result<ProceduralPass> ProceduralPass::create() {
   ProceduralPass pass;
   for (int v = 0; v < 3; ++v) {
-    const std::string_view defines = v == 0   ? "#define HERD_NO_DISTORTION\n"
-                                     : v == 1 ? ""
-                                              : "#define HERD_NO_DISTORTION\n#define HERD_CONSTANT_NOISE\n";
+    const std::string_view defines = variant_defines(v);
     auto mesh = build_program({"uv_mesh.vert.glsl", "procedural.frag.glsl"}, defines);
     if (!mesh) return mesh.error();
     auto mapped = build_program({"pass_quad.vert.glsl", "procedural_map.frag.glsl"}, defines);
@@ -155,11 +160,49 @@ std::size_t ProceduralPass::render_mapped(const UvMesh& mesh, std::uint32_t posi
   return shaded;
 }
 
-std::size_t ProceduralPass::render_tiles(std::uint32_t positions, const PositionTiles& tiles,
-                                         std::span<const ProceduralTexture> textures, const RenderTarget& target,
-                                         int channel) const {
+Result<std::size_t> ProceduralPass::render_tiles(std::uint32_t positions, const PositionTiles& tiles,
+                                                 std::span<const ProceduralTexture> textures,
+                                                 const RenderTarget& target, int channel,
+                                                 std::span<const std::uint32_t> restrict_by) const {
   assert(tiles.width() == target.key.width && tiles.height() == target.key.height &&
          "ProceduralPass::render_tiles: tiles of another size");
+  assert(restrict_by.size() <= static_cast<std::size_t>(max_restricts) &&
+         "ProceduralPass::render_tiles: too many image masks");
+  // The programs first: a build error leaves the target untouched.
+  bool fetch = true;
+  for (std::uint32_t texture : restrict_by) {
+    GLint w = 0;
+    GLint h = 0;
+    glGetTextureLevelParameteriv(texture, 0, GL_TEXTURE_WIDTH, &w);
+    glGetTextureLevelParameteriv(texture, 0, GL_TEXTURE_HEIGHT, &h);
+    fetch = fetch && w == target.key.width && h == target.key.height;
+  }
+  const auto program_of = [&](const ProceduralTexture& t) -> Result<const Program*> {
+    const int v = variant(t);
+    if (restrict_by.empty()) return &tiled_[v];
+    Program& program = restricted_[fetch ? 1 : 0][v][restrict_by.size() - 1];
+    if (program.program.id() == 0) {
+      const std::string defines = std::string(variant_defines(v)) + "#define HERD_RESTRICTS " +
+                                  std::to_string(restrict_by.size()) + "\n" +
+                                  (fetch ? "#define HERD_RESTRICT_FETCH\n" : "");
+      auto built = build_program({"tile_quad.vert.glsl", "procedural_map.frag.glsl"}, defines);
+      if (!built) return built.error();
+      program = locate(std::move(built).value());
+      const GLuint id = program.program.id();
+      glProgramUniform1i(id, detail::uniform_location(program.program, "u_positions"), 0);
+      for (int k = 0; k < max_restricts; ++k) {
+        const std::string name = "u_restrict[" + std::to_string(k) + "]";
+        glProgramUniform1i(id, detail::uniform_location(program.program, name), k + 1);
+      }
+    }
+    return &program;
+  };
+  std::vector<const Program*> programs;
+  for (const ProceduralTexture& t : textures) {
+    auto program = program_of(t);
+    if (!program) return program.error();
+    programs.push_back(*program);
+  }
   quads_.clear();
   std::vector<std::pair<std::size_t, std::size_t>> ranges;  // first vertex, vertex count
   std::size_t shaded = 0;
@@ -181,16 +224,17 @@ std::size_t ProceduralPass::render_tiles(std::uint32_t positions, const Position
     glNamedBufferData(quad_buffer_.id(), static_cast<GLsizeiptr>(quads_.size() * sizeof(glm::vec2)), quads_.data(),
                       GL_STREAM_DRAW);
     glBindTextureUnit(0, positions);
+    for (std::size_t k = 0; k < restrict_by.size(); ++k) glBindTextureUnit(static_cast<GLuint>(k + 1), restrict_by[k]);
     glBindVertexArray(quad_array_.id());
     for (std::size_t i = 0; i < textures.size(); ++i) {
       if (ranges[i].second == 0) continue;
-      const Program& program = tiled_[variant(textures[i])];
+      const Program& program = *programs[i];
       glUseProgram(program.program.id());
       set(program, textures[i]);
       glDrawArrays(GL_TRIANGLES, static_cast<GLint>(ranges[i].first), static_cast<GLsizei>(ranges[i].second));
     }
     glBindVertexArray(0);
-    glBindTextureUnit(0, 0);
+    for (std::size_t k = 0; k <= restrict_by.size(); ++k) glBindTextureUnit(static_cast<GLuint>(k), 0);
   }
   end_union();
   glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);

@@ -150,4 +150,56 @@ Result<BlendResult> TextureBlender::blend(ResourceManager& resources, std::span<
   return result;
 }
 
+Status TextureBlender::multiply_into_channels(std::span<const std::uint32_t> images,
+                                              std::span<const std::uint8_t> uses, const RenderTarget& target) const {
+  assert(images.size() == uses.size() && "TextureBlender::multiply_into_channels: one use per image mask");
+  if (images.empty()) return Ok{};
+  if (images.size() > static_cast<std::size_t>(max_products)) {
+    return Error{"texture blender: image masks: " + std::to_string(images.size()) + " (at most " +
+                 std::to_string(max_products) + " a pass)"};
+  }
+  std::uint8_t written = 0;
+  bool fetch = true;
+  for (std::size_t k = 0; k < images.size(); ++k) {
+    if (images[k] == 0) return Error{"texture blender: image masks: a mask has no texture"};
+    written |= uses[k];
+    GLint w = 0;
+    GLint h = 0;
+    glGetTextureLevelParameteriv(images[k], 0, GL_TEXTURE_WIDTH, &w);
+    glGetTextureLevelParameteriv(images[k], 0, GL_TEXTURE_HEIGHT, &h);
+    fetch = fetch && w == target.key.width && h == target.key.height;
+  }
+  gl::Program& program = products_[fetch ? 1 : 0][images.size() - 1];
+  if (program.id() == 0) {
+    auto built = build_program({"pass_quad.vert.glsl", "image_products.frag.glsl"},
+                               "#define HERD_IMAGES " + std::to_string(images.size()) + "\n" +
+                                   (fetch ? "#define HERD_FETCH\n" : ""));
+    if (!built) return built.error();
+    program = std::move(built).value();
+    for (int k = 0; k < max_products; ++k) {
+      glProgramUniform1i(program.id(), detail::uniform_location(program, "u_images[" + std::to_string(k) + "]"), k);
+    }
+  }
+  const GLuint p = program.id();
+  for (std::size_t k = 0; k < images.size(); ++k) {
+    const float use[4] = {(uses[k] & 1u) != 0 ? 1.0f : 0.0f, (uses[k] & 2u) != 0 ? 1.0f : 0.0f,
+                          (uses[k] & 4u) != 0 ? 1.0f : 0.0f, (uses[k] & 8u) != 0 ? 1.0f : 0.0f};
+    glProgramUniform4fv(p, detail::uniform_location(program, "u_use[" + std::to_string(k) + "]"), 1, use);
+    glBindTextureUnit(static_cast<GLuint>(k), images[k]);
+  }
+  const float inverse_size[2] = {1.0f / static_cast<float>(target.key.width),
+                                 1.0f / static_cast<float>(target.key.height)};
+  glProgramUniform2fv(p, detail::uniform_location(program, "u_inverse_size"), 1, inverse_size);
+  detail::bind_target(target);
+  glColorMask((written & 1u) != 0, (written & 2u) != 0, (written & 4u) != 0, (written & 8u) != 0);
+  glUseProgram(p);
+  glBindVertexArray(empty_.id());
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+  glBindVertexArray(0);
+  glUseProgram(0);
+  glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+  for (std::size_t k = 0; k < images.size(); ++k) glBindTextureUnit(static_cast<GLuint>(k), 0);
+  return Ok{};
+}
+
 }  // namespace herd::render

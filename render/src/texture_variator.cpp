@@ -312,8 +312,15 @@ struct VariationJob::State {
   std::size_t end = 0;
   std::size_t next_layer = 0;  // the next layer whose masks are to be drawn
   HeldTargets masks;
-  std::vector<TargetHandle> shared;  // the layers' procedural unions, 4 to a target, a channel each
-  int next_channel = 0;              // over all of shared: target next_channel / 4, channel % 4
+  // Packed (VariatorConfig::pack_masks): layer begin + i's whole mask in channel i % 4 of
+  // shared[i / 4], or its lone image mask packed_images[packed_image_of[i]]. Else, when shared
+  // is not empty: the layers' procedural unions, 4 to a target, a channel each (target
+  // next_channel / 4, channel next_channel % 4), blended with their image masks by the filter.
+  bool packed_chunk = false;
+  std::vector<std::uint32_t> packed_images;  // image masks the filter reads for layers of one alone
+  std::vector<int> packed_image_of;          // per layer of the chunk: its index there, or −1
+  std::vector<TargetHandle> shared;
+  int next_channel = 0;
   std::vector<std::vector<BlendInput>> inputs_of;      // per layer of the chunk
   std::vector<std::vector<TargetHandle>> procedural_of;  // per layer: its own procedural targets
   std::vector<FusedFilterLayer> filter_layers;  // the chunk's filter, made at its first slice
@@ -509,6 +516,11 @@ Status TextureVariator::start_chunk(VariationJob::State& j) const {
   j.procedural_of.assign(j.end - j.begin, {});
   j.shared.clear();
   j.next_channel = 0;
+  j.packed_chunk = false;
+  // Packed at full mask size only: at a smaller one the image masks would lose their resolution.
+  if (j.tiled_masks && config_.fuse_procedural && config_.pack_masks && j.mask_size == j.size) {
+    if (Status packed = start_packed_chunk(j); !packed || j.packed_chunk) return packed;
+  }
   // Every modifier's union goes into a channel of an RGBA8 target (4 to a target) when the filter
   // blends every layer itself: one texture to read per 4 modifiers, and, whatever the number of
   // masked modifiers, one target key (the spare's at full mask size), so the pool keeps a few
@@ -549,17 +561,101 @@ Status TextureVariator::start_chunk(VariationJob::State& j) const {
   return Ok{};
 }
 
+Status TextureVariator::start_packed_chunk(VariationJob::State& j) const {
+  ResourceManager& resources = *resources_;
+  const std::size_t count = j.end - j.begin;
+  if (count > static_cast<std::size_t>(ColourFilterPass::max_layers)) return Ok{};  // two targets at most
+  bool masked = false;
+  for (std::size_t m = j.begin; m < j.end; ++m) {
+    const TextureModifier& modifier = j.layers[m];
+    if (modifier.image_masks.size() > static_cast<std::size_t>(ProceduralPass::max_restricts)) return Ok{};
+    masked = masked || !modifier.procedural.empty() || !modifier.image_masks.empty();
+  }
+  if (!masked) return Ok{};
+  // Per target: the image masks of the layers that have only those, and which channels each
+  // multiplies.
+  struct Products {
+    std::vector<std::uint32_t> images;
+    std::vector<std::uint8_t> uses;
+  };
+  std::vector<Products> products((count + 3) / 4);
+  j.packed_images.clear();
+  j.packed_image_of.assign(count, -1);
+  for (std::size_t i = 0; i < count; ++i) {
+    const TextureModifier& modifier = j.layers[j.begin + i];
+    if (!modifier.procedural.empty()) continue;
+    if (modifier.image_masks.size() == 1) {
+      // One image mask alone (the parade's body and mane): the filter reads it where it lies.
+      const std::uint32_t texture = j.model->mask_texture(modifier.image_masks[0]);
+      auto it = std::find(j.packed_images.begin(), j.packed_images.end(), texture);
+      if (it == j.packed_images.end()) {
+        if (j.packed_images.size() == static_cast<std::size_t>(ColourFilterPass::max_packed_images)) return Ok{};
+        j.packed_images.push_back(texture);
+        it = j.packed_images.end() - 1;
+      }
+      j.packed_image_of[i] = static_cast<int>(it - j.packed_images.begin());
+      continue;
+    }
+    Products& target = products[i / 4];
+    for (const std::string& name : modifier.image_masks) {
+      const std::uint32_t texture = j.model->mask_texture(name);
+      auto it = std::find(target.images.begin(), target.images.end(), texture);
+      if (it == target.images.end()) {
+        if (target.images.size() == static_cast<std::size_t>(TextureBlender::max_products)) return Ok{};
+        target.images.push_back(texture);
+        target.uses.push_back(0);
+        it = target.images.end() - 1;
+      }
+      target.uses[static_cast<std::size_t>(it - target.images.begin())] |= static_cast<std::uint8_t>(1u << (i % 4));
+    }
+  }
+  j.packed_chunk = true;
+  for (std::size_t t = 0; t < products.size(); ++t) {
+    auto target = resources.acquire(TargetKey{j.mask_size, j.mask_size, TextureFormat::rgba8, false});
+    if (!target) return target.error();
+    j.masks.add(*target);
+    j.shared.push_back(*target);
+    const RenderTarget& rt = *resources.get(*target);
+    // A layer without masks filters everywhere (mask 1); the others start empty.
+    float clear[4] = {1.0f, 1.0f, 1.0f, 1.0f};
+    for (std::size_t i = 4 * t; i < std::min(count, 4 * t + 4); ++i) {
+      const TextureModifier& modifier = j.layers[j.begin + i];
+      if (!modifier.procedural.empty() || !modifier.image_masks.empty()) clear[i % 4] = 0.0f;
+    }
+    detail::bind_target(rt);
+    glClearBufferfv(GL_COLOR, 0, clear);
+    if (!products[t].images.empty()) {
+      if (Status made = blender_.multiply_into_channels(products[t].images, products[t].uses, rt); !made) return made;
+      j.clock.mark(VariationPass::blend);
+    }
+  }
+  return Ok{};
+}
+
 Status TextureVariator::draw_masks(VariationJob::State& j, std::size_t layer) const {
   ResourceManager& resources = *resources_;
   const TextureModifier& modifier = j.layers[layer];
   std::vector<BlendInput>& inputs = j.inputs_of[layer - j.begin];
   VariationStats& stats = j.stats;
+  if (j.packed_chunk) {
+    const std::size_t i = layer - j.begin;
+    std::vector<std::uint32_t> images;
+    for (const std::string& name : modifier.image_masks) images.push_back(j.model->mask_texture(name));
+    auto shaded = procedural_.render_tiles(resources.get(j.mask_cache->positions)->texture, *j.mask_cache->mask_tiles,
+                                           modifier.procedural, *resources.get(j.shared[i / 4]),
+                                           static_cast<int>(i % 4), images);
+    if (!shaded) return shaded.error();
+    stats.procedural_triangles += *shaded;
+    j.clock.mark(VariationPass::procedural);
+    return Ok{};
+  }
   if (!j.shared.empty()) {
     const RenderTarget& rt = *resources.get(j.shared[static_cast<std::size_t>(j.next_channel / 4)]);
     const int channel = j.next_channel++ % 4;
-    stats.procedural_triangles += procedural_.render_tiles(resources.get(j.mask_cache->positions)->texture,
-                                                           *j.mask_cache->mask_tiles, modifier.procedural, rt,
-                                                           channel);
+    auto shaded = procedural_.render_tiles(resources.get(j.mask_cache->positions)->texture, *j.mask_cache->mask_tiles,
+                                           modifier.procedural, rt, channel);
+    if (!shaded) return shaded.error();
+    stats.procedural_triangles += *shaded;
     inputs.push_back({rt.texture, MaskRole::unite, channel});
     j.clock.mark(VariationPass::procedural);
   } else {
@@ -574,7 +670,9 @@ Status TextureVariator::draw_masks(VariationJob::State& j, std::size_t layer) co
       const std::span<const ProceduralTexture> drawn_here = config_.fuse_procedural ? all : all.subspan(t, 1);
       const std::uint32_t positions = j.full_screen ? resources.get(j.mask_cache->positions)->texture : 0;
       if (j.tiled_masks) {
-        stats.procedural_triangles += procedural_.render_tiles(positions, *j.mask_cache->mask_tiles, drawn_here, rt);
+        auto shaded = procedural_.render_tiles(positions, *j.mask_cache->mask_tiles, drawn_here, rt);
+        if (!shaded) return shaded.error();
+        stats.procedural_triangles += *shaded;
       } else if (j.full_screen) {
         stats.procedural_triangles +=
             procedural_.render_mapped(j.model->mesh(), positions, drawn_here, rt, config_.restrict_to_bounds);
@@ -596,14 +694,23 @@ Status TextureVariator::filter_chunk(VariationJob::State& j) const {
   const int remaining = j.chunks - 1 - j.chunk;
   const DilationMap* dilation = j.full_screen && remaining == 0 && j.dilate ? j.cache->dilation.get() : nullptr;
   const int slices = filter_slices(j, j.chunk);
-  if (j.filter_slice == 0) {
+  if (j.filter_slice == 0 && !j.packed_chunk) {
     if (Status prepared = prepare_filter(j); !prepared) return prepared;
   }
   const RenderTarget* surfaces[2] = {resources.get(j.output_handle),
                                      j.spare_handle ? resources.get(j.spare_handle) : nullptr};
   const RenderTarget* destination = surfaces[(j.after_filters + remaining) % 2];
   Status filtered = Ok{};
-  if (j.full_screen) {
+  if (j.packed_chunk) {
+    std::vector<PackedFilterLayer> layers;
+    for (std::size_t m = j.begin; m < j.end; ++m) {
+      layers.push_back({j.layers[m].lightness, j.layers[m].saturation, j.packed_image_of[m - j.begin]});
+    }
+    std::vector<std::uint32_t> masks;
+    for (TargetHandle handle : j.shared) masks.push_back(resources.get(handle)->texture);
+    filtered = filter_.apply_packed(resources.get(j.cache->positions)->texture, dilation, j.source, layers, masks,
+                                    j.packed_images, *destination, j.filter_slice, slices);
+  } else if (j.full_screen) {
     filtered = filter_.apply_fused(resources.get(j.cache->positions)->texture, dilation, j.source, j.filter_layers,
                                    *destination, j.filter_slice, slices);
   } else {

@@ -1,5 +1,6 @@
 #include "herd/render/colour_filter.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -295,6 +296,76 @@ TEST_F(ColourFilterGpu, AMaskInTheSourcesAlphaEqualsTheSameMaskAsATexture) {
   const anim::Image b = fused_dilated(*pass, resources(), *map, s, separate, size);
   EXPECT_EQ(a.pixels, b.pixels);
   EXPECT_NE(a.pixels, fused_dilated(*pass, resources(), *map, s, std::span<const FusedFilterLayer>(packed, 1), size).pixels);
+}
+
+// A chain whose masks were made ahead (apply_packed: channels of two RGBA textures, two lone
+// image masks) filters as the same chain with each layer's masks blended in the pass; and every
+// assignment of masks to layers shares one program per variant, where apply_fused() compiles
+// one per combination.
+TEST_F(ColourFilterGpu, PackedMasksEqualFusedMasksAndShareTheirPrograms) {
+  constexpr int size = 64;
+  const anim::Image coverage = charts_coverage(size);
+  auto map = DilationMap::create(coverage, default_dilation_iterations);
+  ASSERT_TRUE(map.has_value());
+  anim::Image channels = random_image(size, size, 4, 91);
+  for (std::size_t t = 0; t < channels.pixels.size() / 4; ++t) channels.pixels[4 * t + 2] = 255;  // an unmasked layer's
+  auto source = upload_texture(random_image(size, size, 4, 90));
+  auto packed0 = upload_texture(channels);
+  auto packed1 = upload_texture(random_image(size, size, 4, 92));
+  auto image_a = upload_texture(random_image(size, size, 1, 93));
+  auto image_b = upload_texture(random_image(size, size, 1, 94));
+  ASSERT_TRUE(source && packed0 && packed1 && image_a && image_b);
+  auto pass = ColourFilterPass::create(info().max_texture_image_units);
+  ASSERT_TRUE(pass.has_value());
+  const std::uint32_t s = source->id(), p0 = packed0->id(), p1 = packed1->id(), a = image_a->id(), b = image_b->id();
+  const std::uint32_t masks[] = {p0, p1};
+  const std::uint32_t images[] = {a, b};
+  const PackedFilterLayer packed[] = {{0.4f, -0.2f, 0}, {-0.6f, 0.5f, -1}, {0.3f, 0.3f, -1},
+                                      {0.7f, -0.5f, 1}, {-0.2f, 0.4f, -1}, {0.5f, -0.7f, -1}};
+  const FusedFilterLayer fused[] = {{0.4f, -0.2f, {{a, MaskRole::restrict}}},
+                                    {-0.6f, 0.5f, {{p0, MaskRole::unite, 1}}},
+                                    {0.3f, 0.3f, {}},
+                                    {0.7f, -0.5f, {{b, MaskRole::restrict}}},
+                                    {-0.2f, 0.4f, {{p1, MaskRole::unite, 0}}},
+                                    {0.5f, -0.7f, {{p1, MaskRole::unite, 1}}}};
+  const auto filtered = [&](auto&& apply) {
+    auto target = resources().acquire({size, size, TextureFormat::rgba8, true});
+    EXPECT_TRUE(target.has_value());
+    EXPECT_TRUE(apply(*resources().get(*target)).has_value());
+    auto out = read_texture(resources().get(*target)->texture, 4);
+    EXPECT_TRUE(out.has_value());
+    resources().release(*target);
+    return std::move(out).value();
+  };
+  const anim::Image by_packed = filtered([&](const RenderTarget& t) {
+    return pass->apply_packed(0, &*map, s, packed, masks, images, t);
+  });
+  const std::size_t programs = pass->programs_built();
+  const anim::Image by_fused =
+      filtered([&](const RenderTarget& t) { return pass->apply_fused(0, &*map, s, fused, t); });
+  // The two programs may round a mix() by 1.0 differently in the last bit; a texel so near grey
+  // that its hue turns on that bit is the only way for them to differ.
+  int differing = 0;
+  for (std::size_t i = 0; i < by_packed.pixels.size(); i += 4) {
+    differing += std::equal(&by_packed.pixels[i], &by_packed.pixels[i] + 4, &by_fused.pixels[i]) ? 0 : 1;
+  }
+  EXPECT_LE(differing, 2);
+  // Another assignment (the images swapped between layers, one more lone image layer, other
+  // parameters) filters differently through the same programs.
+  const PackedFilterLayer other[] = {{-0.4f, 0.2f, 1}, {0.6f, -0.5f, 0}, {0.3f, 0.3f, -1},
+                                     {0.7f, -0.5f, 0}, {-0.2f, 0.4f, 1}, {0.5f, -0.7f, -1}};
+  const anim::Image by_other = filtered([&](const RenderTarget& t) {
+    return pass->apply_packed(0, &*map, s, other, masks, images, t);
+  });
+  EXPECT_NE(by_other.pixels, by_packed.pixels);
+  const std::size_t after_fused = pass->programs_built();
+  EXPECT_GT(after_fused, programs);
+  const std::size_t before_other = pass->programs_built();
+  (void)filtered([&](const RenderTarget& t) { return pass->apply_packed(0, &*map, s, other, masks, images, t); });
+  EXPECT_EQ(pass->programs_built(), before_other);
+  const FusedFilterLayer swapped[] = {fused[1], fused[0], fused[2], fused[3], fused[4], fused[5]};
+  (void)filtered([&](const RenderTarget& t) { return pass->apply_fused(0, &*map, s, swapped, t); });
+  EXPECT_GT(pass->programs_built(), before_other) << "apply_fused() compiles per combination of masks";
 }
 
 TEST_F(ColourFilterGpu, TooFewUnitsIsAnError) {

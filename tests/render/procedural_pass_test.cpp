@@ -6,6 +6,7 @@
 
 #include "herd/render/image_io.hpp"
 #include "herd/render/noise.hpp"
+#include "herd/render/texture_blender.hpp"
 #include "pass_test_support.hpp"
 
 namespace herd::render {
@@ -37,6 +38,16 @@ class ProceduralPassTest : public PassTest {
     pass_.reset();
     mesh_.reset();
     PassTest::TearDown();
+  }
+
+  // Draws the mesh's bind-pose positions into `map` (rgba32f) and makes its tiles.
+  Result<PositionTiles> map_tiles(const RenderTarget& map, int tile) const {
+    auto positions_pass = PositionMapPass::create();
+    if (!positions_pass) return positions_pass.error();
+    positions_pass->render(*mesh_, map);
+    auto read = read_texture_float(map.texture, 4);
+    if (!read) return read.error();
+    return PositionTiles::create(*read, tile);
   }
 
   anim::Image render(std::span<const ProceduralTexture> textures, bool restrict_to_bounds = true,
@@ -201,18 +212,72 @@ TEST_F(ProceduralPassTest, TilesInsideTheBoundsEqualTheWholeMapForLessWork) {
   auto tiles = PositionTiles::create(*read, 16);
   ASSERT_TRUE(tiles.has_value()) << tiles.error().message;
   EXPECT_EQ(tiles->covered_tiles(), 36u);  // the grid covers the whole square: 6 × 6 tiles
-  const std::size_t shaded = pass_->render_tiles(map.texture, *tiles, all, *resources().get(*target));
+  auto shaded = pass_->render_tiles(map.texture, *tiles, all, *resources().get(*target));
+  ASSERT_TRUE(shaded.has_value()) << shaded.error().message;
   auto tiled = read_texture(resources().get(*target)->texture, 1);
   ASSERT_TRUE(tiled.has_value());
   EXPECT_EQ(tiled->pixels, whole->pixels);
-  EXPECT_GT(shaded, 0u);
-  EXPECT_LT(shaded, 2u * kSize * kSize);  // a and b each on part of the square, `never` not at all
+  EXPECT_GT(*shaded, 0u);
+  EXPECT_LT(*shaded, 2u * kSize * kSize);  // a and b each on part of the square, `never` not at all
   std::size_t nonzero = 0;
   for (auto v : tiled->pixels) nonzero += v != 0 ? 1 : 0;
   EXPECT_GT(nonzero, 100u);
   resources().release(*positions);
   resources().release(*target);
   EXPECT_FALSE(PositionTiles::create(FloatImage{}, 16).has_value());
+}
+
+// A union drawn with image masks to multiply by equals the TextureBlender's mask of the union
+// (its r8 target) restricted by those masks, texel for texel, also into one channel of a shared
+// RGBA target.
+TEST_F(ProceduralPassTest, TilesRestrictedByImageMasksEqualTheBlendedMask) {
+  ProceduralTexture a;
+  a.frequency = glm::vec3(3.0f);
+  a.threshold = 0.3f;
+  a.sharpness = 2.0f;
+  ProceduralTexture b = a;
+  b.displacement = {2.0f, -1.0f, 4.0f};
+  b.distortion = 0.3f;
+  const ProceduralTexture both[] = {a, b};
+  auto blender = TextureBlender::create(info().max_texture_image_units);
+  ASSERT_TRUE(blender.has_value());
+  auto positions = resources().acquire({kSize, kSize, TextureFormat::rgba32f, false});
+  auto plain = resources().acquire({kSize, kSize, TextureFormat::r8, false});
+  auto restricted = resources().acquire({kSize, kSize, TextureFormat::r8, false});
+  auto shared = resources().acquire({kSize, kSize, TextureFormat::rgba8, false});
+  ASSERT_TRUE(positions && plain && restricted && shared);
+  const RenderTarget& map = *resources().get(*positions);
+  auto tiles = map_tiles(map, 8);
+  ASSERT_TRUE(tiles.has_value()) << tiles.error().message;
+  auto first = upload_texture(testing::random_image(kSize, kSize, 1, 401));
+  auto second = upload_texture(testing::random_image(kSize, kSize, 1, 402));
+  ASSERT_TRUE(first && second);
+  const std::uint32_t images[] = {first->id(), second->id()};
+  ASSERT_TRUE(pass_->render_tiles(map.texture, *tiles, both, *resources().get(*plain)).has_value());
+  ASSERT_TRUE(pass_->render_tiles(map.texture, *tiles, both, *resources().get(*restricted), -1, images).has_value());
+  const RenderTarget& rgba = *resources().get(*shared);
+  glClearTexImage(rgba.texture, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
+  ASSERT_TRUE(pass_->render_tiles(map.texture, *tiles, both, rgba, 1, images).has_value());
+  const BlendInput inputs[] = {{resources().get(*plain)->texture, MaskRole::unite},
+                               {images[0], MaskRole::restrict},
+                               {images[1], MaskRole::restrict}};
+  auto blended = blender->blend(resources(), inputs, kSize, kSize);
+  ASSERT_TRUE(blended.has_value());
+  auto expected = read_texture(blended->texture, 1);
+  auto got = read_texture(resources().get(*restricted)->texture, 1);
+  auto channel = read_texture(rgba.texture, 4);
+  auto unrestricted = read_texture(resources().get(*plain)->texture, 1);
+  ASSERT_TRUE(expected && got && channel && unrestricted);
+  EXPECT_EQ(got->pixels, expected->pixels);
+  std::size_t nonzero = 0;
+  for (int t = 0; t < kSize * kSize; ++t) {
+    ASSERT_EQ(channel->pixels[4 * t + 1], expected->pixels[t]) << "texel " << t;
+    ASSERT_EQ(channel->pixels[4 * t + 0], 0) << "texel " << t;
+    nonzero += expected->pixels[t] != 0 && expected->pixels[t] != unrestricted->pixels[t] ? 1 : 0;
+  }
+  EXPECT_GT(nonzero, 100u) << "the image masks change the mask";
+  resources().release(blended->target);
+  for (auto handle : {*positions, *plain, *restricted, *shared}) resources().release(handle);
 }
 
 // Masks of frequency 0 take their (constant) noise from the CPU instead of evaluating it per
@@ -255,25 +320,21 @@ TEST_F(ProceduralPassTest, ConstantNoiseMasksEqualTheNoisePathAndZeroMasksAreSki
     never.threshold = constant_noise(solid) + 0.05f;
     ASSERT_TRUE(is_zero_everywhere(never));
     const ProceduralTexture both[] = {solid, never};
-    auto positions_pass = PositionMapPass::create();
-    ASSERT_TRUE(positions_pass.has_value());
     auto positions = resources().acquire({kSize, kSize, TextureFormat::rgba32f, false});
     auto target = resources().acquire({kSize, kSize, TextureFormat::r8, false});
     ASSERT_TRUE(positions && target);
     const RenderTarget& map = *resources().get(*positions);
-    positions_pass->render(*mesh_, map);
-    auto read = read_texture_float(map.texture, 4);
-    ASSERT_TRUE(read.has_value());
-    auto tiles = PositionTiles::create(*read, 8);
-    ASSERT_TRUE(tiles.has_value());
-    const std::size_t shaded = pass_->render_tiles(map.texture, *tiles, both, *resources().get(*target));
+    auto tiles = map_tiles(map, 8);
+    ASSERT_TRUE(tiles.has_value()) << tiles.error().message;
+    auto shaded = pass_->render_tiles(map.texture, *tiles, both, *resources().get(*target));
+    ASSERT_TRUE(shaded.has_value()) << shaded.error().message;
     std::vector<glm::vec2> quads;
     // `never` costs nothing.
-    EXPECT_EQ(shaded, tiles->quads_within(solid.bounds_min, solid.bounds_max, quads));
+    EXPECT_EQ(*shaded, tiles->quads_within(solid.bounds_min, solid.bounds_max, quads));
     auto tiled = read_texture(resources().get(*target)->texture, 1);
     ASSERT_TRUE(tiled.has_value());
     EXPECT_EQ(tiled->pixels, render(both).pixels);
-    EXPECT_EQ(pass_->render_tiles(map.texture, *tiles, std::span(&never, 1), *resources().get(*target)), 0u);
+    EXPECT_EQ(pass_->render_tiles(map.texture, *tiles, std::span(&never, 1), *resources().get(*target)).value(), 0u);
     std::size_t triangles = 1;
     for (auto v : render(std::span(&never, 1), true, &triangles).pixels) ASSERT_EQ(v, 0);
     EXPECT_EQ(triangles, 0u);

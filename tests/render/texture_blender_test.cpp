@@ -115,5 +115,58 @@ TEST_F(TextureBlenderGpu, BadUnitsAndInputsAreErrors) {
   EXPECT_FALSE(blender->blend(resources(), zero, 8, 8).has_value());
 }
 
+// Products of image masks written into chosen channels equal blend() of the same masks as
+// restrict inputs, and leave the other channels as they were.
+TEST_F(TextureBlenderGpu, ImageMaskProductsGoIntoTheirChannelsAndEqualTheBlend) {
+  constexpr int size = 32;
+  auto blender = TextureBlender::create(info().max_texture_image_units);
+  ASSERT_TRUE(blender.has_value());
+  std::vector<gl::Texture> textures;
+  std::vector<std::uint32_t> ids;
+  for (std::uint32_t seed : {301u, 302u, 303u}) {
+    auto texture = upload_texture(random_image(size, size, 1, seed));
+    ASSERT_TRUE(texture.has_value());
+    ids.push_back(texture->id());
+    textures.push_back(std::move(texture).value());
+  }
+  // Red: mask 0 alone; blue: masks 1 and 2; green and alpha untouched.
+  const std::uint8_t uses[] = {0b0001, 0b0100, 0b0100};
+  auto target = resources().acquire({size, size, TextureFormat::rgba8, false});
+  ASSERT_TRUE(target.has_value());
+  const RenderTarget& rt = *resources().get(*target);
+  const anim::Image before = random_image(size, size, 4, 304);
+  glTextureSubImage2D(rt.texture, 0, 0, 0, size, size, GL_RGBA, GL_UNSIGNED_BYTE, before.pixels.data());
+  ASSERT_TRUE(blender->multiply_into_channels(ids, uses, rt));
+  auto out = read_texture(rt.texture, 4);
+  auto alone = read_texture(ids[0], 1);
+  const BlendInput pair[] = {{ids[1], MaskRole::restrict}, {ids[2], MaskRole::restrict}};
+  auto blended = blender->blend(resources(), pair, size, size);
+  ASSERT_TRUE(out && alone && blended);
+  auto product = read_texture(blended->texture, 1);
+  ASSERT_TRUE(product.has_value());
+  for (int t = 0; t < size * size; ++t) {
+    ASSERT_EQ(out->pixels[4 * t + 0], alone->pixels[t]) << "texel " << t;
+    ASSERT_EQ(out->pixels[4 * t + 1], before.pixels[4 * t + 1]) << "texel " << t;
+    ASSERT_EQ(out->pixels[4 * t + 2], product->pixels[t]) << "texel " << t;
+    ASSERT_EQ(out->pixels[4 * t + 3], before.pixels[4 * t + 3]) << "texel " << t;
+  }
+  resources().release(blended->target);
+  // Bad input: a zero texture, more masks than a pass takes; the target keeps its texels.
+  const std::uint32_t zero[] = {ids[0], 0};
+  const std::uint8_t two_uses[] = {1, 1};
+  auto missing = blender->multiply_into_channels(zero, two_uses, rt);
+  ASSERT_FALSE(missing.has_value());
+  EXPECT_NE(missing.error().message.find("no texture"), std::string::npos) << missing.error().message;
+  const std::vector<std::uint32_t> five(5, ids[0]);
+  const std::vector<std::uint8_t> five_uses(5, 1);
+  auto too_many = blender->multiply_into_channels(five, five_uses, rt);
+  ASSERT_FALSE(too_many.has_value());
+  EXPECT_NE(too_many.error().message.find("at most 4"), std::string::npos) << too_many.error().message;
+  auto after = read_texture(rt.texture, 4);
+  ASSERT_TRUE(after.has_value());
+  EXPECT_EQ(after->pixels, out->pixels);
+  resources().release(*target);
+}
+
 }  // namespace
 }  // namespace herd::render

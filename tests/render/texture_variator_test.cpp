@@ -269,6 +269,40 @@ TEST_F(TextureVariatorTest, UnionsSharingOneTargetEqualOneTargetEach) {
   EXPECT_NE(shared.pixels, generate(test_variation()).pixels);
 }
 
+// Masks made ahead into channels (VariatorConfig::pack_masks) in every shape a modifier takes:
+// a union restricted by two image masks, two image masks alone (the blender's products pass),
+// a lone image mask, no mask, over two filter chunks; the same texels as the filter blending
+// each modifier's masks. At half-size masks nothing is packed (the image masks would lose their
+// resolution).
+TEST_F(TextureVariatorTest, PackedMasksEqualMasksBlendedInTheFilter) {
+  TextureVariation variation = test_variation();
+  const TextureModifier spotted = variation.modifiers[0];
+  variation.modifiers[0].image_masks = {"coat", "forehead"};
+  variation.modifiers.push_back({true, 0.5f, 0.2f, {}, {"forehead", "coat"}});
+  for (int i = 0; i < 6; ++i) {
+    TextureModifier more = i % 2 == 0 ? spotted : variation.modifiers[1];
+    more.lightness = -0.3f + 0.1f * static_cast<float>(i);
+    variation.modifiers.push_back(more);
+  }
+  ASSERT_GT(variation.modifiers.size(), 9u);  // two chunks of at most 8 enabled modifiers
+  VariationStats stats;
+  auto handle = variator_->generate(*prepared_, variation, kSize, 7, &stats);
+  ASSERT_TRUE(handle.has_value()) << handle.error().message;
+  resources().release(*handle);
+  EXPECT_EQ(stats.draws[static_cast<int>(VariationPass::blend)], 1) << "the products of two image masks";
+  EXPECT_EQ(stats.draws[static_cast<int>(VariationPass::filter)], 2);
+  const anim::Image packed = generate(variation);
+  make(VariatorConfig{.mask_downscale = 2});
+  const anim::Image packed_half = generate(variation);
+  make(VariatorConfig{.pack_masks = false});
+  const anim::Image blended = generate(variation);
+  EXPECT_EQ(packed.pixels, blended.pixels);
+  make(VariatorConfig{.mask_downscale = 2, .pack_masks = false});
+  const anim::Image blended_half = generate(variation);
+  EXPECT_EQ(packed_half.pixels, blended_half.pixels);
+  EXPECT_NE(packed_half.pixels, packed.pixels);
+}
+
 TEST_F(TextureVariatorTest, FusedFiltersEqualOneDrawPerModifierUpToRounding) {
   // Without saturation changes the filter is well conditioned, so the 8-bit rounding between
   // unfused draws moves a channel by at most a step or two (a saturation boost of a near-grey

@@ -66,10 +66,10 @@ set_tests_properties(herd.soak.short PROPERTIES FIXTURES_SETUP herd_soak_output 
   PASS_REGULAR_EXPRESSION "herd soak: wrote [^\n]*summary.json\nherd soak: (PASS|FAIL) off: rss [^\n]* \\| on: rss [^\n]* \\| per horse: [^\n]*\n$")
 add_test(NAME herd.soak.csv COMMAND ${CMAKE_COMMAND} -E cat ${herd_soak_dir}/samples.csv)
 set_tests_properties(herd.soak.csv PROPERTIES FIXTURES_REQUIRED herd_soak_output TIMEOUT 30
-  PASS_REGULAR_EXPRESSION "^run,seconds,frame,gl_textures,[^\n]*,variations\nvariations_off,0[.][0-9]+,.*\nvariations_on,")
+  PASS_REGULAR_EXPRESSION "^run,seconds,frame,gl_textures,[^\n]*,variations,filter_programs\nvariations_off,0[.][0-9]+,.*\nvariations_on,")
 add_test(NAME herd.soak.summary COMMAND ${CMAKE_COMMAND} -E cat ${herd_soak_dir}/summary.json)
 set_tests_properties(herd.soak.summary PROPERTIES FIXTURES_REQUIRED herd_soak_output TIMEOUT 30
-  PASS_REGULAR_EXPRESSION "\"memory_per_horse\": {.*\"pass\": (true|false),.*\"variations_on\": {.*\"verdict\": \"herd soak: ")
+  PASS_REGULAR_EXPRESSION "\"memory_per_horse\": {.*\"pass\": (true|false),.*\"variations_on\": {.*\"filter_programs\": {.*\"llvmpipe_threads\": \"0\".*\"verdict\": \"herd soak: ")
 add_test(NAME herd.soak.plot COMMAND ${CMAKE_COMMAND} -E md5sum ${herd_soak_dir}/soak.png)
 set_tests_properties(herd.soak.plot PROPERTIES FIXTURES_REQUIRED herd_soak_output TIMEOUT 30)
 add_test(NAME herd.soak.no_seconds COMMAND herd soak --out ${herd_soak_dir}-unused)
@@ -83,6 +83,12 @@ set_tests_properties(herd.soak.bad_out PROPERTIES TIMEOUT 30
   PASS_REGULAR_EXPRESSION "^herd soak: [^\n]*soak_not_a_folder: cannot create folder[^\n]*\n$")
 add_test(NAME herd.soak.bad_out_exit COMMAND herd soak --seconds 2 --out ${CMAKE_CURRENT_BINARY_DIR}/soak_not_a_folder)
 set_tests_properties(herd.soak.bad_out_exit PROPERTIES WILL_FAIL TRUE TIMEOUT 30)
+# A bad --lp-threads: one line, exit 2, and no output folder made.
+add_test(NAME herd.soak.bad_threads
+         COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:herd> -DOUT=${herd_soak_dir}-bad-threads
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/soak_bad_threads.cmake)
+set_tests_properties(herd.soak.bad_threads PROPERTIES TIMEOUT 30
+  PASS_REGULAR_EXPRESSION "herd soak: --lp-threads: expected an integer from -1 to 64, got '99'[^\n]*\n+exit 2, no folder")
 
 # `herd parade`: 60 headless frames with stats.json (smaller frames and coats than the default so
 # the run stays short; two simulated seconds a frame, so horses cross the edge and come back as

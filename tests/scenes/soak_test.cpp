@@ -228,14 +228,14 @@ TEST(Soak, CsvHasAColumnPerFigureAndEmptyDriverCells) {
             "run,seconds,frame,gl_textures,gl_framebuffers,assigned_bytes,intermediate_bytes,idle_bytes,"
             "free_stack_bytes,fixed_gpu_bytes,tracked_gpu_bytes,pool_hits,pool_misses,rss_bytes,"
             "driver_free_bytes,driver_total_bytes,heap_in_use_bytes,heap_free_bytes,heap_mmapped_bytes,"
-            "recycles,variations");
+            "recycles,variations,filter_programs");
   for (std::size_t i = 1; i + 1 < lines.size(); ++i)
     EXPECT_EQ(split(lines[i], ',').size(), columns.size()) << lines[i];
   EXPECT_EQ(lines[5],
             "variations_on,0.100,3,12,12,6000000,0,20000000,10000000,56000000,92000000,10,4,400000000,"
-            "70000000000,80000000000,,,,0,0");
+            "70000000000,80000000000,,,,0,0,0");
   // No driver figure: both cells empty; no heap figures: three empty cells.
-  EXPECT_EQ(lines[4].substr(lines[4].size() - 10), "0,,,,,,0,0");
+  EXPECT_EQ(lines[4].substr(lines[4].size() - 12), "0,,,,,,0,0,0");
   SoakRun heap = flat_run(true, 1);
   heap.samples[0].heap_in_use_bytes = 7;
   heap.samples[0].heap_free_bytes = 8;
@@ -243,7 +243,7 @@ TEST(Soak, CsvHasAColumnPerFigureAndEmptyDriverCells) {
   const std::vector<SoakRun> with_heap = {heap};
   EXPECT_EQ(split(soak_csv(with_heap), '\n')[1].substr(0, 14), "variations_on,");
   const std::string line = split(soak_csv(with_heap), '\n')[1];
-  EXPECT_EQ(line.substr(line.size() - 10), ",7,8,9,0,0");
+  EXPECT_EQ(line.substr(line.size() - 12), ",7,8,9,0,0,0");
 }
 
 TEST(Soak, JsonCarriesBothRunsAndTheVerdict) {

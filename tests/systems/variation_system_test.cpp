@@ -1,5 +1,6 @@
 #include "herd/systems/variation_system.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <map>
 #include <string>
@@ -9,6 +10,8 @@
 
 #include "gpu_test_support.hpp"
 #include "herd/ecs/registry.hpp"
+#include "herd/systems/horse_roll.hpp"
+#include "herd/systems/recipe.hpp"
 #include "herd/systems/simulation.hpp"
 
 namespace {
@@ -375,6 +378,46 @@ TEST_F(VariationSystemTest, ATextureSizePastTheGpuLimitFailsOncePerHorse) {
   EXPECT_EQ(log.count(render::LogLevel::warning, "VariationSystem: horse " + std::to_string(serial)), 1u);
   EXPECT_EQ(variation->totals().failed, 6u);
   EXPECT_EQ(held_textures(), 0u);
+}
+
+// The parade's coats with every modifier's mask made ahead (VariatorConfig::pack_masks, the
+// default) equal those whose filter blends each modifier's masks itself, and compile fewer
+// filter programs: a handful per number of modifiers, not one per combination.
+TEST_F(GpuSystemsTest, PackedMasksGiveTheSameCoatsForFewerFilterPrograms) {
+  auto blended = render::TextureVariator::create(*resources, info(), {.pack_masks = false});
+  ASSERT_TRUE(blended.has_value()) << blended.error().message;
+  auto prepared = blended->prepare(gpu_test::small_horse());
+  ASSERT_TRUE(prepared.has_value()) << prepared.error().message;
+  auto recipe = builtin_recipe();
+  ASSERT_TRUE(recipe.has_value());
+  int with_image_masks = 0;
+  int identical = 0;
+  for (std::uint64_t serial = 0; serial < 24; ++serial) {
+    const HorseRoll roll = roll_horse(*recipe, horse_seed(12, serial));
+    for (const render::TextureModifier& m : roll.texture.modifiers) with_image_masks += m.image_masks.empty() ? 0 : 1;
+    auto packed_coat = variator_->generate(*prepared_, roll.texture, gpu_test::kTextureSize, 1);
+    auto blended_coat = blended->generate(*prepared, roll.texture, gpu_test::kTextureSize, 2);
+    ASSERT_TRUE(packed_coat && blended_coat);
+    auto a = render::read_texture(resources->get(*packed_coat)->texture, 4, 0);
+    auto b = render::read_texture(resources->get(*blended_coat)->texture, 4, 0);
+    ASSERT_TRUE(a && b);
+    int differing = 0;
+    for (std::size_t i = 0; i < a->pixels.size(); i += 4) {
+      differing += std::equal(&a->pixels[i], &a->pixels[i] + 4, &b->pixels[i]) ? 0 : 1;
+    }
+    identical += differing == 0 ? 1 : 0;
+    EXPECT_LE(differing, 4) << "horse " << serial;
+    resources->release(*packed_coat);
+    resources->release(*blended_coat);
+  }
+  EXPECT_GT(with_image_masks, 24);
+  // The two programs may round a mix() by 1.0 differently in the last bit, and a texel so close
+  // to grey that its hue turns on that bit changes colour: a few texels of a few coats.
+  EXPECT_GE(identical, 20);
+  // Mesh-path variants aside: the dilating and interior-tile variants per (modifiers ≤ 8, lone
+  // image masks ≤ 2 in the parade), and the margin gather.
+  EXPECT_LE(variator_->filter_programs(), 2u * 8u * 3u + 1u);
+  EXPECT_LT(variator_->filter_programs(), blended->filter_programs());
 }
 
 }  // namespace

@@ -50,6 +50,18 @@ struct FusedFilterLayer {
   std::vector<BlendInput> masks;
 };
 
+/// A filter of a chain whose masks were made ahead (ColourFilterPass::apply_packed()).
+struct PackedFilterLayer {
+  float lightness = 0.0f;
+  float saturation = 0.0f;
+  /// ≥ 0: the mask is image mask `image` of the chain (red) instead of the layer's channel.
+  int image = -1;
+};
+
+namespace detail {
+struct PackedImages;  // apply_packed()'s image masks and which layer takes which
+}  // namespace detail
+
 /// Applies a chain of filters in one draw. Needs a current GL context.
 class ColourFilterPass {
  public:
@@ -89,6 +101,19 @@ class ColourFilterPass {
   [[nodiscard]] Status apply_fused(std::uint32_t coverage, const DilationMap* dilation, std::uint32_t source,
                                    std::span<const FusedFilterLayer> layers, const RenderTarget& target,
                                    int slice = 0, int slices = 1) const;
+  /// Most image masks one apply_packed() call takes.
+  static constexpr int max_packed_images = 4;
+  /// apply_fused() for a chain whose masks were made ahead: layer i's mask (0 where the filter
+  /// leaves the colour, 1 where it applies) is channel i % 4 of masks[i / 4], one texture per
+  /// four layers (at most two), or, for a layer whose PackedFilterLayer::image is k ≥ 0, the red
+  /// channel of images[k] (at most max_packed_images). apply_fused() compiles a program per
+  /// combination of layers and masks in use; this one per number of layers and of image masks
+  /// (and variant), which is what keeps a crowd of different recipes to a handful of programs.
+  /// The same slices and dilation.
+  [[nodiscard]] Status apply_packed(std::uint32_t coverage, const DilationMap* dilation, std::uint32_t source,
+                                    std::span<const PackedFilterLayer> layers, std::span<const std::uint32_t> masks,
+                                    std::span<const std::uint32_t> images, const RenderTarget& target,
+                                    int slice = 0, int slices = 1) const;
   /// Whether apply_fused() can be sliced with this map (a map, split tiles).
   [[nodiscard]] bool can_slice(const DilationMap* dilation) const { return dilation != nullptr && split_tiles_; }
 
@@ -99,12 +124,15 @@ class ColourFilterPass {
   /// texture barrier) instead of filtering their source texels again (on by default; the same
   /// output).
   void set_gather_margin(bool gather) { gather_margin_ = gather; }
+  /// Programs compiled so far (each variant and combination in use, kept for the pass's life).
+  [[nodiscard]] std::size_t programs_built() const { return programs_.size(); }
 
  private:
   ColourFilterPass() = default;
   Status draw(const UvMesh* mesh, std::uint32_t coverage, const DilationMap* dilation, std::uint32_t source,
               std::span<const FusedFilterLayer> layers, const RenderTarget& target, int slice = 0,
-              int slices = 1) const;
+              int slices = 1, std::span<const std::uint32_t> packed = {},
+              const detail::PackedImages* picks = nullptr) const;
   // Programs by variant key (how each input is read, which layers exist), built on first use.
   mutable std::map<std::string, gl::Program> programs_;
   gl::VertexArray empty_;

@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <span>
+#include <string_view>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -73,9 +74,18 @@ class ProceduralPass {
   /// of texels shaded.
   /// With `channel` ≥ 0 the target is not cleared and only that channel is written (the caller
   /// clears it once): several unions share one RGBA target, a channel each.
-  std::size_t render_tiles(std::uint32_t positions, const PositionTiles& tiles,
-                           std::span<const ProceduralTexture> textures, const RenderTarget& target,
-                           int channel = -1) const;
+  /// With `restrict_by` (at most max_restricts image masks, read by red: fetched when they all
+  /// have the target's size, else sampled at each texel's centre), the union rounded to 8 bits
+  /// is multiplied by each: the TextureBlender's mask of a modifier with procedural and image
+  /// masks, made over the union's tiles only. An Error only if that variant of the shader fails
+  /// to build.
+  [[nodiscard]] Result<std::size_t> render_tiles(std::uint32_t positions, const PositionTiles& tiles,
+                                                 std::span<const ProceduralTexture> textures,
+                                                 const RenderTarget& target, int channel = -1,
+                                                 std::span<const std::uint32_t> restrict_by = {}) const;
+
+  /// Image masks render_tiles() multiplies by at most.
+  static constexpr int max_restricts = 4;
 
  private:
   ProceduralPass() = default;
@@ -89,9 +99,12 @@ class ProceduralPass {
   // By variant(): [0] plain, [1] distorted (the second noise only where it is needed), [2] the
   // constant noise of frequency 0 (no noise evaluated per texel).
   static int variant(const ProceduralTexture& texture);
+  static std::string_view variant_defines(int variant);
   Program mesh_[3];
   Program mapped_[3];
   Program tiled_[3];
+  // Tiled with image masks to multiply by: [fetched][variant][count − 1], built on first use.
+  mutable Program restricted_[2][3][max_restricts];
   gl::VertexArray empty_;
   gl::VertexArray quad_array_;
   gl::Buffer quad_buffer_;  // re-specified per render_tiles (orphaned, so no wait on earlier draws)

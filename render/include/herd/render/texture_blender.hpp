@@ -65,9 +65,21 @@ class TextureBlender {
   [[nodiscard]] Result<BlendResult> blend(ResourceManager& resources, std::span<const BlendInput> inputs, int width,
                                           int height) const;
 
+  /// Most image masks one multiply_into_channels() call takes.
+  static constexpr int max_products = 4;
+  /// Writes products of image masks into channels of an RGBA `target`, drawn full-screen: channel
+  /// c becomes the product of the masks k (red, sampled at each texel's centre) with bit c of
+  /// `uses[k]` set, the blend() of those masks as restrict inputs; channels no mask uses keep
+  /// their texels. At most max_products masks, one `uses` entry each. An Error for a zero
+  /// texture or if the shader fails to build.
+  [[nodiscard]] Status multiply_into_channels(std::span<const std::uint32_t> images,
+                                              std::span<const std::uint8_t> uses, const RenderTarget& target) const;
+
  private:
   TextureBlender() = default;
   gl::Program program_;
+  // multiply_into_channels()'s programs: [every mask of the target's size][count − 1], built on first use.
+  mutable gl::Program products_[2][max_products];
   gl::VertexArray empty_;
   int units_ = 0;
   int count_ = -1, unite_bits_ = -1, inverse_size_ = -1, fetch_bits_ = -1;

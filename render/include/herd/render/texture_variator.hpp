@@ -50,6 +50,17 @@ struct VariatorConfig {
   bool restrict_to_bounds = true;  ///< draw each mask's triangles inside its bounds only
   bool fuse_procedural = true;     ///< one target per modifier (GL_MAX) instead of one per mask
   bool fuse_filters = true;        ///< all modifiers' filters in one draw instead of one each
+  /// With tiled masks (full_screen_passes and restrict_to_bounds), fuse_procedural and masks at
+  /// full size (at a mask_downscale the image masks would lose resolution): make each
+  /// modifier's whole mask ahead, in a channel of an RGBA target, four to a target (a union
+  /// times its image masks as it is drawn; two or more image masks alone in one pass per
+  /// target; a lone image mask is read where it lies), so the filter compiles one program per
+  /// number of modifiers and of lone image masks (ColourFilterPass::apply_packed) instead of one
+  /// per combination of masks, each of which llvmpipe keeps for the run. Off, the filter blends
+  /// each modifier's inputs itself. The masks are the same either way; the filter programs
+  /// differ, so the odd texel so near grey that its hue turns on the last bit of a mix() can
+  /// change colour.
+  bool pack_masks = true;
   /// Draw the mesh once per size into a position map and run masks, filter and dilation as
   /// full-screen (scissored / tiled) passes over it, instead of redrawing the mesh every pass.
   bool full_screen_passes = true;
@@ -191,6 +202,10 @@ class TextureVariator {
   [[nodiscard]] Result<VariationJob> begin(const PreparedModel& model, const TextureVariation& variation, int size,
                                            OwnerId owner, bool timed = false) const;
 
+  /// Colour filter programs compiled so far (llvmpipe keeps about a megabyte of code for each):
+  /// with pack_masks, one per number of modifiers and of lone image masks (and variant).
+  [[nodiscard]] std::size_t filter_programs() const { return filter_.programs_built(); }
+
   /// The settings with defaults filled in.
   [[nodiscard]] const VariatorConfig& config() const { return config_; }
 
@@ -213,6 +228,9 @@ class TextureVariator {
   Status advance(VariationJob::State& job) const;
   // The first mask step of a chunk of layers: its shared mask target, the image-mask-only layers.
   Status start_chunk(VariationJob::State& job) const;
+  // start_chunk() for a packed chunk (VariatorConfig::pack_masks): its targets, cleared, with
+  // the image-mask-only layers' masks made; leaves the chunk unpacked when it does not fit.
+  Status start_packed_chunk(VariationJob::State& job) const;
   // One modifier's procedural masks.
   Status draw_masks(VariationJob::State& job, std::size_t layer) const;
   // A slice of a chunk's filter draw (the first slice also makes the blender passes of layers the
