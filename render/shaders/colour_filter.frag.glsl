@@ -71,7 +71,7 @@ layout(location = 0) out vec4 o_colour;
 #define HERD_IMAGE_TYPE float
 #endif
 
-float herd_r8(float v) { return roundEven(clamp(v, 0.0, 1.0) * 255.0) / 255.0; }
+#include "rounding.glsl"
 
 // The filter with brightness and contrast folded into c·contrast + offset (offset = 0.5 +
 // brightness − 0.5·contrast, from the CPU), then S += saturation in HSV without the round trip:

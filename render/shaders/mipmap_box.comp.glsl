@@ -35,39 +35,27 @@ uint mean4(uint a, uint b, uint c, uint d) {
 
 uint at(ivec2 p) { return imageLoad(u_source, p).x; }
 
-// One texel of the first level written, at q.
-uint level_1(ivec2 q) {
-  ivec2 b = 2 * q;
-  uint m = mean4(at(b), at(b + ivec2(1, 0)), at(b + ivec2(0, 1)), at(b + ivec2(1, 1)));
-  imageStore(u_level_1, q, uvec4(m));
-  return m;
-}
+// One texel of level n written at q, from the four texels below it that `finer` gives (the
+// source for level 1, the level above otherwise): each level a function of its own, as GLSL
+// has no recursion.
+#define HERD_LEVEL(n, finer)                                                            \
+  uint level_##n(ivec2 q) {                                                             \
+    ivec2 b = 2 * q;                                                                    \
+    uint m = mean4(finer(b), finer(b + ivec2(1, 0)), finer(b + ivec2(0, 1)),            \
+                   finer(b + ivec2(1, 1)));                                             \
+    imageStore(u_level_##n, q, uvec4(m));                                               \
+    return m;                                                                           \
+  }
 
+HERD_LEVEL(1, at)
 #if HERD_LEVELS >= 2
-uint level_2(ivec2 q) {
-  ivec2 b = 2 * q;
-  uint m = mean4(level_1(b), level_1(b + ivec2(1, 0)), level_1(b + ivec2(0, 1)), level_1(b + ivec2(1, 1)));
-  imageStore(u_level_2, q, uvec4(m));
-  return m;
-}
+HERD_LEVEL(2, level_1)
 #endif
-
 #if HERD_LEVELS >= 3
-uint level_3(ivec2 q) {
-  ivec2 b = 2 * q;
-  uint m = mean4(level_2(b), level_2(b + ivec2(1, 0)), level_2(b + ivec2(0, 1)), level_2(b + ivec2(1, 1)));
-  imageStore(u_level_3, q, uvec4(m));
-  return m;
-}
+HERD_LEVEL(3, level_2)
 #endif
-
 #if HERD_LEVELS >= 4
-uint level_4(ivec2 q) {
-  ivec2 b = 2 * q;
-  uint m = mean4(level_3(b), level_3(b + ivec2(1, 0)), level_3(b + ivec2(0, 1)), level_3(b + ivec2(1, 1)));
-  imageStore(u_level_4, q, uvec4(m));
-  return m;
-}
+HERD_LEVEL(4, level_3)
 #endif
 
 void main() {

@@ -12,8 +12,8 @@
 uniform sampler2D u_positions;  // xyz = position, a = coverage
 layout(location = 0) out vec4 o_mask;
 #ifdef HERD_RESTRICTS
+#include "rounding.glsl"
 uniform sampler2D u_restrict[HERD_RESTRICTS];  // units 1, 2, ...
-float herd_r8(float v) { return roundEven(clamp(v, 0.0, 1.0) * 255.0) / 255.0; }
 #endif
 void main() {
   vec4 texel = texelFetch(u_positions, ivec2(gl_FragCoord.xy), 0);

@@ -58,18 +58,6 @@ glm::vec3 colour_filter_masked(glm::vec3 rgb, float lightness, float saturation,
   return glm::mix(rgb, colour_filter(rgb, lightness, saturation), mask);
 }
 
-namespace {
-
-bool same_size(std::uint32_t texture, const RenderTarget& target) {
-  GLint w = 0;
-  GLint h = 0;
-  glGetTextureLevelParameteriv(texture, 0, GL_TEXTURE_WIDTH, &w);
-  glGetTextureLevelParameteriv(texture, 0, GL_TEXTURE_HEIGHT, &h);
-  return w == target.key.width && h == target.key.height;
-}
-
-}  // namespace
-
 Result<ColourFilterPass> ColourFilterPass::create(int texture_units) {
   if (texture_units < 3) {
     return Error{"colour filter: texture units: " + std::to_string(texture_units) + " (needs at least 3)"};
@@ -165,7 +153,7 @@ MaskReads packed_reads(std::size_t layers, std::span<const std::uint32_t> packed
   r.key += 'P' + std::to_string(layers);
   for (std::size_t k = 0; k < packed.size(); ++k) {
     const std::string unit = std::to_string(k);
-    const bool fetch = same_size(packed[k], target);
+    const bool fetch = detail::same_size(packed[k], target);
     r.key += fetch ? 'F' : 'S';
     r.defines += "#define HERD_PACKED_" + unit + " " +
                (fetch ? "texelFetch(u_masks[" + unit + "], texel, 0)\n" : "texture(u_masks[" + unit + "], uv)\n");
@@ -175,7 +163,7 @@ MaskReads packed_reads(std::size_t layers, std::span<const std::uint32_t> packed
   r.key += 'i';
   for (std::size_t k = 0; k < images; ++k) {
     const std::string unit = std::to_string(r.textures.size());
-    const bool fetch = same_size(picks->images[k], target);
+    const bool fetch = detail::same_size(picks->images[k], target);
     r.key += fetch ? 'F' : 'S';
     r.defines += "#define HERD_PACKED_IMAGE_" + std::to_string(k) + " " +
                (fetch ? "texelFetch(u_masks[" + unit + "], texel, 0).r\n" : "texture(u_masks[" + unit + "], uv).r\n");
@@ -196,12 +184,6 @@ MaskReads packed_reads(std::size_t layers, std::span<const std::uint32_t> packed
 // source) between brackets.
 MaskReads fused_reads(std::span<const FusedFilterLayer> layers, std::uint32_t source, const RenderTarget& target) {
   MaskReads r;
-  const auto unit_of = [&](std::uint32_t texture) {
-    const auto it = std::find(r.textures.begin(), r.textures.end(), texture);
-    if (it != r.textures.end()) return static_cast<int>(it - r.textures.begin());
-    r.textures.push_back(texture);
-    return static_cast<int>(r.textures.size()) - 1;
-  };
   for (std::size_t i = 0; i < layers.size(); ++i) {
     const std::string n = std::to_string(i);
     // Unite inputs first, as the blender orders them.
@@ -220,8 +202,8 @@ MaskReads fused_reads(std::span<const FusedFilterLayer> layers, std::uint32_t so
         read = std::string("source.") + channel;
         r.key += std::string("s") + channel + (unite ? "u" : "r");
       } else {
-        const std::string unit = std::to_string(unit_of(ordered[k].texture));
-        const bool fetch = same_size(ordered[k].texture, target);
+        const std::string unit = std::to_string(detail::index_or_add(r.textures, ordered[k].texture));
+        const bool fetch = detail::same_size(ordered[k].texture, target);
         read = (fetch ? "texelFetch(u_masks[" + unit + "], texel, 0)." : "texture(u_masks[" + unit + "], uv).") +
                std::string(1, channel);
         r.key += unit + (fetch ? "F" : "S") + channel + (unite ? "u" : "r");
@@ -249,7 +231,7 @@ Status ColourFilterPass::draw(const UvMesh* mesh, std::uint32_t coverage, const 
   // masks are read.
   std::string key;
   std::string defines;
-  const bool fetch_source = same_size(source, target);
+  const bool fetch_source = detail::same_size(source, target);
   key += fetch_source ? 'F' : 'S';
   defines += fetch_source ? "#define HERD_SOURCE texelFetch(u_source, texel, 0)\n"
                           : "#define HERD_SOURCE texture(u_source, uv)\n";

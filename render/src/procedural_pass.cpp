@@ -170,13 +170,7 @@ Result<std::size_t> ProceduralPass::render_tiles(std::uint32_t positions, const 
          "ProceduralPass::render_tiles: too many image masks");
   // The programs first: a build error leaves the target untouched.
   bool fetch = true;
-  for (std::uint32_t texture : restrict_by) {
-    GLint w = 0;
-    GLint h = 0;
-    glGetTextureLevelParameteriv(texture, 0, GL_TEXTURE_WIDTH, &w);
-    glGetTextureLevelParameteriv(texture, 0, GL_TEXTURE_HEIGHT, &h);
-    fetch = fetch && w == target.key.width && h == target.key.height;
-  }
+  for (std::uint32_t texture : restrict_by) fetch = fetch && detail::same_size(texture, target);
   const auto program_of = [&](const ProceduralTexture& t) -> Result<const Program*> {
     const int v = variant(t);
     if (restrict_by.empty()) return &tiled_[v];

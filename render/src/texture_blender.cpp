@@ -124,11 +124,7 @@ Result<BlendResult> TextureBlender::blend(ResourceManager& resources, std::span<
     }
     for (; slot < units_ && next < ordered.size(); ++slot, ++next) {
       if (ordered[next].role == MaskRole::unite) unite_bits |= 1u << slot;
-      GLint w = 0;
-      GLint h = 0;
-      glGetTextureLevelParameteriv(ordered[next].texture, 0, GL_TEXTURE_WIDTH, &w);
-      glGetTextureLevelParameteriv(ordered[next].texture, 0, GL_TEXTURE_HEIGHT, &h);
-      if (w == width && h == height) fetch_bits |= 1u << slot;
+      if (detail::has_size(ordered[next].texture, width, height)) fetch_bits |= 1u << slot;
       glBindTextureUnit(static_cast<GLuint>(slot), ordered[next].texture);
     }
     glProgramUniform1ui(p, fetch_bits_, fetch_bits);
@@ -163,11 +159,7 @@ Status TextureBlender::multiply_into_channels(std::span<const std::uint32_t> ima
   for (std::size_t k = 0; k < images.size(); ++k) {
     if (images[k] == 0) return Error{"texture blender: image masks: a mask has no texture"};
     written |= uses[k];
-    GLint w = 0;
-    GLint h = 0;
-    glGetTextureLevelParameteriv(images[k], 0, GL_TEXTURE_WIDTH, &w);
-    glGetTextureLevelParameteriv(images[k], 0, GL_TEXTURE_HEIGHT, &h);
-    fetch = fetch && w == target.key.width && h == target.key.height;
+    fetch = fetch && detail::same_size(images[k], target);
   }
   gl::Program& program = products_[fetch ? 1 : 0][images.size() - 1];
   if (program.id() == 0) {

@@ -586,27 +586,18 @@ Status TextureVariator::start_packed_chunk(VariationJob::State& j) const {
     if (!modifier.procedural.empty()) continue;
     if (modifier.image_masks.size() == 1) {
       // One image mask alone (the parade's body and mane): the filter reads it where it lies.
-      const std::uint32_t texture = j.model->mask_texture(modifier.image_masks[0]);
-      auto it = std::find(j.packed_images.begin(), j.packed_images.end(), texture);
-      if (it == j.packed_images.end()) {
-        if (j.packed_images.size() == static_cast<std::size_t>(ColourFilterPass::max_packed_images)) return Ok{};
-        j.packed_images.push_back(texture);
-        it = j.packed_images.end() - 1;
-      }
-      j.packed_image_of[i] = static_cast<int>(it - j.packed_images.begin());
+      const int k = detail::index_or_add(j.packed_images, j.model->mask_texture(modifier.image_masks[0]),
+                                 ColourFilterPass::max_packed_images);
+      if (k < 0) return Ok{};
+      j.packed_image_of[i] = k;
       continue;
     }
     Products& target = products[i / 4];
     for (const std::string& name : modifier.image_masks) {
-      const std::uint32_t texture = j.model->mask_texture(name);
-      auto it = std::find(target.images.begin(), target.images.end(), texture);
-      if (it == target.images.end()) {
-        if (target.images.size() == static_cast<std::size_t>(TextureBlender::max_products)) return Ok{};
-        target.images.push_back(texture);
-        target.uses.push_back(0);
-        it = target.images.end() - 1;
-      }
-      target.uses[static_cast<std::size_t>(it - target.images.begin())] |= static_cast<std::uint8_t>(1u << (i % 4));
+      const int k = detail::index_or_add(target.images, j.model->mask_texture(name), TextureBlender::max_products);
+      if (k < 0) return Ok{};
+      target.uses.resize(target.images.size());
+      target.uses[static_cast<std::size_t>(k)] |= static_cast<std::uint8_t>(1u << (i % 4));
     }
   }
   j.packed_chunk = true;
