@@ -21,6 +21,7 @@ target_sources(herd_render PRIVATE
   src/noise.cpp
   src/uv_mesh.cpp
   src/procedural_pass.cpp
+  src/tile_set.cpp
   src/colour_filter.cpp
   src/texture_blender.cpp
   src/dilation_pass.cpp

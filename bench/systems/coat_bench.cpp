@@ -5,13 +5,16 @@
 // downscale (1: masks at full size, the default; 2: at half size), whole coats or steps, and
 // whether masks are packed ahead (VariatorConfig::pack_masks, the default) or blended in the
 // filter. The *_ms counters are each pass's share, from one timed generate() of every roll after
-// the timed loop (glFinish after each pass, so they add up to a little more than the time).
+// the timed loop (glFinish after each pass, so they add up to a little more than the time), with
+// mask_texels the texels the masks shaded; process_cpu_ms is the CPU time of every thread per
+// coat (llvmpipe's rasterizer threads too), steadier than the wall clock on a shared machine.
 //   herd_coat_bench --benchmark_out=coats.json --benchmark_out_format=json
 #include <algorithm>
 #include <array>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <memory>
 #include <string>
 #include <vector>
@@ -69,6 +72,14 @@ struct Coats {
   }
 };
 
+// CPU time of every thread of the process (llvmpipe's rasterizer threads too): steadier than
+// the wall clock on a shared machine.
+double process_cpu_ms() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return 1e3 * static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_nsec);
+}
+
 double since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
@@ -103,6 +114,7 @@ void BM_ParadeCoat(benchmark::State& state) {
   double largest_step = 0.0;
   double steps = 0.0;
   std::uint64_t n = 0;
+  const double cpu_start = process_cpu_ms();
   for (auto _ : state) {
     const TextureVariation& roll = c.rolls[next];
     next = (next + 1) % c.rolls.size();
@@ -134,8 +146,10 @@ void BM_ParadeCoat(benchmark::State& state) {
     }
     ++n;
   }
+  state.counters["process_cpu_ms"] = n > 0 ? (process_cpu_ms() - cpu_start) / static_cast<double>(n) : 0.0;
   state.counters["variations_per_s"] = benchmark::Counter(static_cast<double>(n), benchmark::Counter::kIsRate);
   std::array<double, variation_pass_count> pass_ms{};
+  double shaded = 0.0;
   for (const TextureVariation& roll : c.rolls) {
     VariationStats stats;
     auto made = variator->generate(*prepared, roll, size, 1, &stats, true);
@@ -144,10 +158,12 @@ void BM_ParadeCoat(benchmark::State& state) {
     for (int p = 0; p < variation_pass_count; ++p) {
       pass_ms[p] += stats.milliseconds[p] / static_cast<double>(c.rolls.size());
     }
+    shaded += static_cast<double>(stats.procedural_triangles) / static_cast<double>(c.rolls.size());
   }
   for (int p = 0; p < variation_pass_count; ++p) {
     state.counters[std::string(to_string(static_cast<VariationPass>(p))) + "_ms"] = pass_ms[p];
   }
+  state.counters["mask_texels"] = shaded;
   if (stepped && n > 0) {
     state.counters["steps_per_coat"] = steps / static_cast<double>(n);
     state.counters["largest_step_ms"] = largest_step;

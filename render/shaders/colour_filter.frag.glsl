@@ -19,9 +19,8 @@ uniform sampler2D u_masks[HERD_MASK_UNITS];  // units 2, 3, ...
 uniform float u_contrast[HERD_FILTER_LAYERS];  // 0.40·lightness + 1
 uniform float u_offset[HERD_FILTER_LAYERS];    // 0.5 + 0.25·lightness − 0.5·contrast
 uniform float u_saturation[HERD_FILTER_LAYERS];
-#ifdef HERD_PACKED_IMAGE_0
-uniform vec4 u_image_select[HERD_FILTER_LAYERS];  // one-hot over the image masks, or 0
-uniform float u_image_only[HERD_FILTER_LAYERS];   // 1: the layer's mask is the image mask selected
+#ifdef HERD_SELECT
+uniform vec4 u_select[HERD_FILTER_LAYERS];  // packed masks: a one-hot of layer i's channel
 #endif
 layout(location = 0) out vec4 o_colour;
 
@@ -40,37 +39,16 @@ layout(location = 0) out vec4 o_colour;
 //   HERD_MASK_i     layer i's mask value (1.0 without a mask); layer i exists when it is defined.
 //                   A mask joining several textures (the TextureBlender's job, fused here) ends in
 //                   herd_r8(), the rounding of the blender's r8 target, so both paths agree.
-//   HERD_PACKED_k   a chain whose masks are made ahead (TextureVariator), layer i's in channel
-//                   i % 4 of mask texture i / 4: how texture k is read, once; HERD_MASK_i then
-//                   names a channel of it. HERD_PACKED_IMAGE_k (k < 4): image masks (red) a
-//                   layer may take instead, picked by uniforms (u_image_select one-hot,
-//                   u_image_only 1). The program depends on the number of layers and image masks
-//                   only, not on which layer has which masks.
+//                   With HERD_SELECT (masks made ahead, ColourFilterPass::apply_packed) layer
+//                   i's mask is a channel of the texture at its unit, picked by u_select[i]: the
+//                   program depends on the number of layers only, not on which layer has which
+//                   mask, and a tiled draw runs it with just the layers that reach its tiles.
 #ifndef HERD_SOURCE
 #define HERD_SOURCE texture(u_source, uv)
 #endif
 #ifndef HERD_COVERAGE
 #define HERD_COVERAGE 1.0
 #endif
-// The packed image masks as one vector of as many components (HERD_PICK_IMAGE(i): layer i's).
-#if defined(HERD_PACKED_IMAGE_3)
-#define HERD_IMAGES vec4(HERD_PACKED_IMAGE_0, HERD_PACKED_IMAGE_1, HERD_PACKED_IMAGE_2, HERD_PACKED_IMAGE_3)
-#define HERD_PICK_IMAGE(i) dot(images, u_image_select[i])
-#define HERD_IMAGE_TYPE vec4
-#elif defined(HERD_PACKED_IMAGE_2)
-#define HERD_IMAGES vec3(HERD_PACKED_IMAGE_0, HERD_PACKED_IMAGE_1, HERD_PACKED_IMAGE_2)
-#define HERD_PICK_IMAGE(i) dot(images, u_image_select[i].xyz)
-#define HERD_IMAGE_TYPE vec3
-#elif defined(HERD_PACKED_IMAGE_1)
-#define HERD_IMAGES vec2(HERD_PACKED_IMAGE_0, HERD_PACKED_IMAGE_1)
-#define HERD_PICK_IMAGE(i) dot(images, u_image_select[i].xy)
-#define HERD_IMAGE_TYPE vec2
-#elif defined(HERD_PACKED_IMAGE_0)
-#define HERD_IMAGES HERD_PACKED_IMAGE_0
-#define HERD_PICK_IMAGE(i) images
-#define HERD_IMAGE_TYPE float
-#endif
-
 #include "rounding.glsl"
 
 // The filter with brightness and contrast folded into c·contrast + offset (offset = 0.5 +
@@ -123,15 +101,6 @@ void main() {
 #endif
   vec4 source = HERD_SOURCE;
   vec3 c = source.rgb;
-#ifdef HERD_PACKED_0
-  vec4 packed0 = HERD_PACKED_0;
-#endif
-#ifdef HERD_PACKED_1
-  vec4 packed1 = HERD_PACKED_1;
-#endif
-#ifdef HERD_IMAGES
-  HERD_IMAGE_TYPE images = HERD_IMAGES;
-#endif
 #ifdef HERD_MASK_0
   HERD_APPLY(0, HERD_MASK_0);
 #endif

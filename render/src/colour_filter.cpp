@@ -66,6 +66,8 @@ Result<ColourFilterPass> ColourFilterPass::create(int texture_units) {
   pass.layers_per_pass_ = std::min(max_layers, texture_units - 2);
   pass.mask_units_ = texture_units - 2;
   pass.empty_ = gl::create_vertex_array();
+  pass.quad_buffer_ = gl::create_buffer();
+  pass.quad_array_ = detail::quad_vertex_array(pass.quad_buffer_);
   // Variants are built on first use; building the default now makes a broken shader show here.
   auto probe = build_program({"pass_quad_uv.vert.glsl", "colour_filter.frag.glsl"});
   if (!probe) return probe.error();
@@ -88,12 +90,12 @@ std::vector<FusedFilterLayer> as_fused(std::span<const FilterLayer> layers) {
 
 Status ColourFilterPass::apply(const UvMesh& mesh, std::uint32_t source, std::span<const FilterLayer> layers,
                                const RenderTarget& target) const {
-  return draw(&mesh, 0, nullptr, source, as_fused(layers), target);
+  return draw(&mesh, 0, nullptr, source, as_fused(layers), target, 0, 1);
 }
 
 Status ColourFilterPass::apply_full_screen(std::uint32_t coverage, std::uint32_t source,
                                            std::span<const FilterLayer> layers, const RenderTarget& target) const {
-  return draw(nullptr, coverage, nullptr, source, as_fused(layers), target);
+  return draw(nullptr, coverage, nullptr, source, as_fused(layers), target, 0, 1);
 }
 
 Status ColourFilterPass::apply_fused(std::uint32_t coverage, const DilationMap* dilation, std::uint32_t source,
@@ -104,86 +106,74 @@ Status ColourFilterPass::apply_fused(std::uint32_t coverage, const DilationMap* 
   return draw(nullptr, coverage, dilation, source, layers, target, slice, slices);
 }
 
-namespace detail {
-struct PackedImages {
-  std::span<const std::uint32_t> images;
-  std::array<glm::vec4, ColourFilterPass::max_layers> select{};  // one-hot over images, per layer
-  std::array<float, ColourFilterPass::max_layers> only{};        // 1: the layer's mask is its image
-};
-}  // namespace detail
-
 Status ColourFilterPass::apply_packed(std::uint32_t coverage, const DilationMap* dilation, std::uint32_t source,
-                                      std::span<const PackedFilterLayer> layers,
-                                      std::span<const std::uint32_t> masks, std::span<const std::uint32_t> images,
-                                      const RenderTarget& target, int slice, int slices) const {
-  assert(masks.size() == (layers.size() + 3) / 4 && masks.size() <= 2 &&
-         "ColourFilterPass::apply_packed: one mask texture per four layers");
-  assert(images.size() <= static_cast<std::size_t>(max_packed_images) &&
-         "ColourFilterPass::apply_packed: too many image masks");
+                                      std::span<const PackedFilterLayer> layers, const RenderTarget& target,
+                                      int slice, int slices) const {
+  assert(static_cast<int>(layers.size()) <= layers_per_pass_ && "ColourFilterPass::apply_packed: too many layers");
   assert(slices >= 1 && slice >= 0 && slice < slices && "ColourFilterPass::apply_packed: no such slice");
-  assert((slices == 1 || can_slice(dilation)) && "ColourFilterPass::apply_packed: slices need a map and split tiles");
-  std::vector<FusedFilterLayer> plain;
-  detail::PackedImages picks;
-  picks.images = images;
-  for (std::size_t i = 0; i < layers.size(); ++i) {
-    plain.push_back({layers[i].lightness, layers[i].saturation, {}});
-    assert(layers[i].image < static_cast<int>(images.size()) && "ColourFilterPass::apply_packed: no such image mask");
-    if (layers[i].image >= 0) {
-      picks.select[i][layers[i].image] = 1.0f;
-      picks.only[i] = 1.0f;
-    }
+  assert((slices == 1 || dilation != nullptr) && "ColourFilterPass::apply_packed: slices need a map");
+  for (const PackedFilterLayer& layer : layers) {
+    assert(layer.channel >= 0 && layer.channel < 4 && "ColourFilterPass::apply_packed: a channel outside 0..3");
+    assert((layer.tiles == nullptr || dilation == nullptr ||
+            (layer.tiles->tile() == DilationMap::tile_size && layer.tiles->width() == dilation->width() &&
+             layer.tiles->height() == dilation->height())) &&
+           "ColourFilterPass::apply_packed: tiles of another grid than the dilation map's");
+    (void)layer;
   }
-  return draw(nullptr, coverage, dilation, source, plain, target, slice, slices, masks, &picks);
+  return draw_packed(coverage, dilation, source, layers, target, slice, slices);
 }
 
 namespace {
 
-// How one draw reads its masks: its part of the program key and of the defines, and the
-// textures it binds at units 2, 3, ...
-struct MaskReads {
+// How one draw reads its source and masks: its program's key (after the variant's letter) and
+// defines, and the textures it binds at units 2, 3, ...
+struct Reads {
   std::string key;
   std::string defines;
   std::vector<std::uint32_t> textures;
+  [[nodiscard]] int mask_units() const {
+    return std::max(ColourFilterPass::max_layers, static_cast<int>(textures.size()));
+  }
 };
 
-// apply_packed(): 'P', the number of layers, F/S per mask texture, 'i', F/S per image mask.
-MaskReads packed_reads(std::size_t layers, std::span<const std::uint32_t> packed, const detail::PackedImages* picks,
-                       const RenderTarget& target) {
-  MaskReads r;
-  r.key += 'P' + std::to_string(layers);
-  for (std::size_t k = 0; k < packed.size(); ++k) {
-    const std::string unit = std::to_string(k);
-    const bool fetch = detail::same_size(packed[k], target);
-    r.key += fetch ? 'F' : 'S';
-    r.defines += "#define HERD_PACKED_" + unit + " " +
-               (fetch ? "texelFetch(u_masks[" + unit + "], texel, 0)\n" : "texture(u_masks[" + unit + "], uv)\n");
-    r.textures.push_back(packed[k]);
-  }
-  const std::size_t images = picks != nullptr ? picks->images.size() : 0;
-  r.key += 'i';
-  for (std::size_t k = 0; k < images; ++k) {
-    const std::string unit = std::to_string(r.textures.size());
-    const bool fetch = detail::same_size(picks->images[k], target);
-    r.key += fetch ? 'F' : 'S';
-    r.defines += "#define HERD_PACKED_IMAGE_" + std::to_string(k) + " " +
-               (fetch ? "texelFetch(u_masks[" + unit + "], texel, 0).r\n" : "texture(u_masks[" + unit + "], uv).r\n");
-    r.textures.push_back(picks->images[k]);
-  }
-  for (std::size_t i = 0; i < layers; ++i) {
-    const std::string n = std::to_string(i);
-    const std::string channel = "packed" + std::to_string(i / 4) + "." + "rgba"[i % 4];
-    r.defines += "#define HERD_MASK_" + n + " " +
-               (images == 0 ? channel
-                            : "mix(" + channel + ", HERD_PICK_IMAGE(" + n + "), u_image_only[" + n + "])") +
-               "\n";
-  }
+// The source: fetched (F) when it has the target's size, else sampled (S).
+Reads source_reads(std::uint32_t source, bool mesh, const RenderTarget& target) {
+  Reads r;
+  const bool fetch = detail::same_size(source, target);
+  r.key += fetch ? 'F' : 'S';
+  r.defines += fetch ? "#define HERD_SOURCE texelFetch(u_source, texel, 0)\n" : "#define HERD_SOURCE texture(u_source, uv)\n";
+  r.defines += mesh ? "#define HERD_COVERAGE 1.0\n" : "#define HERD_COVERAGE texelFetch(u_coverage, texel, 0).a\n";
   return r;
+}
+
+// apply_packed(): 'C', then per layer its mask's read: F (fetched) or S (sampled) at `texel`, or
+// 1 (none, or full where drawn). Layer i's texture is at unit 2 + i, its channel picked by the
+// one-hot u_select[i].
+void add_packed_reads(std::span<const PackedFilterLayer> layers, const RenderTarget& target, Reads& r) {
+  r.key += 'C';
+  r.defines += "#define HERD_SELECT\n";
+  for (std::size_t i = 0; i < layers.size(); ++i) {
+    const std::string n = std::to_string(i);
+    // No mask to read: 1 from a uniform, not a literal the compiler would fold into the mix(),
+    // so the layer's arithmetic stays that of a mask read as 1.
+    std::string value = "u_select[" + n + "].x";
+    if (layers[i].mask == 0) {
+      r.key += '1';
+    } else {
+      const bool fetch = detail::same_size(layers[i].mask, target);
+      r.key += fetch ? 'F' : 'S';
+      value = "dot(" + (fetch ? "texelFetch(u_masks[" + n + "], texel, 0)" : "texture(u_masks[" + n + "], uv)") +
+              ", u_select[" + n + "])";
+    }
+    r.textures.push_back(layers[i].mask);
+    r.defines += "#define HERD_MASK_" + n + " " + value + "\n";
+  }
 }
 
 // apply_fused(): per layer its masks (unit, fetch or sample, role; 's' for a channel of the
 // source) between brackets.
-MaskReads fused_reads(std::span<const FusedFilterLayer> layers, std::uint32_t source, const RenderTarget& target) {
-  MaskReads r;
+void add_fused_reads(std::span<const FusedFilterLayer> layers, std::uint32_t source, const RenderTarget& target,
+                     Reads& r) {
   for (std::size_t i = 0; i < layers.size(); ++i) {
     const std::string n = std::to_string(i);
     // Unite inputs first, as the blender orders them.
@@ -214,81 +204,114 @@ MaskReads fused_reads(std::span<const FusedFilterLayer> layers, std::uint32_t so
     r.key += ']';
     r.defines += "#define HERD_MASK_" + n + " " + value + "\n";
   }
-  return r;
+}
+
+// The uniforms of one draw's layers: the filter folded into c·contrast + offset, and for packed
+// masks the channel to pick.
+class LayerUniforms {
+ public:
+  void add(float lightness, float saturation, int channel = -1) {
+    assert(count_ < ColourFilterPass::max_layers && "ColourFilterPass: too many layers");
+    const float brightness = 0.25f * lightness;
+    contrast_[count_] = 0.40f * lightness + 1.0f;
+    offset_[count_] = 0.5f + brightness - 0.5f * contrast_[count_];
+    saturation_[count_] = saturation;
+    if (channel >= 0) select_[count_][channel] = 1.0f;
+    ++count_;
+  }
+  // Sets them on `program` and makes it current.
+  void use(const gl::Program& program) const {
+    constexpr int n = ColourFilterPass::max_layers;
+    const GLuint p = program.id();
+    glProgramUniform1fv(p, detail::uniform_location(program, "u_contrast"), n, contrast_.data());
+    glProgramUniform1fv(p, detail::uniform_location(program, "u_offset"), n, offset_.data());
+    glProgramUniform1fv(p, detail::uniform_location(program, "u_saturation"), n, saturation_.data());
+    glProgramUniform4fv(p, detail::uniform_location(program, "u_select"), n, &select_[0].x);
+    glUseProgram(p);
+  }
+
+ private:
+  std::array<float, ColourFilterPass::max_layers> contrast_{};
+  std::array<float, ColourFilterPass::max_layers> offset_{};
+  std::array<float, ColourFilterPass::max_layers> saturation_{};
+  std::array<glm::vec4, ColourFilterPass::max_layers> select_{};
+  int count_ = 0;
+};
+
+LayerUniforms packed_uniforms(std::span<const PackedFilterLayer> layers) {
+  LayerUniforms u;
+  for (const PackedFilterLayer& layer : layers) u.add(layer.lightness, layer.saturation, layer.mask != 0 ? layer.channel : 0);
+  return u;
+}
+
+void bind_masks(std::span<const std::uint32_t> textures) {
+  for (std::size_t k = 0; k < textures.size(); ++k) glBindTextureUnit(static_cast<GLuint>(k + 2), textures[k]);
+}
+
+}  // namespace
+
+Result<const gl::Program*> ColourFilterPass::program(char variant, const std::string& key, const std::string& defines,
+                                                     int mask_units) const {
+  const std::string full_key = variant == 'G' ? std::string("G") : variant + key;
+  auto found = programs_.find(full_key);
+  if (found != programs_.end()) return &found->second;
+  std::string all_defines;
+  if (variant == 'D') all_defines = "#define HERD_DILATE\n";
+  if (variant == 'I') all_defines = "#define HERD_INTERIOR\n";
+  if (variant == 'G') {
+    all_defines = "#define HERD_GATHER\n";
+  } else {
+    all_defines += defines + "#define HERD_MASK_UNITS " + std::to_string(mask_units) + "\n";
+  }
+  const std::string_view vertex = variant == 'M'   ? "uv_mesh.vert.glsl"
+                                  : variant == 'S' ? "pass_quad_uv.vert.glsl"
+                                                   : "tile_quad_uv.vert.glsl";
+  auto built = build_program({vertex, "colour_filter.frag.glsl"}, all_defines);
+  if (!built) return built.error();
+  const GLuint p = built->id();
+  glProgramUniform1i(p, detail::uniform_location(*built, "u_source"), 0);
+  glProgramUniform1i(p, detail::uniform_location(*built, "u_coverage"), 1);
+  glProgramUniform1i(p, detail::uniform_location(*built, "u_dilation"), 1);
+  for (int i = 0; i < mask_units; ++i) {
+    glProgramUniform1i(p, detail::uniform_location(*built, "u_masks[" + std::to_string(i) + "]"), i + 2);
+  }
+  return &programs_.emplace(full_key, std::move(built).value()).first->second;
+}
+
+void ColourFilterPass::begin_draw(const RenderTarget& target, std::uint32_t source, std::uint32_t coverage_or_map,
+                                  bool clear) const {
+  detail::bind_target(target);
+  if (clear) detail::clear_bound_target();
+  glBindTextureUnit(0, source);
+  glBindTextureUnit(1, coverage_or_map);
+}
+
+namespace {
+
+// Unbinds the units a draw used (source, coverage or map, masks).
+void end_draw(int mask_units) {
+  glUseProgram(0);
+  glBindVertexArray(0);
+  for (int k = 0; k < mask_units + 2; ++k) glBindTextureUnit(static_cast<GLuint>(k), 0);
 }
 
 }  // namespace
 
 Status ColourFilterPass::draw(const UvMesh* mesh, std::uint32_t coverage, const DilationMap* dilation,
                               std::uint32_t source, std::span<const FusedFilterLayer> layers,
-                              const RenderTarget& target, int slice, int slices,
-                              std::span<const std::uint32_t> packed, const detail::PackedImages* picks) const {
+                              const RenderTarget& target, int slice, int slices) const {
   assert(static_cast<int>(layers.size()) <= layers_per_pass_ && "ColourFilterPass: too many layers");
   assert((dilation == nullptr || (mesh == nullptr && dilation->texture() != 0 &&
                                   dilation->width() == target.key.width && dilation->height() == target.key.height)) &&
          "ColourFilterPass: the dilation map must be a GPU map of the target's size, full-screen");
-  // The variant key: the variant's letter (program_of below), the source's F/S, then how the
-  // masks are read.
-  std::string key;
-  std::string defines;
-  const bool fetch_source = detail::same_size(source, target);
-  key += fetch_source ? 'F' : 'S';
-  defines += fetch_source ? "#define HERD_SOURCE texelFetch(u_source, texel, 0)\n"
-                          : "#define HERD_SOURCE texture(u_source, uv)\n";
-  defines += mesh != nullptr ? "#define HERD_COVERAGE 1.0\n" : "#define HERD_COVERAGE texelFetch(u_coverage, texel, 0).a\n";
-  const MaskReads reads = !packed.empty() || layers.empty() ? packed_reads(layers.size(), packed, picks, target)
-                                                            : fused_reads(layers, source, target);
-  key += reads.key;
-  defines += reads.defines;
-  const std::vector<std::uint32_t>& textures = reads.textures;
-  assert(static_cast<int>(textures.size()) <= mask_units_ && "ColourFilterPass: more mask textures than units");
-  const int mask_units = std::max(max_layers, static_cast<int>(textures.size()));
-  defines += "#define HERD_MASK_UNITS " + std::to_string(mask_units) + "\n";
-  // The program of one variant ('M' mesh, 'S' screen, 'D' dilated through the map, 'I' interior
-  // tiles, 'G' margin gather, which reads no mask), built on first use.
-  const auto program_of = [&](char variant) -> Result<const gl::Program*> {
-    const std::string full_key = variant == 'G' ? std::string("G") : variant + key;
-    auto found = programs_.find(full_key);
-    if (found != programs_.end()) return &found->second;
-    std::string variant_defines;
-    if (variant == 'D') variant_defines = "#define HERD_DILATE\n";
-    if (variant == 'I') variant_defines = "#define HERD_INTERIOR\n";
-    if (variant == 'G') variant_defines = "#define HERD_GATHER\n";
-    const std::string_view vertex = variant == 'M' ? "uv_mesh.vert.glsl"
-                                    : variant == 'S' ? "pass_quad_uv.vert.glsl"
-                                                     : "tile_quad_uv.vert.glsl";
-    auto built = build_program({vertex, "colour_filter.frag.glsl"}, variant_defines + (variant == 'G' ? "" : defines));
-    if (!built) return built.error();
-    const GLuint p = built->id();
-    glProgramUniform1i(p, detail::uniform_location(*built, "u_source"), 0);
-    glProgramUniform1i(p, detail::uniform_location(*built, "u_coverage"), 1);
-    glProgramUniform1i(p, detail::uniform_location(*built, "u_dilation"), 1);
-    for (int i = 0; i < mask_units; ++i) {
-      glProgramUniform1i(p, detail::uniform_location(*built, "u_masks[" + std::to_string(i) + "]"), i + 2);
-    }
-    return &programs_.emplace(full_key, std::move(built).value()).first->second;
-  };
+  Reads reads = source_reads(source, mesh != nullptr, target);
+  add_fused_reads(layers, source, target, reads);
+  assert(static_cast<int>(reads.textures.size()) <= mask_units_ && "ColourFilterPass: more mask textures than units");
+  const int units = reads.mask_units();
+  const auto program_of = [&](char variant) { return program(variant, reads.key, reads.defines, units); };
+  LayerUniforms uniforms;
+  for (const FusedFilterLayer& layer : layers) uniforms.add(layer.lightness, layer.saturation);
 
-  std::array<float, max_layers> contrast{};
-  std::array<float, max_layers> offset{};
-  std::array<float, max_layers> saturation{};
-  for (std::size_t i = 0; i < layers.size(); ++i) {
-    const float brightness = 0.25f * layers[i].lightness;
-    contrast[i] = 0.40f * layers[i].lightness + 1.0f;
-    offset[i] = 0.5f + brightness - 0.5f * contrast[i];
-    saturation[i] = layers[i].saturation;
-  }
-  const auto use = [&](const gl::Program& program) {
-    const GLuint p = program.id();
-    glProgramUniform1fv(p, detail::uniform_location(program, "u_contrast"), max_layers, contrast.data());
-    glProgramUniform1fv(p, detail::uniform_location(program, "u_offset"), max_layers, offset.data());
-    glProgramUniform1fv(p, detail::uniform_location(program, "u_saturation"), max_layers, saturation.data());
-    if (picks != nullptr && !picks->images.empty()) {
-      glProgramUniform4fv(p, detail::uniform_location(program, "u_image_select"), max_layers, &picks->select[0].x);
-      glProgramUniform1fv(p, detail::uniform_location(program, "u_image_only"), max_layers, picks->only.data());
-    }
-    glUseProgram(p);
-  };
   const bool split = dilation != nullptr && split_tiles_;
   const bool gather = split && gather_margin_ && dilation->live_tiles(DilationMap::TileKind::margin) > 0;
   // Every variant is built before anything is drawn: a build error leaves the target untouched.
@@ -307,48 +330,182 @@ Status ColourFilterPass::draw(const UvMesh* mesh, std::uint32_t coverage, const 
     gather_program = *built;
   }
 
-  const bool last_slice = slice + 1 == slices;
-  detail::bind_target(target);
-  if ((mesh != nullptr || dilation != nullptr) && slice == 0) detail::clear_bound_target();
-  glBindTextureUnit(0, source);
-  for (std::size_t k = 0; k < textures.size(); ++k) glBindTextureUnit(static_cast<GLuint>(k + 2), textures[k]);
-  if (dilation != nullptr) {
-    glBindTextureUnit(1, dilation->texture());
-  } else if (mesh == nullptr) {
-    glBindTextureUnit(1, coverage);
-  }
+  begin_draw(target, source, dilation != nullptr ? dilation->texture() : coverage,
+             (mesh != nullptr || dilation != nullptr) && slice == 0);
+  bind_masks(reads.textures);
   if (mesh != nullptr) {
-    use(**main_program);
+    uniforms.use(**main_program);
     mesh->draw();
   } else if (split) {
     // Interior tiles need neither the map nor a coverage test; the others go through the map.
     const auto share = static_cast<std::size_t>(slice);
     const auto shares = static_cast<std::size_t>(slices);
-    use(*interior_program);
+    uniforms.use(*interior_program);
     dilation->draw_live_tiles(DilationMap::TileKind::interior, share, shares);
-    use(**main_program);
+    uniforms.use(**main_program);
     dilation->draw_live_tiles(DilationMap::TileKind::edge, share, shares);
-    if (last_slice) {
+    if (slice + 1 == slices) {
       if (gather) {
         // Margin-only tiles copy texels the draws above (and earlier slices) wrote: read back
         // after a barrier.
         glTextureBarrier();
         glBindTextureUnit(0, target.texture);
-        use(*gather_program);
+        glUseProgram(gather_program->id());
       }
       dilation->draw_live_tiles(DilationMap::TileKind::margin);
     }
   } else if (dilation != nullptr) {
-    use(**main_program);
+    uniforms.use(**main_program);
     dilation->draw_live_tiles();
   } else {
-    use(**main_program);
+    uniforms.use(**main_program);
     glBindVertexArray(empty_.id());
     glDrawArrays(GL_TRIANGLES, 0, 3);
-    glBindVertexArray(0);
   }
-  glUseProgram(0);
-  for (std::size_t k = 0; k < textures.size() + 2; ++k) glBindTextureUnit(static_cast<GLuint>(k), 0);
+  end_draw(units);
+  return Ok{};
+}
+
+Status ColourFilterPass::draw_packed(std::uint32_t coverage, const DilationMap* dilation, std::uint32_t source,
+                                     std::span<const PackedFilterLayer> layers, const RenderTarget& target,
+                                     int slice, int slices) const {
+  assert((dilation == nullptr || (dilation->texture() != 0 && dilation->width() == target.key.width &&
+                                  dilation->height() == target.key.height)) &&
+         "ColourFilterPass: the dilation map must be a GPU map of the target's size");
+  const Reads base = source_reads(source, false, target);
+  if (dilation == nullptr) {
+    // Every layer everywhere, full-screen.
+    Reads reads = base;
+    add_packed_reads(layers, target, reads);
+    auto built = program('S', reads.key, reads.defines, reads.mask_units());
+    if (!built) return built.error();
+    begin_draw(target, source, coverage, false);
+    bind_masks(reads.textures);
+    packed_uniforms(layers).use(**built);
+    glBindVertexArray(empty_.id());
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+    end_draw(reads.mask_units());
+    return Ok{};
+  }
+
+  // Each live tile with the layers it meets, and without reading the masks that are full there:
+  // an interior tile reads its own texels, the others read through the map up to its margin
+  // away. Margin-only tiles are gathered from the target after the rest (in the last slice),
+  // unless gather_margin_ is off: then they filter like the edge tiles do, in every slice's share.
+  assert(layers.size() <= 15 && "ColourFilterPass: a tile's draw is coded in 32 bits");
+  const int reach = (dilation->margin() + DilationMap::tile_size - 1) / DilationMap::tile_size;
+  std::vector<TileSet> near(layers.size());       // the tiles reaching a layer's, through the map
+  std::vector<TileSet> near_full(layers.size());  // the tiles reaching only its full ones
+  for (std::size_t i = 0; i < layers.size(); ++i) {
+    if (layers[i].tiles != nullptr) near[i] = layers[i].tiles->grown(reach);
+    if (layers[i].full != nullptr) near_full[i] = layers[i].full->shrunk(reach);
+  }
+  using Kind = DilationMap::TileKind;
+  const bool gather = gather_margin_ && dilation->live_tiles(Kind::margin) > 0;
+  const auto filtered = [&](int tx, int ty) {
+    return dilation->live(tx, ty) && (!gather || dilation->kind(tx, ty) != Kind::margin);
+  };
+  // A tile's draw: bit 31 set for the map's variant, bit i for layer i, bit 15 + i when its
+  // mask is full.
+  constexpr std::uint32_t through_map = 1u << 31;
+  constexpr int full_bit = 15;
+  const auto draw_of = [&](int tx, int ty) {
+    const bool interior = dilation->kind(tx, ty) == Kind::interior;
+    std::uint32_t code = interior ? 0u : through_map;
+    for (std::size_t i = 0; i < layers.size(); ++i) {
+      const bool meets = layers[i].tiles == nullptr ||
+                         (interior ? layers[i].tiles->contains(tx, ty) : near[i].contains(tx, ty));
+      const bool full = layers[i].full != nullptr &&
+                        (interior ? layers[i].full->contains(tx, ty) : near_full[i].contains(tx, ty));
+      if (meets) code |= 1u << i;
+      if (meets && full) code |= 1u << (full_bit + i);
+    }
+    return code;
+  };
+  std::size_t tiles = 0;
+  for (int ty = 0; ty < dilation->tiles_y(); ++ty) {
+    for (int tx = 0; tx < dilation->tiles_x(); ++tx) tiles += filtered(tx, ty) ? 1 : 0;
+  }
+  const std::size_t first = tiles * static_cast<std::size_t>(slice) / static_cast<std::size_t>(slices);
+  const std::size_t last = tiles * static_cast<std::size_t>(slice + 1) / static_cast<std::size_t>(slices);
+  // This slice's tiles by draw, as rectangles.
+  std::map<std::uint32_t, TileRects> rects;
+  std::size_t index = 0;
+  for (int ty = 0; ty < dilation->tiles_y(); ++ty) {
+    int run = -1;
+    std::uint32_t run_code = 0;
+    for (int tx = 0; tx <= dilation->tiles_x(); ++tx) {
+      bool mine = false;
+      std::uint32_t code = 0;
+      if (tx < dilation->tiles_x() && filtered(tx, ty)) {
+        mine = index >= first && index < last;
+        ++index;
+        if (mine) code = draw_of(tx, ty);
+      }
+      if (run >= 0 && (!mine || code != run_code)) {
+        rects.try_emplace(run_code, target.key.width, target.key.height, DilationMap::tile_size)
+            .first->second.add_run(ty, run, tx);
+        run = -1;
+      }
+      if (mine && run < 0) {
+        run = tx;
+        run_code = code;
+      }
+    }
+  }
+  // Every program first: a build error leaves the target untouched.
+  struct Draw {
+    const gl::Program* program;
+    Reads reads;
+    LayerUniforms uniforms;
+    GLint first;  // vertex
+    GLsizei count;
+  };
+  std::vector<Draw> draws;
+  std::vector<glm::vec2> quads;
+  for (const auto& [code, group] : rects) {
+    std::vector<PackedFilterLayer> met;
+    for (std::size_t i = 0; i < layers.size(); ++i) {
+      if ((code & (1u << i)) == 0) continue;
+      met.push_back(layers[i]);
+      if ((code & (1u << (full_bit + i))) != 0) met.back().mask = 0;  // 1 everywhere it reads
+    }
+    Reads reads = base;
+    add_packed_reads(met, target, reads);
+    auto built = program((code & through_map) != 0 ? 'D' : 'I', reads.key, reads.defines, reads.mask_units());
+    if (!built) return built.error();
+    const auto first_vertex = static_cast<GLint>(quads.size());
+    detail::append_quads(quads, group.rects(), target.key.width, target.key.height);
+    draws.push_back({*built, std::move(reads), packed_uniforms(met), first_vertex,
+                     static_cast<GLsizei>(quads.size()) - first_vertex});
+  }
+  const bool gather_now = gather && slice + 1 == slices;
+  const gl::Program* gather_program = nullptr;
+  if (gather_now) {
+    auto built = program('G', "", "", 0);
+    if (!built) return built.error();
+    gather_program = *built;
+  }
+
+  begin_draw(target, source, dilation->texture(), slice == 0);
+  int units = 0;
+  detail::stream_quads(quad_buffer_, quads);
+  glBindVertexArray(quad_array_.id());
+  for (const Draw& d : draws) {
+    bind_masks(d.reads.textures);
+    units = std::max(units, static_cast<int>(d.reads.textures.size()));
+    d.uniforms.use(*d.program);
+    glDrawArrays(GL_TRIANGLES, d.first, d.count);
+  }
+  if (gather_now) {
+    // Margin-only tiles copy texels the draws above (and earlier slices) wrote: read back after
+    // a barrier.
+    glTextureBarrier();
+    glBindTextureUnit(0, target.texture);
+    glUseProgram(gather_program->id());
+    dilation->draw_live_tiles(Kind::margin);
+  }
+  end_draw(units);
   return Ok{};
 }
 

@@ -92,39 +92,34 @@ Result<DilationTiles> DilationTiles::create(const anim::Image& coverage, int ite
       }
     }
   }
-  std::vector<glm::vec2> vertices;
-  auto ndc = [](int texel, int size) { return 2.0f * static_cast<float>(texel) / static_cast<float>(size) - 1.0f; };
+  TileRects rects(w, h, tile);
+  DilationTiles tiles;
   for (int ty = 0; ty < tiles_y; ++ty) {
     for (int tx = 0; tx < tiles_x; ++tx) {
       if (!flagged[static_cast<std::size_t>(ty) * tiles_x + tx]) continue;
-      const float x0 = ndc(tx * tile, w), x1 = ndc(std::min(w, (tx + 1) * tile), w);
-      const float y0 = ndc(ty * tile, h), y1 = ndc(std::min(h, (ty + 1) * tile), h);
-      vertices.insert(vertices.end(), {{x0, y0}, {x1, y0}, {x0, y1}, {x1, y0}, {x1, y1}, {x0, y1}});
+      rects.add_run(ty, tx, tx + 1);
+      ++tiles.tiles_;
     }
   }
-  DilationTiles tiles;
   tiles.width_ = w;
   tiles.height_ = h;
   tiles.iterations_ = iterations;
-  tiles.tiles_ = vertices.size() / 6;
+  std::vector<glm::vec2> vertices;
+  detail::append_quads(vertices, rects.rects(), w, h);
+  tiles.quads_ = rects.rects().size();
   tiles.vertices_ = gl::create_buffer();
-  tiles.vertex_array_ = gl::create_vertex_array();
   if (!vertices.empty()) {
     glNamedBufferStorage(tiles.vertices_.id(), static_cast<GLsizeiptr>(vertices.size() * sizeof(glm::vec2)),
                          vertices.data(), 0);
-    const GLuint vao = tiles.vertex_array_.id();
-    glVertexArrayVertexBuffer(vao, 0, tiles.vertices_.id(), 0, sizeof(glm::vec2));
-    glEnableVertexArrayAttrib(vao, 0);
-    glVertexArrayAttribFormat(vao, 0, 2, GL_FLOAT, GL_FALSE, 0);
-    glVertexArrayAttribBinding(vao, 0, 0);
   }
+  tiles.vertex_array_ = detail::quad_vertex_array(tiles.vertices_);
   return tiles;
 }
 
 void DilationTiles::draw() const {
-  if (tiles_ == 0) return;
+  if (quads_ == 0) return;
   glBindVertexArray(vertex_array_.id());
-  glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(tiles_ * 6));
+  glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(quads_ * 6));
   glBindVertexArray(0);
 }
 
@@ -213,7 +208,7 @@ Result<DilationMap> DilationMap::create(const anim::Image& coverage, int margin)
   glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
   glTextureParameteri(t, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
   glTextureParameteri(t, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-  constexpr int tile = 16;
+  constexpr int tile = tile_size;
   const int w = map->width_;
   const int h = map->height_;
   const int tiles_x = (w + tile - 1) / tile;
@@ -243,54 +238,58 @@ Result<DilationMap> DilationMap::create(const anim::Image& coverage, int margin)
       }
     }
   }
-  std::vector<glm::vec2> vertices;
-  auto ndc = [](int texel, int size) { return 2.0f * static_cast<float>(texel) / static_cast<float>(size) - 1.0f; };
+  map->tile_kinds_.assign(kind.begin(), kind.end());
   for (int k = 0; k < 3; ++k) {
-    map->kind_first_[k] = vertices.size() / 6;
+    TileRects rects(w, h, tile);
     for (int ty = 0; ty < tiles_y; ++ty) {
-      // One quad per run of tiles of this kind in a row: fewer triangles to set up.
       int run = -1;
       for (int tx = 0; tx <= tiles_x; ++tx) {
         const bool in_run = tx < tiles_x && kind[static_cast<std::size_t>(ty) * tiles_x + tx] == k;
         map->kind_tiles_[k] += in_run ? 1 : 0;
         if (in_run && run < 0) run = tx;
         if (in_run || run < 0) continue;
-        const float x0 = ndc(run * tile, w), x1 = ndc(std::min(w, tx * tile), w);
-        const float y0 = ndc(ty * tile, h), y1 = ndc(std::min(h, (ty + 1) * tile), h);
-        vertices.insert(vertices.end(), {{x0, y0}, {x1, y0}, {x0, y1}, {x1, y0}, {x1, y1}, {x0, y1}});
+        rects.add_run(ty, run, tx);
         run = -1;
       }
     }
-    map->kind_quads_[k] = vertices.size() / 6 - map->kind_first_[k];
+    map->kind_rects_[k] = rects.rects();
   }
   map->live_tiles_ = map->kind_tiles_[0] + map->kind_tiles_[1] + map->kind_tiles_[2];
-  map->live_quads_ = vertices.size() / 6;
+  std::vector<glm::vec2> vertices;
+  for (int k = 0; k < 3; ++k) {
+    map->kind_first_[k] = vertices.size() / 6;
+    detail::append_quads(vertices, map->kind_rects_[k], w, h);
+  }
   map->tile_vertices_ = gl::create_buffer();
-  map->tile_array_ = gl::create_vertex_array();
   if (!vertices.empty()) {
     glNamedBufferStorage(map->tile_vertices_.id(), static_cast<GLsizeiptr>(vertices.size() * sizeof(glm::vec2)),
                          vertices.data(), 0);
-    const GLuint vao = map->tile_array_.id();
-    glVertexArrayVertexBuffer(vao, 0, map->tile_vertices_.id(), 0, sizeof(glm::vec2));
-    glEnableVertexArrayAttrib(vao, 0);
-    glVertexArrayAttribFormat(vao, 0, 2, GL_FLOAT, GL_FALSE, 0);
-    glVertexArrayAttribBinding(vao, 0, 0);
   }
+  map->tile_array_ = detail::quad_vertex_array(map->tile_vertices_);
   return map;
 }
 
 void DilationMap::draw_live_tiles() const {
-  if (live_quads_ == 0) return;
+  const std::size_t quads = kind_rects_[0].size() + kind_rects_[1].size() + kind_rects_[2].size();
+  if (quads == 0) return;
   glBindVertexArray(tile_array_.id());
-  glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(live_quads_ * 6));
+  glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(quads * 6));
   glBindVertexArray(0);
 }
 
 void DilationMap::draw_live_tiles(TileKind kind, std::size_t slice, std::size_t slices) const {
   assert(slices > 0 && slice < slices && "DilationMap::draw_live_tiles: no such slice");
+  // Shares of about equal texels: slice s draws the rectangles that start in its share.
   const auto k = static_cast<std::size_t>(kind);
-  const std::size_t begin = kind_quads_[k] * slice / slices;
-  const std::size_t end = kind_quads_[k] * (slice + 1) / slices;
+  const std::vector<TexelRect>& rects = kind_rects_[k];
+  std::size_t total = 0;
+  for (const TexelRect& r : rects) total += r.texels();
+  std::size_t begin = 0, end = 0, before = 0;
+  for (std::size_t i = 0; i < rects.size(); ++i) {
+    if (before * slices < total * slice) begin = i + 1;
+    if (before * slices < total * (slice + 1)) end = i + 1;
+    before += rects[i].texels();
+  }
   if (begin == end) return;
   glBindVertexArray(tile_array_.id());
   glDrawArrays(GL_TRIANGLES, static_cast<GLint>((kind_first_[k] + begin) * 6), static_cast<GLsizei>((end - begin) * 6));
@@ -332,8 +331,8 @@ Result<DilationPass> DilationPass::create() {
   glProgramUniform1i(pass.gather_program_.id(), detail::uniform_location(pass.gather_program_, "u_source"), 0);
   glProgramUniform1i(pass.gather_program_.id(), detail::uniform_location(pass.gather_program_, "u_map"), 1);
   pass.tile_program_ = std::move(tile_program).value();
-  glProgramUniform1i(pass.program_.id(), detail::uniform_location(pass.program_, "u_source"), 0);
   glProgramUniform1i(pass.tile_program_.id(), detail::uniform_location(pass.tile_program_, "u_source"), 0);
+  glProgramUniform1i(pass.program_.id(), detail::uniform_location(pass.program_, "u_source"), 0);
   pass.empty_ = gl::create_vertex_array();
   return pass;
 }

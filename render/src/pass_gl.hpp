@@ -4,15 +4,18 @@
 #include <algorithm>
 #include <cstdint>
 #include <limits>
+#include <span>
 #include <string>
 #include <vector>
 
 #include <epoxy/gl.h>
+#include <glm/glm.hpp>
 
 #include "herd/anim/result.hpp"
 #include "herd/render/gl.hpp"
 #include "herd/render/resource_manager.hpp"
 #include "herd/render/shader.hpp"
+#include "herd/render/tile_set.hpp"
 
 namespace herd::render::detail {
 
@@ -58,6 +61,35 @@ inline int index_or_add(std::vector<std::uint32_t>& list, std::uint32_t texture,
   if (list.size() >= static_cast<std::size_t>(most)) return -1;
   list.push_back(texture);
   return static_cast<int>(list.size()) - 1;
+}
+
+/// Appends the quads (two triangles each, normalised device coordinates of a `width` × `height`
+/// target) of `rects`: how the tiled passes draw their tiles (tile_quad*.vert).
+inline void append_quads(std::vector<glm::vec2>& quads, std::span<const TexelRect> rects, int width, int height) {
+  const auto ndc = [](int texel, int size) { return 2.0f * static_cast<float>(texel) / static_cast<float>(size) - 1.0f; };
+  for (const TexelRect& r : rects) {
+    const float u0 = ndc(r.x0, width), u1 = ndc(r.x1, width), v0 = ndc(r.y0, height), v1 = ndc(r.y1, height);
+    quads.insert(quads.end(), {{u0, v0}, {u1, v0}, {u0, v1}, {u1, v0}, {u1, v1}, {u0, v1}});
+  }
+}
+
+/// A vertex array reading `buffer` as such quads (attribute 0, vec2).
+inline gl::VertexArray quad_vertex_array(const gl::Buffer& buffer) {
+  gl::VertexArray array = gl::create_vertex_array();
+  const GLuint vao = array.id();
+  glVertexArrayVertexBuffer(vao, 0, buffer.id(), 0, sizeof(glm::vec2));
+  glEnableVertexArrayAttrib(vao, 0);
+  glVertexArrayAttribFormat(vao, 0, 2, GL_FLOAT, GL_FALSE, 0);
+  glVertexArrayAttribBinding(vao, 0, 0);
+  return array;
+}
+
+/// Re-specifies `buffer` with `quads` (orphaning it, so no wait on the draws that read the
+/// last ones).
+inline void stream_quads(const gl::Buffer& buffer, const std::vector<glm::vec2>& quads) {
+  if (quads.empty()) return;
+  glNamedBufferData(buffer.id(), static_cast<GLsizeiptr>(quads.size() * sizeof(glm::vec2)), quads.data(),
+                    GL_STREAM_DRAW);
 }
 
 /// The location of a uniform (-1, which GL ignores, if the compiler dropped it).

@@ -73,12 +73,7 @@ Result<ProceduralPass> ProceduralPass::create() {
   }
   pass.empty_ = gl::create_vertex_array();
   pass.quad_buffer_ = gl::create_buffer();
-  pass.quad_array_ = gl::create_vertex_array();
-  const GLuint vao = pass.quad_array_.id();
-  glVertexArrayVertexBuffer(vao, 0, pass.quad_buffer_.id(), 0, sizeof(glm::vec2));
-  glEnableVertexArrayAttrib(vao, 0);
-  glVertexArrayAttribFormat(vao, 0, 2, GL_FLOAT, GL_FALSE, 0);
-  glVertexArrayAttribBinding(vao, 0, 0);
+  pass.quad_array_ = detail::quad_vertex_array(pass.quad_buffer_);
   return pass;
 }
 
@@ -197,13 +192,17 @@ Result<std::size_t> ProceduralPass::render_tiles(std::uint32_t positions, const 
     if (!program) return program.error();
     programs.push_back(*program);
   }
-  quads_.clear();
+  std::vector<glm::vec2> quads;
   std::vector<std::pair<std::size_t, std::size_t>> ranges;  // first vertex, vertex count
   std::size_t shaded = 0;
   for (const ProceduralTexture& t : textures) {
-    const std::size_t first = quads_.size();
-    if (!is_zero_everywhere(t)) shaded += tiles.quads_within(t.bounds_min, t.bounds_max, quads_);
-    ranges.emplace_back(first, quads_.size() - first);
+    const std::size_t first = quads.size();
+    if (!is_zero_everywhere(t)) {
+      const TileRects within = tiles.rects_within(t.bounds_min, t.bounds_max);
+      detail::append_quads(quads, within.rects(), tiles.width(), tiles.height());
+      shaded += within.texels();
+    }
+    ranges.emplace_back(first, quads.size() - first);
   }
   if (channel < 0) {
     begin_union(target);
@@ -214,9 +213,8 @@ Result<std::size_t> ProceduralPass::render_tiles(std::uint32_t positions, const 
     glBlendFunc(GL_ONE, GL_ONE);
     glColorMask(channel == 0, channel == 1, channel == 2, channel == 3);
   }
-  if (!quads_.empty()) {
-    glNamedBufferData(quad_buffer_.id(), static_cast<GLsizeiptr>(quads_.size() * sizeof(glm::vec2)), quads_.data(),
-                      GL_STREAM_DRAW);
+  if (!quads.empty()) {
+    detail::stream_quads(quad_buffer_, quads);
     glBindTextureUnit(0, positions);
     for (std::size_t k = 0; k < restrict_by.size(); ++k) glBindTextureUnit(static_cast<GLuint>(k + 1), restrict_by[k]);
     glBindVertexArray(quad_array_.id());
@@ -261,6 +259,13 @@ Result<PositionTiles> PositionTiles::create(const FloatImage& positions, int til
       tiles.hi_[t] = glm::max(tiles.hi_[t], p);
     }
   }
+  tiles.row_lo_.assign(static_cast<std::size_t>(tiles.tiles_y_), glm::vec3(std::numeric_limits<float>::max()));
+  tiles.row_hi_.assign(static_cast<std::size_t>(tiles.tiles_y_), glm::vec3(-std::numeric_limits<float>::max()));
+  for (std::size_t t = 0; t < count; ++t) {
+    const std::size_t row = t / static_cast<std::size_t>(tiles.tiles_x_);
+    tiles.row_lo_[row] = glm::min(tiles.row_lo_[row], tiles.lo_[t]);
+    tiles.row_hi_[row] = glm::max(tiles.row_hi_[row], tiles.hi_[t]);
+  }
   return tiles;
 }
 
@@ -270,30 +275,33 @@ std::size_t PositionTiles::covered_tiles() const {
   return n;
 }
 
-std::size_t PositionTiles::quads_within(glm::vec3 lo, glm::vec3 hi, std::vector<glm::vec2>& quads) const {
-  auto ndc = [](int texel, int size) { return 2.0f * static_cast<float>(texel) / static_cast<float>(size) - 1.0f; };
-  std::size_t texels = 0;
+TileRects PositionTiles::rects_within(glm::vec3 lo, glm::vec3 hi) const {
+  TileRects rects(width_, height_, tile_);
   for (int ty = 0; ty < tiles_y_; ++ty) {
-    // One quad per run of neighbouring tiles in a row: fewer triangles for the rasteriser to set up.
+    const auto row = static_cast<std::size_t>(ty);
+    if (!glm::all(glm::lessThanEqual(row_lo_[row], hi)) || !glm::all(glm::greaterThanEqual(row_hi_[row], lo))) continue;
     int run = -1;
     for (int tx = 0; tx <= tiles_x_; ++tx) {
-      bool keep = false;
-      if (tx < tiles_x_) {
-        const std::size_t t = static_cast<std::size_t>(ty) * tiles_x_ + tx;
-        // Closed boxes: a tile touching the bounds' face is kept (the mask is 0 there, but cheap).
-        keep = glm::all(glm::lessThanEqual(lo_[t], hi)) && glm::all(glm::greaterThanEqual(hi_[t], lo));
-      }
+      const bool keep = tx < tiles_x_ && meets(tx, ty, lo, hi);
       if (keep && run < 0) run = tx;
       if (keep || run < 0) continue;
-      const int x0 = run * tile_, x1 = std::min(width_, tx * tile_);
-      const int y0 = ty * tile_, y1 = std::min(height_, (ty + 1) * tile_);
-      const float u0 = ndc(x0, width_), u1 = ndc(x1, width_), v0 = ndc(y0, height_), v1 = ndc(y1, height_);
-      quads.insert(quads.end(), {{u0, v0}, {u1, v0}, {u0, v1}, {u1, v0}, {u1, v1}, {u0, v1}});
-      texels += static_cast<std::size_t>(x1 - x0) * static_cast<std::size_t>(y1 - y0);
+      rects.add_run(ty, run, tx);
       run = -1;
     }
   }
-  return texels;
+  return rects;
+}
+
+bool PositionTiles::meets(int tx, int ty, glm::vec3 lo, glm::vec3 hi) const {
+  const std::size_t t = static_cast<std::size_t>(ty) * tiles_x_ + tx;
+  // Closed boxes: a tile touching the bounds' face is kept (the mask is 0 there, but cheap).
+  return glm::all(glm::lessThanEqual(lo_[t], hi)) && glm::all(glm::greaterThanEqual(hi_[t], lo));
+}
+
+void PositionTiles::add_within(glm::vec3 lo, glm::vec3 hi, TileSet& set) const {
+  assert(set.width() == width_ && set.height() == height_ && "PositionTiles::add_within: a set of another size");
+  const TileRects within = rects_within(lo, hi);
+  for (const TexelRect& r : within.rects()) set.add_texels(r.x0, r.y0, r.x1, r.y1);
 }
 
 Result<PositionMapPass> PositionMapPass::create() {

@@ -4,12 +4,14 @@
 #include <cassert>
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <string>
 #include <utility>
 
 #include <epoxy/gl.h>
 
 #include "herd/render/image_io.hpp"
+#include "herd/render/noise.hpp"
 #include "pass_gl.hpp"
 
 namespace herd::render {
@@ -225,7 +227,7 @@ Result<const PreparedModel::SizeCache*> TextureVariator::size_cache(const Prepar
       dilation_.run(*resources_->get(*target), *resources_->get(*spare), 2);
       resources_->release(*spare);
     }
-    it = sizes.emplace(key, PreparedModel::SizeCache{*target, nullptr, nullptr, nullptr}).first;
+    it = sizes.emplace(key, PreparedModel::SizeCache{*target, nullptr, nullptr, nullptr, {}}).first;
   }
   PreparedModel::SizeCache& cache = it->second;
   const bool need_map = dilation_map && (!cache.dilation || cache.dilation->margin() != config_.dilation_iterations);
@@ -243,6 +245,18 @@ Result<const PreparedModel::SizeCache*> TextureVariator::size_cache(const Prepar
       auto made = DilationMap::create(coverage, config_.dilation_iterations);
       if (!made) return made.error();
       cache.dilation = std::make_unique<DilationMap>(std::move(made).value());
+      // Where each image mask is non-zero, and 1: the filter shades a layer only where its mask
+      // reaches, and reads no mask where it is full.
+      cache.image_mask_tiles.clear();
+      for (const auto& [name, texture] : model.masks_) {
+        auto red = read_texture(texture.id(), 1);
+        if (!red) return Error{"model: mask '" + name + "': " + red.error().message};
+        PreparedModel::SizeCache::ImageMaskTiles tiles{TileSet(size, size, DilationMap::tile_size),
+                                                       TileSet(size, size, DilationMap::tile_size, true)};
+        tiles.non_zero.add_non_zero(red->pixels.data(), red->width, red->height);
+        tiles.full.keep_full(red->pixels.data(), red->width, red->height);
+        cache.image_mask_tiles.push_back(std::move(tiles));
+      }
     }
     if (need_tiles) {
       auto made = PositionTiles::create(*positions, 8);
@@ -312,13 +326,16 @@ struct VariationJob::State {
   std::size_t end = 0;
   std::size_t next_layer = 0;  // the next layer whose masks are to be drawn
   HeldTargets masks;
-  // Packed (VariatorConfig::pack_masks): layer begin + i's whole mask in channel i % 4 of
-  // shared[i / 4], or its lone image mask packed_images[packed_image_of[i]]. Else, when shared
-  // is not empty: the layers' procedural unions, 4 to a target, a channel each (target
-  // next_channel / 4, channel next_channel % 4), blended with their image masks by the filter.
+  // Packed (VariatorConfig::pack_masks): layer begin + i's whole mask in channel c % 4 of
+  // shared[c / 4] (c = packed_channel[i] ≥ 0), or its lone image mask, or none (packed_layers[i]
+  // as the filter reads it). Else, when shared is not empty: the layers' procedural unions, 4 to
+  // a target, a channel each (target next_channel / 4, channel next_channel % 4), blended with
+  // their image masks by the filter.
   bool packed_chunk = false;
-  std::vector<std::uint32_t> packed_images;  // image masks the filter reads for layers of one alone
-  std::vector<int> packed_image_of;          // per layer of the chunk: its index there, or −1
+  std::vector<int> packed_channel;               // per layer of the chunk: its channel, or −1
+  std::vector<PackedFilterLayer> packed_layers;  // per layer of the chunk: its mask (tiles point below)
+  std::vector<std::optional<TileSet>> packed_tiles;  // per layer: where its mask can be non-zero
+  std::vector<std::optional<TileSet>> packed_full;   // and where it is 1 throughout
   std::vector<TargetHandle> shared;
   int next_channel = 0;
   std::vector<std::vector<BlendInput>> inputs_of;      // per layer of the chunk
@@ -331,6 +348,13 @@ struct VariationJob::State {
   PassClock clock;
   int steps_done = 0;
   int steps_total = 0;
+
+  // Image mask `name`'s index in the model.
+  [[nodiscard]] std::size_t mask_index(const std::string& name) const {
+    std::size_t at = 0;
+    while (model->masks_[at].first != name) ++at;  // validate() knows every name
+    return at;
+  }
 
   // Sets up chunk `c`: its layers, and whether it starts with a mask step.
   void enter_chunk(int c) {
@@ -572,53 +596,75 @@ Status TextureVariator::start_packed_chunk(VariationJob::State& j) const {
     masked = masked || !modifier.procedural.empty() || !modifier.image_masks.empty();
   }
   if (!masked) return Ok{};
-  // Per target: the image masks of the layers that have only those, and which channels each
-  // multiplies.
+  // A channel for each layer whose mask is made here (a union, or two or more image masks), in
+  // order, four to a target; per target, the image masks of those with only image masks, and
+  // which channels each multiplies.
   struct Products {
     std::vector<std::uint32_t> images;
     std::vector<std::uint8_t> uses;
   };
-  std::vector<Products> products((count + 3) / 4);
-  j.packed_images.clear();
-  j.packed_image_of.assign(count, -1);
+  std::vector<Products> products;
+  j.packed_channel.assign(count, -1);
+  int channels = 0;
   for (std::size_t i = 0; i < count; ++i) {
     const TextureModifier& modifier = j.layers[j.begin + i];
+    if (modifier.procedural.empty() && modifier.image_masks.size() < 2) continue;  // read where it lies
+    const int c = channels++;
+    j.packed_channel[i] = c;
+    if (c % 4 == 0) products.emplace_back();
     if (!modifier.procedural.empty()) continue;
-    if (modifier.image_masks.size() == 1) {
-      // One image mask alone (the parade's body and mane): the filter reads it where it lies.
-      const int k = detail::index_or_add(j.packed_images, j.model->mask_texture(modifier.image_masks[0]),
-                                 ColourFilterPass::max_packed_images);
-      if (k < 0) return Ok{};
-      j.packed_image_of[i] = k;
-      continue;
-    }
-    Products& target = products[i / 4];
+    Products& target = products.back();
     for (const std::string& name : modifier.image_masks) {
       const int k = detail::index_or_add(target.images, j.model->mask_texture(name), TextureBlender::max_products);
       if (k < 0) return Ok{};
       target.uses.resize(target.images.size());
-      target.uses[static_cast<std::size_t>(k)] |= static_cast<std::uint8_t>(1u << (i % 4));
+      target.uses[static_cast<std::size_t>(k)] |= static_cast<std::uint8_t>(1u << (c % 4));
     }
   }
   j.packed_chunk = true;
-  for (std::size_t t = 0; t < products.size(); ++t) {
+  j.packed_layers.assign(count, {});
+  j.packed_tiles.assign(count, std::nullopt);
+  for (const Products& product : products) {
     auto target = resources.acquire(TargetKey{j.mask_size, j.mask_size, TextureFormat::rgba8, false});
     if (!target) return target.error();
     j.masks.add(*target);
     j.shared.push_back(*target);
     const RenderTarget& rt = *resources.get(*target);
-    // A layer without masks filters everywhere (mask 1); the others start empty.
-    float clear[4] = {1.0f, 1.0f, 1.0f, 1.0f};
-    for (std::size_t i = 4 * t; i < std::min(count, 4 * t + 4); ++i) {
-      const TextureModifier& modifier = j.layers[j.begin + i];
-      if (!modifier.procedural.empty() || !modifier.image_masks.empty()) clear[i % 4] = 0.0f;
-    }
     detail::bind_target(rt);
-    glClearBufferfv(GL_COLOR, 0, clear);
-    if (!products[t].images.empty()) {
-      if (Status made = blender_.multiply_into_channels(products[t].images, products[t].uses, rt); !made) return made;
+    detail::clear_bound_target();  // every mask starts empty
+    if (!product.images.empty()) {
+      if (Status made = blender_.multiply_into_channels(product.images, product.uses, rt); !made) return made;
       j.clock.mark(VariationPass::blend);
     }
+  }
+  // Each layer's mask as the filter reads it, and (with the dilation map's tiles to shade by)
+  // where it can be non-zero (a union's tiles times its image masks') and where it is 1 (where
+  // its image masks alone all are).
+  const DilationMap* map = j.cache != nullptr ? j.cache->dilation.get() : nullptr;
+  j.packed_full.assign(count, std::nullopt);
+  for (std::size_t i = 0; i < count; ++i) {
+    const TextureModifier& modifier = j.layers[j.begin + i];
+    PackedFilterLayer& layer = j.packed_layers[i];
+    layer.lightness = modifier.lightness;
+    layer.saturation = modifier.saturation;
+    if (modifier.procedural.empty() && modifier.image_masks.size() == 1) {
+      // One image mask alone (the parade's body and mane): the filter reads it where it lies.
+      layer.mask = j.model->mask_texture(modifier.image_masks[0]);
+    } else if (j.packed_channel[i] >= 0) {
+      layer.mask = resources.get(j.shared[static_cast<std::size_t>(j.packed_channel[i] / 4)])->texture;
+      layer.channel = j.packed_channel[i] % 4;
+    }
+    if (map == nullptr || layer.mask == 0) continue;
+    const bool images_only = modifier.procedural.empty();
+    const auto& image_tiles = j.cache->image_mask_tiles;
+    TileSet& tiles = j.packed_tiles[i].emplace(j.size, j.size, DilationMap::tile_size, images_only);
+    for (const ProceduralTexture& texture : modifier.procedural) {
+      if (!is_zero_everywhere(texture)) j.mask_cache->mask_tiles->add_within(texture.bounds_min, texture.bounds_max, tiles);
+    }
+    for (const std::string& name : modifier.image_masks) tiles.intersect(image_tiles[j.mask_index(name)].non_zero);
+    if (!images_only) continue;
+    TileSet& full = j.packed_full[i].emplace(j.size, j.size, DilationMap::tile_size, true);
+    for (const std::string& name : modifier.image_masks) full.intersect(image_tiles[j.mask_index(name)].full);
   }
   return Ok{};
 }
@@ -633,8 +679,9 @@ Status TextureVariator::draw_masks(VariationJob::State& j, std::size_t layer) co
     std::vector<std::uint32_t> images;
     for (const std::string& name : modifier.image_masks) images.push_back(j.model->mask_texture(name));
     auto shaded = procedural_.render_tiles(resources.get(j.mask_cache->positions)->texture, *j.mask_cache->mask_tiles,
-                                           modifier.procedural, *resources.get(j.shared[i / 4]),
-                                           static_cast<int>(i % 4), images);
+                                           modifier.procedural,
+                                           *resources.get(j.shared[static_cast<std::size_t>(j.packed_channel[i] / 4)]),
+                                           j.packed_channel[i] % 4, images);
     if (!shaded) return shaded.error();
     stats.procedural_triangles += *shaded;
     j.clock.mark(VariationPass::procedural);
@@ -693,14 +740,15 @@ Status TextureVariator::filter_chunk(VariationJob::State& j) const {
   const RenderTarget* destination = surfaces[(j.after_filters + remaining) % 2];
   Status filtered = Ok{};
   if (j.packed_chunk) {
-    std::vector<PackedFilterLayer> layers;
-    for (std::size_t m = j.begin; m < j.end; ++m) {
-      layers.push_back({j.layers[m].lightness, j.layers[m].saturation, j.packed_image_of[m - j.begin]});
+    for (std::size_t i = 0; i < j.packed_layers.size(); ++i) {
+      j.packed_layers[i].tiles = j.packed_tiles[i] ? &*j.packed_tiles[i] : nullptr;
+      j.packed_layers[i].full = j.packed_full[i] ? &*j.packed_full[i] : nullptr;
     }
-    std::vector<std::uint32_t> masks;
-    for (TargetHandle handle : j.shared) masks.push_back(resources.get(handle)->texture);
-    filtered = filter_.apply_packed(resources.get(j.cache->positions)->texture, dilation, j.source, layers, masks,
-                                    j.packed_images, *destination, j.filter_slice, slices);
+    // Every packed chunk through the map, so the tiles of each are shaded with the layers they
+    // meet only (the map dilates an earlier chunk's margin for nothing: the next reads the charts).
+    const DilationMap* map = j.dilate ? j.cache->dilation.get() : nullptr;
+    filtered = filter_.apply_packed(resources.get(j.cache->positions)->texture, map, j.source, j.packed_layers,
+                                    *destination, j.filter_slice, slices);
   } else if (j.full_screen) {
     filtered = filter_.apply_fused(resources.get(j.cache->positions)->texture, dilation, j.source, j.filter_layers,
                                    *destination, j.filter_slice, slices);

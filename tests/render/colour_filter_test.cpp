@@ -298,8 +298,8 @@ TEST_F(ColourFilterGpu, AMaskInTheSourcesAlphaEqualsTheSameMaskAsATexture) {
   EXPECT_NE(a.pixels, fused_dilated(*pass, resources(), *map, s, std::span<const FusedFilterLayer>(packed, 1), size).pixels);
 }
 
-// A chain whose masks were made ahead (apply_packed: channels of two RGBA textures, two lone
-// image masks) filters as the same chain with each layer's masks blended in the pass; and every
+// A chain whose masks were made ahead (apply_packed: channels of two RGBA textures, two image
+// masks) filters as the same chain with each layer's masks blended in the pass; and every
 // assignment of masks to layers shares one program per variant, where apply_fused() compiles
 // one per combination.
 TEST_F(ColourFilterGpu, PackedMasksEqualFusedMasksAndShareTheirPrograms) {
@@ -307,10 +307,8 @@ TEST_F(ColourFilterGpu, PackedMasksEqualFusedMasksAndShareTheirPrograms) {
   const anim::Image coverage = charts_coverage(size);
   auto map = DilationMap::create(coverage, default_dilation_iterations);
   ASSERT_TRUE(map.has_value());
-  anim::Image channels = random_image(size, size, 4, 91);
-  for (std::size_t t = 0; t < channels.pixels.size() / 4; ++t) channels.pixels[4 * t + 2] = 255;  // an unmasked layer's
   auto source = upload_texture(random_image(size, size, 4, 90));
-  auto packed0 = upload_texture(channels);
+  auto packed0 = upload_texture(random_image(size, size, 4, 91));
   auto packed1 = upload_texture(random_image(size, size, 4, 92));
   auto image_a = upload_texture(random_image(size, size, 1, 93));
   auto image_b = upload_texture(random_image(size, size, 1, 94));
@@ -318,16 +316,14 @@ TEST_F(ColourFilterGpu, PackedMasksEqualFusedMasksAndShareTheirPrograms) {
   auto pass = ColourFilterPass::create(info().max_texture_image_units);
   ASSERT_TRUE(pass.has_value());
   const std::uint32_t s = source->id(), p0 = packed0->id(), p1 = packed1->id(), a = image_a->id(), b = image_b->id();
-  const std::uint32_t masks[] = {p0, p1};
-  const std::uint32_t images[] = {a, b};
-  const PackedFilterLayer packed[] = {{0.4f, -0.2f, 0}, {-0.6f, 0.5f, -1}, {0.3f, 0.3f, -1},
-                                      {0.7f, -0.5f, 1}, {-0.2f, 0.4f, -1}, {0.5f, -0.7f, -1}};
+  const PackedFilterLayer packed[] = {{0.4f, -0.2f, a, 0}, {-0.6f, 0.5f, p0, 1}, {0.3f, 0.3f, 0, 0},
+                                      {0.7f, -0.5f, b, 0}, {-0.2f, 0.4f, p1, 0}, {0.5f, -0.7f, p1, 3}};
   const FusedFilterLayer fused[] = {{0.4f, -0.2f, {{a, MaskRole::restrict}}},
                                     {-0.6f, 0.5f, {{p0, MaskRole::unite, 1}}},
                                     {0.3f, 0.3f, {}},
                                     {0.7f, -0.5f, {{b, MaskRole::restrict}}},
                                     {-0.2f, 0.4f, {{p1, MaskRole::unite, 0}}},
-                                    {0.5f, -0.7f, {{p1, MaskRole::unite, 1}}}};
+                                    {0.5f, -0.7f, {{p1, MaskRole::unite, 3}}}};
   const auto filtered = [&](auto&& apply) {
     auto target = resources().acquire({size, size, TextureFormat::rgba8, true});
     EXPECT_TRUE(target.has_value());
@@ -337,9 +333,7 @@ TEST_F(ColourFilterGpu, PackedMasksEqualFusedMasksAndShareTheirPrograms) {
     resources().release(*target);
     return std::move(out).value();
   };
-  const anim::Image by_packed = filtered([&](const RenderTarget& t) {
-    return pass->apply_packed(0, &*map, s, packed, masks, images, t);
-  });
+  const anim::Image by_packed = filtered([&](const RenderTarget& t) { return pass->apply_packed(0, &*map, s, packed, t); });
   const std::size_t programs = pass->programs_built();
   const anim::Image by_fused =
       filtered([&](const RenderTarget& t) { return pass->apply_fused(0, &*map, s, fused, t); });
@@ -350,22 +344,110 @@ TEST_F(ColourFilterGpu, PackedMasksEqualFusedMasksAndShareTheirPrograms) {
     differing += std::equal(&by_packed.pixels[i], &by_packed.pixels[i] + 4, &by_fused.pixels[i]) ? 0 : 1;
   }
   EXPECT_LE(differing, 2);
-  // Another assignment (the images swapped between layers, one more lone image layer, other
+  // Another assignment (the images swapped between layers and channels moved, other
   // parameters) filters differently through the same programs.
-  const PackedFilterLayer other[] = {{-0.4f, 0.2f, 1}, {0.6f, -0.5f, 0}, {0.3f, 0.3f, -1},
-                                     {0.7f, -0.5f, 0}, {-0.2f, 0.4f, 1}, {0.5f, -0.7f, -1}};
-  const anim::Image by_other = filtered([&](const RenderTarget& t) {
-    return pass->apply_packed(0, &*map, s, other, masks, images, t);
-  });
+  const PackedFilterLayer other[] = {{-0.4f, 0.2f, b, 0}, {0.6f, -0.5f, a, 0}, {0.3f, 0.3f, 0, 0},
+                                     {0.7f, -0.5f, p0, 3}, {-0.2f, 0.4f, p1, 2}, {0.5f, -0.7f, p0, 0}};
+  const anim::Image by_other = filtered([&](const RenderTarget& t) { return pass->apply_packed(0, &*map, s, other, t); });
   EXPECT_NE(by_other.pixels, by_packed.pixels);
   const std::size_t after_fused = pass->programs_built();
   EXPECT_GT(after_fused, programs);
   const std::size_t before_other = pass->programs_built();
-  (void)filtered([&](const RenderTarget& t) { return pass->apply_packed(0, &*map, s, other, masks, images, t); });
+  (void)filtered([&](const RenderTarget& t) { return pass->apply_packed(0, &*map, s, other, t); });
   EXPECT_EQ(pass->programs_built(), before_other);
   const FusedFilterLayer swapped[] = {fused[1], fused[0], fused[2], fused[3], fused[4], fused[5]};
   (void)filtered([&](const RenderTarget& t) { return pass->apply_fused(0, &*map, s, swapped, t); });
   EXPECT_GT(pass->programs_built(), before_other) << "apply_fused() compiles per combination of masks";
+}
+
+// One channel of an RGBA image, or the image itself when it has one.
+std::vector<std::uint8_t> channel_of(const anim::Image& image, int channel) {
+  std::vector<std::uint8_t> plane(static_cast<std::size_t>(image.width) * image.height);
+  for (std::size_t i = 0; i < plane.size(); ++i) {
+    plane[i] = image.pixels[i * static_cast<std::size_t>(image.channels) + static_cast<std::size_t>(channel)];
+  }
+  return plane;
+}
+
+// Zero outside [x0, x1) × [y0, y1) (every channel), 255 inside [f0, f1)² when f1 > f0.
+void confine(anim::Image& image, int x0, int y0, int x1, int y1, int f0 = 0, int f1 = 0) {
+  for (int y = 0; y < image.height; ++y) {
+    for (int x = 0; x < image.width; ++x) {
+      const bool inside = x >= x0 && x < x1 && y >= y0 && y < y1;
+      const bool full = x >= f0 && x < f1 && y >= f0 && y < f1;
+      for (int c = 0; c < image.channels; ++c) {
+        std::uint8_t& v = image.pixels[(static_cast<std::size_t>(y) * image.width + x) * image.channels + c];
+        v = full ? 255 : inside ? v : 0;
+      }
+    }
+  }
+}
+
+// Shading each tile with only the layers whose masks reach it (through the map), and reading no
+// mask where it is full, gives the texels of every layer everywhere; tiles that leave out where
+// a mask is not 0 do change them (the tiles are used), and slices add up to one call.
+TEST_F(ColourFilterGpu, PackedLayersByTileEqualEveryLayerEverywhere) {
+  constexpr int size = 96;
+  constexpr int tile = DilationMap::tile_size;
+  const anim::Image coverage = charts_coverage(size);
+  auto map = DilationMap::create(coverage, default_dilation_iterations);
+  ASSERT_TRUE(map.has_value());
+  anim::Image image = random_image(size, size, 1, 101);
+  confine(image, 0, 0, 60, size, 16, 48);  // the left part, full in a block
+  anim::Image packed = random_image(size, size, 4, 102);
+  confine(packed, 20, 30, 70, 50);  // every channel in a band
+  auto source = upload_texture(random_image(size, size, 4, 100));
+  auto image_texture = upload_texture(image);
+  auto packed_texture = upload_texture(packed);
+  ASSERT_TRUE(source && image_texture && packed_texture);
+  auto pass = ColourFilterPass::create(info().max_texture_image_units);
+  ASSERT_TRUE(pass.has_value());
+  const std::vector<std::uint8_t> image_red = channel_of(image, 0);
+  TileSet image_tiles(size, size, tile);
+  image_tiles.add_non_zero(image_red.data(), size, size);
+  TileSet image_full(size, size, tile, true);
+  image_full.keep_full(image_red.data(), size, size);
+  TileSet packed_tiles[4] = {{size, size, tile}, {size, size, tile}, {size, size, tile}, {size, size, tile}};
+  for (int c = 0; c < 4; ++c) {
+    const std::vector<std::uint8_t> plane = channel_of(packed, c);
+    packed_tiles[c].add_non_zero(plane.data(), size, size);
+  }
+  ASSERT_GT(image_full.count(), 0u);
+  ASSERT_LT(image_tiles.count(), static_cast<std::size_t>(image_tiles.tiles_x() * image_tiles.tiles_y()));
+  ASSERT_LT(packed_tiles[1].count(), image_tiles.count());
+  const std::uint32_t s = source->id(), im = image_texture->id(), p = packed_texture->id();
+  const PackedFilterLayer everywhere[] = {{0.5f, -0.3f, im, 0}, {-0.6f, 0.5f, p, 1}, {0.3f, 0.3f, 0, 0},
+                                          {0.7f, -0.5f, p, 3}, {-0.4f, 0.6f, im, 0}};
+  const PackedFilterLayer by_tile[] = {{0.5f, -0.3f, im, 0, &image_tiles, &image_full},
+                                       {-0.6f, 0.5f, p, 1, &packed_tiles[1]},
+                                       {0.3f, 0.3f, 0, 0},
+                                       {0.7f, -0.5f, p, 3, &packed_tiles[3]},
+                                       {-0.4f, 0.6f, im, 0, &image_tiles, &image_full}};
+  const auto filtered = [&](std::span<const PackedFilterLayer> layers, int slices) {
+    auto target = resources().acquire({size, size, TextureFormat::rgba8, true});
+    EXPECT_TRUE(target.has_value());
+    for (int slice = 0; slice < slices; ++slice) {
+      EXPECT_TRUE(pass->apply_packed(0, &*map, s, layers, *resources().get(*target), slice, slices).has_value());
+    }
+    auto out = read_texture(resources().get(*target)->texture, 4);
+    EXPECT_TRUE(out.has_value());
+    resources().release(*target);
+    return std::move(out).value();
+  };
+  const anim::Image all = filtered(everywhere, 1);
+  const std::size_t programs = pass->programs_built();
+  const anim::Image tiled = filtered(by_tile, 1);
+  EXPECT_EQ(tiled.pixels, all.pixels);
+  EXPECT_GT(pass->programs_built(), programs) << "the tiles are drawn with fewer layers";
+  EXPECT_EQ(filtered(by_tile, 3).pixels, all.pixels);
+  // Tiles that miss part of the image mask leave that part unfiltered.
+  TileSet half = image_tiles;
+  TileSet top(size, size, tile);
+  top.add_texels(0, 0, size, size / 2);
+  half.intersect(top);
+  const PackedFilterLayer missing[] = {by_tile[0], by_tile[1], by_tile[2], by_tile[3],
+                                       {-0.4f, 0.6f, im, 0, &half, &image_full}};
+  EXPECT_NE(filtered(missing, 1).pixels, all.pixels);
 }
 
 TEST_F(ColourFilterGpu, TooFewUnitsIsAnError) {

@@ -328,9 +328,8 @@ TEST_F(ProceduralPassTest, ConstantNoiseMasksEqualTheNoisePathAndZeroMasksAreSki
     ASSERT_TRUE(tiles.has_value()) << tiles.error().message;
     auto shaded = pass_->render_tiles(map.texture, *tiles, both, *resources().get(*target));
     ASSERT_TRUE(shaded.has_value()) << shaded.error().message;
-    std::vector<glm::vec2> quads;
     // `never` costs nothing.
-    EXPECT_EQ(*shaded, tiles->quads_within(solid.bounds_min, solid.bounds_max, quads));
+    EXPECT_EQ(*shaded, tiles->rects_within(solid.bounds_min, solid.bounds_max).texels());
     auto tiled = read_texture(resources().get(*target)->texture, 1);
     ASSERT_TRUE(tiled.has_value());
     EXPECT_EQ(tiled->pixels, render(both).pixels);

@@ -18,6 +18,7 @@
 #include "herd/render/dilation_pass.hpp"
 #include "herd/render/resource_manager.hpp"
 #include "herd/render/texture_blender.hpp"
+#include "herd/render/tile_set.hpp"
 #include "herd/render/uv_mesh.hpp"
 
 namespace herd::render {
@@ -50,17 +51,18 @@ struct FusedFilterLayer {
   std::vector<BlendInput> masks;
 };
 
-/// A filter of a chain whose masks were made ahead (ColourFilterPass::apply_packed()).
+/// A filter of a chain whose mask was made ahead (ColourFilterPass::apply_packed()): a channel
+/// of a texture, 0 where the filter leaves the colour and 1 where it applies.
 struct PackedFilterLayer {
   float lightness = 0.0f;
   float saturation = 0.0f;
-  /// ≥ 0: the mask is image mask `image` of the chain (red) instead of the layer's channel.
-  int image = -1;
+  std::uint32_t mask = 0;  ///< the texture holding the mask; 0: no mask, the filter applies everywhere
+  int channel = 0;         ///< its channel, 0..3
+  /// The tiles (of the dilation map's grid) outside which the mask is 0; nullptr: anywhere.
+  const TileSet* tiles = nullptr;
+  /// Tiles of the same grid where the mask is 1 at every texel: no mask to read there.
+  const TileSet* full = nullptr;
 };
-
-namespace detail {
-struct PackedImages;  // apply_packed()'s image masks and which layer takes which
-}  // namespace detail
 
 /// Applies a chain of filters in one draw. Needs a current GL context.
 class ColourFilterPass {
@@ -101,18 +103,16 @@ class ColourFilterPass {
   [[nodiscard]] Status apply_fused(std::uint32_t coverage, const DilationMap* dilation, std::uint32_t source,
                                    std::span<const FusedFilterLayer> layers, const RenderTarget& target,
                                    int slice = 0, int slices = 1) const;
-  /// Most image masks one apply_packed() call takes.
-  static constexpr int max_packed_images = 4;
-  /// apply_fused() for a chain whose masks were made ahead: layer i's mask (0 where the filter
-  /// leaves the colour, 1 where it applies) is channel i % 4 of masks[i / 4], one texture per
-  /// four layers (at most two), or, for a layer whose PackedFilterLayer::image is k ≥ 0, the red
-  /// channel of images[k] (at most max_packed_images). apply_fused() compiles a program per
-  /// combination of layers and masks in use; this one per number of layers and of image masks
-  /// (and variant), which is what keeps a crowd of different recipes to a handful of programs.
-  /// The same slices and dilation.
+  /// apply_fused() for a chain whose masks were made ahead, one channel of a texture each (at
+  /// most layers_per_pass() layers). apply_fused() compiles a program per combination of masks;
+  /// this one per number of layers (and variant, and whether each mask is fetched, sampled or
+  /// not read), which keeps a crowd of different recipes to a handful of programs. With a
+  /// dilation map, each live tile is shaded only with the layers whose tiles reach it (hold a
+  /// texel it reads through the map), reading no mask where the layer's is full: a layer costs
+  /// nothing where its mask is 0, and the filter alone where it is 1. The same slices and
+  /// dilation.
   [[nodiscard]] Status apply_packed(std::uint32_t coverage, const DilationMap* dilation, std::uint32_t source,
-                                    std::span<const PackedFilterLayer> layers, std::span<const std::uint32_t> masks,
-                                    std::span<const std::uint32_t> images, const RenderTarget& target,
+                                    std::span<const PackedFilterLayer> layers, const RenderTarget& target,
                                     int slice = 0, int slices = 1) const;
   /// Whether apply_fused() can be sliced with this map (a map, split tiles).
   [[nodiscard]] bool can_slice(const DilationMap* dilation) const { return dilation != nullptr && split_tiles_; }
@@ -130,12 +130,23 @@ class ColourFilterPass {
  private:
   ColourFilterPass() = default;
   Status draw(const UvMesh* mesh, std::uint32_t coverage, const DilationMap* dilation, std::uint32_t source,
-              std::span<const FusedFilterLayer> layers, const RenderTarget& target, int slice = 0,
-              int slices = 1, std::span<const std::uint32_t> packed = {},
-              const detail::PackedImages* picks = nullptr) const;
+              std::span<const FusedFilterLayer> layers, const RenderTarget& target, int slice, int slices) const;
+  Status draw_packed(std::uint32_t coverage, const DilationMap* dilation, std::uint32_t source,
+                     std::span<const PackedFilterLayer> layers, const RenderTarget& target, int slice,
+                     int slices) const;
+  // The program of a variant ('M' mesh, 'S' screen, 'D' dilated through the map, 'I' interior
+  // tiles, 'G' margin gather, which reads no mask) for these reads, built on first use.
+  // `key` and `defines` say how the source and masks are read; `mask_units` samplers exist.
+  Result<const gl::Program*> program(char variant, const std::string& key, const std::string& defines,
+                                     int mask_units) const;
+  // Binds the target, clears it on a first slice of a tiled draw, binds the source and the
+  // coverage or map.
+  void begin_draw(const RenderTarget& target, std::uint32_t source, std::uint32_t coverage_or_map, bool clear) const;
   // Programs by variant key (how each input is read, which layers exist), built on first use.
   mutable std::map<std::string, gl::Program> programs_;
   gl::VertexArray empty_;
+  gl::Buffer quad_buffer_;  // draw_packed()'s tiles, re-specified per draw
+  gl::VertexArray quad_array_;
   int layers_per_pass_ = 0;
   int mask_units_ = 0;
   bool split_tiles_ = true;

@@ -13,6 +13,7 @@
 #include "herd/anim/result.hpp"
 #include "herd/render/gl.hpp"
 #include "herd/render/resource_manager.hpp"
+#include "herd/render/tile_set.hpp"
 
 namespace herd::render {
 
@@ -43,6 +44,7 @@ class DilationTiles {
   DilationTiles() = default;
   gl::Buffer vertices_;
   gl::VertexArray vertex_array_;
+  std::size_t quads_ = 0;
   int width_ = 0;
   int height_ = 0;
   int iterations_ = 0;
@@ -95,18 +97,28 @@ class DilationMap {
   /// Draws the live tiles of one kind, as draw_live_tiles() does; with `slices` > 1 only slice
   /// `slice` of them (the slices are disjoint and together cover the kind).
   void draw_live_tiles(TileKind kind, std::size_t slice = 0, std::size_t slices = 1) const;
+  /// The tiles' size in texels, and the grid (create() only).
+  static constexpr int tile_size = 16;
+  [[nodiscard]] int tiles_x() const { return (width_ + tile_size - 1) / tile_size; }
+  [[nodiscard]] int tiles_y() const { return (height_ + tile_size - 1) / tile_size; }
+  /// Whether tile (tx, ty) is live, and its kind then (create() only).
+  [[nodiscard]] bool live(int tx, int ty) const { return kind_of(tx, ty) >= 0; }
+  [[nodiscard]] TileKind kind(int tx, int ty) const { return static_cast<TileKind>(kind_of(tx, ty)); }
 
  private:
   DilationMap() = default;
+  [[nodiscard]] int kind_of(int tx, int ty) const {
+    return tile_kinds_.empty() ? -1 : tile_kinds_[static_cast<std::size_t>(ty) * tiles_x() + tx];
+  }
   std::vector<std::uint16_t> texels_;  // x, y per texel
+  std::vector<std::int8_t> tile_kinds_;  // per tile, row-major: its TileKind, −1 when not live
   gl::Texture texture_;
-  gl::Buffer tile_vertices_;
+  gl::Buffer tile_vertices_;  // quads of rectangles covering the live tiles, by kind
   gl::VertexArray tile_array_;
   std::size_t live_tiles_ = 0;
-  std::size_t live_quads_ = 0;  // runs of live tiles of one kind in a row, one quad each
   std::size_t kind_tiles_[3] = {0, 0, 0};
-  std::size_t kind_first_[3] = {0, 0, 0};  // the quads sorted by kind: first quad and count per kind
-  std::size_t kind_quads_[3] = {0, 0, 0};
+  std::vector<TexelRect> kind_rects_[3];  // per kind: its rectangles, one quad each in that order
+  std::size_t kind_first_[3] = {0, 0, 0};  // per kind: its first quad
   int width_ = 0;
   int height_ = 0;
   int margin_ = 0;

@@ -16,6 +16,7 @@
 #include "herd/render/gl.hpp"
 #include "herd/render/image_io.hpp"
 #include "herd/render/resource_manager.hpp"
+#include "herd/render/tile_set.hpp"
 #include "herd/render/uv_mesh.hpp"
 #include "herd/render/variation.hpp"
 
@@ -33,9 +34,11 @@ class PositionTiles {
   [[nodiscard]] int height() const { return height_; }
   /// Tiles holding at least one covered texel.
   [[nodiscard]] std::size_t covered_tiles() const;
-  /// Appends the quads (6 vertices each, normalised device coordinates) of the covered tiles whose
-  /// box overlaps the box [lo, hi]; returns the texels they hold.
-  std::size_t quads_within(glm::vec3 lo, glm::vec3 hi, std::vector<glm::vec2>& quads) const;
+  /// Rectangles covering the covered tiles whose box overlaps the box [lo, hi].
+  [[nodiscard]] TileRects rects_within(glm::vec3 lo, glm::vec3 hi) const;
+  /// Adds the texels of the same tiles to `set` (a grid of this map's size): where a mask drawn
+  /// over rects_within() can be non-zero.
+  void add_within(glm::vec3 lo, glm::vec3 hi, TileSet& set) const;
 
  private:
   PositionTiles() = default;
@@ -44,8 +47,11 @@ class PositionTiles {
   int tile_ = 0;
   int tiles_x_ = 0;
   int tiles_y_ = 0;
+  [[nodiscard]] bool meets(int tx, int ty, glm::vec3 lo, glm::vec3 hi) const;
   std::vector<glm::vec3> lo_;  // per tile; lo > hi when no texel of the tile is covered
   std::vector<glm::vec3> hi_;
+  std::vector<glm::vec3> row_lo_;  // per row of tiles, the box of its tiles' boxes
+  std::vector<glm::vec3> row_hi_;
 };
 
 /// Renders procedural masks into single-channel targets. Needs a current GL context.
@@ -106,9 +112,8 @@ class ProceduralPass {
   // Tiled with image masks to multiply by: [fetched][variant][count − 1], built on first use.
   mutable Program restricted_[2][3][max_restricts];
   gl::VertexArray empty_;
+  gl::Buffer quad_buffer_;  // render_tiles()'s quads, re-specified per call
   gl::VertexArray quad_array_;
-  gl::Buffer quad_buffer_;  // re-specified per render_tiles (orphaned, so no wait on earlier draws)
-  mutable std::vector<glm::vec2> quads_;
 };
 
 /// A mesh's bind-pose positions rasterised in UV space into an rgba32f target (alpha = 1 on the

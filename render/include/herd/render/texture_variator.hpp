@@ -35,6 +35,7 @@
 #include "herd/render/procedural_pass.hpp"
 #include "herd/render/resource_manager.hpp"
 #include "herd/render/texture_blender.hpp"
+#include "herd/render/tile_set.hpp"
 #include "herd/render/uv_mesh.hpp"
 #include "herd/render/variation.hpp"
 
@@ -117,6 +118,13 @@ class PreparedModel {
     std::unique_ptr<DilationTiles> tiles;  // for the dilation at this size, once needed
     std::unique_ptr<DilationMap> dilation;      // the precomputed dilation, once needed
     std::unique_ptr<PositionTiles> mask_tiles;  // per-tile position boxes, once needed
+    // With the dilation map: per image mask (as masks_), the map's tiles where it is non-zero
+    // and where it is 1 throughout.
+    struct ImageMaskTiles {
+      TileSet non_zero;
+      TileSet full;
+    };
+    std::vector<ImageMaskTiles> image_mask_tiles;
   };
   struct Cache {
     ResourceManager* resources = nullptr;
@@ -240,9 +248,9 @@ class TextureVariator {
   // How many steps the filter draw of the job's chunk `chunk` takes.
   [[nodiscard]] int filter_slices(const VariationJob::State& job, int chunk) const;
 
-  // The position map of `size`, made on first use, with (when asked) its dilation map and its
-  // tiles for the masks; `dilated`: positions extrapolated past the charts (for masks sampled at
-  // a smaller size).
+  // The position map of `size`, made on first use, with (when asked) its dilation map (and where
+  // the image masks are non-zero and full on its tiles) and its tiles for the masks; `dilated`:
+  // positions extrapolated past the charts (for masks sampled at a smaller size).
   Result<const PreparedModel::SizeCache*> size_cache(const PreparedModel& model, int size, bool dilation_map,
                                                      bool mask_tiles, bool dilated) const;
 

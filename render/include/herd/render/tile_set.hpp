@@ -1,0 +1,98 @@
+#pragma once
+// A set of the square tiles of a texture, row-major: where a mask can be non-zero, so a pass
+// that reads it shades with it only there. CPU only.
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace herd::render {
+
+/// A rectangle of texels, [x0, x1) × [y0, y1).
+struct TexelRect {
+  int x0 = 0;
+  int y0 = 0;
+  int x1 = 0;
+  int y1 = 0;
+  [[nodiscard]] std::size_t texels() const {
+    return static_cast<std::size_t>(x1 - x0) * static_cast<std::size_t>(y1 - y0);
+  }
+  friend bool operator==(const TexelRect&, const TexelRect&) = default;
+};
+
+/// Rectangles covering tiles of a texture, built a row of tiles at a time, rows in order: a run
+/// of tiles in a row grows the rectangle above it when that spans the same tiles, else starts
+/// one. A tiled pass draws a quad per rectangle: fewer triangles to set up than one per run.
+class TileRects {
+ public:
+  TileRects(int width, int height, int tile);
+  /// Adds tiles [tx0, tx1) of row ty (≥ every row added before; clipped to the texture).
+  void add_run(int ty, int tx0, int tx1);
+  [[nodiscard]] const std::vector<TexelRect>& rects() const { return rects_; }
+  /// Texels the rectangles hold.
+  [[nodiscard]] std::size_t texels() const;
+
+ private:
+  int width_;
+  int height_;
+  int tile_;
+  int row_ = -1;
+  std::vector<TexelRect> rects_;
+  std::vector<int> above_;  // per first tile: the rectangle ending at the row above (-1: none)
+  std::vector<int> here_;   // the same for the rectangles the current row ends
+};
+
+class TileSet {
+ public:
+  TileSet() = default;
+  /// The tiles of `tile` × `tile` texels (the last row and column may be cut) of a `width` ×
+  /// `height` texture; every tile in the set when `all`, none otherwise.
+  TileSet(int width, int height, int tile, bool all = false);
+
+  [[nodiscard]] int width() const { return width_; }
+  [[nodiscard]] int height() const { return height_; }
+  [[nodiscard]] int tile() const { return tile_; }
+  [[nodiscard]] int tiles_x() const { return tiles_x_; }
+  [[nodiscard]] int tiles_y() const { return tiles_y_; }
+  /// Whether tile (tx, ty) is in the set (false outside the grid).
+  [[nodiscard]] bool contains(int tx, int ty) const;
+  /// Tiles in the set.
+  [[nodiscard]] std::size_t count() const;
+
+  /// Adds every tile meeting the texel rectangle [x0, x1) × [y0, y1) (clipped to the texture).
+  void add_texels(int x0, int y0, int x1, int y1);
+  /// Keeps only the tiles `other` (the same grid) also holds.
+  void intersect(const TileSet& other);
+  /// The set and every tile within `reach` tiles of it (Chebyshev): where a pass reading up
+  /// to reach · tile texels away can meet the set.
+  [[nodiscard]] TileSet grown(int reach) const;
+  /// The tiles of the set whose every tile within `reach` is in it too (tiles past the
+  /// texture's edge count as in): where a pass reading that far away meets only the set.
+  [[nodiscard]] TileSet shrunk(int reach) const;
+
+  /// The tiles an R8 image (`width` × `height` bytes, row 0 first, as GL's texel rows) of any
+  /// size is non-zero in, on a texture of this grid that reads it at each texel's centre:
+  /// fetched texel for texel when the sizes agree, else sampled bilinearly (a texel's footprint
+  /// reaches the neighbours of the image texel under it).
+  void add_non_zero(const std::uint8_t* red, int width, int height);
+  /// Keeps only the tiles where every texel of such an image read is 255 (the mask is 1).
+  void keep_full(const std::uint8_t* red, int width, int height);
+  /// Rectangles covering the set.
+  [[nodiscard]] TileRects rects() const;
+
+  friend bool operator==(const TileSet&, const TileSet&) = default;
+
+ private:
+  [[nodiscard]] TileSet swept(int reach, bool grow) const;  // grown() or shrunk()
+  void set_texels(int x0, int y0, int x1, int y1, bool in);
+  // Sets (in) or clears every tile reading an image texel that `pick` picks.
+  void set_where_read(const std::uint8_t* red, int width, int height, bool (*pick)(std::uint8_t), bool in);
+  int width_ = 0;
+  int height_ = 0;
+  int tile_ = 1;
+  int tiles_x_ = 0;
+  int tiles_y_ = 0;
+  std::vector<std::uint8_t> in_;
+};
+
+}  // namespace herd::render
