@@ -49,11 +49,16 @@ herd_config_dependency(glfw3 3.3)
 file(GLOB herd_render_shaders CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/shaders/*.glsl)
 list(SORT herd_render_shaders)
 set(herd_render_embedded ${CMAKE_CURRENT_BINARY_DIR}/embedded_shaders.cpp)
+# The list of shaders as a file that changes only when the list does: a removed shader must
+# leave the embedded set too, which the shaders alone (newer or not) would not trigger.
+list(JOIN herd_render_shaders "\n" herd_render_shader_names)
+set(herd_render_shader_list ${CMAKE_CURRENT_BINARY_DIR}/embedded_shaders.list)
+file(CONFIGURE OUTPUT ${herd_render_shader_list} CONTENT "${herd_render_shader_names}\n")
 add_custom_command(
   OUTPUT ${herd_render_embedded}
   COMMAND ${CMAKE_COMMAND} -DOUTPUT=${herd_render_embedded}
           -DSHADER_DIR=${CMAKE_CURRENT_SOURCE_DIR}/shaders -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_shaders.cmake
-  DEPENDS ${herd_render_shaders} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_shaders.cmake
+  DEPENDS ${herd_render_shaders} ${herd_render_shader_list} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_shaders.cmake
   COMMENT "Embedding render shaders"
   VERBATIM)
 target_sources(herd_render PRIVATE ${herd_render_embedded})

@@ -1,5 +1,6 @@
 #pragma once
-// Shared plumbing of the variation passes (internal): binding a target, uniform lookups.
+// Shared plumbing of the variation passes (internal): binding a target, tile quads, uniform
+// lookups.
 
 #include <algorithm>
 #include <cstdint>

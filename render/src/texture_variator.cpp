@@ -333,7 +333,7 @@ struct VariationJob::State {
   // their image masks by the filter.
   bool packed_chunk = false;
   std::vector<int> packed_channel;               // per layer of the chunk: its channel, or −1
-  std::vector<PackedFilterLayer> packed_layers;  // per layer of the chunk: its mask (tiles point below)
+  std::vector<PackedFilterLayer> packed_layers;  // per layer of the chunk: its mask, its tiles below
   std::vector<std::optional<TileSet>> packed_tiles;  // per layer: where its mask can be non-zero
   std::vector<std::optional<TileSet>> packed_full;   // and where it is 1 throughout
   std::vector<TargetHandle> shared;
@@ -658,12 +658,14 @@ Status TextureVariator::start_packed_chunk(VariationJob::State& j) const {
     const bool images_only = modifier.procedural.empty();
     const auto& image_tiles = j.cache->image_mask_tiles;
     TileSet& tiles = j.packed_tiles[i].emplace(j.size, j.size, DilationMap::tile_size, images_only);
+    layer.tiles = &tiles;  // the job's state stays put (VariationJob holds it by pointer)
     for (const ProceduralTexture& texture : modifier.procedural) {
       if (!is_zero_everywhere(texture)) j.mask_cache->mask_tiles->add_within(texture.bounds_min, texture.bounds_max, tiles);
     }
     for (const std::string& name : modifier.image_masks) tiles.intersect(image_tiles[j.mask_index(name)].non_zero);
     if (!images_only) continue;
     TileSet& full = j.packed_full[i].emplace(j.size, j.size, DilationMap::tile_size, true);
+    layer.full = &full;
     for (const std::string& name : modifier.image_masks) full.intersect(image_tiles[j.mask_index(name)].full);
   }
   return Ok{};
@@ -740,10 +742,6 @@ Status TextureVariator::filter_chunk(VariationJob::State& j) const {
   const RenderTarget* destination = surfaces[(j.after_filters + remaining) % 2];
   Status filtered = Ok{};
   if (j.packed_chunk) {
-    for (std::size_t i = 0; i < j.packed_layers.size(); ++i) {
-      j.packed_layers[i].tiles = j.packed_tiles[i] ? &*j.packed_tiles[i] : nullptr;
-      j.packed_layers[i].full = j.packed_full[i] ? &*j.packed_full[i] : nullptr;
-    }
     // Every packed chunk through the map, so the tiles of each are shaded with the layers they
     // meet only (the map dilates an earlier chunk's margin for nothing: the next reads the charts).
     const DilationMap* map = j.dilate ? j.cache->dilation.get() : nullptr;

@@ -25,7 +25,8 @@ void TileRects::add_run(int ty, int tx0, int tx1) {
     std::fill(here_.begin(), here_.end(), -1);
     row_ = ty;
   }
-  const TexelRect run{tx0 * tile_, ty * tile_, std::min(width_, tx1 * tile_), std::min(height_, (ty + 1) * tile_)};
+  const TexelRect run{tx0 * tile_, ty * tile_, std::min(width_, tx1 * tile_),
+                      std::min(height_, (ty + 1) * tile_)};
   if (run.x0 >= run.x1 || run.y0 >= run.y1) return;
   const auto first = static_cast<std::size_t>(tx0);
   const int above = above_[first];
@@ -44,8 +45,7 @@ std::size_t TileRects::texels() const {
   return n;
 }
 
-TileSet::TileSet(int width, int height, int tile, bool all)
-    : width_(width), height_(height), tile_(tile) {
+TileSet::TileSet(int width, int height, int tile, bool all) : width_(width), height_(height), tile_(tile) {
   assert(width >= 0 && height >= 0 && tile > 0 && "TileSet: a negative size or a tile of no texels");
   tiles_x_ = (width + tile - 1) / tile;
   tiles_y_ = (height + tile - 1) / tile;
@@ -54,7 +54,8 @@ TileSet::TileSet(int width, int height, int tile, bool all)
 
 bool TileSet::contains(int tx, int ty) const {
   if (tx < 0 || ty < 0 || tx >= tiles_x_ || ty >= tiles_y_) return false;
-  return in_[static_cast<std::size_t>(ty) * static_cast<std::size_t>(tiles_x_) + static_cast<std::size_t>(tx)] != 0;
+  return in_[static_cast<std::size_t>(ty) * static_cast<std::size_t>(tiles_x_) +
+             static_cast<std::size_t>(tx)] != 0;
 }
 
 std::size_t TileSet::count() const { return static_cast<std::size_t>(std::count(in_.begin(), in_.end(), 1)); }
@@ -84,7 +85,8 @@ std::vector<std::uint8_t> along(const std::vector<std::uint8_t>& in, int reach, 
       if (i + reach < count) inside += at(i + reach);
       if (i - reach - 1 >= 0) inside -= at(i - reach - 1);
       const int window = std::min(count - 1, i + reach) - std::max(0, i - reach) + 1;
-      out[base + static_cast<std::size_t>(i) * stride] = grow ? (inside > 0 ? 1 : 0) : (inside == window ? 1 : 0);
+      out[base + static_cast<std::size_t>(i) * stride] =
+          grow ? (inside > 0 ? 1 : 0) : (inside == window ? 1 : 0);
     }
   }
   return out;
@@ -128,11 +130,13 @@ void TileSet::set_texels(int x0, int y0, int x1, int y1, bool in) {
   if (x0 >= x1 || y0 >= y1) return;
   for (int ty = y0 / tile_; ty <= (y1 - 1) / tile_; ++ty) {
     const auto row = static_cast<std::size_t>(ty) * static_cast<std::size_t>(tiles_x_);
-    for (int tx = x0 / tile_; tx <= (x1 - 1) / tile_; ++tx) in_[row + static_cast<std::size_t>(tx)] = in ? 1 : 0;
+    for (int tx = x0 / tile_; tx <= (x1 - 1) / tile_; ++tx)
+      in_[row + static_cast<std::size_t>(tx)] = in ? 1 : 0;
   }
 }
 
-void TileSet::set_where_read(const std::uint8_t* red, int width, int height, bool (*pick)(std::uint8_t), bool in) {
+void TileSet::set_where_read(const std::uint8_t* red, int width, int height, bool (*pick)(std::uint8_t),
+                             bool in) {
   if (width <= 0 || height <= 0 || width_ == 0 || height_ == 0) return;
   const bool same = width == width_ && height == height_;
   // Texels of this grid whose centre reads image texel i: fetched, texel i itself; sampled at
@@ -166,11 +170,13 @@ void TileSet::set_where_read(const std::uint8_t* red, int width, int height, boo
 }
 
 void TileSet::add_non_zero(const std::uint8_t* red, int width, int height) {
-  set_where_read(red, width, height, [](std::uint8_t v) { return v != 0; }, true);
+  set_where_read(
+      red, width, height, [](std::uint8_t v) { return v != 0; }, true);
 }
 
 void TileSet::keep_full(const std::uint8_t* red, int width, int height) {
-  set_where_read(red, width, height, [](std::uint8_t v) { return v != 255; }, false);
+  set_where_read(
+      red, width, height, [](std::uint8_t v) { return v != 255; }, false);
 }
 
 }  // namespace herd::render

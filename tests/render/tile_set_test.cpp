@@ -63,8 +63,10 @@ TEST(TileSet, GrownAndShrunkAreTheChebyshevDilationAndErosion) {
               every = every && set.contains(x, y);
             }
           }
-          ASSERT_EQ(grown.contains(tx, ty), any) << "seed " << seed << " reach " << reach << " at " << tx << ", " << ty;
-          ASSERT_EQ(shrunk.contains(tx, ty), every) << "seed " << seed << " reach " << reach << " at " << tx << ", " << ty;
+          ASSERT_EQ(grown.contains(tx, ty), any)
+              << "seed " << seed << " reach " << reach << " at " << tx << ", " << ty;
+          ASSERT_EQ(shrunk.contains(tx, ty), every)
+              << "seed " << seed << " reach " << reach << " at " << tx << ", " << ty;
         }
       }
     }

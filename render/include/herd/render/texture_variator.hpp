@@ -5,7 +5,8 @@
 //       modifier (GL_MAX),
 //   (c) the TextureBlender joining them with the modifier's image masks (inside the filter pass
 //       where the texture units allow),
-//   (d) the colour filters, fused (up to ColourFilterPass::max_layers modifiers per draw),
+//   (d) the colour filters, fused (up to ColourFilterPass::max_layers modifiers per draw; with
+//       the masks made ahead, each tile shaded with the modifiers whose masks reach it only),
 //   (b) seam dilation of the result (through a DilationMap precomputed per size: folded into the
 //       last filter draw), (e) its mipmaps (MipmapPass: a box filter in compute shaders).
 // Every target comes from the ResourceManager; intermediates go back as soon as they are
@@ -56,11 +57,12 @@ struct VariatorConfig {
   /// modifier's whole mask ahead, in a channel of an RGBA target, four to a target (a union
   /// times its image masks as it is drawn; two or more image masks alone in one pass per
   /// target; a lone image mask is read where it lies), so the filter compiles one program per
-  /// number of modifiers and of lone image masks (ColourFilterPass::apply_packed) instead of one
-  /// per combination of masks, each of which llvmpipe keeps for the run. Off, the filter blends
-  /// each modifier's inputs itself. The masks are the same either way; the filter programs
-  /// differ, so the odd texel so near grey that its hue turns on the last bit of a mix() can
-  /// change colour.
+  /// number of modifiers and how their masks are read (ColourFilterPass::apply_packed) instead
+  /// of one per combination of masks, each of which llvmpipe keeps for the run; with a dilation,
+  /// each of its tiles is shaded only with the modifiers whose masks reach it. Off, the filter
+  /// blends each modifier's inputs itself. The masks are the same either way; the filter
+  /// programs differ, so the odd texel so near grey that its hue turns on the last bit of a
+  /// mix() can change colour.
   bool pack_masks = true;
   /// Draw the mesh once per size into a position map and run masks, filter and dilation as
   /// full-screen (scissored / tiled) passes over it, instead of redrawing the mesh every pass.
@@ -211,7 +213,8 @@ class TextureVariator {
                                            OwnerId owner, bool timed = false) const;
 
   /// Colour filter programs compiled so far (llvmpipe keeps about a megabyte of code for each):
-  /// with pack_masks, one per number of modifiers and of lone image masks (and variant).
+  /// with pack_masks, one per number of modifiers a tile meets and how their masks are read (and
+  /// variant).
   [[nodiscard]] std::size_t filter_programs() const { return filter_.programs_built(); }
 
   /// The settings with defaults filled in.
