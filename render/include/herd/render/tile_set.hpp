@@ -42,6 +42,7 @@ class TileRects {
   std::vector<int> here_;   // the same for the rectangles the current row ends
 };
 
+/// Tiles of a texture's grid, a flag each.
 class TileSet {
  public:
   TileSet() = default;
@@ -70,8 +71,8 @@ class TileSet {
   /// texture's edge count as in): where a pass reading that far away meets only the set.
   [[nodiscard]] TileSet shrunk(int reach) const;
 
-  /// The tiles an R8 image (`width` × `height` bytes, row 0 first, as GL's texel rows) of any
-  /// size is non-zero in, on a texture of this grid that reads it at each texel's centre:
+  /// Adds the tiles an R8 image (`width` × `height` bytes, row 0 first, as GL's texel rows) of
+  /// any size is non-zero in, for a texture of this grid that reads it at each texel's centre:
   /// fetched texel for texel when the sizes agree, else sampled bilinearly (a texel's footprint
   /// reaches the neighbours of the image texel under it).
   void add_non_zero(const std::uint8_t* red, int width, int height);
