@@ -15,6 +15,7 @@ TileRects::TileRects(int width, int height, int tile) : width_(width), height_(h
 
 void TileRects::add_run(int ty, int tx0, int tx1) {
   assert(ty >= row_ && "TileRects::add_run: rows out of order");
+  assert(tx0 >= 0 && tx0 < tx1 && static_cast<std::size_t>(tx0) < above_.size() && "TileRects::add_run: no such run");
   if (ty != row_) {
     // A new row: what the last one ended can grow only if this row is the next.
     if (ty == row_ + 1) {
