@@ -431,28 +431,18 @@ Status ColourFilterPass::draw_packed(std::uint32_t coverage, const DilationMap* 
   // This slice's tiles by draw, as rectangles.
   std::map<std::uint32_t, TileRects> rects;
   std::size_t index = 0;
-  for (int ty = 0; ty < dilation->tiles_y(); ++ty) {
-    int run = -1;
-    std::uint32_t run_code = 0;
-    for (int tx = 0; tx <= dilation->tiles_x(); ++tx) {
-      bool mine = false;
-      std::uint32_t code = 0;
-      if (tx < dilation->tiles_x() && filtered(tx, ty)) {
-        mine = index >= first && index < last;
+  for_each_run(
+      dilation->tiles_x(), dilation->tiles_y(),
+      [&](int tx, int ty) -> std::optional<std::uint32_t> {
+        if (!filtered(tx, ty)) return std::nullopt;
+        const bool mine = index >= first && index < last;
         ++index;
-        if (mine) code = draw_of(tx, ty);
-      }
-      if (run >= 0 && (!mine || code != run_code)) {
-        rects.try_emplace(run_code, target.key.width, target.key.height, DilationMap::tile_size)
-            .first->second.add_run(ty, run, tx);
-        run = -1;
-      }
-      if (mine && run < 0) {
-        run = tx;
-        run_code = code;
-      }
-    }
-  }
+        return mine ? std::optional(draw_of(tx, ty)) : std::nullopt;
+      },
+      [&](int ty, int tx0, int tx1, std::uint32_t code) {
+        rects.try_emplace(code, target.key.width, target.key.height, DilationMap::tile_size)
+            .first->second.add_run(ty, tx0, tx1);
+      });
   // Every program first: a build error leaves the target untouched.
   struct Draw {
     const gl::Program* program;

@@ -239,21 +239,18 @@ Result<DilationMap> DilationMap::create(const anim::Image& coverage, int margin)
     }
   }
   map->tile_kinds_.assign(kind.begin(), kind.end());
-  for (int k = 0; k < 3; ++k) {
-    TileRects rects(w, h, tile);
-    for (int ty = 0; ty < tiles_y; ++ty) {
-      int run = -1;
-      for (int tx = 0; tx <= tiles_x; ++tx) {
-        const bool in_run = tx < tiles_x && kind[static_cast<std::size_t>(ty) * tiles_x + tx] == k;
-        map->kind_tiles_[k] += in_run ? 1 : 0;
-        if (in_run && run < 0) run = tx;
-        if (in_run || run < 0) continue;
-        rects.add_run(ty, run, tx);
-        run = -1;
-      }
-    }
-    map->kind_rects_[k] = rects.rects();
-  }
+  TileRects rects[3] = {{w, h, tile}, {w, h, tile}, {w, h, tile}};
+  for_each_run(
+      tiles_x, tiles_y,
+      [&](int tx, int ty) {
+        const int k = kind[static_cast<std::size_t>(ty) * tiles_x + tx];
+        return k >= 0 ? std::optional<int>(k) : std::nullopt;
+      },
+      [&](int ty, int tx0, int tx1, int k) {
+        rects[k].add_run(ty, tx0, tx1);
+        map->kind_tiles_[k] += static_cast<std::size_t>(tx1 - tx0);
+      });
+  for (int k = 0; k < 3; ++k) map->kind_rects_[k] = rects[k].rects();
   map->live_tiles_ = map->kind_tiles_[0] + map->kind_tiles_[1] + map->kind_tiles_[2];
   std::vector<glm::vec2> vertices;
   for (int k = 0; k < 3; ++k) {

@@ -276,20 +276,14 @@ std::size_t PositionTiles::covered_tiles() const {
 }
 
 TileRects PositionTiles::rects_within(glm::vec3 lo, glm::vec3 hi) const {
-  TileRects rects(width_, height_, tile_);
-  for (int ty = 0; ty < tiles_y_; ++ty) {
+  bool row_meets = false;  // a row whose tiles' box misses the bounds has none that meets them
+  return rects_where(width_, height_, tile_, [&](int tx, int ty) {
     const auto row = static_cast<std::size_t>(ty);
-    if (!glm::all(glm::lessThanEqual(row_lo_[row], hi)) || !glm::all(glm::greaterThanEqual(row_hi_[row], lo))) continue;
-    int run = -1;
-    for (int tx = 0; tx <= tiles_x_; ++tx) {
-      const bool keep = tx < tiles_x_ && meets(tx, ty, lo, hi);
-      if (keep && run < 0) run = tx;
-      if (keep || run < 0) continue;
-      rects.add_run(ty, run, tx);
-      run = -1;
+    if (tx == 0) {
+      row_meets = glm::all(glm::lessThanEqual(row_lo_[row], hi)) && glm::all(glm::greaterThanEqual(row_hi_[row], lo));
     }
-  }
-  return rects;
+    return row_meets && meets(tx, ty, lo, hi);
+  });
 }
 
 bool PositionTiles::meets(int tx, int ty, glm::vec3 lo, glm::vec3 hi) const {

@@ -102,11 +102,15 @@ std::string_view to_string(VariationPass pass) {
   return "?";
 }
 
+std::size_t PreparedModel::mask_index(std::string_view name) const {
+  std::size_t at = 0;
+  while (at < masks_.size() && masks_[at].first != name) ++at;
+  return at;
+}
+
 std::uint32_t PreparedModel::mask_texture(std::string_view name) const {
-  for (const auto& [mask_name, texture] : masks_) {
-    if (mask_name == name) return texture.id();
-  }
-  return 0;
+  const std::size_t at = mask_index(name);
+  return at < masks_.size() ? masks_[at].second.id() : 0;
 }
 
 std::vector<std::string> PreparedModel::mask_names() const {
@@ -348,13 +352,6 @@ struct VariationJob::State {
   PassClock clock;
   int steps_done = 0;
   int steps_total = 0;
-
-  // Image mask `name`'s index in the model.
-  [[nodiscard]] std::size_t mask_index(const std::string& name) const {
-    std::size_t at = 0;
-    while (model->masks_[at].first != name) ++at;  // validate() knows every name
-    return at;
-  }
 
   // Sets up chunk `c`: its layers, and whether it starts with a mask step.
   void enter_chunk(int c) {
@@ -662,11 +659,12 @@ Status TextureVariator::start_packed_chunk(VariationJob::State& j) const {
     for (const ProceduralTexture& texture : modifier.procedural) {
       if (!is_zero_everywhere(texture)) j.mask_cache->mask_tiles->add_within(texture.bounds_min, texture.bounds_max, tiles);
     }
-    for (const std::string& name : modifier.image_masks) tiles.intersect(image_tiles[j.mask_index(name)].non_zero);
+    // validate() knows every name.
+    for (const std::string& name : modifier.image_masks) tiles.intersect(image_tiles[j.model->mask_index(name)].non_zero);
     if (!images_only) continue;
     TileSet& full = j.packed_full[i].emplace(j.size, j.size, DilationMap::tile_size, true);
     layer.full = &full;
-    for (const std::string& name : modifier.image_masks) full.intersect(image_tiles[j.mask_index(name)].full);
+    for (const std::string& name : modifier.image_masks) full.intersect(image_tiles[j.model->mask_index(name)].full);
   }
   return Ok{};
 }

@@ -108,19 +108,7 @@ TileSet TileSet::swept(int reach, bool grow) const {
 }
 
 TileRects TileSet::rects() const {
-  TileRects rects(width_, height_, tile_);
-  for (int ty = 0; ty < tiles_y_; ++ty) {
-    for (int tx = 0; tx < tiles_x_;) {
-      if (!contains(tx, ty)) {
-        ++tx;
-        continue;
-      }
-      const int first = tx;
-      while (tx < tiles_x_ && contains(tx, ty)) ++tx;
-      rects.add_run(ty, first, tx);
-    }
-  }
-  return rects;
+  return rects_where(width_, height_, tile_, [&](int tx, int ty) { return contains(tx, ty); });
 }
 
 void TileSet::set_texels(int x0, int y0, int x1, int y1, bool in) {

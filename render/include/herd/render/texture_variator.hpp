@@ -110,6 +110,8 @@ class PreparedModel {
  private:
   friend class TextureVariator;
   friend class VariationJob;
+  // The index of image mask `name` in masks_ (masks_.size() if there is none).
+  [[nodiscard]] std::size_t mask_index(std::string_view name) const;
   std::unique_ptr<UvMesh> mesh_;
   gl::Texture base_;
   int base_width_ = 0;

@@ -4,6 +4,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 namespace herd::render {
@@ -41,6 +42,42 @@ class TileRects {
   std::vector<int> above_;  // per first tile: the rectangle ending at the row above (-1: none)
   std::vector<int> here_;   // the same for the rectangles the current row ends
 };
+
+/// Calls `emit(ty, tx0, tx1, code)` for each run [tx0, tx1) of neighbouring tiles of row ty with
+/// the same code, in a `tiles_x` × `tiles_y` grid, rows in order (as TileRects::add_run wants
+/// them). `code_of(tx, ty)` is called once per tile in row-major order and gives a tile's code
+/// (a std::optional; empty for a tile in no run).
+template <typename CodeOf, typename Emit>
+void for_each_run(int tiles_x, int tiles_y, CodeOf&& code_of, Emit&& emit) {
+  using Code = decltype(code_of(0, 0));
+  for (int ty = 0; ty < tiles_y; ++ty) {
+    int run = -1;
+    Code run_code;
+    for (int tx = 0; tx <= tiles_x; ++tx) {
+      const Code code = tx < tiles_x ? code_of(tx, ty) : Code{};
+      if (run >= 0 && code != run_code) {
+        emit(ty, run, tx, *run_code);
+        run = -1;
+      }
+      if (code && run < 0) {
+        run = tx;
+        run_code = code;
+      }
+    }
+  }
+}
+
+/// Rectangles covering the tiles of `tile` × `tile` texels of a `width` × `height` texture that
+/// `in(tx, ty)` picks (called once per tile, in row-major order).
+template <typename In>
+[[nodiscard]] TileRects rects_where(int width, int height, int tile, In&& in) {
+  TileRects rects(width, height, tile);
+  for_each_run(
+      (width + tile - 1) / tile, (height + tile - 1) / tile,
+      [&](int tx, int ty) { return in(tx, ty) ? std::optional<int>(0) : std::nullopt; },
+      [&](int ty, int tx0, int tx1, int) { rects.add_run(ty, tx0, tx1); });
+  return rects;
+}
 
 /// Tiles of a texture's grid, a flag each.
 class TileSet {
