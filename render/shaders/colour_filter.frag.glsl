@@ -6,7 +6,6 @@
 // Alpha is the chart coverage the dilation pass reads: drawn over the mesh in UV space it is 1
 // where the mesh lands (the target is cleared to 0 first); drawn full-screen it comes from the
 // position map's alpha.
-#define HERD_FILTER_LAYERS 8  // ColourFilterPass::max_layers; main() unrolls this many
 #ifndef HERD_MASK_UNITS
 #define HERD_MASK_UNITS 8
 #endif
@@ -16,11 +15,9 @@ uniform sampler2D u_source;                 // unit 0
 uniform sampler2D u_coverage;               // unit 1 (full-screen without dilation)
 uniform usampler2D u_dilation;              // unit 1 (with HERD_DILATE): DilationMap, rg16ui
 uniform sampler2D u_masks[HERD_MASK_UNITS];  // units 2, 3, ...
-uniform float u_contrast[HERD_FILTER_LAYERS];  // 0.40·lightness + 1
-uniform float u_offset[HERD_FILTER_LAYERS];    // 0.5 + 0.25·lightness − 0.5·contrast
-uniform float u_saturation[HERD_FILTER_LAYERS];
-#ifdef HERD_SELECT
-uniform vec4 u_select[HERD_FILTER_LAYERS];  // packed masks: a one-hot of layer i's channel
+#ifndef HERD_GATHER
+// f_filter[i] and f_select[i]; main() unrolls HERD_FILTER_LAYERS layers.
+#include "filter_parameters.glsl"
 #endif
 layout(location = 0) out vec4 o_colour;
 
@@ -40,7 +37,7 @@ layout(location = 0) out vec4 o_colour;
 //                   A mask joining several textures (the TextureBlender's job, fused here) ends in
 //                   herd_r8(), the rounding of the blender's r8 target, so both paths agree.
 //                   With HERD_SELECT (masks made ahead, ColourFilterPass::apply_packed) layer
-//                   i's mask is a channel of the texture at its unit, picked by u_select[i]: the
+//                   i's mask is a channel of the texture at its unit, picked by f_select[i]: the
 //                   program depends on the number of layers only, not on which layer has which
 //                   mask, and a tiled draw runs it with just the layers that reach its tiles.
 #ifndef HERD_SOURCE
@@ -71,7 +68,7 @@ vec3 herd_filter(vec3 c, float contrast, float offset, float saturation) {
 
 // Every layer is computed everywhere and blended by its mask (mix(c, f, 0) = c): llvmpipe runs
 // both sides of a branch with lane masks, so skipping where the mask is 0 costs more than it saves.
-#define HERD_APPLY(i, mask) c = mix(c, herd_filter(c, u_contrast[i], u_offset[i], u_saturation[i]), mask);
+#define HERD_APPLY(i, mask) c = mix(c, herd_filter(c, f_filter[i].x, f_filter[i].y, f_filter[i].z), mask);
 
 void main() {
 #if defined(HERD_GATHER)

@@ -8,7 +8,7 @@
 // instead of by the filter over every texel. max(a·r, b·r) = max(a, b)·r, so each
 // mask of the union may multiply on its own before the GL_MAX blend.
 #include "noise.glsl"
-#include "procedural_uniforms.glsl"
+#include "procedural_parameters.glsl"
 uniform sampler2D u_positions;  // xyz = position, a = coverage
 layout(location = 0) out vec4 o_mask;
 #ifdef HERD_RESTRICTS
@@ -17,7 +17,7 @@ uniform sampler2D u_restrict[HERD_RESTRICTS];  // units 1, 2, ...
 #endif
 void main() {
   vec4 texel = texelFetch(u_positions, ivec2(gl_FragCoord.xy), 0);
-  HerdProcedural m = herd_procedural_from_uniforms();
+  HerdProcedural m = herd_procedural_parameters();
   float value = herd_procedural_value(m, texel.xyz);
   value = texel.a >= 0.5 ? value : 0.0;
 #ifdef HERD_RESTRICTS

@@ -69,7 +69,7 @@ Result<ColourFilterPass> ColourFilterPass::create(int texture_units) {
   pass.quad_buffer_ = gl::create_buffer();
   pass.quad_array_ = detail::quad_vertex_array(pass.quad_buffer_);
   // Variants are built on first use; building the default now makes a broken shader show here.
-  auto probe = build_program({"pass_quad_uv.vert.glsl", "colour_filter.frag.glsl"});
+  auto probe = build_program({"pass_quad_uv.vert.glsl", "colour_filter.frag.glsl"}, "#define HERD_FILTER\n");
   if (!probe) return probe.error();
   return pass;
 }
@@ -87,6 +87,12 @@ std::vector<FusedFilterLayer> as_fused(std::span<const FilterLayer> layers) {
 }
 
 }  // namespace
+
+std::size_t packed_units(std::span<const PackedFilterLayer> layers) {
+  std::size_t units = layers.size();
+  for (const PackedFilterLayer& layer : layers) units += layer.restrict_by.size();
+  return units;
+}
 
 Status ColourFilterPass::apply(const UvMesh& mesh, std::uint32_t source, std::span<const FilterLayer> layers,
                                const RenderTarget& target) const {
@@ -111,9 +117,13 @@ Status ColourFilterPass::apply_packed(std::uint32_t coverage, const DilationMap*
                                       int slice, int slices) const {
   assert(static_cast<int>(layers.size()) <= layers_per_pass_ && "ColourFilterPass::apply_packed: too many layers");
   assert(slices >= 1 && slice >= 0 && slice < slices && "ColourFilterPass::apply_packed: no such slice");
+  assert(static_cast<int>(packed_units(layers)) <= mask_units_ &&
+         "ColourFilterPass::apply_packed: more textures than units");
   assert((slices == 1 || dilation != nullptr) && "ColourFilterPass::apply_packed: slices need a map");
   for (const PackedFilterLayer& layer : layers) {
     assert(layer.channel >= 0 && layer.channel < 4 && "ColourFilterPass::apply_packed: a channel outside 0..3");
+    assert((layer.restrict_by.empty() || layer.mask != 0) &&
+           "ColourFilterPass::apply_packed: image masks without a mask");
     assert((layer.tiles == nullptr || dilation == nullptr ||
             (layer.tiles->tile() == DilationMap::tile_size && layer.tiles->width() == dilation->width() &&
              layer.tiles->height() == dilation->height())) &&
@@ -136,6 +146,12 @@ struct Reads {
   }
 };
 
+// The number of layers a program applies (filter_parameters.glsl), at least 1: its key already
+// tells it, a letter or a bracket per layer.
+std::string layer_count_define(std::size_t layers) {
+  return "#define HERD_FILTER_LAYER_COUNT " + std::to_string(std::max<std::size_t>(layers, 1)) + "\n";
+}
+
 // The source: fetched (F) when it has the target's size, else sampled (S).
 Reads source_reads(std::uint32_t source, bool mesh, const RenderTarget& target) {
   Reads r;
@@ -146,28 +162,42 @@ Reads source_reads(std::uint32_t source, bool mesh, const RenderTarget& target) 
   return r;
 }
 
+// A texture's texel as a filter draw reads it: fetched when it has the target's size, else
+// sampled at the texel's uv.
+std::string read_at_texel(const std::string& unit, bool fetch) {
+  return fetch ? "texelFetch(u_masks[" + unit + "], texel, 0)" : "texture(u_masks[" + unit + "], uv)";
+}
+
 // apply_packed(): 'C', then per layer its mask's read: F (fetched) or S (sampled) at `texel`, or
-// 1 (none, or full where drawn). Layer i's texture is at unit 2 + i, its channel picked by the
-// one-hot u_select[i].
+// 1 (none, or full where drawn), then f or s per image mask it is multiplied by. Layer i's
+// texture is at unit 2 + i, its channel picked by the one-hot f_select[i]; the image masks'
+// units follow the layers', in order.
 void add_packed_reads(std::span<const PackedFilterLayer> layers, const RenderTarget& target, Reads& r) {
   r.key += 'C';
   r.defines += "#define HERD_SELECT\n";
+  for (const PackedFilterLayer& layer : layers) r.textures.push_back(layer.mask);
   for (std::size_t i = 0; i < layers.size(); ++i) {
     const std::string n = std::to_string(i);
-    // No mask to read: 1 from a uniform, not a literal the compiler would fold into the mix(),
+    // No mask to read: 1 from a flat input, not a literal the compiler would fold into the mix(),
     // so the layer's arithmetic stays that of a mask read as 1.
-    std::string value = "u_select[" + n + "].x";
+    std::string value = "f_select[" + n + "].x";
     if (layers[i].mask == 0) {
       r.key += '1';
     } else {
       const bool fetch = detail::same_size(layers[i].mask, target);
       r.key += fetch ? 'F' : 'S';
-      value = "dot(" + (fetch ? "texelFetch(u_masks[" + n + "], texel, 0)" : "texture(u_masks[" + n + "], uv)") +
-              ", u_select[" + n + "])";
+      value = "dot(" + read_at_texel(n, fetch) + ", f_select[" + n + "])";
+      for (std::uint32_t image : layers[i].restrict_by) {
+        const bool fetch_image = detail::same_size(image, target);
+        r.key += fetch_image ? 'f' : 's';
+        value = "(" + value + " * " + read_at_texel(std::to_string(r.textures.size()), fetch_image) + ".r)";
+        r.textures.push_back(image);
+      }
+      if (!layers[i].restrict_by.empty()) value = "herd_r8" + value;
     }
-    r.textures.push_back(layers[i].mask);
     r.defines += "#define HERD_MASK_" + n + " " + value + "\n";
   }
+  r.defines += layer_count_define(layers.size());
 }
 
 // apply_fused(): per layer its masks (unit, fetch or sample, role; 's' for a channel of the
@@ -194,8 +224,7 @@ void add_fused_reads(std::span<const FusedFilterLayer> layers, std::uint32_t sou
       } else {
         const std::string unit = std::to_string(detail::index_or_add(r.textures, ordered[k].texture));
         const bool fetch = detail::same_size(ordered[k].texture, target);
-        read = (fetch ? "texelFetch(u_masks[" + unit + "], texel, 0)." : "texture(u_masks[" + unit + "], uv).") +
-               std::string(1, channel);
+        read = read_at_texel(unit, fetch) + "." + std::string(1, channel);
         r.key += unit + (fetch ? "F" : "S") + channel + (unite ? "u" : "r");
       }
       value = k == 0 ? read : (unite ? "max(" + value + ", " + read + ")" : "(" + value + " * " + read + ")");
@@ -204,6 +233,7 @@ void add_fused_reads(std::span<const FusedFilterLayer> layers, std::uint32_t sou
     r.key += ']';
     r.defines += "#define HERD_MASK_" + n + " " + value + "\n";
   }
+  r.defines += layer_count_define(layers.size());
 }
 
 // The uniforms of one draw's layers: the filter folded into c·contrast + offset, and for packed
@@ -261,7 +291,7 @@ Result<const gl::Program*> ColourFilterPass::program(char variant, const std::st
   if (variant == 'G') {
     all_defines = "#define HERD_GATHER\n";
   } else {
-    all_defines += defines + "#define HERD_MASK_UNITS " + std::to_string(mask_units) + "\n";
+    all_defines += defines + "#define HERD_MASK_UNITS " + std::to_string(mask_units) + "\n#define HERD_FILTER\n";
   }
   const std::string_view vertex = variant == 'M'   ? "uv_mesh.vert.glsl"
                                   : variant == 'S' ? "pass_quad_uv.vert.glsl"
@@ -458,7 +488,10 @@ Status ColourFilterPass::draw_packed(std::uint32_t coverage, const DilationMap* 
     for (std::size_t i = 0; i < layers.size(); ++i) {
       if ((code & (1u << i)) == 0) continue;
       met.push_back(layers[i]);
-      if ((code & (1u << (full_bit + i))) != 0) met.back().mask = 0;  // 1 everywhere it reads
+      if ((code & (1u << (full_bit + i))) != 0) {  // 1 everywhere it reads
+        met.back().mask = 0;
+        met.back().restrict_by.clear();
+      }
     }
     Reads reads = base;
     add_packed_reads(met, target, reads);

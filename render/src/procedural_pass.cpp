@@ -31,9 +31,9 @@ ProceduralPass::Program ProceduralPass::locate(gl::Program program) {
 }
 
 std::string_view ProceduralPass::variant_defines(int variant) {
-  return variant == 0   ? "#define HERD_NO_DISTORTION\n"
-         : variant == 1 ? ""
-                        : "#define HERD_NO_DISTORTION\n#define HERD_CONSTANT_NOISE\n";
+  return variant == 0   ? "#define HERD_PROCEDURAL\n#define HERD_NO_DISTORTION\n"
+         : variant == 1 ? "#define HERD_PROCEDURAL\n"
+                        : "#define HERD_PROCEDURAL\n#define HERD_NO_DISTORTION\n#define HERD_CONSTANT_NOISE\n";
 }
 
 int ProceduralPass::variant(const ProceduralTexture& t) {
@@ -292,10 +292,11 @@ bool PositionTiles::meets(int tx, int ty, glm::vec3 lo, glm::vec3 hi) const {
   return glm::all(glm::lessThanEqual(lo_[t], hi)) && glm::all(glm::greaterThanEqual(hi_[t], lo));
 }
 
-void PositionTiles::add_within(glm::vec3 lo, glm::vec3 hi, TileSet& set) const {
-  assert(set.width() == width_ && set.height() == height_ && "PositionTiles::add_within: a set of another size");
+void PositionTiles::add_within(glm::vec3 lo, glm::vec3 hi, TileSet& set, int scale) const {
+  assert(scale >= 1 && set.width() == width_ * scale && set.height() == height_ * scale &&
+         "PositionTiles::add_within: a set of another size");
   const TileRects within = rects_within(lo, hi);
-  for (const TexelRect& r : within.rects()) set.add_texels(r.x0, r.y0, r.x1, r.y1);
+  for (const TexelRect& r : within.rects()) set.add_texels(r.x0 * scale, r.y0 * scale, r.x1 * scale, r.y1 * scale);
 }
 
 Result<PositionMapPass> PositionMapPass::create() {

@@ -538,8 +538,9 @@ Status TextureVariator::start_chunk(VariationJob::State& j) const {
   j.shared.clear();
   j.next_channel = 0;
   j.packed_chunk = false;
-  // Packed at full mask size only: at a smaller one the image masks would lose their resolution.
-  if (j.tiled_masks && config_.fuse_procedural && config_.pack_masks && j.mask_size == j.size) {
+  // Packed when the masks' grid divides the output's (a mask texel covers whole texels of it).
+  const bool divides = j.mask_size * config_.mask_downscale == j.size;
+  if (j.tiled_masks && config_.fuse_procedural && config_.pack_masks && divides) {
     if (Status packed = start_packed_chunk(j); !packed || j.packed_chunk) return packed;
   }
   // Every modifier's union goes into a channel of an RGBA8 target (4 to a target) when the filter
@@ -586,6 +587,9 @@ Status TextureVariator::start_packed_chunk(VariationJob::State& j) const {
   ResourceManager& resources = *resources_;
   const std::size_t count = j.end - j.begin;
   if (count > static_cast<std::size_t>(ColourFilterPass::max_layers)) return Ok{};  // two targets at most
+  // Masks made smaller than the output: the unions are drawn alone, and the filter multiplies
+  // each by its image masks at the output's resolution.
+  const bool downscaled = j.mask_size != j.size;
   bool masked = false;
   for (std::size_t m = j.begin; m < j.end; ++m) {
     const TextureModifier& modifier = j.layers[m];
@@ -593,9 +597,9 @@ Status TextureVariator::start_packed_chunk(VariationJob::State& j) const {
     masked = masked || !modifier.procedural.empty() || !modifier.image_masks.empty();
   }
   if (!masked) return Ok{};
-  // A channel for each layer whose mask is made here (a union, or two or more image masks), in
-  // order, four to a target; per target, the image masks of those with only image masks, and
-  // which channels each multiplies.
+  // A channel for each layer whose mask is made here (a union; at full size also two or more
+  // image masks), in order, four to a target; per target, the image masks of those with only
+  // image masks, and which channels each multiplies.
   struct Products {
     std::vector<std::uint32_t> images;
     std::vector<std::uint8_t> uses;
@@ -605,11 +609,12 @@ Status TextureVariator::start_packed_chunk(VariationJob::State& j) const {
   int channels = 0;
   for (std::size_t i = 0; i < count; ++i) {
     const TextureModifier& modifier = j.layers[j.begin + i];
-    if (modifier.procedural.empty() && modifier.image_masks.size() < 2) continue;  // read where it lies
+    const bool images_only = modifier.procedural.empty();
+    if (images_only && (downscaled || modifier.image_masks.size() < 2)) continue;  // read where they lie
     const int c = channels++;
     j.packed_channel[i] = c;
     if (c % 4 == 0) products.emplace_back();
-    if (!modifier.procedural.empty()) continue;
+    if (!images_only) continue;
     Products& target = products.back();
     for (const std::string& name : modifier.image_masks) {
       const int k = detail::index_or_add(target.images, j.model->mask_texture(name), TextureBlender::max_products);
@@ -618,9 +623,30 @@ Status TextureVariator::start_packed_chunk(VariationJob::State& j) const {
       target.uses[static_cast<std::size_t>(k)] |= static_cast<std::uint8_t>(1u << (c % 4));
     }
   }
+  // Each layer's mask as the filter reads it.
+  std::vector<PackedFilterLayer> layers(count);
+  for (std::size_t i = 0; i < count; ++i) {
+    const TextureModifier& modifier = j.layers[j.begin + i];
+    PackedFilterLayer& layer = layers[i];
+    layer.lightness = modifier.lightness;
+    layer.saturation = modifier.saturation;
+    if (j.packed_channel[i] >= 0) {
+      layer.channel = j.packed_channel[i] % 4;  // the texture once the targets exist
+      if (downscaled) {
+        for (const std::string& name : modifier.image_masks) layer.restrict_by.push_back(j.model->mask_texture(name));
+      }
+    } else if (!modifier.image_masks.empty()) {
+      // Image masks alone (the parade's body and mane): the first read where it lies, times the
+      // others.
+      layer.mask = j.model->mask_texture(modifier.image_masks[0]);
+      for (std::size_t k = 1; k < modifier.image_masks.size(); ++k) {
+        layer.restrict_by.push_back(j.model->mask_texture(modifier.image_masks[k]));
+      }
+    }
+  }
+  if (static_cast<int>(packed_units(layers)) > filter_.mask_units()) return Ok{};
+
   j.packed_chunk = true;
-  j.packed_layers.assign(count, {});
-  j.packed_tiles.assign(count, std::nullopt);
   for (const Products& product : products) {
     auto target = resources.acquire(TargetKey{j.mask_size, j.mask_size, TextureFormat::rgba8, false});
     if (!target) return target.error();
@@ -634,31 +660,32 @@ Status TextureVariator::start_packed_chunk(VariationJob::State& j) const {
       j.clock.mark(VariationPass::blend);
     }
   }
-  // Each layer's mask as the filter reads it, and (with the dilation map's tiles to shade by)
-  // where it can be non-zero (a union's tiles times its image masks') and where it is 1 (where
-  // its image masks alone all are).
-  const DilationMap* map = j.cache != nullptr ? j.cache->dilation.get() : nullptr;
+  for (std::size_t i = 0; i < count; ++i) {
+    if (j.packed_channel[i] >= 0) {
+      layers[i].mask = resources.get(j.shared[static_cast<std::size_t>(j.packed_channel[i] / 4)])->texture;
+    }
+  }
+  j.packed_layers = std::move(layers);
+  // With the dilation map's tiles to shade by: where each layer's mask can be non-zero (a
+  // union's tiles, reached by the bilinear reads of a smaller mask, times its image masks') and
+  // where it is 1 (where its image masks alone all are).
+  j.packed_tiles.assign(count, std::nullopt);
   j.packed_full.assign(count, std::nullopt);
+  const DilationMap* map = j.cache != nullptr ? j.cache->dilation.get() : nullptr;
   for (std::size_t i = 0; i < count; ++i) {
     const TextureModifier& modifier = j.layers[j.begin + i];
     PackedFilterLayer& layer = j.packed_layers[i];
-    layer.lightness = modifier.lightness;
-    layer.saturation = modifier.saturation;
-    if (modifier.procedural.empty() && modifier.image_masks.size() == 1) {
-      // One image mask alone (the parade's body and mane): the filter reads it where it lies.
-      layer.mask = j.model->mask_texture(modifier.image_masks[0]);
-    } else if (j.packed_channel[i] >= 0) {
-      layer.mask = resources.get(j.shared[static_cast<std::size_t>(j.packed_channel[i] / 4)])->texture;
-      layer.channel = j.packed_channel[i] % 4;
-    }
     if (map == nullptr || layer.mask == 0) continue;
     const bool images_only = modifier.procedural.empty();
     const auto& image_tiles = j.cache->image_mask_tiles;
     TileSet& tiles = j.packed_tiles[i].emplace(j.size, j.size, DilationMap::tile_size, images_only);
     layer.tiles = &tiles;  // the job's state stays put (VariationJob holds it by pointer)
     for (const ProceduralTexture& texture : modifier.procedural) {
-      if (!is_zero_everywhere(texture)) j.mask_cache->mask_tiles->add_within(texture.bounds_min, texture.bounds_max, tiles);
+      if (!is_zero_everywhere(texture)) {
+        j.mask_cache->mask_tiles->add_within(texture.bounds_min, texture.bounds_max, tiles, config_.mask_downscale);
+      }
     }
+    if (downscaled && !images_only) tiles = tiles.grown(1);  // a sampled texel reads its neighbours
     // validate() knows every name.
     for (const std::string& name : modifier.image_masks) tiles.intersect(image_tiles[j.model->mask_index(name)].non_zero);
     if (!images_only) continue;
@@ -678,6 +705,8 @@ Status TextureVariator::draw_masks(VariationJob::State& j, std::size_t layer) co
     const std::size_t i = layer - j.begin;
     std::vector<std::uint32_t> images;
     for (const std::string& name : modifier.image_masks) images.push_back(j.model->mask_texture(name));
+    // Smaller than the output, a union is drawn alone: the filter meets it with its image masks.
+    if (j.mask_size != j.size) images.clear();
     auto shaded = procedural_.render_tiles(resources.get(j.mask_cache->positions)->texture, *j.mask_cache->mask_tiles,
                                            modifier.procedural,
                                            *resources.get(j.shared[static_cast<std::size_t>(j.packed_channel[i] / 4)]),

@@ -360,6 +360,55 @@ TEST_F(ColourFilterGpu, PackedMasksEqualFusedMasksAndShareTheirPrograms) {
   EXPECT_GT(pass->programs_built(), before_other) << "apply_fused() compiles per combination of masks";
 }
 
+// Masks made ahead at half size (sampled) multiplied by image masks as the filter reads them
+// (PackedFilterLayer::restrict_by: one at the target's size, fetched, one at another, sampled),
+// and two image masks alone, filter as the same masks blended in the pass: the same products in
+// the same order, rounded alike.
+TEST_F(ColourFilterGpu, PackedMasksTimesImageMasksEqualFusedRestrictedMasks) {
+  constexpr int size = 64;
+  const anim::Image coverage = charts_coverage(size);
+  auto map = DilationMap::create(coverage, default_dilation_iterations);
+  ASSERT_TRUE(map.has_value());
+  auto source = upload_texture(random_image(size, size, 4, 95));
+  auto half = upload_texture(random_image(size / 2, size / 2, 4, 96));
+  auto image_a = upload_texture(random_image(size, size, 1, 97));
+  auto image_b = upload_texture(random_image(2 * size, 2 * size, 1, 98));
+  ASSERT_TRUE(source && half && image_a && image_b);
+  auto pass = ColourFilterPass::create(info().max_texture_image_units);
+  ASSERT_TRUE(pass.has_value());
+  const std::uint32_t s = source->id(), h = half->id(), a = image_a->id(), b = image_b->id();
+  std::vector<PackedFilterLayer> packed(4);
+  packed[0] = {0.4f, -0.2f, h, 2};
+  packed[0].restrict_by = {a};
+  packed[1] = {-0.6f, 0.5f, h, 0};
+  packed[1].restrict_by = {a, b};
+  packed[2] = {0.3f, 0.3f, a, 0};
+  packed[2].restrict_by = {b};
+  packed[3] = {0.5f, -0.7f, h, 1};
+  const FusedFilterLayer fused[] = {
+      {0.4f, -0.2f, {{h, MaskRole::unite, 2}, {a, MaskRole::restrict}}},
+      {-0.6f, 0.5f, {{h, MaskRole::unite, 0}, {a, MaskRole::restrict}, {b, MaskRole::restrict}}},
+      {0.3f, 0.3f, {{a, MaskRole::restrict}, {b, MaskRole::restrict}}},
+      {0.5f, -0.7f, {{h, MaskRole::unite, 1}}}};
+  EXPECT_EQ(packed_units(packed), 8u);
+  const auto filtered = [&](auto&& apply) {
+    auto target = resources().acquire({size, size, TextureFormat::rgba8, true});
+    EXPECT_TRUE(target.has_value());
+    EXPECT_TRUE(apply(*resources().get(*target)).has_value());
+    auto out = read_texture(resources().get(*target)->texture, 4);
+    EXPECT_TRUE(out.has_value());
+    resources().release(*target);
+    return std::move(out).value();
+  };
+  const auto by_packed = filtered([&](const RenderTarget& t) { return pass->apply_packed(0, &*map, s, packed, t); });
+  const auto by_fused = filtered([&](const RenderTarget& t) { return pass->apply_fused(0, &*map, s, fused, t); });
+  EXPECT_EQ(by_packed.pixels, by_fused.pixels);
+  // Without the image masks the texels change: they are read.
+  for (PackedFilterLayer& layer : packed) layer.restrict_by.clear();
+  EXPECT_NE(filtered([&](const RenderTarget& t) { return pass->apply_packed(0, &*map, s, packed, t); }).pixels,
+            by_packed.pixels);
+}
+
 // One channel of an RGBA image, or the image itself when it has one.
 std::vector<std::uint8_t> channel_of(const anim::Image& image, int channel) {
   std::vector<std::uint8_t> plane(static_cast<std::size_t>(image.width) * image.height);

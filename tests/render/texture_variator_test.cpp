@@ -284,8 +284,9 @@ int differing_texels(const anim::Image& a, const anim::Image& b) {
 // a union restricted by two image masks, two image masks alone (the blender's products pass),
 // a lone image mask, no mask, over two filter chunks, and image masks only; the same masks as
 // the filter blending each modifier's masks, so the same texels but for the odd one whose colour
-// turns on the last bit of a mix() by 1 (the two filter programs round it differently). At
-// half-size masks nothing is packed (the image masks would lose their resolution).
+// turns on the last bit of a mix() by 1 (the two filter programs round it differently). With
+// half-size masks the unions are packed alone and the filter multiplies each by its image masks
+// at full size, as the blending filter does: the same texels exactly.
 TEST_F(TextureVariatorTest, PackedMasksEqualMasksBlendedInTheFilter) {
   TextureVariation variation = test_variation();
   const TextureModifier spotted = variation.modifiers[0];

@@ -382,42 +382,53 @@ TEST_F(VariationSystemTest, ATextureSizePastTheGpuLimitFailsOncePerHorse) {
 
 // The parade's coats with every modifier's mask made ahead (VariatorConfig::pack_masks, the
 // default) equal those whose filter blends each modifier's masks itself, and compile fewer
-// filter programs: a handful per number of modifiers, not one per combination.
+// filter programs: a handful per number of modifiers, not one per combination. The same coats
+// with masks at half size, where the filter meets each union with its image masks at full size:
+// more kinds of reads (a union alone, or times one or two image masks), still within the bound.
 TEST_F(GpuSystemsTest, PackedMasksGiveTheSameCoatsForFewerFilterPrograms) {
-  auto blended = render::TextureVariator::create(*resources, info(), {.pack_masks = false});
-  ASSERT_TRUE(blended.has_value()) << blended.error().message;
-  auto prepared = blended->prepare(gpu_test::small_horse());
-  ASSERT_TRUE(prepared.has_value()) << prepared.error().message;
   auto recipe = builtin_recipe();
   ASSERT_TRUE(recipe.has_value());
-  int with_image_masks = 0;
-  int identical = 0;
-  for (std::uint64_t serial = 0; serial < 24; ++serial) {
-    const HorseRoll roll = roll_horse(*recipe, horse_seed(12, serial));
-    for (const render::TextureModifier& m : roll.texture.modifiers) with_image_masks += m.image_masks.empty() ? 0 : 1;
-    auto packed_coat = variator_->generate(*prepared_, roll.texture, gpu_test::kTextureSize, 1);
-    auto blended_coat = blended->generate(*prepared, roll.texture, gpu_test::kTextureSize, 2);
-    ASSERT_TRUE(packed_coat && blended_coat);
-    auto a = render::read_texture(resources->get(*packed_coat)->texture, 4, 0);
-    auto b = render::read_texture(resources->get(*blended_coat)->texture, 4, 0);
-    ASSERT_TRUE(a && b);
-    int differing = 0;
-    for (std::size_t i = 0; i < a->pixels.size(); i += 4) {
-      differing += std::equal(&a->pixels[i], &a->pixels[i] + 4, &b->pixels[i]) ? 0 : 1;
+  for (const int downscale : {1, 2}) {
+    SCOPED_TRACE("mask_downscale " + std::to_string(downscale));
+    auto packed = render::TextureVariator::create(*resources, info(), {.mask_downscale = downscale});
+    auto blended =
+        render::TextureVariator::create(*resources, info(), {.mask_downscale = downscale, .pack_masks = false});
+    ASSERT_TRUE(packed.has_value()) << packed.error().message;
+    ASSERT_TRUE(blended.has_value()) << blended.error().message;
+    auto packed_model = packed->prepare(gpu_test::small_horse());
+    auto blended_model = blended->prepare(gpu_test::small_horse());
+    ASSERT_TRUE(packed_model && blended_model);
+    int with_image_masks = 0;
+    int identical = 0;
+    for (std::uint64_t serial = 0; serial < 24; ++serial) {
+      const HorseRoll roll = roll_horse(*recipe, horse_seed(12, serial));
+      for (const render::TextureModifier& m : roll.texture.modifiers) with_image_masks += m.image_masks.empty() ? 0 : 1;
+      auto packed_coat = packed->generate(*packed_model, roll.texture, gpu_test::kTextureSize, 1);
+      auto blended_coat = blended->generate(*blended_model, roll.texture, gpu_test::kTextureSize, 2);
+      ASSERT_TRUE(packed_coat && blended_coat);
+      auto a = render::read_texture(resources->get(*packed_coat)->texture, 4, 0);
+      auto b = render::read_texture(resources->get(*blended_coat)->texture, 4, 0);
+      ASSERT_TRUE(a && b);
+      int differing = 0;
+      for (std::size_t i = 0; i < a->pixels.size(); i += 4) {
+        differing += std::equal(&a->pixels[i], &a->pixels[i] + 4, &b->pixels[i]) ? 0 : 1;
+      }
+      identical += differing == 0 ? 1 : 0;
+      EXPECT_LE(differing, 4) << "horse " << serial;
+      resources->release(*packed_coat);
+      resources->release(*blended_coat);
     }
-    identical += differing == 0 ? 1 : 0;
-    EXPECT_LE(differing, 4) << "horse " << serial;
-    resources->release(*packed_coat);
-    resources->release(*blended_coat);
+    EXPECT_GT(with_image_masks, 24);
+    // The two programs may round a mix() by 1.0 differently in the last bit, and a texel so
+    // close to grey that its hue turns on that bit changes colour: a few texels of a few coats.
+    EXPECT_GE(identical, 20);
+    // Mesh-path variants aside: the dilating and interior-tile variants per (modifiers ≤ 8, lone
+    // image masks ≤ 2 in the parade), and the margin gather.
+    EXPECT_LE(packed->filter_programs(), 2u * 8u * 3u + 1u);
+    if (downscale == 1) {
+      EXPECT_LT(packed->filter_programs(), blended->filter_programs());
+    }
   }
-  EXPECT_GT(with_image_masks, 24);
-  // The two programs may round a mix() by 1.0 differently in the last bit, and a texel so close
-  // to grey that its hue turns on that bit changes colour: a few texels of a few coats.
-  EXPECT_GE(identical, 20);
-  // Mesh-path variants aside: the dilating and interior-tile variants per (modifiers ≤ 8, lone
-  // image masks ≤ 2 in the parade), and the margin gather.
-  EXPECT_LE(variator_->filter_programs(), 2u * 8u * 3u + 1u);
-  EXPECT_LT(variator_->filter_programs(), blended->filter_programs());
 }
 
 }  // namespace

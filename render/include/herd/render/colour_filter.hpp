@@ -62,7 +62,15 @@ struct PackedFilterLayer {
   const TileSet* tiles = nullptr;
   /// Tiles of the same grid where the mask is 1 at every texel: no mask to read there.
   const TileSet* full = nullptr;
+  /// Image masks (red) the mask is multiplied by as it is read, the product rounded to 8 bits
+  /// as the TextureBlender's target would round it: a union made at a smaller size meets its
+  /// image masks at the output's resolution. Empty: the mask is read as it is. Needs a mask.
+  std::vector<std::uint32_t> restrict_by{};
 };
+
+/// The mask units ColourFilterPass::apply_packed() binds for `layers`: one per layer and one per
+/// image mask a layer is multiplied by (at most ColourFilterPass::mask_units()).
+[[nodiscard]] std::size_t packed_units(std::span<const PackedFilterLayer> layers);
 
 /// Applies a chain of filters in one draw. Needs a current GL context.
 class ColourFilterPass {

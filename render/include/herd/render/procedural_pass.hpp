@@ -36,9 +36,10 @@ class PositionTiles {
   [[nodiscard]] std::size_t covered_tiles() const;
   /// Rectangles covering the covered tiles whose box overlaps the box [lo, hi].
   [[nodiscard]] TileRects rects_within(glm::vec3 lo, glm::vec3 hi) const;
-  /// Adds the texels of the same tiles to `set` (a grid of this map's size): where a mask drawn
-  /// over rects_within() can be non-zero.
-  void add_within(glm::vec3 lo, glm::vec3 hi, TileSet& set) const;
+  /// Adds the texels of the same tiles to `set`, a grid of `scale` times this map's size (a mask
+  /// made smaller than the texture it is read for): where a mask drawn over rects_within() can
+  /// be non-zero.
+  void add_within(glm::vec3 lo, glm::vec3 hi, TileSet& set, int scale = 1) const;
 
  private:
   PositionTiles() = default;

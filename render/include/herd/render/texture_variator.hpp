@@ -52,11 +52,12 @@ struct VariatorConfig {
   bool restrict_to_bounds = true;  ///< draw each mask's triangles inside its bounds only
   bool fuse_procedural = true;     ///< one target per modifier (GL_MAX) instead of one per mask
   bool fuse_filters = true;        ///< all modifiers' filters in one draw instead of one each
-  /// With tiled masks (full_screen_passes and restrict_to_bounds), fuse_procedural and masks at
-  /// full size (at a mask_downscale the image masks would lose resolution): make each
+  /// With tiled masks (full_screen_passes and restrict_to_bounds) and fuse_procedural: make each
   /// modifier's whole mask ahead, in a channel of an RGBA target, four to a target (a union
   /// times its image masks as it is drawn; two or more image masks alone in one pass per
-  /// target; a lone image mask is read where it lies), so the filter compiles one program per
+  /// target; a lone image mask is read where it lies; at a mask_downscale that divides the
+  /// size, the unions alone, which the filter multiplies by their image masks at full size, and
+  /// image masks only where they lie), so the filter compiles one program per
   /// number of modifiers and how their masks are read (ColourFilterPass::apply_packed) instead
   /// of one per combination of masks, each of which llvmpipe keeps for the run; with a dilation,
   /// each of its tiles is shaded only with the modifiers whose masks reach it. Off, the filter
