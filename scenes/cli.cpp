@@ -61,6 +61,15 @@ std::int64_t ParsedArgs::integer(std::string_view name, std::int64_t fallback, s
   return parsed;
 }
 
+int mask_scale(const ParsedArgs& args) {
+  const auto text = args.value(mask_scale_option.name);
+  if (!text) return 1;
+  if (*text != "1" && *text != "2" && *text != "4") {
+    throw UsageError(std::string(mask_scale_option.name) + ": expected 1, 2 or 4, got '" + *text + "'");
+  }
+  return (*text)[0] - '0';
+}
+
 double ParsedArgs::number(std::string_view name, double fallback, double min, double max) const {
   auto text = value(name);
   if (!text) return fallback;

@@ -50,6 +50,12 @@ class ParsedArgs {
   std::map<std::string, std::string, std::less<>> options_;
 };
 
+/// The commands that make coats share this option: procedural masks at 1/N of the coat's size.
+inline constexpr OptionSpec mask_scale_option{
+    "--mask-scale", "N", "procedural masks at 1/N of the coat size: 1 (default), 2 or 4; faster, softer edges"};
+/// --mask-scale: 1, 2 or 4 (1 when absent); UsageError otherwise.
+[[nodiscard]] int mask_scale(const ParsedArgs& args);
+
 /// Parses args against specs; at most max_positional positional arguments. Throws UsageError.
 ParsedArgs parse_args(std::string_view command, std::span<const OptionSpec> specs,
                       std::span<const std::string> args, std::size_t max_positional);

@@ -46,7 +46,7 @@ class StopOnSignal {
   void (*previous_term_)(int) = SIG_DFL;
 };
 
-constexpr std::array<OptionSpec, 15> options = {{
+constexpr std::array<OptionSpec, 16> options = {{
     {"--headless", "", "render offscreen (EGL), even when a display exists"},
     {"--window", "", "open a window (fails without a display)"},
     {"--horses", "N", "horses in the parade (default 9)"},
@@ -57,6 +57,7 @@ constexpr std::array<OptionSpec, 15> options = {{
     {"--recipe", "FILE.json", "variation recipe (default: the built-in parade recipe)"},
     {"--size", "WxH", "frame size in pixels (default 1280x720)"},
     {"--texture-size", "PX", "coat texture edge, a power of two (default 1024, lower for big crowds)"},
+    mask_scale_option,
     {"--time-scale", "X", "simulated seconds per frame x 30: above 1 horses walk and recycle faster"},
     {"--variations-per-frame", "N", "texture generations a frame may start (default 1)"},
     {"--variation-steps", "N",
@@ -104,6 +105,7 @@ int run_parade(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
     o.size = *parsed;
   }
   o.texture_size = static_cast<int>(args.integer("--texture-size", 0, 16, 4096));
+  o.mask_scale = mask_scale(args);
   o.time_scale = args.number("--time-scale", 1.0, 0.001, 1000.0);
   o.budget.max_per_frame = static_cast<int>(args.integer("--variations-per-frame", 1, 0, 64));
   o.budget.steps_per_frame =

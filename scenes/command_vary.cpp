@@ -55,6 +55,7 @@ constexpr OptionSpec options[] = {
     {"--model", "FILE.glb", "skinned, textured glTF model with a walk (default: the built-in horse)"},
     {"--recipe", "FILE.json", "variation recipe (default: the built-in parade recipe)"},
     {"--texture-size", "PX", "width and height of each coat texture (default 1024)"},
+    mask_scale_option,
     {"--out", "DIR", "folder for the PNGs, GLBs and report.json (required; made if missing)"},
 };
 
@@ -130,6 +131,7 @@ int run_vary(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
   const std::uint64_t seed = parse_seed(args);
   const auto texture_size =
       static_cast<int>(args.integer("--texture-size", default_texture_size, 1, 1 << 16));
+  const int masks_at = mask_scale(args);
   const fs::path out_dir = args.required("--out");
   if (out_dir.empty()) throw UsageError("--out: expected a folder name");
 
@@ -170,7 +172,8 @@ int run_vary(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
   }
   render::SteadyClock clock;
   render::ResourceManager resources(clock, logger);
-  Result<render::TextureVariator> variator = render::TextureVariator::create(resources, info);
+  Result<render::TextureVariator> variator =
+      render::TextureVariator::create(resources, info, {.mask_downscale = masks_at});
   if (!variator) return fail(err, variator.error().message);
   Result<render::PreparedModel> prepared = variator->prepare(source->model);
   if (!prepared) return fail(err, scenes::name_model(prepared.error().message, source->name));
@@ -257,6 +260,7 @@ int run_vary(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
   report["seed"] = seed;
   report["count"] = count;
   report["texture_size"] = texture_size;
+  report["mask_scale"] = masks_at;
   report["model"] = source->name;
   report["recipe"] = recipe_file ? *recipe_file : std::string(systems::builtin_recipe_name) + " (built-in)";
   report["renderer"] = info.renderer;

@@ -304,6 +304,8 @@ Result<std::unique_ptr<Parade>> Parade::create(const ParadeOptions& requested, r
   if (o.texture_size != 0 && (!power_of_two(o.texture_size) || o.texture_size < 16 || o.texture_size > 4096)) {
     return Error{"texture size " + std::to_string(o.texture_size) + ": expected a power of two from 16 to 4096"};
   }
+  if (o.mask_scale != 1 && o.mask_scale != 2 && o.mask_scale != 4)
+    return Error{"mask scale " + std::to_string(o.mask_scale) + ": expected 1, 2 or 4"};
   if (!std::isfinite(o.time_scale) || !(o.time_scale > 0.0) || o.time_scale > 1000.0)
     return Error{"time scale: expected a number above 0, at most 1000"};
   if (!std::isfinite(o.frame_rate) || !(o.frame_rate >= 1.0) || o.frame_rate > 1000.0)
@@ -410,7 +412,8 @@ Result<std::unique_ptr<Parade>> Parade::create(const ParadeOptions& requested, r
   s.clock = o.simulated_clock ? static_cast<render::Clock*>(&s.manual_clock) : &s.steady_clock;
   s.dt = o.time_scale / o.frame_rate;
   s.resources = std::make_unique<render::ResourceManager>(*s.clock, logger);
-  Result<render::TextureVariator> variator = render::TextureVariator::create(*s.resources, s.context->info());
+  Result<render::TextureVariator> variator =
+      render::TextureVariator::create(*s.resources, s.context->info(), {.mask_downscale = o.mask_scale});
   if (!variator) return variator.error();
   s.variator.emplace(std::move(variator).value());
   Result<render::PreparedModel> prepared = s.variator->prepare(model);
@@ -631,6 +634,7 @@ std::string parade_report_json(const Parade& parade, int indent) {
                        {"recipe", parade.recipe_name()},
                        {"size", std::to_string(o.size.width) + "x" + std::to_string(o.size.height)},
                        {"texture_size", o.texture_size},
+                       {"mask_scale", o.mask_scale},
                        {"variations", o.variations},
                        {"time_scale", o.time_scale},
                        {"frame_rate", o.frame_rate},

@@ -59,6 +59,9 @@ struct ParadeOptions {
   /// array (one layer per horse, full mips) fits texture_memory (at least 64).
   int texture_size = 0;
   std::uint64_t texture_memory = 512ull << 20;  ///< bytes the texture array may take
+  /// Procedural masks at 1/mask_scale of the coat's size (1, 2 or 4): faster coats, softer mask
+  /// edges (render::VariatorConfig::mask_downscale).
+  int mask_scale = 1;
   bool variations = true;  ///< false: every horse shows the base coat (nothing generated)
   /// Simulated seconds per frame = time_scale / frame_rate: > 1 walks faster, so horses recycle
   /// sooner (the soak's speed-up).

@@ -306,6 +306,11 @@ TEST(Parade, BadSizesAreErrorsBeforeAnythingStarts) {
   parade = Parade::create(options, logger);
   ASSERT_FALSE(parade.has_value());
   EXPECT_NE(parade.error().message.find("horses"), std::string::npos) << parade.error().message;
+  options = small_options();
+  options.mask_scale = 3;
+  parade = Parade::create(options, logger);
+  ASSERT_FALSE(parade.has_value());
+  EXPECT_EQ(parade.error().message, "mask scale 3: expected 1, 2 or 4");
 }
 
 TEST(Parade, AutomaticTextureSizeShrinksForBigCrowds) {
@@ -333,7 +338,7 @@ TEST(ParadeCommand, WritesFramesAndStats) {
   TempDir dir("command");
   const std::filesystem::path out = dir.path() / "run";
   const Outcome result = run_herd({"parade", "--headless", "--frames", "3", "--out", out.string(), "--horses", "2",
-                                   "--size", "320x180", "--texture-size", "128", "--seed", "5"});
+                                   "--size", "320x180", "--texture-size", "128", "--seed", "5", "--mask-scale", "2"});
   ASSERT_EQ(result.status, 0) << result.err;
   for (const char* name : {"frame_00000.png", "frame_00001.png", "frame_00002.png", "stats.json"}) {
     EXPECT_TRUE(std::filesystem::is_regular_file(out / name)) << name;
@@ -348,6 +353,7 @@ TEST(ParadeCommand, WritesFramesAndStats) {
   EXPECT_GT(stats["texture_memory"]["total_bytes"].get<std::uint64_t>(), 0u);
   EXPECT_EQ(stats["options"]["size"], "320x180");
   EXPECT_EQ(stats["options"]["seed"], 5);
+  EXPECT_EQ(stats["options"]["mask_scale"], 2);
   EXPECT_FALSE(std::filesystem::exists(dir.path() / "run.partial"));
 }
 
@@ -368,6 +374,7 @@ TEST(ParadeCommand, BadInputWritesNothing) {
   EXPECT_EQ(run_herd({"parade", "--headless", "--window"}).status, 2);
   EXPECT_EQ(run_herd({"parade", "--out", out.string()}).status, 2);
   EXPECT_EQ(run_herd({"parade", "--horses", "0"}).status, 2);
+  EXPECT_EQ(run_herd({"parade", "--mask-scale", "8"}).status, 2);
   EXPECT_FALSE(std::filesystem::exists(out));
 }
 
@@ -375,7 +382,7 @@ TEST(ParadeCommand, HelpNamesTheContractFlags) {
   const Outcome result = run_herd({"parade", "--help"});
   EXPECT_EQ(result.status, 0);
   for (const char* flag : {"--headless", "--window", "--horses", "--seed", "--frames", "--out", "--model", "--recipe",
-                           "--size"}) {
+                           "--size", "--mask-scale"}) {
     EXPECT_NE(result.out.find(flag), std::string::npos) << flag;
   }
 }

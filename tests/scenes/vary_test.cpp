@@ -366,6 +366,33 @@ TEST_F(VaryCommand, TheSameSeedGivesTheSameBytesAndAnotherSeedOtherCoats) {
   EXPECT_NE(read_bytes(root_ / "a" / "horse_0000.png"), read_bytes(root_ / "a" / "horse_0001.png"));
 }
 
+// --mask-scale 2: the procedural masks at half the coat's size. The same horses with coats that
+// differ only along the masks' edges, and the report says so.
+TEST_F(VaryCommand, AMaskScaleMakesTheSameHorsesWithSofterMaskEdges) {
+  const std::string model = model_file();
+  auto vary = [&](const std::string& scale, const std::string& folder) {
+    const Outcome result = run_herd({"vary", "--count", "3", "--seed", "11", "--texture-size", "128", "--mask-scale",
+                                     scale, "--model", model, "--out", root_ / folder});
+    EXPECT_EQ(result.status, 0) << result.err;
+  };
+  vary("1", "full");
+  vary("2", "half");
+  std::ifstream file(root_ / "half" / "report.json");
+  EXPECT_EQ(nlohmann::json::parse(file)["mask_scale"], 2);
+  int changed = 0;
+  for (const char* name : {"horse_0000.png", "horse_0001.png", "horse_0002.png"}) {
+    auto full = anim::decode_image(read_bytes(root_ / "full" / name), name);
+    auto half = anim::decode_image(read_bytes(root_ / "half" / name), name);
+    ASSERT_TRUE(full && half) << name;
+    ASSERT_EQ(full->pixels.size(), half->pixels.size());
+    std::size_t far = 0;
+    for (std::size_t i = 0; i < full->pixels.size(); ++i) far += std::abs(full->pixels[i] - half->pixels[i]) > 32 ? 1 : 0;
+    EXPECT_LT(far, full->pixels.size() / 20) << name;  // edges move, coats stay
+    changed += full->pixels != half->pixels ? 1 : 0;
+  }
+  EXPECT_GE(changed, 1);  // at least one of the three has procedural masks
+}
+
 TEST_F(VaryCommand, TheHorsesAreTheParadesHorsesOfTheSeed) {
   const Outcome result = run_herd({"vary", "--count", "3", "--seed", "5", "--texture-size", "64", "--model",
                                    model_file(), "--out", root_ / "out"});
@@ -469,6 +496,8 @@ TEST_F(VaryCommand, UsageErrorsExitTwoAndWriteNothing) {
                  "herd vary: --seed: ", "got '-1'", out);
   expect_failure(run_herd({"vary", "--count", "1", "--texture-size", "0", "--out", out}), 2,
                  "herd vary: --texture-size: ", "got '0'", out);
+  expect_failure(run_herd({"vary", "--count", "1", "--mask-scale", "3", "--out", out}), 2,
+                 "herd vary: --mask-scale: expected 1, 2 or 4", "got '3'", out);
   // Within the parser's range, beyond what GL allows (llvmpipe and today's GPUs stop at 32768).
   expect_failure(
       run_herd({"vary", "--count", "1", "--texture-size", "65536", "--model", model_file(), "--out", out}), 2,
@@ -487,7 +516,7 @@ TEST_F(VaryCommand, HelpNamesEveryFlag) {
   const Outcome result = run_herd({"vary", "--help"});
   EXPECT_EQ(result.status, 0);
   for (const char* flag : {"--count N", "--seed S", "--model FILE.glb", "--recipe FILE.json",
-                           "--texture-size PX", "--out DIR"}) {
+                           "--texture-size PX", "--mask-scale N", "--out DIR"}) {
     EXPECT_NE(result.out.find(flag), std::string::npos) << flag;
   }
 }
