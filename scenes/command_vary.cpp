@@ -131,7 +131,7 @@ int run_vary(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
   const std::uint64_t seed = parse_seed(args);
   const auto texture_size =
       static_cast<int>(args.integer("--texture-size", default_texture_size, 1, 1 << 16));
-  const int masks_at = mask_scale(args);
+  const int mask_downscale = mask_scale(args);
   const fs::path out_dir = args.required("--out");
   if (out_dir.empty()) throw UsageError("--out: expected a folder name");
 
@@ -173,7 +173,7 @@ int run_vary(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
   render::SteadyClock clock;
   render::ResourceManager resources(clock, logger);
   Result<render::TextureVariator> variator =
-      render::TextureVariator::create(resources, info, {.mask_downscale = masks_at});
+      render::TextureVariator::create(resources, info, {.mask_downscale = mask_downscale});
   if (!variator) return fail(err, variator.error().message);
   Result<render::PreparedModel> prepared = variator->prepare(source->model);
   if (!prepared) return fail(err, scenes::name_model(prepared.error().message, source->name));
@@ -260,7 +260,7 @@ int run_vary(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
   report["seed"] = seed;
   report["count"] = count;
   report["texture_size"] = texture_size;
-  report["mask_scale"] = masks_at;
+  report["mask_scale"] = mask_downscale;
   report["model"] = source->name;
   report["recipe"] = recipe_file ? *recipe_file : std::string(systems::builtin_recipe_name) + " (built-in)";
   report["renderer"] = info.renderer;

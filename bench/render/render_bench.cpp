@@ -2,7 +2,8 @@
 // with 10 procedural masks and 2 image masks, at 512², 1024² and 2048² (the size is the
 // benchmark's argument, so it is in every name), and per pass. Variants show what each
 // optimisation buys: no bounds restriction, no fusing (one target per mask, one filter draw per
-// modifier), masks at half resolution.
+// modifier), masks at half resolution. BM_NoisePass and BM_PassFloor are yardsticks: what one
+// pass of noise, of writing a constant, or of reading one or three textures costs here.
 //   herd_render_bench --benchmark_out=render.json --benchmark_out_format=json
 // With --png=DIR (before the benchmark flags) it first writes the recipe's texture at each size,
 // and its mip level 3, to DIR/variation_<size>.png and DIR/variation_<size>_mip3.png, to look at,
@@ -28,6 +29,7 @@
 #include "herd/render/log.hpp"
 #include "herd/render/procedural_pass.hpp"
 #include "herd/render/resource_manager.hpp"
+#include "herd/render/shader.hpp"
 #include "herd/render/texture_variator.hpp"
 
 namespace {
@@ -554,5 +556,72 @@ void BM_MaskPassTiles(benchmark::State& state) {
   b.resources->trim();
 }
 BENCHMARK(BM_MaskPassTiles)->Arg(1024)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The floor under every pass: one full-screen 1024² draw into an RGBA8 target that writes a
+// constant (argument 0) or the product of 1 or 3 RGBA8 textures read texel for texel
+// (texelFetch), as the filter reads the base coat and its masks. What a pass costs on this
+// rasteriser before it computes anything.
+void BM_PassFloor(benchmark::State& state) {
+  Bench& b = Bench::get();
+  constexpr int size = 1024;
+  const int reads = static_cast<int>(state.range(0));
+  std::string source = "#version 450 core\nlayout(binding = 0) uniform sampler2D u_a;\n"
+                       "layout(binding = 1) uniform sampler2D u_b;\nlayout(binding = 2) uniform sampler2D u_c;\n"
+                       "layout(location = 0) out vec4 o_colour;\nvoid main() {\n  ivec2 t = ivec2(gl_FragCoord.xy);\n";
+  source += reads == 0   ? "  o_colour = vec4(0.5);\n"
+            : reads == 1 ? "  o_colour = texelFetch(u_a, t, 0);\n"
+                         : "  o_colour = texelFetch(u_a, t, 0) * texelFetch(u_b, t, 0).r * texelFetch(u_c, t, 0).g;\n";
+  source += "}\n";
+  auto vertex = compile_shader("pass_quad.vert.glsl");
+  auto fragment = compile_shader_source("pass floor", ShaderStage::fragment, source);
+  if (!vertex || !fragment) {
+    state.SkipWithError("pass floor shaders failed");
+    return;
+  }
+  const gl::Shader shaders[] = {std::move(vertex).value(), std::move(fragment).value()};
+  auto program = link_program("pass floor", shaders);
+  auto target = b.resources->acquire({size, size, TextureFormat::rgba8, false});
+  if (!program || !target) {
+    state.SkipWithError("pass floor setup failed");
+    return;
+  }
+  std::vector<gl::Texture> textures;
+  for (int i = 0; i < 3; ++i) {
+    anim::Image image{"noise", size, size, 4, std::vector<std::uint8_t>(static_cast<std::size_t>(size) * size * 4)};
+    std::uint32_t x = 0x9e3779b9u * static_cast<std::uint32_t>(i + 1);
+    for (std::uint8_t& v : image.pixels) {
+      x ^= x << 13;
+      x ^= x >> 17;
+      x ^= x << 5;
+      v = static_cast<std::uint8_t>(x);
+    }
+    auto texture = upload_texture(image);
+    if (!texture) {
+      state.SkipWithError("pass floor textures failed");
+      return;
+    }
+    textures.push_back(std::move(texture).value());
+  }
+  const RenderTarget& rt = *b.resources->get(*target);
+  gl::VertexArray empty = gl::create_vertex_array();
+  const auto draw = [&] {
+    glBindFramebuffer(GL_FRAMEBUFFER, rt.framebuffer);
+    glViewport(0, 0, size, size);
+    glUseProgram(program->id());
+    for (int i = 0; i < 3; ++i) glBindTextureUnit(static_cast<GLuint>(i), textures[static_cast<std::size_t>(i)].id());
+    glBindVertexArray(empty.id());
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+    glFinish();
+  };
+  draw();
+  for (auto _ : state) draw();
+  glBindVertexArray(0);
+  for (GLuint i = 0; i < 3; ++i) glBindTextureUnit(i, 0);
+  glUseProgram(0);
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  b.resources->release(*target);
+  b.resources->trim();
+}
+BENCHMARK(BM_PassFloor)->Arg(0)->Arg(1)->Arg(3)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace

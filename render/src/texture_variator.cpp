@@ -703,10 +703,12 @@ Status TextureVariator::draw_masks(VariationJob::State& j, std::size_t layer) co
   VariationStats& stats = j.stats;
   if (j.packed_chunk) {
     const std::size_t i = layer - j.begin;
+    // The union times its image masks; smaller than the output, the union alone (the filter
+    // meets it with its image masks at the output's size).
     std::vector<std::uint32_t> images;
-    for (const std::string& name : modifier.image_masks) images.push_back(j.model->mask_texture(name));
-    // Smaller than the output, a union is drawn alone: the filter meets it with its image masks.
-    if (j.mask_size != j.size) images.clear();
+    if (j.mask_size == j.size) {
+      for (const std::string& name : modifier.image_masks) images.push_back(j.model->mask_texture(name));
+    }
     auto shaded = procedural_.render_tiles(resources.get(j.mask_cache->positions)->texture, *j.mask_cache->mask_tiles,
                                            modifier.procedural,
                                            *resources.get(j.shared[static_cast<std::size_t>(j.packed_channel[i] / 4)]),
