@@ -3,14 +3,9 @@
 // texture coordinate (exact at texel centres), v_position is unused (0).
 out vec2 v_uv;
 out vec3 v_position;
-#ifdef HERD_FILTER  // the colour filter: its layers' parameters go on as flat inputs
-#define HERD_FILTER_VERTEX
-#include "filter_parameters.glsl"
-#endif
+#include "vertex_parameters.glsl"
 void main() {
-#ifdef HERD_FILTER
-  herd_forward_filter();
-#endif
+  herd_forward_parameters();
   vec2 corner = vec2(float((gl_VertexID << 1) & 2), float(gl_VertexID & 2));
   v_uv = corner;
   v_position = vec3(0.0);

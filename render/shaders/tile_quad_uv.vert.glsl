@@ -4,14 +4,9 @@
 layout(location = 0) in vec2 a_ndc;
 out vec2 v_uv;
 out vec3 v_position;
-#ifdef HERD_FILTER  // the colour filter: its layers' parameters go on as flat inputs
-#define HERD_FILTER_VERTEX
-#include "filter_parameters.glsl"
-#endif
+#include "vertex_parameters.glsl"
 void main() {
-#ifdef HERD_FILTER
-  herd_forward_filter();
-#endif
+  herd_forward_parameters();
   v_uv = a_ndc * 0.5 + 0.5;
   v_position = vec3(0.0);
   gl_Position = vec4(a_ndc, 0.0, 1.0);

@@ -193,6 +193,19 @@ TEST_F(ColourFilterGpu, MasksBlendedInTheFilterEqualTheBlenderThenTheFilter) {
 
 // Random colours filtered through a union restricted by a third mask, a lone mask and no mask,
 // dilated through the map of charts_coverage(size) into a target cleared to stale junk first.
+// What `apply` (a Status of a const RenderTarget&) draws into a fresh mipmapped RGBA8 target of
+// `size`², read back; the target goes back to the pool.
+template <typename Apply>
+anim::Image drawn(ResourceManager& resources, int size, Apply&& apply) {
+  auto target = resources.acquire({size, size, TextureFormat::rgba8, true});
+  EXPECT_TRUE(target.has_value());
+  EXPECT_TRUE(apply(*resources.get(*target)).has_value());
+  auto out = read_texture(resources.get(*target)->texture, 4);
+  EXPECT_TRUE(out.has_value());
+  resources.release(*target);
+  return std::move(out).value();
+}
+
 anim::Image fused_dilated(const ColourFilterPass& pass, ResourceManager& resources, const DilationMap& map,
                           std::uint32_t source, std::span<const FusedFilterLayer> layers, int size) {
   auto target = resources.acquire({size, size, TextureFormat::rgba8, true});
@@ -324,15 +337,7 @@ TEST_F(ColourFilterGpu, PackedMasksEqualFusedMasksAndShareTheirPrograms) {
                                     {0.7f, -0.5f, {{b, MaskRole::restrict}}},
                                     {-0.2f, 0.4f, {{p1, MaskRole::unite, 0}}},
                                     {0.5f, -0.7f, {{p1, MaskRole::unite, 3}}}};
-  const auto filtered = [&](auto&& apply) {
-    auto target = resources().acquire({size, size, TextureFormat::rgba8, true});
-    EXPECT_TRUE(target.has_value());
-    EXPECT_TRUE(apply(*resources().get(*target)).has_value());
-    auto out = read_texture(resources().get(*target)->texture, 4);
-    EXPECT_TRUE(out.has_value());
-    resources().release(*target);
-    return std::move(out).value();
-  };
+  const auto filtered = [&](auto&& apply) { return drawn(resources(), size, apply); };
   const anim::Image by_packed = filtered([&](const RenderTarget& t) { return pass->apply_packed(0, &*map, s, packed, t); });
   const std::size_t programs = pass->programs_built();
   const anim::Image by_fused =
@@ -391,15 +396,7 @@ TEST_F(ColourFilterGpu, PackedMasksTimesImageMasksEqualFusedRestrictedMasks) {
       {0.3f, 0.3f, {{a, MaskRole::restrict}, {b, MaskRole::restrict}}},
       {0.5f, -0.7f, {{h, MaskRole::unite, 1}}}};
   EXPECT_EQ(packed_units(packed), 8u);
-  const auto filtered = [&](auto&& apply) {
-    auto target = resources().acquire({size, size, TextureFormat::rgba8, true});
-    EXPECT_TRUE(target.has_value());
-    EXPECT_TRUE(apply(*resources().get(*target)).has_value());
-    auto out = read_texture(resources().get(*target)->texture, 4);
-    EXPECT_TRUE(out.has_value());
-    resources().release(*target);
-    return std::move(out).value();
-  };
+  const auto filtered = [&](auto&& apply) { return drawn(resources(), size, apply); };
   const auto by_packed = filtered([&](const RenderTarget& t) { return pass->apply_packed(0, &*map, s, packed, t); });
   const auto by_fused = filtered([&](const RenderTarget& t) { return pass->apply_fused(0, &*map, s, fused, t); });
   EXPECT_EQ(by_packed.pixels, by_fused.pixels);
@@ -473,15 +470,12 @@ TEST_F(ColourFilterGpu, PackedLayersByTileEqualEveryLayerEverywhere) {
                                        {0.7f, -0.5f, p, 3, &packed_tiles[3]},
                                        {-0.4f, 0.6f, im, 0, &image_tiles, &image_full}};
   const auto filtered = [&](std::span<const PackedFilterLayer> layers, int slices) {
-    auto target = resources().acquire({size, size, TextureFormat::rgba8, true});
-    EXPECT_TRUE(target.has_value());
-    for (int slice = 0; slice < slices; ++slice) {
-      EXPECT_TRUE(pass->apply_packed(0, &*map, s, layers, *resources().get(*target), slice, slices).has_value());
-    }
-    auto out = read_texture(resources().get(*target)->texture, 4);
-    EXPECT_TRUE(out.has_value());
-    resources().release(*target);
-    return std::move(out).value();
+    return drawn(resources(), size, [&](const RenderTarget& target) {
+      for (int slice = 0; slice < slices; ++slice) {
+        EXPECT_TRUE(pass->apply_packed(0, &*map, s, layers, target, slice, slices).has_value());
+      }
+      return Status{Ok{}};
+    });
   };
   const anim::Image all = filtered(everywhere, 1);
   const std::size_t programs = pass->programs_built();
