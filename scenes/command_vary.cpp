@@ -228,7 +228,11 @@ int run_vary(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
     Result<anim::RawClip> walk = scenes::horse_walk_clip(source->skeleton, source->walk, *shape);
     if (!walk) return fail(err, stem + ": " + walk.error().message);
     const anim::Model horse = scenes::horse_model(*source, *shape, std::move(*walk), std::move(*texture));
-    if (Status saved = anim::save_glb(horse, out_dir / (stem + ".glb")); !saved) {
+    // The coat goes in as the PNG written above, not encoded a second time (encoding is most
+    // of a horse's time here); the model's other images, if any, are encoded as usual.
+    std::vector<std::vector<std::uint8_t>> encoded(horse.images.size());
+    encoded[static_cast<std::size_t>(source->base_image)] = std::move(*png);
+    if (Status saved = anim::save_glb(horse, out_dir / (stem + ".glb"), encoded); !saved) {
       return fail(err, saved.error().message);
     }
     const double ms = milliseconds_since(start);

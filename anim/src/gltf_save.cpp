@@ -6,8 +6,11 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <iterator>
 #include <limits>
+#include <optional>
 #include <sstream>
+#include <utility>
 
 #include <tiny_gltf.h>
 #include <glm/gtc/type_ptr.hpp>
@@ -132,7 +135,8 @@ Status check_model(const Model& model) {
 
 class Writer {
  public:
-  explicit Writer(const Model& model) : model_(model) {}
+  Writer(const Model& model, std::span<const std::vector<std::uint8_t>> encoded_images)
+      : model_(model), encoded_images_(encoded_images) {}
   Result<tinygltf::Model> run();
 
  private:
@@ -151,6 +155,7 @@ class Writer {
   int add_times(const std::vector<float>& times);
 
   const Model& model_;
+  std::span<const std::vector<std::uint8_t>> encoded_images_;  // PNGs of model_.images, where given
   tinygltf::Model out_;
   std::vector<unsigned char> bin_;
   std::vector<int> texture_of_image_;
@@ -336,24 +341,51 @@ void Writer::write_meshes() {
   }
 }
 
+// The width and height a PNG's header gives (its IHDR chunk, which the format puts first);
+// nullopt when the bytes do not start as a PNG does.
+std::optional<std::pair<std::uint32_t, std::uint32_t>> png_size(const std::vector<std::uint8_t>& png) {
+  static constexpr std::uint8_t signature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  if (png.size() < 24 || !std::equal(std::begin(signature), std::end(signature), png.begin()) ||
+      !std::equal(png.begin() + 12, png.begin() + 16, "IHDR")) {
+    return std::nullopt;
+  }
+  const auto big_endian = [&](std::size_t at) {
+    return std::uint32_t{png[at]} << 24 | std::uint32_t{png[at + 1]} << 16 | std::uint32_t{png[at + 2]} << 8 |
+           std::uint32_t{png[at + 3]};
+  };
+  return std::pair{big_endian(16), big_endian(20)};
+}
+
 Status Writer::write_images() {
-  auto add_image = [this](const Image& image) -> Result<int> {
-    auto png = encode_png(image);
-    if (!png) return png.error();
+  auto add_image = [this](const Image& image, const std::vector<std::uint8_t>* encoded) -> Result<int> {
+    std::vector<std::uint8_t> png;
+    if (encoded != nullptr) {
+      const auto size = png_size(*encoded);
+      if (!size) return Error{"the bytes given for it are not a PNG"};
+      if (size->first != std::uint32_t(image.width) || size->second != std::uint32_t(image.height)) {
+        return Error{"the PNG given for it is " + std::to_string(size->first) + "x" + std::to_string(size->second) +
+                     ", the image " + std::to_string(image.width) + "x" + std::to_string(image.height)};
+      }
+    } else {
+      auto made = encode_png(image);
+      if (!made) return made.error();
+      png = std::move(made).value();
+    }
     tinygltf::Image out;
     out.name = image.name;
     out.mimeType = "image/png";
-    out.bufferView = add_data(*png, 0);
+    out.bufferView = add_data(encoded != nullptr ? *encoded : png, 0);
     out_.images.push_back(std::move(out));
     return int(out_.images.size() - 1);
   };
   for (std::size_t i = 0; i < model_.images.size(); ++i) {
-    auto index = add_image(model_.images[i]);
+    const bool given = i < encoded_images_.size() && !encoded_images_[i].empty();
+    auto index = add_image(model_.images[i], given ? &encoded_images_[i] : nullptr);
     if (!index) return Error{"images[" + std::to_string(i) + "]: " + index.error().message};
   }
   tinygltf::Value::Array masks;
   for (std::size_t i = 0; i < model_.masks.size(); ++i) {
-    auto index = add_image(model_.masks[i]);
+    auto index = add_image(model_.masks[i], nullptr);
     if (!index) return Error{"masks[" + std::to_string(i) + "]: " + index.error().message};
     tinygltf::Value::Object entry;
     entry["name"] = tinygltf::Value(model_.masks[i].name);
@@ -484,11 +516,12 @@ bool refuse_image_write(const std::string*, const std::string*, const tinygltf::
 
 }  // namespace
 
-Status save_glb(const Model& model, const std::filesystem::path& path) {
+Status save_glb(const Model& model, const std::filesystem::path& path,
+                std::span<const std::vector<std::uint8_t>> encoded_images) {
   const std::string file = path.string();
   try {
     if (auto ok = check_model(model); !ok) return Error{file + ": " + ok.error().message};
-    auto gltf = Writer(model).run();
+    auto gltf = Writer(model, encoded_images).run();
     if (!gltf) return Error{file + ": " + gltf.error().message};
     if (gltf->buffers[0].data.size() > std::numeric_limits<std::uint32_t>::max() - 4096) {
       return Error{file + ": the model needs more than 4 GiB, the GLB limit"};

@@ -6,6 +6,7 @@
 #include "gltf_test_support.hpp"
 #include "herd/anim/gltf.hpp"
 #include "herd/anim/horse.hpp"
+#include "herd/anim/image_io.hpp"
 
 namespace herd::anim {
 namespace {
@@ -172,6 +173,40 @@ TEST(GltfSave, RefusesAnInconsistentModelAndWritesNothing) {
     EXPECT_EQ(status.error().message.rfind(path.string() + ": ", 0), 0u) << status.error().message;
     EXPECT_FALSE(std::filesystem::exists(path));
     EXPECT_FALSE(std::filesystem::exists(path.string() + ".tmp"));
+  }
+}
+
+// An image handed in already encoded is embedded as it is: the file is the one save_glb makes
+// by encoding it. One of another size, or bytes that are no PNG, are refused; nothing is written.
+TEST(GltfSave, EmbedsImagesGivenAlreadyEncoded) {
+  ScratchDir dir;
+  const Model model = test::two_joint_quad();
+  ASSERT_FALSE(model.images.empty());
+  const auto encoding = dir / "encoding.glb";
+  ASSERT_TRUE(save_glb(model, encoding).has_value());
+  auto png = encode_png(model.images[0]);
+  ASSERT_TRUE(png.has_value()) << png.error().message;
+  const auto given = dir / "given.glb";
+  std::vector<std::vector<std::uint8_t>> encoded(model.images.size());
+  encoded[0] = *png;
+  const Status saved = save_glb(model, given, encoded);
+  ASSERT_TRUE(saved.has_value()) << saved.error().message;
+  EXPECT_TRUE(test::read_bytes(encoding) == test::read_bytes(given));
+
+  Image other = model.images[0];
+  other.width *= 2;
+  other.pixels.resize(other.pixels.size() * 2);
+  auto wrong_size = encode_png(other);
+  ASSERT_TRUE(wrong_size.has_value());
+  const auto refused = dir / "refused.glb";
+  for (const auto& [bytes, expected] : {std::pair{*wrong_size, std::string("the PNG given for it is ")},
+                                        std::pair{std::vector<std::uint8_t>(40, 7), std::string("the bytes given for it are not a PNG")}}) {
+    encoded[0] = bytes;
+    const Status status = save_glb(model, refused, encoded);
+    ASSERT_FALSE(status.has_value()) << expected;
+    EXPECT_NE(status.error().message.find("images[0]: " + expected), std::string::npos) << status.error().message;
+    EXPECT_EQ(status.error().message.rfind(refused.string() + ": ", 0), 0u) << status.error().message;
+    EXPECT_FALSE(std::filesystem::exists(refused));
   }
 }
 

@@ -1,7 +1,9 @@
 #pragma once
 // glTF 2.0 import and export of skinned, textured, animated models (through tinygltf).
 
+#include <cstdint>
 #include <filesystem>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -20,6 +22,10 @@ Result<Model> load_gltf(const std::filesystem::path& path, std::vector<std::stri
 /// Writes a model as a self-contained GLB: one buffer, images as PNG in buffer views, masks as
 /// extra images listed in the root's extras ("herd_masks"), clip durations in animation extras.
 /// The model is checked first; nothing is written when it is inconsistent or the write fails.
-Status save_glb(const Model& model, const std::filesystem::path& path);
+/// `encoded_images[i]`, where given and not empty, is model.images[i] already encoded as PNG
+/// (encode_png(), say for a file written beside the model): it is embedded as it is instead of
+/// encoded again. One whose header gives another size than the image's is an Error.
+Status save_glb(const Model& model, const std::filesystem::path& path,
+                std::span<const std::vector<std::uint8_t>> encoded_images = {});
 
 }  // namespace herd::anim
