@@ -261,10 +261,16 @@ Result<PositionTiles> PositionTiles::create(const FloatImage& positions, int til
   }
   tiles.row_lo_.assign(static_cast<std::size_t>(tiles.tiles_y_), glm::vec3(std::numeric_limits<float>::max()));
   tiles.row_hi_.assign(static_cast<std::size_t>(tiles.tiles_y_), glm::vec3(-std::numeric_limits<float>::max()));
+  const std::size_t blocks = static_cast<std::size_t>(tiles.blocks_x()) * tiles.tiles_y_;
+  tiles.block_lo_.assign(blocks, glm::vec3(std::numeric_limits<float>::max()));
+  tiles.block_hi_.assign(blocks, glm::vec3(-std::numeric_limits<float>::max()));
   for (std::size_t t = 0; t < count; ++t) {
     const std::size_t row = t / static_cast<std::size_t>(tiles.tiles_x_);
+    const std::size_t block = row * tiles.blocks_x() + (t % tiles.tiles_x_) / block_tiles;
     tiles.row_lo_[row] = glm::min(tiles.row_lo_[row], tiles.lo_[t]);
     tiles.row_hi_[row] = glm::max(tiles.row_hi_[row], tiles.hi_[t]);
+    tiles.block_lo_[block] = glm::min(tiles.block_lo_[block], tiles.lo_[t]);
+    tiles.block_hi_[block] = glm::max(tiles.block_hi_[block], tiles.hi_[t]);
   }
   return tiles;
 }
@@ -275,21 +281,31 @@ std::size_t PositionTiles::covered_tiles() const {
   return n;
 }
 
-TileRects PositionTiles::rects_within(glm::vec3 lo, glm::vec3 hi) const {
-  bool row_meets = false;  // a row whose tiles' box misses the bounds has none that meets them
-  return rects_where(width_, height_, tile_, [&](int tx, int ty) {
-    const auto row = static_cast<std::size_t>(ty);
-    if (tx == 0) {
-      row_meets = glm::all(glm::lessThanEqual(row_lo_[row], hi)) && glm::all(glm::greaterThanEqual(row_hi_[row], lo));
-    }
-    return row_meets && meets(tx, ty, lo, hi);
-  });
+namespace {
+
+// Closed boxes: a tile touching the bounds' face is kept (the mask is 0 there, but cheap).
+bool boxes_meet(glm::vec3 lo, glm::vec3 hi, glm::vec3 bounds_lo, glm::vec3 bounds_hi) {
+  return glm::all(glm::lessThanEqual(lo, bounds_hi)) && glm::all(glm::greaterThanEqual(hi, bounds_lo));
 }
 
-bool PositionTiles::meets(int tx, int ty, glm::vec3 lo, glm::vec3 hi) const {
-  const std::size_t t = static_cast<std::size_t>(ty) * tiles_x_ + tx;
-  // Closed boxes: a tile touching the bounds' face is kept (the mask is 0 there, but cheap).
-  return glm::all(glm::lessThanEqual(lo_[t], hi)) && glm::all(glm::greaterThanEqual(hi_[t], lo));
+}  // namespace
+
+TileRects PositionTiles::rects_within(glm::vec3 lo, glm::vec3 hi) const {
+  // A row, or a block of a row, whose tiles' box misses the bounds has no tile that meets them:
+  // most tiles are never tested on their own (each coat asks this for every mask).
+  bool row_meets = false;
+  bool block_meets = false;
+  return rects_where(width_, height_, tile_, [&](int tx, int ty) {
+    const auto row = static_cast<std::size_t>(ty);
+    if (tx == 0) row_meets = boxes_meet(row_lo_[row], row_hi_[row], lo, hi);
+    if (!row_meets) return false;
+    if (tx % block_tiles == 0) {
+      const std::size_t block = row * blocks_x() + static_cast<std::size_t>(tx / block_tiles);
+      block_meets = boxes_meet(block_lo_[block], block_hi_[block], lo, hi);
+    }
+    const std::size_t t = row * static_cast<std::size_t>(tiles_x_) + static_cast<std::size_t>(tx);
+    return block_meets && boxes_meet(lo_[t], hi_[t], lo, hi);
+  });
 }
 
 void PositionTiles::add_within(glm::vec3 lo, glm::vec3 hi, TileSet& set, int scale) const {

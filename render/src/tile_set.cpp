@@ -70,27 +70,14 @@ void TileSet::intersect(const TileSet& other) {
 
 namespace {
 
-// Per tile, whether any (grow) or every (shrink) tile within `reach` along one axis is in `in`:
-// `stride` steps between neighbours, `count` tiles along the axis, `lines` such lines `step`
-// apart. Tiles past the edge count as out when growing and as in when shrinking.
-std::vector<std::uint8_t> along(const std::vector<std::uint8_t>& in, int reach, bool grow, std::size_t stride,
-                                int count, std::size_t step, int lines) {
-  std::vector<std::uint8_t> out(in.size(), 0);
-  for (int line = 0; line < lines; ++line) {
-    const std::size_t base = static_cast<std::size_t>(line) * step;
-    // A sliding window: the number of tiles in the set among the last 2·reach + 1.
-    int inside = 0;
-    const auto at = [&](int i) { return in[base + static_cast<std::size_t>(i) * stride]; };
-    for (int i = 0; i < reach && i < count; ++i) inside += at(i);
-    for (int i = 0; i < count; ++i) {
-      if (i + reach < count) inside += at(i + reach);
-      if (i - reach - 1 >= 0) inside -= at(i - reach - 1);
-      const int window = std::min(count - 1, i + reach) - std::max(0, i - reach) + 1;
-      out[base + static_cast<std::size_t>(i) * stride] =
-          grow ? (inside > 0 ? 1 : 0) : (inside == window ? 1 : 0);
-    }
+// out[i] |= in[i] (grow) or &= (shrink) for n tiles: whole rows at a time, which the compiler
+// vectorises (the filter sweeps each modifier's tiles for every slice of every coat).
+void combine(std::uint8_t* out, const std::uint8_t* in, std::size_t n, bool grow) {
+  if (grow) {
+    for (std::size_t i = 0; i < n; ++i) out[i] |= in[i];
+  } else {
+    for (std::size_t i = 0; i < n; ++i) out[i] &= in[i];
   }
-  return out;
 }
 
 }  // namespace
@@ -99,11 +86,27 @@ TileSet TileSet::grown(int reach) const { return swept(reach, true); }
 
 TileSet TileSet::shrunk(int reach) const { return swept(reach, false); }
 
+// Each tile combined with its neighbours up to `reach` away along rows, then along columns: the
+// (2·reach + 1)² square around it. A neighbour past the edge counts as out when growing and as
+// in when shrinking, which leaves the tile as it is, so only neighbours inside are combined.
 TileSet TileSet::swept(int reach, bool grow) const {
   if (reach <= 0) return *this;
-  TileSet out = *this;
   const auto tx = static_cast<std::size_t>(tiles_x_);
-  out.in_ = along(along(in_, reach, grow, 1, tiles_x_, tx, tiles_y_), reach, grow, tx, tiles_y_, 1, tiles_x_);
+  const auto ty = static_cast<std::size_t>(tiles_y_);
+  std::vector<std::uint8_t> rows = in_;
+  for (std::size_t d = 1; d <= static_cast<std::size_t>(reach) && d < tx; ++d) {
+    for (std::size_t y = 0; y < ty; ++y) {
+      const std::size_t row = y * tx;
+      combine(&rows[row], &in_[row + d], tx - d, grow);  // the neighbour d to the right
+      combine(&rows[row + d], &in_[row], tx - d, grow);  // and d to the left
+    }
+  }
+  TileSet out = *this;
+  out.in_ = rows;
+  for (std::size_t d = 1; d <= static_cast<std::size_t>(reach) && d < ty; ++d) {
+    combine(&out.in_[0], &rows[d * tx], (ty - d) * tx, grow);  // d rows up
+    combine(&out.in_[d * tx], &rows[0], (ty - d) * tx, grow);  // d rows down
+  }
   return out;
 }
 

@@ -227,6 +227,65 @@ TEST_F(ProceduralPassTest, TilesInsideTheBoundsEqualTheWholeMapForLessWork) {
   EXPECT_FALSE(PositionTiles::create(FloatImage{}, 16).has_value());
 }
 
+// rects_within() keeps exactly the covered tiles whose position box meets the bounds (closed
+// boxes), however rows and blocks of a row are culled: on a grid of 54 × 19 tiles (blocks of 16,
+// the last one short) of positions that follow the texel with some jitter, part of it
+// uncovered, against brute force for boxes of every size.
+TEST(PositionTiles, RectsWithinHoldExactlyTheTilesThatMeetTheBounds) {
+  constexpr int tile = 4;
+  FloatImage positions{54 * tile - 2, 19 * tile - 1, 4, {}};
+  std::uint32_t state = 12345u;
+  const auto next = [&] {
+    state = state * 1664525u + 1013904223u;
+    return static_cast<float>(state >> 8) / static_cast<float>(1u << 24);
+  };
+  for (int y = 0; y < positions.height; ++y) {
+    for (int x = 0; x < positions.width; ++x) {
+      const bool covered = (x / 23 + y / 11) % 3 != 0;
+      positions.pixels.insert(positions.pixels.end(), {static_cast<float>(x) + next(), static_cast<float>(y),
+                                                       next() * 4.0f, covered ? 1.0f : 0.0f});
+    }
+  }
+  auto tiles = PositionTiles::create(positions, tile);
+  ASSERT_TRUE(tiles.has_value()) << tiles.error().message;
+  const int tiles_x = (positions.width + tile - 1) / tile;
+  const int tiles_y = (positions.height + tile - 1) / tile;
+  for (int trial = 0; trial < 200; ++trial) {
+    const glm::vec3 a{next() * 230.0f - 10.0f, next() * 90.0f - 10.0f, next() * 5.0f - 0.5f};
+    const glm::vec3 extent{next() * next() * 120.0f, next() * next() * 40.0f, next() * 3.0f};
+    const glm::vec3 lo = a, hi = a + extent;
+    std::vector<int> expected(static_cast<std::size_t>(tiles_x) * tiles_y, 0);
+    // A tile's box from its covered texels, then whether it meets [lo, hi].
+    for (int ty = 0; ty < tiles_y; ++ty) {
+      for (int tx = 0; tx < tiles_x; ++tx) {
+        glm::vec3 box_lo(1e30f), box_hi(-1e30f);
+        bool any = false;
+        for (int y = ty * tile; y < std::min((ty + 1) * tile, positions.height); ++y) {
+          for (int x = tx * tile; x < std::min((tx + 1) * tile, positions.width); ++x) {
+            const float* p = &positions.pixels[4 * (static_cast<std::size_t>(y) * positions.width + x)];
+            if (p[3] < 0.5f) continue;
+            any = true;
+            box_lo = glm::min(box_lo, glm::vec3(p[0], p[1], p[2]));
+            box_hi = glm::max(box_hi, glm::vec3(p[0], p[1], p[2]));
+          }
+        }
+        const bool meets =
+            any && glm::all(glm::lessThanEqual(box_lo, hi)) && glm::all(glm::greaterThanEqual(box_hi, lo));
+        expected[static_cast<std::size_t>(ty) * tiles_x + tx] = meets ? 1 : 0;
+      }
+    }
+    std::vector<int> got(expected.size(), 0);
+    const TileRects within = tiles->rects_within(lo, hi);
+    for (const TexelRect& r : within.rects()) {
+      for (int ty = r.y0 / tile; ty < (r.y1 + tile - 1) / tile; ++ty) {
+        for (int tx = r.x0 / tile; tx < (r.x1 + tile - 1) / tile; ++tx)
+          ++got[static_cast<std::size_t>(ty) * tiles_x + tx];
+      }
+    }
+    ASSERT_EQ(got, expected) << "trial " << trial;
+  }
+}
+
 // A union drawn with image masks to multiply by equals the TextureBlender's mask of the union
 // (its r8 target) restricted by those masks, texel for texel, also into one channel of a shared
 // RGBA target.
@@ -254,7 +313,8 @@ TEST_F(ProceduralPassTest, TilesRestrictedByImageMasksEqualTheBlendedMask) {
   ASSERT_TRUE(first && second);
   const std::uint32_t images[] = {first->id(), second->id()};
   ASSERT_TRUE(pass_->render_tiles(map.texture, *tiles, both, *resources().get(*plain)).has_value());
-  ASSERT_TRUE(pass_->render_tiles(map.texture, *tiles, both, *resources().get(*restricted), -1, images).has_value());
+  ASSERT_TRUE(
+      pass_->render_tiles(map.texture, *tiles, both, *resources().get(*restricted), -1, images).has_value());
   const RenderTarget& rgba = *resources().get(*shared);
   glClearTexImage(rgba.texture, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
   ASSERT_TRUE(pass_->render_tiles(map.texture, *tiles, both, rgba, 1, images).has_value());
@@ -333,7 +393,9 @@ TEST_F(ProceduralPassTest, ConstantNoiseMasksEqualTheNoisePathAndZeroMasksAreSki
     auto tiled = read_texture(resources().get(*target)->texture, 1);
     ASSERT_TRUE(tiled.has_value());
     EXPECT_EQ(tiled->pixels, render(both).pixels);
-    EXPECT_EQ(pass_->render_tiles(map.texture, *tiles, std::span(&never, 1), *resources().get(*target)).value(), 0u);
+    EXPECT_EQ(
+        pass_->render_tiles(map.texture, *tiles, std::span(&never, 1), *resources().get(*target)).value(),
+        0u);
     std::size_t triangles = 1;
     for (auto v : render(std::span(&never, 1), true, &triangles).pixels) ASSERT_EQ(v, 0);
     EXPECT_EQ(triangles, 0u);

@@ -48,11 +48,16 @@ class PositionTiles {
   int tile_ = 0;
   int tiles_x_ = 0;
   int tiles_y_ = 0;
-  [[nodiscard]] bool meets(int tx, int ty, glm::vec3 lo, glm::vec3 hi) const;
+  static constexpr int block_tiles = 16;  // tiles of a row per block
+  [[nodiscard]] std::size_t blocks_x() const {
+    return static_cast<std::size_t>((tiles_x_ + block_tiles - 1) / block_tiles);
+  }
   std::vector<glm::vec3> lo_;  // per tile; lo > hi when no texel of the tile is covered
   std::vector<glm::vec3> hi_;
   std::vector<glm::vec3> row_lo_;  // per row of tiles, the box of its tiles' boxes
   std::vector<glm::vec3> row_hi_;
+  std::vector<glm::vec3> block_lo_;  // per block of block_tiles tiles of a row, the same
+  std::vector<glm::vec3> block_hi_;
 };
 
 /// Renders procedural masks into single-channel targets. Needs a current GL context.
