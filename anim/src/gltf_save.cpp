@@ -363,8 +363,9 @@ Status Writer::write_images() {
       const auto size = png_size(*encoded);
       if (!size) return Error{"the bytes given for it are not a PNG"};
       if (size->first != std::uint32_t(image.width) || size->second != std::uint32_t(image.height)) {
-        return Error{"the PNG given for it is " + std::to_string(size->first) + "x" + std::to_string(size->second) +
-                     ", the image " + std::to_string(image.width) + "x" + std::to_string(image.height)};
+        return Error{"the PNG given for it is " + std::to_string(size->first) + "x" +
+                     std::to_string(size->second) + ", the image " + std::to_string(image.width) + "x" +
+                     std::to_string(image.height)};
       }
     } else {
       auto made = encode_png(image);

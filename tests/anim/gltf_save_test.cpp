@@ -199,12 +199,14 @@ TEST(GltfSave, EmbedsImagesGivenAlreadyEncoded) {
   auto wrong_size = encode_png(other);
   ASSERT_TRUE(wrong_size.has_value());
   const auto refused = dir / "refused.glb";
-  for (const auto& [bytes, expected] : {std::pair{*wrong_size, std::string("the PNG given for it is ")},
-                                        std::pair{std::vector<std::uint8_t>(40, 7), std::string("the bytes given for it are not a PNG")}}) {
+  for (const auto& [bytes, expected] :
+       {std::pair{*wrong_size, std::string("the PNG given for it is ")},
+        std::pair{std::vector<std::uint8_t>(40, 7), std::string("the bytes given for it are not a PNG")}}) {
     encoded[0] = bytes;
     const Status status = save_glb(model, refused, encoded);
     ASSERT_FALSE(status.has_value()) << expected;
-    EXPECT_NE(status.error().message.find("images[0]: " + expected), std::string::npos) << status.error().message;
+    EXPECT_NE(status.error().message.find("images[0]: " + expected), std::string::npos)
+        << status.error().message;
     EXPECT_EQ(status.error().message.rfind(refused.string() + ": ", 0), 0u) << status.error().message;
     EXPECT_FALSE(std::filesystem::exists(refused));
   }
