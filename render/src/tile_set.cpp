@@ -70,8 +70,9 @@ void TileSet::intersect(const TileSet& other) {
 
 namespace {
 
-// out[i] |= in[i] (grow) or &= (shrink) for n tiles: whole rows at a time, which the compiler
-// vectorises (the filter sweeps each modifier's tiles for every slice of every coat).
+// out[i] |= in[i] (grow) or &= (shrink) for n tiles: a plain loop over a row or more at a time,
+// cheaper than a sliding window per tile (the filter sweeps each modifier's tiles for every
+// slice of every coat).
 void combine(std::uint8_t* out, const std::uint8_t* in, std::size_t n, bool grow) {
   if (grow) {
     for (std::size_t i = 0; i < n; ++i) out[i] |= in[i];
