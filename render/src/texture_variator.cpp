@@ -307,6 +307,7 @@ struct VariationJob::State {
   const PreparedModel* model = nullptr;
   std::vector<TextureModifier> layers;  // the enabled modifiers, in order
   int size = 0;
+  int filter_slices = 1;  // steps of the dilating filter draw
   int mask_size = 0;
   bool full_screen = false;
   bool tiled_masks = false;
@@ -413,7 +414,8 @@ const VariationStats& VariationJob::stats() const {
 Result<TargetHandle> TextureVariator::generate(const PreparedModel& model, const TextureVariation& variation,
                                                int size, OwnerId owner, VariationStats* stats, bool timed) const {
   if (stats != nullptr) *stats = VariationStats{};
-  auto job = begin(model, variation, size, owner, timed);
+  // Every step at once: the filter in one draw, as slices would only add their bookkeeping.
+  auto job = start(model, variation, size, owner, timed, 1);
   if (!job) return job.error();
   while (!job->done()) {
     if (Status status = job->step(); !status) return status.error();
@@ -424,6 +426,11 @@ Result<TargetHandle> TextureVariator::generate(const PreparedModel& model, const
 
 Result<VariationJob> TextureVariator::begin(const PreparedModel& model, const TextureVariation& variation, int size,
                                             OwnerId owner, bool timed) const {
+  return start(model, variation, size, owner, timed, config_.filter_slices);
+}
+
+Result<VariationJob> TextureVariator::start(const PreparedModel& model, const TextureVariation& variation, int size,
+                                            OwnerId owner, bool timed, int slices) const {
   if (size <= 0) return Error{"texture variation: size: " + std::to_string(size) + " (must be positive)"};
   if (max_texture_size_ > 0 && size > max_texture_size_) {
     return Error{"texture variation: size: " + std::to_string(size) + " exceeds the GPU's maximum of " +
@@ -437,6 +444,7 @@ Result<VariationJob> TextureVariator::begin(const PreparedModel& model, const Te
   VariationJob::State& j = *job;
   j.model = &model;
   j.size = size;
+  j.filter_slices = slices;
   for (const TextureModifier& modifier : variation.modifiers) {
     if (modifier.enabled) j.layers.push_back(modifier);
   }
@@ -526,6 +534,7 @@ Status TextureVariator::advance(VariationJob::State& j) const {
     case Stage::failed: assert(false && "VariationJob::step: nothing left to do"); break;
   }
   ++j.steps_done;
+  j.stats.steps = j.steps_done;
   if (!status) j.fail();
   return status;
 }
@@ -802,7 +811,7 @@ Status TextureVariator::filter_chunk(VariationJob::State& j) const {
 int TextureVariator::filter_slices(const VariationJob::State& j, int chunk) const {
   const bool last = chunk + 1 == j.chunks;
   if (!j.full_screen || !last || !j.dilate || !filter_.can_slice(j.cache->dilation.get())) return 1;
-  return config_.filter_slices;
+  return j.filter_slices;
 }
 
 Status TextureVariator::prepare_filter(VariationJob::State& j) const {

@@ -527,15 +527,28 @@ TEST_F(TextureVariatorTest, AJobSpreadOverStepsGivesTheSameTextureAsGenerate) {
   }
 }
 
+// A job from begin() draws the dilating filter in filter_slices steps; generate() draws it in
+// one; the texels are the same.
 TEST_F(TextureVariatorTest, TheFilterInSlicesGivesTheSameTexture) {
   ASSERT_EQ(variator_->config().filter_slices, default_filter_slices);
-  const anim::Image sliced = generate(test_variation());
-  for (int slices : {1, 2, 7}) {
+  const anim::Image whole = generate(test_variation());
+  VariationStats stats;
+  auto generated = variator_->generate(*prepared_, test_variation(), kSize, 42, &stats);
+  ASSERT_TRUE(generated.has_value());
+  resources().release(*generated);
+  EXPECT_EQ(stats.steps, 1 + 1 + 1) << "generate(): one mask step, the filter in one, the mipmaps";
+  for (int slices : {1, 2, 3, 7}) {
     make(VariatorConfig{.filter_slices = slices});
     auto job = variator_->begin(*prepared_, test_variation(), kSize, 42);
     ASSERT_TRUE(job.has_value());
     EXPECT_EQ(job->steps_total(), 1 + slices + 1) << "one mask step, the filter's slices, the mipmaps";
-    EXPECT_EQ(generate(test_variation()).pixels, sliced.pixels) << slices << " slices";
+    while (!job->done()) ASSERT_TRUE(job->step().has_value());
+    EXPECT_EQ(job->stats().steps, job->steps_total());
+    const TargetHandle texture = job->take();
+    auto image = read_texture(resources().get(texture)->texture, 4, 0);
+    ASSERT_TRUE(image.has_value());
+    EXPECT_EQ(image->pixels, whole.pixels) << slices << " slices";
+    resources().release(texture);
   }
   EXPECT_FALSE(TextureVariator::create(resources(), info(), {.filter_slices = -1}).has_value());
 }

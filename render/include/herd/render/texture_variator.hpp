@@ -68,8 +68,10 @@ struct VariatorConfig {
   /// Draw the mesh once per size into a position map and run masks, filter and dilation as
   /// full-screen (scissored / tiled) passes over it, instead of redrawing the mesh every pass.
   bool full_screen_passes = true;
-  /// The last filter draw (through the dilation map) as this many steps of a VariationJob, each a
-  /// share of the tiles; 0 = default_filter_slices. The texels do not depend on it.
+  /// The last filter draw (through the dilation map) as this many steps of a VariationJob from
+  /// begin(), each a share of the tiles; 0 = default_filter_slices. generate(), which runs
+  /// every step at once, draws it in one (the slices' bookkeeping costs a parade coat about
+  /// 0.8 ms on llvmpipe). The texels do not depend on it.
   int filter_slices = 0;
 };
 
@@ -87,6 +89,7 @@ struct VariationStats {
   std::array<double, variation_pass_count> milliseconds{};  ///< per pass, when timed
   std::array<int, variation_pass_count> draws{};            ///< render passes per kind
   std::size_t procedural_triangles = 0;  ///< triangles (mesh passes) or texels (full-screen) of pass (a)
+  int steps = 0;                         ///< VariationJob steps run (generate(): all of its job's)
 };
 
 /// A model uploaded once for any number of variations: its UV mesh, base texture and masks, and
@@ -238,6 +241,9 @@ class TextureVariator {
         config_(config),
         max_texture_size_(max_texture_size) {}
 
+  // begin() with the dilating filter draw in `slices` steps.
+  Result<VariationJob> start(const PreparedModel& model, const TextureVariation& variation, int size, OwnerId owner,
+                             bool timed, int slices) const;
   // One step of `job` (VariationJob::step).
   Status advance(VariationJob::State& job) const;
   // The first mask step of a chunk of layers: its shared mask target, the image-mask-only layers.
