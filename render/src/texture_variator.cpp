@@ -351,7 +351,6 @@ struct VariationJob::State {
 
   VariationStats stats;
   PassClock clock;
-  int steps_done = 0;
   int steps_total = 0;
 
   // Sets up chunk `c`: its layers, and whether it starts with a mask step.
@@ -395,7 +394,7 @@ bool VariationJob::done() const {
 }
 
 bool VariationJob::failed() const { return state_ && state_->stage == State::Stage::failed; }
-int VariationJob::steps_done() const { return state_ ? state_->steps_done : 0; }
+int VariationJob::steps_done() const { return state_ ? state_->stats.steps : 0; }
 int VariationJob::steps_total() const { return state_ ? state_->steps_total : 0; }
 
 TargetHandle VariationJob::take() {
@@ -533,8 +532,7 @@ Status TextureVariator::advance(VariationJob::State& j) const {
     case Stage::finished:
     case Stage::failed: assert(false && "VariationJob::step: nothing left to do"); break;
   }
-  ++j.steps_done;
-  j.stats.steps = j.steps_done;
+  ++j.stats.steps;
   if (!status) j.fail();
   return status;
 }

@@ -531,10 +531,11 @@ TEST_F(TextureVariatorTest, AJobSpreadOverStepsGivesTheSameTextureAsGenerate) {
 // one; the texels are the same.
 TEST_F(TextureVariatorTest, TheFilterInSlicesGivesTheSameTexture) {
   ASSERT_EQ(variator_->config().filter_slices, default_filter_slices);
-  const anim::Image whole = generate(test_variation());
   VariationStats stats;
   auto generated = variator_->generate(*prepared_, test_variation(), kSize, 42, &stats);
   ASSERT_TRUE(generated.has_value());
+  const auto whole = read_texture(resources().get(*generated)->texture, 4, 0);
+  ASSERT_TRUE(whole.has_value());
   resources().release(*generated);
   EXPECT_EQ(stats.steps, 1 + 1 + 1) << "generate(): one mask step, the filter in one, the mipmaps";
   for (int slices : {1, 2, 3, 7}) {
@@ -547,7 +548,7 @@ TEST_F(TextureVariatorTest, TheFilterInSlicesGivesTheSameTexture) {
     const TargetHandle texture = job->take();
     auto image = read_texture(resources().get(texture)->texture, 4, 0);
     ASSERT_TRUE(image.has_value());
-    EXPECT_EQ(image->pixels, whole.pixels) << slices << " slices";
+    EXPECT_EQ(image->pixels, whole->pixels) << slices << " slices";
     resources().release(texture);
   }
   EXPECT_FALSE(TextureVariator::create(resources(), info(), {.filter_slices = -1}).has_value());
