@@ -4,10 +4,11 @@
 #include <cassert>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <string>
 #include <string_view>
-#include <vector>
 #include <utility>
+#include <vector>
 
 #include "herd/render/noise.hpp"
 #include "herd/render/shader.hpp"
@@ -158,9 +159,12 @@ std::size_t ProceduralPass::render_mapped(const UvMesh& mesh, std::uint32_t posi
 Result<std::size_t> ProceduralPass::render_tiles(std::uint32_t positions, const PositionTiles& tiles,
                                                  std::span<const ProceduralTexture> textures,
                                                  const RenderTarget& target, int channel,
-                                                 std::span<const std::uint32_t> restrict_by) const {
+                                                 std::span<const std::uint32_t> restrict_by,
+                                                 std::span<const TileRects> within) const {
   assert(tiles.width() == target.key.width && tiles.height() == target.key.height &&
          "ProceduralPass::render_tiles: tiles of another size");
+  assert((within.empty() || within.size() == textures.size()) &&
+         "ProceduralPass::render_tiles: rectangles for some textures only");
   assert(restrict_by.size() <= static_cast<std::size_t>(max_restricts) &&
          "ProceduralPass::render_tiles: too many image masks");
   // The programs first: a build error leaves the target untouched.
@@ -195,12 +199,15 @@ Result<std::size_t> ProceduralPass::render_tiles(std::uint32_t positions, const 
   std::vector<glm::vec2> quads;
   std::vector<std::pair<std::size_t, std::size_t>> ranges;  // first vertex, vertex count
   std::size_t shaded = 0;
-  for (const ProceduralTexture& t : textures) {
+  for (std::size_t i = 0; i < textures.size(); ++i) {
+    const ProceduralTexture& t = textures[i];
     const std::size_t first = quads.size();
     if (!is_zero_everywhere(t)) {
-      const TileRects within = tiles.rects_within(t.bounds_min, t.bounds_max);
-      detail::append_quads(quads, within.rects(), tiles.width(), tiles.height());
-      shaded += within.texels();
+      std::optional<TileRects> found;
+      const TileRects& rects =
+          within.empty() ? found.emplace(tiles.rects_within(t.bounds_min, t.bounds_max)) : within[i];
+      detail::append_quads(quads, rects.rects(), tiles.width(), tiles.height());
+      shaded += rects.texels();
     }
     ranges.emplace_back(first, quads.size() - first);
   }
@@ -306,13 +313,6 @@ TileRects PositionTiles::rects_within(glm::vec3 lo, glm::vec3 hi) const {
     const std::size_t t = row * static_cast<std::size_t>(tiles_x_) + static_cast<std::size_t>(tx);
     return block_meets && boxes_meet(lo_[t], hi_[t], lo, hi);
   });
-}
-
-void PositionTiles::add_within(glm::vec3 lo, glm::vec3 hi, TileSet& set, int scale) const {
-  assert(scale >= 1 && set.width() == width_ * scale && set.height() == height_ * scale &&
-         "PositionTiles::add_within: a set of another size");
-  const TileRects within = rects_within(lo, hi);
-  for (const TexelRect& r : within.rects()) set.add_texels(r.x0 * scale, r.y0 * scale, r.x1 * scale, r.y1 * scale);
 }
 
 Result<PositionMapPass> PositionMapPass::create() {

@@ -341,6 +341,7 @@ struct VariationJob::State {
   std::vector<PackedFilterLayer> packed_layers;  // per layer of the chunk: its mask, its tiles below
   std::vector<std::optional<TileSet>> packed_tiles;  // per layer: where its mask can be non-zero
   std::vector<std::optional<TileSet>> packed_full;   // and where it is 1 throughout
+  std::vector<std::vector<TileRects>> packed_within;  // per layer: its procedural masks' rects_within()
   std::vector<TargetHandle> shared;
   int next_channel = 0;
   std::vector<std::vector<BlendInput>> inputs_of;      // per layer of the chunk
@@ -678,7 +679,17 @@ Status TextureVariator::start_packed_chunk(VariationJob::State& j) const {
   // where it is 1 (where its image masks alone all are).
   j.packed_tiles.assign(count, std::nullopt);
   j.packed_full.assign(count, std::nullopt);
+  // Each procedural mask's tiles, found once: drawn over by draw_masks(), and made into the
+  // layer's tiles here.
+  j.packed_within.assign(count, {});
+  for (std::size_t i = 0; i < count; ++i) {
+    for (const ProceduralTexture& texture : j.layers[j.begin + i].procedural) {
+      j.packed_within[i].push_back(
+          j.mask_cache->mask_tiles->rects_within(texture.bounds_min, texture.bounds_max));
+    }
+  }
   const DilationMap* map = j.cache != nullptr ? j.cache->dilation.get() : nullptr;
+  const int scale = config_.mask_downscale;  // the output's texels per mask texel, across
   for (std::size_t i = 0; i < count; ++i) {
     const TextureModifier& modifier = j.layers[j.begin + i];
     PackedFilterLayer& layer = j.packed_layers[i];
@@ -687,9 +698,10 @@ Status TextureVariator::start_packed_chunk(VariationJob::State& j) const {
     const auto& image_tiles = j.cache->image_mask_tiles;
     TileSet& tiles = j.packed_tiles[i].emplace(j.size, j.size, DilationMap::tile_size, images_only);
     layer.tiles = &tiles;  // the job's state stays put (VariationJob holds it by pointer)
-    for (const ProceduralTexture& texture : modifier.procedural) {
-      if (!is_zero_everywhere(texture)) {
-        j.mask_cache->mask_tiles->add_within(texture.bounds_min, texture.bounds_max, tiles, config_.mask_downscale);
+    for (std::size_t p = 0; p < modifier.procedural.size(); ++p) {
+      if (is_zero_everywhere(modifier.procedural[p])) continue;
+      for (const TexelRect& r : j.packed_within[i][p].rects()) {
+        tiles.add_texels(r.x0 * scale, r.y0 * scale, r.x1 * scale, r.y1 * scale);
       }
     }
     if (downscaled && !images_only) tiles = tiles.grown(1);  // a sampled texel reads its neighbours
@@ -716,10 +728,10 @@ Status TextureVariator::draw_masks(VariationJob::State& j, std::size_t layer) co
     if (j.mask_size == j.size) {
       for (const std::string& name : modifier.image_masks) images.push_back(j.model->mask_texture(name));
     }
-    auto shaded = procedural_.render_tiles(resources.get(j.mask_cache->positions)->texture, *j.mask_cache->mask_tiles,
-                                           modifier.procedural,
-                                           *resources.get(j.shared[static_cast<std::size_t>(j.packed_channel[i] / 4)]),
-                                           j.packed_channel[i] % 4, images);
+    auto shaded = procedural_.render_tiles(
+        resources.get(j.mask_cache->positions)->texture, *j.mask_cache->mask_tiles, modifier.procedural,
+        *resources.get(j.shared[static_cast<std::size_t>(j.packed_channel[i] / 4)]), j.packed_channel[i] % 4,
+        images, j.packed_within[i]);
     if (!shaded) return shaded.error();
     stats.procedural_triangles += *shaded;
     j.clock.mark(VariationPass::procedural);

@@ -340,6 +340,71 @@ TEST_F(ProceduralPassTest, TilesRestrictedByImageMasksEqualTheBlendedMask) {
   for (auto handle : {*positions, *plain, *restricted, *shared}) resources().release(handle);
 }
 
+// render_tiles() draws over the rectangles it is given when the caller has them already: the
+// same texels as when it finds them itself, and, given fewer, only those.
+TEST_F(ProceduralPassTest, TilesDrawOverTheRectanglesGiven) {
+  ProceduralTexture a;
+  a.frequency = glm::vec3(3.0f);
+  a.threshold = -1.0f;  // 1 wherever it is drawn, within bounds
+  a.sharpness = 4.0f;
+  a.bounds_min = {-0.4f, -1.0f, -1.0f};
+  a.bounds_max = {0.4f, 2.0f, 1.0f};
+  ProceduralTexture b = a;
+  b.bounds_min = {0.1f, -1.0f, -1.0f};
+  b.bounds_max = {1.0f, 2.0f, 1.0f};
+  const ProceduralTexture both[] = {a, b};
+  auto positions = resources().acquire({kSize, kSize, TextureFormat::rgba32f, false});
+  auto found = resources().acquire({kSize, kSize, TextureFormat::r8, false});
+  auto given = resources().acquire({kSize, kSize, TextureFormat::r8, false});
+  ASSERT_TRUE(positions && found && given);
+  const RenderTarget& map = *resources().get(*positions);
+  auto tiles = map_tiles(map, 8);
+  ASSERT_TRUE(tiles.has_value()) << tiles.error().message;
+  const TileRects within[] = {tiles->rects_within(a.bounds_min, a.bounds_max),
+                              tiles->rects_within(b.bounds_min, b.bounds_max)};
+  auto shaded_found = pass_->render_tiles(map.texture, *tiles, both, *resources().get(*found));
+  auto shaded_given =
+      pass_->render_tiles(map.texture, *tiles, both, *resources().get(*given), -1, {}, within);
+  ASSERT_TRUE(shaded_found && shaded_given);
+  EXPECT_EQ(*shaded_given, *shaded_found);
+  EXPECT_EQ(*shaded_given, within[0].texels() + within[1].texels());
+  auto expected = read_texture(resources().get(*found)->texture, 1);
+  auto got = read_texture(resources().get(*given)->texture, 1);
+  ASSERT_TRUE(expected && got);
+  EXPECT_EQ(got->pixels, expected->pixels);
+
+  // Given only the first row of tiles of b's first rectangle, b draws there, as it does alone,
+  // and nowhere else.
+  ASSERT_TRUE(
+      pass_->render_tiles(map.texture, *tiles, std::span(&b, 1), *resources().get(*found)).has_value());
+  auto b_alone = read_texture(resources().get(*found)->texture, 1);
+  ASSERT_TRUE(b_alone.has_value());
+  TileRects first_only(kSize, kSize, 8);
+  ASSERT_FALSE(within[1].rects().empty());
+  const TexelRect r{within[1].rects().front().x0, within[1].rects().front().y0, within[1].rects().front().x1,
+                    within[1].rects().front().y0 + 8};
+  first_only.add_run(r.y0 / 8, r.x0 / 8, r.x1 / 8);
+  ASSERT_LT(first_only.texels(), within[1].texels());
+  const TileRects fewer[] = {TileRects(kSize, kSize, 8), first_only};
+  auto shaded_fewer = pass_->render_tiles(map.texture, *tiles, both, *resources().get(*given), -1, {}, fewer);
+  ASSERT_TRUE(shaded_fewer.has_value());
+  EXPECT_EQ(*shaded_fewer, r.texels());
+  auto partial = read_texture(resources().get(*given)->texture, 1);
+  ASSERT_TRUE(partial.has_value());
+  std::size_t lit = 0;
+  for (int y = 0; y < kSize; ++y) {
+    for (int x = 0; x < kSize; ++x) {
+      const std::uint8_t v = partial->pixels[static_cast<std::size_t>(y) * kSize + x];
+      const bool inside = x >= r.x0 && x < r.x1 && y >= r.y0 && y < r.y1;
+      if (!inside) ASSERT_EQ(v, 0) << "texel " << x << ", " << y;
+      if (inside) ASSERT_EQ(v, b_alone->pixels[static_cast<std::size_t>(y) * kSize + x]) << x << ", " << y;
+      lit += v != 0 ? 1 : 0;
+    }
+  }
+  EXPECT_GT(lit, 0u);
+  for (auto handle : {*positions, *found, *given}) resources().release(handle);
+}
+
 // Masks of frequency 0 take their (constant) noise from the CPU instead of evaluating it per
 // texel: the same mask as the noise path gives (a frequency too small to move the noise input),
 // in every render function; masks that are 0 everywhere draw nothing at all.

@@ -34,12 +34,9 @@ class PositionTiles {
   [[nodiscard]] int height() const { return height_; }
   /// Tiles holding at least one covered texel.
   [[nodiscard]] std::size_t covered_tiles() const;
-  /// Rectangles covering the covered tiles whose box overlaps the box [lo, hi].
+  /// Rectangles covering the covered tiles whose box overlaps the box [lo, hi]: where a mask of
+  /// those bounds drawn over them can be non-zero.
   [[nodiscard]] TileRects rects_within(glm::vec3 lo, glm::vec3 hi) const;
-  /// Adds the texels of the same tiles to `set`, a grid of `scale` times this map's size (a mask
-  /// made smaller than the texture it is read for): where a mask drawn over rects_within() can
-  /// be non-zero.
-  void add_within(glm::vec3 lo, glm::vec3 hi, TileSet& set, int scale = 1) const;
 
  private:
   PositionTiles() = default;
@@ -89,12 +86,14 @@ class ProceduralPass {
   /// With `restrict_by` (at most max_restricts image masks, read by red: fetched when they all
   /// have the target's size, else sampled at each texel's centre), the union rounded to 8 bits
   /// is multiplied by each: the TextureBlender's mask of a modifier with procedural and image
-  /// masks, made over the union's tiles only. An Error only if that variant of the shader fails
-  /// to build.
+  /// masks, made over the union's tiles only. `within`, when given, holds each texture's
+  /// tiles.rects_within() of its bounds, which the caller has already (else they are found here).
+  /// An Error only if that variant of the shader fails to build.
   [[nodiscard]] Result<std::size_t> render_tiles(std::uint32_t positions, const PositionTiles& tiles,
                                                  std::span<const ProceduralTexture> textures,
                                                  const RenderTarget& target, int channel = -1,
-                                                 std::span<const std::uint32_t> restrict_by = {}) const;
+                                                 std::span<const std::uint32_t> restrict_by = {},
+                                                 std::span<const TileRects> within = {}) const;
 
   /// Image masks render_tiles() multiplies by at most.
   static constexpr int max_restricts = 4;
