@@ -3,13 +3,15 @@
 // benchmark's argument, so it is in every name), and per pass. Variants show what each
 // optimisation buys: no bounds restriction, no fusing (one target per mask, one filter draw per
 // modifier), masks at half resolution. BM_NoisePass and BM_PassFloor are yardsticks: what one
-// pass of noise, of writing a constant, or of reading one or three textures costs here.
+// pass of noise, of writing a constant, or of reading one or three textures costs here; each
+// variation benchmark also reports its time in noise passes measured around it (noise_passes).
 //   herd_render_bench --benchmark_out=render.json --benchmark_out_format=json
 // With --png=DIR (before the benchmark flags) it first writes the recipe's texture at each size,
 // and its mip level 3, to DIR/variation_<size>.png and DIR/variation_<size>_mip3.png, to look at,
 // and at 1024² the same recipe undilated then dilated by the iterative CPU reference
 // (variation_1024_iterative.png), with the largest difference to it printed.
 
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -31,6 +33,7 @@
 #include "herd/render/resource_manager.hpp"
 #include "herd/render/shader.hpp"
 #include "herd/render/texture_variator.hpp"
+#include "noise_yardstick.hpp"
 
 namespace {
 
@@ -157,6 +160,8 @@ void run(benchmark::State& state, const VariatorConfig& config, bool per_pass) {
   VariationStats stats;
   VariationStats total;
   std::uint64_t n = 0;
+  const double noise_before = bench::noise_pass_ms(*b.resources);
+  const auto loop_start = std::chrono::steady_clock::now();
   for (auto _ : state) {
     auto handle = variator->generate(*prepared, variation, size, 1, &stats, per_pass);
     if (!handle) {
@@ -169,6 +174,11 @@ void run(benchmark::State& state, const VariatorConfig& config, bool per_pass) {
     total.procedural_triangles += stats.procedural_triangles;
     ++n;
   }
+  const double loop_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - loop_start).count();
+  if (n > 0)
+    bench::report_noise_passes(state, loop_ms / static_cast<double>(n), noise_before,
+                               bench::noise_pass_ms(*b.resources));
   if (per_pass && n > 0) {
     for (int p = 0; p < variation_pass_count; ++p) {
       state.counters[std::string(to_string(static_cast<VariationPass>(p))) + "_ms"] = total.milliseconds[p] / n;

@@ -7,7 +7,9 @@
 // filter. The *_ms counters are each pass's share, from one timed generate() of every roll after
 // the timed loop (glFinish after each pass, so they add up to a little more than the time), with
 // mask_texels the texels the masks shaded; process_cpu_ms is the CPU time of every thread per
-// coat (llvmpipe's rasterizer threads too), steadier than the wall clock on a shared machine.
+// coat (llvmpipe's rasterizer threads too), steadier than the wall clock on a shared machine;
+// noise_passes is the coat's time in full-screen 1024² noise passes measured before and after
+// (noise_pass_ms), the yardstick, steadier still.
 //   herd_coat_bench --benchmark_out=coats.json --benchmark_out_format=json
 #include <algorithm>
 #include <array>
@@ -31,6 +33,7 @@
 #include "herd/systems/horse_roll.hpp"
 #include "herd/systems/random.hpp"
 #include "herd/systems/recipe.hpp"
+#include "noise_yardstick.hpp"
 
 namespace {
 
@@ -114,7 +117,9 @@ void BM_ParadeCoat(benchmark::State& state) {
   double largest_step = 0.0;
   double steps = 0.0;
   std::uint64_t n = 0;
+  const double noise_before = bench::noise_pass_ms(*c.resources);
   const double cpu_start = process_cpu_ms();
+  const auto loop_start = std::chrono::steady_clock::now();
   for (auto _ : state) {
     const TextureVariation& roll = c.rolls[next];
     next = (next + 1) % c.rolls.size();
@@ -146,7 +151,11 @@ void BM_ParadeCoat(benchmark::State& state) {
     }
     ++n;
   }
+  const double loop_ms = since(loop_start);
   state.counters["process_cpu_ms"] = n > 0 ? (process_cpu_ms() - cpu_start) / static_cast<double>(n) : 0.0;
+  if (n > 0)
+    bench::report_noise_passes(state, loop_ms / static_cast<double>(n), noise_before,
+                               bench::noise_pass_ms(*c.resources));
   state.counters["variations_per_s"] = benchmark::Counter(static_cast<double>(n), benchmark::Counter::kIsRate);
   std::array<double, variation_pass_count> pass_ms{};
   double shaded = 0.0;
