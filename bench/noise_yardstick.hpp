@@ -5,6 +5,7 @@
 // do, and says what a target set in milliseconds for another machine's noise pass means here.
 #include <algorithm>
 #include <chrono>
+#include <cstddef>
 #include <vector>
 
 #include <epoxy/gl.h>

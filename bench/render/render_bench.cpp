@@ -176,9 +176,10 @@ void run(benchmark::State& state, const VariatorConfig& config, bool per_pass) {
   }
   const double loop_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - loop_start).count();
-  if (n > 0)
+  if (n > 0) {
     bench::report_noise_passes(state, loop_ms / static_cast<double>(n), noise_before,
                                bench::noise_pass_ms(*b.resources));
+  }
   if (per_pass && n > 0) {
     for (int p = 0; p < variation_pass_count; ++p) {
       state.counters[std::string(to_string(static_cast<VariationPass>(p))) + "_ms"] = total.milliseconds[p] / n;

@@ -153,9 +153,10 @@ void BM_ParadeCoat(benchmark::State& state) {
   }
   const double loop_ms = since(loop_start);
   state.counters["process_cpu_ms"] = n > 0 ? (process_cpu_ms() - cpu_start) / static_cast<double>(n) : 0.0;
-  if (n > 0)
+  if (n > 0) {
     bench::report_noise_passes(state, loop_ms / static_cast<double>(n), noise_before,
                                bench::noise_pass_ms(*c.resources));
+  }
   state.counters["variations_per_s"] = benchmark::Counter(static_cast<double>(n), benchmark::Counter::kIsRate);
   std::array<double, variation_pass_count> pass_ms{};
   double shaded = 0.0;

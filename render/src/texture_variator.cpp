@@ -680,12 +680,14 @@ Status TextureVariator::start_packed_chunk(VariationJob::State& j) const {
   j.packed_tiles.assign(count, std::nullopt);
   j.packed_full.assign(count, std::nullopt);
   // Each procedural mask's tiles, found once: drawn over by draw_masks(), and made into the
-  // layer's tiles here.
+  // layer's tiles here (none for a mask that is 0 everywhere).
   j.packed_within.assign(count, {});
   for (std::size_t i = 0; i < count; ++i) {
     for (const ProceduralTexture& texture : j.layers[j.begin + i].procedural) {
-      j.packed_within[i].push_back(
-          j.mask_cache->mask_tiles->rects_within(texture.bounds_min, texture.bounds_max));
+      const PositionTiles& mask_tiles = *j.mask_cache->mask_tiles;  // a chunk with masks has them
+      j.packed_within[i].push_back(is_zero_everywhere(texture)
+                                       ? TileRects(mask_tiles.width(), mask_tiles.height(), mask_tiles.tile())
+                                       : mask_tiles.rects_within(texture.bounds_min, texture.bounds_max));
     }
   }
   const DilationMap* map = j.cache != nullptr ? j.cache->dilation.get() : nullptr;
@@ -698,11 +700,9 @@ Status TextureVariator::start_packed_chunk(VariationJob::State& j) const {
     const auto& image_tiles = j.cache->image_mask_tiles;
     TileSet& tiles = j.packed_tiles[i].emplace(j.size, j.size, DilationMap::tile_size, images_only);
     layer.tiles = &tiles;  // the job's state stays put (VariationJob holds it by pointer)
-    for (std::size_t p = 0; p < modifier.procedural.size(); ++p) {
-      if (is_zero_everywhere(modifier.procedural[p])) continue;
-      for (const TexelRect& r : j.packed_within[i][p].rects()) {
+    for (const TileRects& within : j.packed_within[i]) {
+      for (const TexelRect& r : within.rects())
         tiles.add_texels(r.x0 * scale, r.y0 * scale, r.x1 * scale, r.y1 * scale);
-      }
     }
     if (downscaled && !images_only) tiles = tiles.grown(1);  // a sampled texel reads its neighbours
     // validate() knows every name.

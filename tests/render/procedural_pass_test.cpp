@@ -345,7 +345,7 @@ TEST_F(ProceduralPassTest, TilesRestrictedByImageMasksEqualTheBlendedMask) {
 TEST_F(ProceduralPassTest, TilesDrawOverTheRectanglesGiven) {
   ProceduralTexture a;
   a.frequency = glm::vec3(3.0f);
-  a.threshold = -1.0f;  // 1 wherever it is drawn, within bounds
+  a.threshold = -1.0f;  // every noise value passes: the mask is 4·n, clamped
   a.sharpness = 4.0f;
   a.bounds_min = {-0.4f, -1.0f, -1.0f};
   a.bounds_max = {0.4f, 2.0f, 1.0f};
@@ -396,8 +396,8 @@ TEST_F(ProceduralPassTest, TilesDrawOverTheRectanglesGiven) {
     for (int x = 0; x < kSize; ++x) {
       const std::uint8_t v = partial->pixels[static_cast<std::size_t>(y) * kSize + x];
       const bool inside = x >= r.x0 && x < r.x1 && y >= r.y0 && y < r.y1;
-      if (!inside) ASSERT_EQ(v, 0) << "texel " << x << ", " << y;
-      if (inside) ASSERT_EQ(v, b_alone->pixels[static_cast<std::size_t>(y) * kSize + x]) << x << ", " << y;
+      const std::uint8_t want = inside ? b_alone->pixels[static_cast<std::size_t>(y) * kSize + x] : 0;
+      ASSERT_EQ(v, want) << "texel " << x << ", " << y << (inside ? " (inside)" : " (outside)");
       lit += v != 0 ? 1 : 0;
     }
   }

@@ -32,6 +32,7 @@ class PositionTiles {
 
   [[nodiscard]] int width() const { return width_; }
   [[nodiscard]] int height() const { return height_; }
+  [[nodiscard]] int tile() const { return tile_; }
   /// Tiles holding at least one covered texel.
   [[nodiscard]] std::size_t covered_tiles() const;
   /// Rectangles covering the covered tiles whose box overlaps the box [lo, hi]: where a mask of
