@@ -701,8 +701,9 @@ Status TextureVariator::start_packed_chunk(VariationJob::State& j) const {
     TileSet& tiles = j.packed_tiles[i].emplace(j.size, j.size, DilationMap::tile_size, images_only);
     layer.tiles = &tiles;  // the job's state stays put (VariationJob holds it by pointer)
     for (const TileRects& within : j.packed_within[i]) {
-      for (const TexelRect& r : within.rects())
+      for (const TexelRect& r : within.rects()) {
         tiles.add_texels(r.x0 * scale, r.y0 * scale, r.x1 * scale, r.y1 * scale);
+      }
     }
     if (downscaled && !images_only) tiles = tiles.grown(1);  // a sampled texel reads its neighbours
     // validate() knows every name.

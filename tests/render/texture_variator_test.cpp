@@ -91,8 +91,8 @@ class TextureVariatorTest : public PassTest {
     ASSERT_TRUE(prepared.has_value()) << prepared.error().message;
     prepared_ = std::make_unique<PreparedModel>(std::move(prepared).value());
   }
-  anim::Image generate(const TextureVariation& variation, int level = 0) {
-    auto handle = variator_->generate(*prepared_, variation, kSize, 42);
+  anim::Image generate(const TextureVariation& variation, int level = 0, VariationStats* stats = nullptr) {
+    auto handle = variator_->generate(*prepared_, variation, kSize, 42, stats);
     EXPECT_TRUE(handle.has_value()) << handle.error().message;
     auto image = read_texture(resources().get(*handle)->texture, 4, level);
     EXPECT_TRUE(image.has_value());
@@ -532,11 +532,7 @@ TEST_F(TextureVariatorTest, AJobSpreadOverStepsGivesTheSameTextureAsGenerate) {
 TEST_F(TextureVariatorTest, TheFilterInSlicesGivesTheSameTexture) {
   ASSERT_EQ(variator_->config().filter_slices, default_filter_slices);
   VariationStats stats;
-  auto generated = variator_->generate(*prepared_, test_variation(), kSize, 42, &stats);
-  ASSERT_TRUE(generated.has_value());
-  const auto whole = read_texture(resources().get(*generated)->texture, 4, 0);
-  ASSERT_TRUE(whole.has_value());
-  resources().release(*generated);
+  const anim::Image whole = generate(test_variation(), 0, &stats);
   EXPECT_EQ(stats.steps, 1 + 1 + 1) << "generate(): one mask step, the filter in one, the mipmaps";
   for (int slices : {1, 2, 3, 7}) {
     make(VariatorConfig{.filter_slices = slices});
@@ -548,7 +544,7 @@ TEST_F(TextureVariatorTest, TheFilterInSlicesGivesTheSameTexture) {
     const TargetHandle texture = job->take();
     auto image = read_texture(resources().get(texture)->texture, 4, 0);
     ASSERT_TRUE(image.has_value());
-    EXPECT_EQ(image->pixels, whole->pixels) << slices << " slices";
+    EXPECT_EQ(image->pixels, whole.pixels) << slices << " slices";
     resources().release(texture);
   }
   EXPECT_FALSE(TextureVariator::create(resources(), info(), {.filter_slices = -1}).has_value());
