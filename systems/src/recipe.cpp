@@ -13,6 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "herd/render/image_io.hpp"
 #include "herd/render/variation.hpp"
 
 namespace herd::systems {
@@ -105,9 +106,25 @@ std::string join(std::initializer_list<std::string_view> names) {
   return out;
 }
 
+// A key as a JSON pointer token (RFC 6901: '~' as "~0", '/' as "~1").
+std::string pointer_token(std::string_view key) {
+  std::string out;
+  for (const char c : key) {
+    if (c == '~') {
+      out += "~0";
+    } else if (c == '/') {
+      out += "~1";
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
 class Parser {
  public:
-  Parser(std::string source, Recipe& recipe) : source_(std::move(source)), recipe_(recipe) {}
+  Parser(std::string source, std::filesystem::path directory, Recipe& recipe)
+      : source_(std::move(source)), directory_(std::move(directory)), recipe_(recipe) {}
 
   [[noreturn]] void fail(const std::string& path, const std::string& reason) const {
     throw ParseFailure{source_ + ": " + (path.empty() ? std::string("/") : path) + ": " + reason};
@@ -475,8 +492,22 @@ class Parser {
     return s;
   }
 
+  // "image_masks": {"name": "file.png", ...}, files relative to the recipe's folder.
+  void image_masks(const json& j) {
+    const std::string p = "/image_masks";
+    expect_type(j, p, j.is_object(), "an object of mask names and image files");
+    for (const auto& item : j.items()) {
+      const std::string path = p + "/" + pointer_token(item.key());
+      if (item.key().empty()) fail(path, "a mask name must not be empty");
+      const std::filesystem::path file(name(item.value(), path));
+      recipe_.image_masks.push_back({item.key(), file.is_absolute() ? file : directory_ / file, path});
+    }
+  }
+
   void recipe(const json& j) {
-    check_keys(j, "", {"version", "name", "description", "shape", "skeleton_modifiers", "subsystems"});
+    check_keys(
+        j, "",
+        {"version", "name", "description", "shape", "skeleton_modifiers", "image_masks", "subsystems"});
     if (const json* v = member(j, "version")) {
       expect_type(*v, "/version", v->is_number_integer() || v->is_number_unsigned(), "an integer");
       if (*v != recipe_version) {
@@ -495,6 +526,7 @@ class Parser {
                              to_string(static_cast<ShapeValue>(v)), 0.0, shape_domain);
     }
     recipe_.skeleton_modifiers = skeleton_modifiers(j, "");
+    if (const json* masks = member(j, "image_masks")) image_masks(*masks);
     const json& subs = required(j, "", "subsystems");
     expect_type(subs, "/subsystems", subs.is_array(), "an array of subsystems");
     if (subs.empty()) fail("/subsystems", "needs at least one subsystem");
@@ -509,6 +541,7 @@ class Parser {
 
  private:
   std::string source_;
+  std::filesystem::path directory_;
   Recipe& recipe_;
 };
 
@@ -553,13 +586,18 @@ Status check_names(const Recipe& recipe, const std::vector<SkeletonModifierSpec>
 Status validate_with(const Recipe& recipe, std::span<const std::string> joint_names,
                      std::span<const std::string> mask_names, const std::string& skeleton) {
   if (Status s = check_names(recipe, recipe.skeleton_modifiers, joint_names, skeleton); !s) return s;
+  // The recipe's own mask files count as the model's: add_image_masks adds them before preparing.
+  std::vector<std::string> masks(mask_names.begin(), mask_names.end());
+  for (const ImageMaskFile& file : recipe.image_masks) {
+    if (std::find(masks.begin(), masks.end(), file.name) == masks.end()) masks.push_back(file.name);
+  }
   std::string known;
-  for (const std::string& m : mask_names) known += (known.empty() ? "" : ", ") + m;
+  for (const std::string& m : masks) known += (known.empty() ? "" : ", ") + m;
   for (const Subsystem& sub : recipe.subsystems) {
     if (Status s = check_names(recipe, sub.skeleton_modifiers, joint_names, skeleton); !s) return s;
     for (const TextureModifierSpec& tm : sub.texture_modifiers) {
       for (std::size_t i = 0; i < tm.image_masks.size(); ++i) {
-        if (std::find(mask_names.begin(), mask_names.end(), tm.image_masks[i]) == mask_names.end()) {
+        if (std::find(masks.begin(), masks.end(), tm.image_masks[i]) == masks.end()) {
           return Error{recipe.source + ": " + tm.path + "/masks/" + std::to_string(i) + ": unknown mask " +
                        quote_text(tm.image_masks[i]) + " (the model has " + (known.empty() ? "none" : known) +
                        ")"};
@@ -584,7 +622,8 @@ std::string_view to_string(ShapeValue value) {
   return "unknown";
 }
 
-Result<Recipe> parse_recipe(std::string_view text, std::string_view source_name) {
+Result<Recipe> parse_recipe(std::string_view text, std::string_view source_name,
+                            const std::filesystem::path& directory) {
   const std::string source(source_name.empty() ? "recipe" : source_name);
   json document;
   try {
@@ -597,7 +636,7 @@ Result<Recipe> parse_recipe(std::string_view text, std::string_view source_name)
   Recipe recipe;
   recipe.source = source;
   try {
-    Parser(source, recipe).recipe(document);
+    Parser(source, directory, recipe).recipe(document);
   } catch (const ParseFailure& failure) {
     return Error{failure.message};
   } catch (const json::exception& e) {
@@ -623,7 +662,35 @@ Result<Recipe> load_recipe(const std::filesystem::path& path) {
   if (!in) return Error{name + ": cannot open recipe"};
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   if (in.bad()) return Error{name + ": read error"};
-  return parse_recipe(text, name);
+  return parse_recipe(text, name, path.parent_path());
+}
+
+Status add_image_masks(const Recipe& recipe, anim::Model& model, int coat_width, int coat_height) {
+  std::vector<anim::Image> loaded;
+  for (const ImageMaskFile& mask : recipe.image_masks) {
+    const std::string where = recipe.source + ": " + mask.path + ": ";
+    const auto taken = [&](const anim::Image& m) { return m.name == mask.name; };
+    if (std::any_of(model.masks.begin(), model.masks.end(), taken)) {
+      return Error{where + "the model already has a mask " + quote_text(mask.name) +
+                   " (give the file's mask another name)"};
+    }
+    Result<anim::Image> image = render::load_image(mask.file);
+    if (!image) return Error{where + image.error().message};
+    const std::string file = mask.file.string();
+    if (image->channels != 1) {
+      return Error{where + file + ": " + std::to_string(image->channels) +
+                   " channels (a mask is one channel: save it as greyscale)"};
+    }
+    if (coat_width > 0 && (image->width != coat_width || image->height != coat_height)) {
+      return Error{where + file + ": " + std::to_string(image->width) + "x" + std::to_string(image->height) +
+                   ", the base coat is " + std::to_string(coat_width) + "x" + std::to_string(coat_height) +
+                   " (a mask has the base coat's size)"};
+    }
+    image->name = mask.name;
+    loaded.push_back(std::move(image).value());
+  }
+  for (anim::Image& image : loaded) model.masks.push_back(std::move(image));
+  return Ok{};
 }
 
 Status validate_recipe(const Recipe& recipe, std::span<const std::string> joint_names,

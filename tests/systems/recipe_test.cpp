@@ -9,6 +9,7 @@
 
 #include "herd/anim/horse.hpp"
 #include "herd/anim/skeleton.hpp"
+#include "herd/render/image_io.hpp"
 #include "herd/render/variation.hpp"
 #include "herd/systems/horse_roll.hpp"
 #include "herd/systems/random.hpp"
@@ -165,7 +166,7 @@ TEST(Recipe, EveryErrorNamesFilePathAndReason) {
       {R"("name": "small",)", R"("name": "small", "colour": 1,)",
        "r.json: /: unknown key 'colour' (expected one of version, name, description, shape, "
        "skeleton_modifiers, "
-       "subsystems)"},
+       "image_masks, subsystems)"},
       {R"("saturation": 0.1,)", R"("saturatoin": 0.1,)",
        "r.json: /subsystems/0/texture_modifiers/0: unknown key 'saturatoin' (expected one of name, "
        "description, "
@@ -246,7 +247,7 @@ TEST(Recipe, EveryErrorNamesFilePathAndReason) {
        "r.json: /shape/height/bind: binding cycle /shape/height -> /shape/weight -> /shape/height"},
       {R"("subsystems": [)", R"("subsystems": [], "x": [)",
        "r.json: /: unknown key 'x' (expected one of version, name, description, shape, skeleton_modifiers, "
-       "subsystems)"},
+       "image_masks, subsystems)"},
   };
   for (const ErrorCase& c : cases) {
     EXPECT_EQ(parse_error(replaced(small_recipe, c.from, c.to)), c.message) << c.to;
@@ -285,6 +286,102 @@ TEST(Recipe, UnknownBonesAndMasksAreErrorsAtValidation) {
   ASSERT_FALSE(none);
   EXPECT_EQ(none.error().message,
             "r.json: /subsystems/0/texture_modifiers/0/masks/0: unknown mask 'coat' (the model has none)");
+}
+
+// The small recipe with its body painted through a mask read from a file.
+std::string recipe_with_mask_file(const std::string& file) {
+  return replaced(replaced(small_recipe, R"("masks": ["coat"]},)", R"("masks": ["coat", "belly"]},)"),
+                  R"("subsystems": [)", R"("image_masks": {"belly": ")" + file + R"("}, "subsystems": [)");
+}
+
+anim::Image grey_image(int width, int height, int channels) {
+  anim::Image image{"m", width, height, channels, {}};
+  image.pixels.resize(std::size_t(width) * std::size_t(height) * std::size_t(channels));
+  for (std::size_t i = 0; i < image.pixels.size(); ++i) image.pixels[i] = std::uint8_t(i * 7);
+  return image;
+}
+
+TEST(Recipe, ImageMaskFilesAreReadRelativeToTheRecipe) {
+  const auto dir = std::filesystem::temp_directory_path() / "herd_systems_recipe_masks";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir / "masks");
+  const anim::Image belly = grey_image(32, 32, 1);
+  ASSERT_TRUE(render::write_image(belly, dir / "masks" / "belly.png"));
+  const auto file = dir / "r.json";
+  {
+    std::ofstream out(file, std::ios::binary);
+    out << recipe_with_mask_file("masks/belly.png");
+  }
+  Result<Recipe> r = load_recipe(file);
+  ASSERT_TRUE(r) << r.error().message;
+  ASSERT_EQ(r->image_masks.size(), 1u);
+  EXPECT_EQ(r->image_masks[0].name, "belly");
+  EXPECT_EQ(r->image_masks[0].file, dir / "masks" / "belly.png");
+  // The recipe's own mask counts as known before it is added to the model.
+  const Status valid = validate_recipe(*r, horse_skeleton(), mask_names());
+  EXPECT_TRUE(valid) << valid.error().message;
+
+  anim::Model model;
+  model.masks.push_back(grey_image(32, 32, 1));
+  model.masks.back().name = "coat";
+  const Status added = add_image_masks(*r, model, 32, 32);
+  ASSERT_TRUE(added) << added.error().message;
+  ASSERT_EQ(model.masks.size(), 2u);
+  EXPECT_EQ(model.masks[1].name, "belly");
+  EXPECT_EQ(model.masks[1].channels, 1);
+  EXPECT_EQ(model.masks[1].pixels, belly.pixels);
+  // 0 x 0: a coat with no texels to line up with takes a mask of any size.
+  anim::Model flat;
+  ASSERT_TRUE(add_image_masks(*r, flat, 0, 0));
+  EXPECT_EQ(flat.masks.size(), 1u);
+  // Added twice: the name is taken, and the model stays as it was.
+  const Status twice = add_image_masks(*r, model, 32, 32);
+  ASSERT_FALSE(twice);
+  EXPECT_EQ(twice.error().message, file.string() +
+                                       ": /image_masks/belly: the model already has a mask 'belly' (give the "
+                                       "file's mask another name)");
+  EXPECT_EQ(model.masks.size(), 2u);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Recipe, BadImageMaskFilesAreOneLineErrors) {
+  const auto dir = std::filesystem::temp_directory_path() / "herd_systems_recipe_bad_masks";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  ASSERT_TRUE(render::write_image(grey_image(16, 16, 1), dir / "small.png"));
+  ASSERT_TRUE(render::write_image(grey_image(32, 32, 3), dir / "rgb.png"));
+  {
+    std::ofstream out(dir / "broken.png", std::ios::binary);
+    out << "not a png";
+  }
+  const auto error_for = [&](const std::string& mask_file) {
+    Result<Recipe> r = parse_recipe(recipe_with_mask_file(mask_file), "r.json", dir);
+    EXPECT_TRUE(r) << r.error().message;
+    if (!r) return std::string("(no recipe)");
+    anim::Model model;
+    const Status added = add_image_masks(*r, model, 32, 32);
+    EXPECT_TRUE(model.masks.empty());
+    return added ? std::string("(added)") : added.error().message;
+  };
+  const std::string head = "r.json: /image_masks/belly: " + dir.string() + "/";
+  EXPECT_EQ(error_for("missing.png"), head + "missing.png: no such file");
+  EXPECT_EQ(error_for("small.png"),
+            head + "small.png: 16x16, the base coat is 32x32 (a mask has the base coat's size)");
+  EXPECT_EQ(error_for("rgb.png"), head + "rgb.png: 3 channels (a mask is one channel: save it as greyscale)");
+  const std::string broken = error_for("broken.png");
+  EXPECT_EQ(broken.rfind(head + "broken.png: cannot read image", 0), 0u) << broken;
+  EXPECT_EQ(broken.find('\n'), std::string::npos) << broken;
+
+  EXPECT_EQ(parse_error(
+                replaced(small_recipe, R"("subsystems": [)", R"("image_masks": ["a.png"], "subsystems": [)")),
+            "r.json: /image_masks: expected an object of mask names and image files, got an array");
+  EXPECT_EQ(parse_error(replaced(small_recipe, R"("subsystems": [)",
+                                 R"("image_masks": {"a/b": 3}, "subsystems": [)")),
+            "r.json: /image_masks/a~1b: expected a string, got a number");
+  EXPECT_EQ(parse_error(
+                replaced(small_recipe, R"("subsystems": [)", R"("image_masks": {"a": ""}, "subsystems": [)")),
+            "r.json: /image_masks/a: must not be empty");
+  std::filesystem::remove_all(dir);
 }
 
 TEST(Recipe, FuzzedBuiltinRecipesLoadOrFailCleanly) {

@@ -16,6 +16,7 @@
 
 #include <glm/glm.hpp>
 
+#include "herd/anim/model.hpp"
 #include "herd/anim/result.hpp"
 #include "herd/anim/skeleton.hpp"
 #include "herd/anim/skeleton_modifier.hpp"
@@ -100,6 +101,13 @@ struct Subsystem {
   std::string path;  ///< JSON pointer, for messages
 };
 
+/// An image mask the recipe names by file (`"image_masks": {"belly": "fox_belly.png"}`).
+struct ImageMaskFile {
+  std::string name;            ///< the mask's name, as texture modifiers' `masks` use it
+  std::filesystem::path file;  ///< resolved against the recipe's folder
+  std::string path;            ///< JSON pointer, for messages
+};
+
 /// A parsed recipe. Build it with parse_recipe / load_recipe: the parameter ids inside refer to
 /// its `parameters`, which are resolved.
 struct Recipe {
@@ -109,20 +117,32 @@ struct Recipe {
   std::array<ParameterId, shape_value_count> shape{};    ///< by ShapeValue
   std::vector<SkeletonModifierSpec> skeleton_modifiers;  ///< shared by every subsystem
   std::vector<Subsystem> subsystems;                     ///< at least one
+  std::vector<ImageMaskFile> image_masks;                ///< added to the model's masks
   ParameterSet parameters;
 };
 
 /// Parses and checks a recipe (syntax, keys, types, ranges, bindings). Errors name
 /// `source_name`, the JSON pointer of the field and the reason ("parade.json:
 /// /subsystems/2/texture_modifiers/0/lightness/uniform: min 0.5 > max 0.2"); syntax errors give
-/// the line and column instead ("parade.json:12:7: parse error: ...").
-[[nodiscard]] Result<Recipe> parse_recipe(std::string_view json, std::string_view source_name);
+/// the line and column instead ("parade.json:12:7: parse error: ..."). Relative image mask
+/// files are resolved against `directory`.
+[[nodiscard]] Result<Recipe> parse_recipe(std::string_view json, std::string_view source_name,
+                                          const std::filesystem::path& directory = {});
 
-/// Reads the file at `path` and parses it; messages name the file by its file name.
+/// Reads the file at `path` and parses it (image mask files relative to its folder); messages
+/// name the file as `path` spells it.
 [[nodiscard]] Result<Recipe> load_recipe(const std::filesystem::path& path);
 
+/// Reads the recipe's image mask files and appends them to `model.masks`. Each must be one
+/// channel (a greyscale image) of `coat_width` × `coat_height` texels, the base coat's size
+/// (0 × 0: any size, for a coat with no texels to line up with), and its name must be new to the
+/// model. An Error naming the recipe, the mask's JSON pointer and the reason; `model` is left
+/// unchanged then.
+[[nodiscard]] Status add_image_masks(const Recipe& recipe, anim::Model& model, int coat_width,
+                                     int coat_height);
+
 /// Checks the names a recipe uses against a model: every bone among `joint_names`, every image
-/// mask among `mask_names`.
+/// mask among `mask_names` or the recipe's own `image_masks`.
 [[nodiscard]] Status validate_recipe(const Recipe& recipe, std::span<const std::string> joint_names,
                                      std::span<const std::string> mask_names);
 
