@@ -10,3 +10,7 @@ herd_test_executable(herd_systems_tests
     variation_system_test.cpp render_system_test.cpp
   LIBS herd::systems
 )
+target_compile_definitions(herd_systems_tests PRIVATE HERD_RECIPES_DIR="${PROJECT_SOURCE_DIR}/systems/recipes")
+if(HERD_FOX_MODEL)
+  target_compile_definitions(herd_systems_tests PRIVATE HERD_FOX_MODEL="${HERD_FOX_MODEL}")
+endif()

@@ -2,14 +2,25 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <set>
 #include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
+#if defined(__SANITIZE_ADDRESS__)
+#include <sanitizer/lsan_interface.h>
+#endif
 
+#include "herd/anim/gltf.hpp"
 #include "herd/anim/horse.hpp"
 #include "herd/anim/skeleton.hpp"
+#include "herd/render/clock.hpp"
+#include "herd/render/context.hpp"
 #include "herd/render/image_io.hpp"
+#include "herd/render/log.hpp"
+#include "herd/render/resource_manager.hpp"
+#include "herd/render/texture_variator.hpp"
 #include "herd/render/variation.hpp"
 #include "herd/systems/horse_roll.hpp"
 #include "herd/systems/random.hpp"
@@ -436,6 +447,120 @@ TEST(Recipe, FuzzedBuiltinRecipesLoadOrFailCleanly) {
   EXPECT_GT(parsed, 0);
   EXPECT_GT(failed, 0);
 }
+
+#if defined(HERD_FOX_MODEL)
+// The shipped fox recipe on the Khronos sample Fox, a model herd did not make.
+const anim::Model& fox() {
+  static const anim::Model model = [] {
+    auto loaded = anim::load_gltf(HERD_FOX_MODEL);
+    EXPECT_TRUE(loaded) << loaded.error().message;
+    return loaded ? std::move(loaded).value() : anim::Model{};
+  }();
+  return model;
+}
+
+Recipe fox_recipe() {
+  Result<Recipe> r = load_recipe(std::filesystem::path(HERD_RECIPES_DIR) / "fox.json");
+  EXPECT_TRUE(r) << r.error().message;
+  return r ? std::move(r).value() : Recipe{};
+}
+
+TEST(Recipe, FoxRecipeValidatesAgainstTheFoxAndRollsEveryMorph) {
+  const Recipe recipe = fox_recipe();
+  ASSERT_EQ(recipe.subsystems.size(), 4u);
+  auto skeleton = anim::build_skeleton(fox().skeleton);
+  ASSERT_TRUE(skeleton) << skeleton.error().message;
+  const Status valid = validate_recipe(recipe, *skeleton, {});
+  EXPECT_TRUE(valid) << valid.error().message;
+  // Not the horse's: its bones are the fox's own.
+  EXPECT_FALSE(validate_recipe(recipe, horse_skeleton(), mask_names()));
+
+  std::set<std::string> morphs;
+  std::set<std::string> shapes;
+  for (std::uint64_t serial = 0; serial < 64; ++serial) {
+    const HorseRoll roll = roll_horse(recipe, horse_seed(7, serial));
+    morphs.insert(roll.subsystem);
+    shapes.insert(std::to_string(roll.shape.height) + " " + std::to_string(roll.shape.tail));
+    EXPECT_FALSE(roll.skeleton.operations().empty()) << "fox " << serial << " has no bone operations";
+    const Result<std::vector<anim::Transform>> shaped = roll.skeleton.apply(*skeleton);
+    EXPECT_TRUE(shaped) << "fox " << serial << ": " << shaped.error().message;
+  }
+  EXPECT_EQ(morphs, (std::set<std::string>{"red", "cross", "silver", "arctic_white"}));
+  EXPECT_GT(shapes.size(), 60u);
+}
+
+// Mean of the coat's texels where the Fox's own texture is a body colour (orange, not the
+// cream markings, the dark legs or the background outside the charts), as grey 0..255.
+double mean_body_grey(const anim::Image& coat, const anim::Image& base) {
+  double sum = 0.0;
+  int count = 0;
+  for (int y = 0; y < coat.height; ++y) {
+    for (int x = 0; x < coat.width; ++x) {
+      const std::size_t b = (std::size_t(y * base.height / coat.height) * std::size_t(base.width) +
+                             std::size_t(x * base.width / coat.width)) *
+                            std::size_t(base.channels);
+      const bool orange = base.pixels[b] > 180 && base.pixels[b + 1] > 100 && base.pixels[b + 1] < 170 &&
+                          base.pixels[b + 2] < 90;
+      if (!orange) continue;
+      const std::size_t c = (std::size_t(y) * std::size_t(coat.width) + std::size_t(x)) * 4;
+      sum += (coat.pixels[c] + coat.pixels[c + 1] + coat.pixels[c + 2]) / 3.0;
+      ++count;
+    }
+  }
+  return count > 0 ? sum / count : -1.0;
+}
+
+TEST(Recipe, FoxRecipeMakesDistinctCoatsOfEachMorph) {
+  render::MemoryLogger log;
+  auto context = render::create_headless_context(log);
+  ASSERT_TRUE(context) << context.error().message;
+  render::ManualClock clock;
+  render::ResourceManager resources(clock, log);
+  auto variator = render::TextureVariator::create(resources, (*context)->info());
+  ASSERT_TRUE(variator) << variator.error().message;
+  auto prepared = variator->prepare(fox());
+  ASSERT_TRUE(prepared) << prepared.error().message;
+#if defined(__SANITIZE_ADDRESS__)
+  __lsan_disable();  // llvmpipe's first draw keeps a little state for the process
+#endif
+  if (auto warm = variator->generate(*prepared, {}, 16, 1)) resources.release(*warm);
+#if defined(__SANITIZE_ADDRESS__)
+  __lsan_enable();
+#endif
+  const Recipe recipe = fox_recipe();
+  const anim::Image& base = fox().images.at(0);
+  std::set<std::uint64_t> hashes;
+  std::map<std::string, std::vector<double>> greys;
+  constexpr int coats = 10;
+  for (std::uint64_t serial = 0; serial < coats; ++serial) {
+    const HorseRoll roll = roll_horse(recipe, horse_seed(1, serial));
+    auto coat = variator->generate(*prepared, roll.texture, 128, 1);
+    ASSERT_TRUE(coat) << coat.error().message;
+    auto image = render::read_texture(resources.get(*coat)->texture, 4);
+    resources.release(*coat);
+    ASSERT_TRUE(image) << image.error().message;
+    std::uint64_t h = 0xcbf29ce484222325ULL;
+    for (std::uint8_t b : image->pixels) h = (h ^ b) * 0x100000001b3ULL;
+    hashes.insert(h);
+    greys[roll.subsystem].push_back(mean_body_grey(*image, base));
+  }
+  EXPECT_EQ(hashes.size(), std::size_t(coats)) << "two foxes got the same coat";
+  // Run seed 1 rolls each morph among its first ten foxes; each looks like its morph.
+  ASSERT_EQ(greys.size(), 4u);
+  for (const auto& [morph, values] : greys) {
+    for (double grey : values) {
+      if (morph == "arctic_white") {
+        EXPECT_GT(grey, 215.0) << morph;
+      } else if (morph == "silver") {
+        EXPECT_LT(grey, 90.0) << morph;  // black, frosted
+      } else {
+        EXPECT_GT(grey, 60.0) << morph;
+        EXPECT_LT(grey, 170.0) << morph;
+      }
+    }
+  }
+}
+#endif
 
 }  // namespace
 }  // namespace herd::systems
