@@ -316,6 +316,17 @@ class Loader {
   void warn(const std::string& element, const std::string& reason) {
     warnings_.push_back(file_ + ": " + element + ": " + reason);
   }
+  // One warning for a kind of skipped element: how many, the first few, and why.
+  void warn_skipped(const std::vector<std::string>& elements, const std::string& what,
+                    const std::string& why) {
+    if (elements.empty()) return;
+    constexpr std::size_t named = 3;
+    std::string list;
+    for (std::size_t i = 0; i < elements.size() && i < named; ++i) list += (i == 0 ? "" : ", ") + elements[i];
+    if (elements.size() > named) list += " and " + std::to_string(elements.size() - named) + " more";
+    warnings_.push_back(file_ + ": " + std::to_string(elements.size()) + " mesh node" +
+                        (elements.size() == 1 ? " " : "s ") + what + " skipped (" + list + "): " + why);
+  }
 
   Result<AccessorView> view(int index, const std::string& element, std::initializer_list<int> types,
                             std::initializer_list<int> component_types);
@@ -644,6 +655,9 @@ Status Loader::build_skeleton(Model& model, const std::string& fallback_name) {
     }
   }
 
+  // Skipped meshes are summarised, one warning per kind, not one per node.
+  std::vector<std::string> unskinned;
+  std::vector<std::string> other_skins;
   for (std::size_t i = 0; i < gltf_.nodes.size(); ++i) {
     const tinygltf::Node& node = gltf_.nodes[i];
     if (node.mesh < 0) continue;
@@ -653,15 +667,17 @@ Status Loader::build_skeleton(Model& model, const std::string& fallback_name) {
                               std::to_string(gltf_.meshes.size()) + " meshes)");
     }
     if (node.skin != skin_) {
-      warn(where, node.skin < 0
-                      ? "mesh without a skin is skipped"
-                      : "mesh with a second skin (skins[" + std::to_string(node.skin) + "]) is skipped");
+      (node.skin < 0 ? unskinned : other_skins).push_back(where);
       continue;
     }
     if (std::find(mesh_order_.begin(), mesh_order_.end(), node.mesh) == mesh_order_.end()) {
       mesh_order_.push_back(node.mesh);
     }
   }
+  warn_skipped(unskinned, "without a skin", "herd draws skinned meshes only");
+  warn_skipped(other_skins,
+               "on another skin than skins[" + std::to_string(skin_) + "]" + quoted_name(skin.name),
+               "herd animates one skeleton");
   return Ok{};
 }
 
@@ -808,7 +824,10 @@ Status Loader::build_primitive(int mesh, int index, Primitive& out) {
   const int position = attribute("POSITION");
   if (position < 0) return error(element, "no POSITION");
   const int uv = attribute("TEXCOORD_0");
-  if (uv < 0) return error(element, "no TEXCOORD_0 (UVs are required)");
+  if (uv < 0) {
+    return error(element + quoted_name(gltf_.meshes[std::size_t(mesh)].name),
+                 "no TEXCOORD_0 (herd paints coats and their masks in UV space)");
+  }
   if (attribute("JOINTS_0") < 0 || attribute("WEIGHTS_0") < 0) {
     return error(element, "no JOINTS_0/WEIGHTS_0 (a skinned mesh is required)");
   }
@@ -917,6 +936,25 @@ Status Loader::build_primitive(int mesh, int index, Primitive& out) {
          std::to_string(unweighted) + " vertices have no joint weight; they are bound to the root joint");
   }
 
+  if (const int color = attribute("COLOR_0"); color >= 0) {
+    const std::string where = element + ".attributes.COLOR_0";
+    auto found = view(color, where, {TINYGLTF_TYPE_VEC3, TINYGLTF_TYPE_VEC4},
+                      {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
+                       TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT});
+    if (!found) return found.error();
+    const int components = found->components;
+    auto colors = read_floats(color, where, {TINYGLTF_TYPE_VEC3, TINYGLTF_TYPE_VEC4},
+                              {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
+                               TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT});
+    if (!colors) return colors.error();
+    if (auto ok = check_count(*colors, components, "COLOR_0"); !ok) return ok.error();
+    out.colors.resize(vertex_count);
+    for (std::size_t v = 0; v < vertex_count; ++v) {
+      const float* c = colors->data() + v * std::size_t(components);
+      out.colors[v] = glm::clamp(glm::vec4(c[0], c[1], c[2], components == 4 ? c[3] : 1.0f), 0.0f, 1.0f);
+    }
+  }
+
   const int normal = attribute("NORMAL");
   if (normal >= 0) {
     auto normals = read_floats(
@@ -1002,6 +1040,9 @@ Status Loader::build_meshes(Model& model) {
 }
 
 Status Loader::build_clips(Model& model) {
+  // Channels on nodes that are not joints, summarised over every clip in one warning.
+  std::size_t off_skin_channels = 0;
+  std::set<int> off_skin_nodes;
   for (std::size_t a = 0; a < gltf_.animations.size(); ++a) {
     const tinygltf::Animation& animation = gltf_.animations[a];
     const std::string element = "animations[" + std::to_string(a) + "]" + quoted_name(animation.name);
@@ -1042,9 +1083,8 @@ Status Loader::build_clips(Model& model) {
       }
       const int joint = joint_of_node_[std::size_t(channel.target_node)];
       if (joint < 0) {
-        warn(where, "targets nodes[" + std::to_string(channel.target_node) + "]" +
-                        quoted_name(gltf_.nodes[std::size_t(channel.target_node)].name) +
-                        ", which is not a joint of the skin; ignored");
+        ++off_skin_channels;
+        off_skin_nodes.insert(channel.target_node);
         continue;
       }
       if (!targets.insert({joint, int(target)}).second) {
@@ -1144,6 +1184,21 @@ Status Loader::build_clips(Model& model) {
       clip.duration = float(duration.GetNumberAsDouble());
     }
     model.clips.push_back(std::move(clip));
+  }
+  if (off_skin_channels > 0) {
+    std::string nodes;
+    std::size_t listed = 0;
+    for (const int node : off_skin_nodes) {
+      if (listed++ == 3) {
+        nodes += " and " + std::to_string(off_skin_nodes.size() - 3) + " more";
+        break;
+      }
+      nodes += (nodes.empty() ? "nodes[" : ", nodes[") + std::to_string(node) + "]" +
+               quoted_name(gltf_.nodes[std::size_t(node)].name);
+    }
+    warnings_.push_back(file_ + ": animations: " + std::to_string(off_skin_channels) + " channel" +
+                        (off_skin_channels == 1 ? "" : "s") +
+                        " on nodes that are not joints of the skin ignored (" + nodes + ")");
   }
   return Ok{};
 }

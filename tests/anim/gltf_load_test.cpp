@@ -60,8 +60,9 @@ TEST_F(GltfLoad, MissingUvsNameTheFileAndPrimitive) {
   const auto path = write(parts_);
   auto loaded = load_gltf(path);
   ASSERT_FALSE(loaded.has_value());
-  EXPECT_EQ(loaded.error().message,
-            path.string() + ": meshes[0].primitives[0]: no TEXCOORD_0 (UVs are required)");
+  EXPECT_EQ(loaded.error().message, path.string() + ": meshes[0].primitives[0] (\"" +
+                                        parts_.json["meshes"][0]["name"].get<std::string>() +
+                                        "\"): no TEXCOORD_0 (herd paints coats and their masks in UV space)");
 }
 
 TEST_F(GltfLoad, MissingSkin) {
@@ -283,6 +284,71 @@ TEST_F(GltfLoad, IntegerJointsWeightsAndUvs) {
   EXPECT_EQ(p.uvs[3], glm::vec2(0.0f, 0.0f));
 }
 
+TEST_F(GltfLoad, VertexColoursAreRead) {
+  // COLOR_0 as normalised u8 RGBA, then as float RGB (alpha 1).
+  std::vector<std::uint8_t> rgba = {255, 0, 0, 255, 0, 255, 0, 128, 0, 0, 255, 0, 51, 102, 153, 204};
+  primitive()["attributes"]["COLOR_0"] =
+      test::append_accessor(parts_, rgba.data(), 16, 5121, "VEC4", 4, true);
+  auto loaded = load_gltf(write(parts_));
+  ASSERT_TRUE(loaded.has_value()) << loaded.error().message;
+  const Primitive& p = loaded->meshes[0].primitives[0];
+  ASSERT_EQ(p.colors.size(), 4u);
+  EXPECT_EQ(p.colors[0], glm::vec4(1.0f, 0.0f, 0.0f, 1.0f));
+  EXPECT_FLOAT_EQ(p.colors[1].w, 128.0f / 255.0f);
+  EXPECT_FLOAT_EQ(p.colors[3].y, 0.4f);
+
+  std::vector<float> rgb = {0.25f, 0.5f, 0.75f, 1, 1, 1, 0, 0, 0, 2.0f, -1.0f, 0.5f};
+  primitive()["attributes"]["COLOR_0"] =
+      test::append_accessor(parts_, rgb.data(), 48, 5126, "VEC3", 4, false);
+  loaded = load_gltf(write(parts_));
+  ASSERT_TRUE(loaded.has_value()) << loaded.error().message;
+  const Primitive& q = loaded->meshes[0].primitives[0];
+  EXPECT_EQ(q.colors[0], glm::vec4(0.25f, 0.5f, 0.75f, 1.0f));
+  EXPECT_EQ(q.colors[3], glm::vec4(1.0f, 0.0f, 0.5f, 1.0f));  // clamped to [0, 1]
+  // Without COLOR_0 there are no colours.
+  EXPECT_TRUE(test::two_joint_quad().meshes[0].primitives[0].colors.empty());
+
+  primitive()["attributes"]["COLOR_0"] =
+      test::append_accessor(parts_, rgb.data(), 24, 5126, "VEC3", 2, false);
+  expect_error(write(parts_), "meshes[0].primitives[0].attributes.COLOR_0: 2 elements, POSITION has 4");
+}
+
+TEST_F(GltfLoad, SkippedMeshesAreSummarisedOncePerKind) {
+  // Five unskinned mesh nodes and two on a second skin, each with a channel: one warning each kind.
+  parts_.json["skins"].push_back(parts_.json["skins"][0]);
+  for (int i = 0; i < 7; ++i) {
+    nlohmann::json node = {{"name", "prop_" + std::to_string(i)}, {"mesh", 0}};
+    if (i >= 5) node["skin"] = 1;
+    parts_.json["nodes"].push_back(node);
+    parts_.json["scenes"][0]["nodes"].push_back(parts_.json["nodes"].size() - 1);
+    parts_.json["animations"][0]["channels"].push_back(
+        {{"sampler", 1}, {"target", {{"node", parts_.json["nodes"].size() - 1}, {"path", "translation"}}}});
+  }
+  std::vector<std::string> warnings;
+  auto loaded = load_gltf(write(parts_), &warnings);
+  ASSERT_TRUE(loaded.has_value()) << loaded.error().message;
+  EXPECT_EQ(loaded->meshes.size(), 1u);
+  std::size_t unskinned = 0, other = 0, channels = 0;
+  for (const std::string& w : warnings) {
+    unskinned += contains(w, "without a skin") ? 1 : 0;
+    other += contains(w, "on another skin") ? 1 : 0;
+    channels += contains(w, "not joints of the skin") ? 1 : 0;
+  }
+  EXPECT_EQ(unskinned, 1u);
+  EXPECT_EQ(other, 1u);
+  EXPECT_EQ(channels, 1u);
+  EXPECT_TRUE(any_contains(warnings,
+                           "5 mesh nodes without a skin skipped (nodes[3] (\"prop_0\"), nodes[4] "
+                           "(\"prop_1\"), nodes[5] (\"prop_2\") and 2 more): herd draws skinned "
+                           "meshes only"))
+      << testing::PrintToString(warnings);
+  EXPECT_TRUE(any_contains(warnings, "2 mesh nodes on another skin than skins[0]"));
+  EXPECT_TRUE(any_contains(warnings,
+                           "animations: 7 channels on nodes that are not joints of the skin ignored "
+                           "(nodes[3] (\"prop_0\"), nodes[4] (\"prop_1\"), nodes[5] (\"prop_2\") "
+                           "and 4 more)"));
+}
+
 TEST_F(GltfLoad, EightInfluencesKeepTheStrongestFour) {
   std::vector<std::uint8_t> joints1(16, 1);
   std::vector<float> weights1(16, 0.0f);
@@ -341,7 +407,9 @@ TEST_F(GltfLoad, NodesAboveTheSkeletonAreFolded) {
   ASSERT_EQ(hop.joint, 0);
   EXPECT_FLOAT_EQ(hop.values[4], 0.2f);
   EXPECT_FLOAT_EQ(hop.values[3], 1.0f);
-  EXPECT_TRUE(any_contains(warnings, "which is not a joint of the skin; ignored"));
+  EXPECT_TRUE(any_contains(warnings,
+                           "animations: 1 channel on nodes that are not joints of the skin ignored "
+                           "(nodes[3] (\"Armature\"))"));
 }
 
 TEST_F(GltfLoad, AnimationErrors) {

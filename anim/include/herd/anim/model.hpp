@@ -76,6 +76,8 @@ struct Primitive {
   std::vector<glm::vec4> weights;    ///< sum to 1 per vertex
   std::vector<std::uint32_t> indices;  ///< triangles
   int material = -1;                 ///< index into Model::materials, -1 for none
+  /// Vertex colours (glTF COLOR_0), linear RGBA, one per vertex; empty when the file has none.
+  std::vector<glm::vec4> colors;
 };
 
 struct Mesh {
