@@ -24,6 +24,7 @@ target_sources(herd_anim PRIVATE
   src/image_io.cpp
   src/gltf_load.cpp
   src/gltf_save.cpp
+  src/model_queries.cpp
 )
 target_link_libraries(herd_anim PUBLIC glm::glm)
 target_link_libraries(herd_anim PRIVATE TinyGLTF::TinyGLTF PkgConfig::OpenImageIO)

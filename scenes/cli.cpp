@@ -70,6 +70,19 @@ int mask_scale(const ParsedArgs& args) {
   return (*text)[0] - '0';
 }
 
+int texture_size(const ParsedArgs& args, int fallback) {
+  const auto text = args.value("--texture-size");
+  if (!text) return fallback;
+  int parsed = 0;
+  auto [end, error] = std::from_chars(text->data(), text->data() + text->size(), parsed);
+  if (error != std::errc{} || end != text->data() + text->size() || parsed < min_texture_size ||
+      parsed > max_texture_size || (parsed & (parsed - 1)) != 0) {
+    throw UsageError("--texture-size: expected a power of two from " + std::to_string(min_texture_size) +
+                     " to " + std::to_string(max_texture_size) + ", got '" + *text + "'");
+  }
+  return parsed;
+}
+
 double ParsedArgs::number(std::string_view name, double fallback, double min, double max) const {
   auto text = value(name);
   if (!text) return fallback;

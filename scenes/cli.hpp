@@ -56,6 +56,14 @@ inline constexpr OptionSpec mask_scale_option{
 /// --mask-scale: 1, 2 or 4 (1 when absent); UsageError otherwise.
 [[nodiscard]] int mask_scale(const ParsedArgs& args);
 
+/// Coat texture edges the commands take: powers of two, within what every GL 4.5 driver can
+/// make (its largest texture is at least 16384), so no command asks the GPU.
+inline constexpr int min_texture_size = 16;
+inline constexpr int max_texture_size = 4096;
+/// --texture-size: a power of two from min_texture_size to max_texture_size (fallback when
+/// absent); UsageError otherwise. The one place a coat's size is checked before the variator.
+[[nodiscard]] int texture_size(const ParsedArgs& args, int fallback);
+
 /// Parses args against specs; at most max_positional positional arguments. Throws UsageError.
 ParsedArgs parse_args(std::string_view command, std::span<const OptionSpec> specs,
                       std::span<const std::string> args, std::size_t max_positional);

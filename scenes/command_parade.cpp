@@ -104,7 +104,7 @@ int run_parade(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
     if (!parsed) throw UsageError("--size: " + parsed.error().message);
     o.size = *parsed;
   }
-  o.texture_size = static_cast<int>(args.integer("--texture-size", 0, 16, 4096));
+  o.texture_size = texture_size(args, 0);
   o.mask_scale = mask_scale(args);
   o.time_scale = args.number("--time-scale", 1.0, 0.001, 1000.0);
   o.budget.max_per_frame = static_cast<int>(args.integer("--variations-per-frame", 1, 0, 64));

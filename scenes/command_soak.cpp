@@ -104,10 +104,7 @@ int run_soak_command(const ParsedArgs& args, std::ostream& out, std::ostream& er
   if (!(options.seconds >= 1.0)) throw UsageError("--seconds: expected at least 1");
   options.horses = static_cast<int>(args.integer("--horses", 9, 1, 2047));
   options.recycle_rate = args.number("--recycle-rate", 4.0, 0.01, 1000.0);
-  options.texture_size = static_cast<int>(args.integer("--texture-size", 1024, 16, 4096));
-  if ((options.texture_size & (options.texture_size - 1)) != 0)
-    throw UsageError("--texture-size: expected a power of two from 16 to 4096, got '" +
-                     std::to_string(options.texture_size) + "'");
+  options.texture_size = texture_size(args, 1024);
   options.seed =
       static_cast<std::uint64_t>(args.integer("--seed", 1, 0, std::numeric_limits<std::int64_t>::max()));
   options.sample_interval = args.number("--interval", 0.1, 0.01, 60.0);

@@ -22,7 +22,6 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
-#include "output_file.hpp"
 #include "herd/anim/gltf.hpp"
 #include "herd/anim/horse.hpp"
 #include "herd/anim/image_io.hpp"
@@ -33,9 +32,10 @@
 #include "herd/render/resource_manager.hpp"
 #include "herd/render/texture_variator.hpp"
 #include "herd/systems/horse_roll.hpp"
-#include "herd/systems/random.hpp"
+#include "herd/systems/horse_roller.hpp"
 #include "herd/systems/recipe.hpp"
 #include "herd/systems/scene_config.hpp"
+#include "output_file.hpp"
 #include "progress.hpp"
 #include "vary.hpp"
 
@@ -46,7 +46,7 @@ namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
 constexpr std::int64_t max_count = 100'000;
-constexpr std::int64_t default_texture_size = 1024;
+constexpr int default_texture_size = 1024;
 constexpr const char* builtin_model_name = "built-in horse";
 
 constexpr OptionSpec options[] = {
@@ -129,8 +129,7 @@ int run_vary(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
   if (!args.has("--count")) throw UsageError("--count is required");
   const std::int64_t count = args.integer("--count", 0, 1, max_count);
   const std::uint64_t seed = parse_seed(args);
-  const auto texture_size =
-      static_cast<int>(args.integer("--texture-size", default_texture_size, 1, 1 << 16));
+  const int coat_size = texture_size(args, default_texture_size);
   const int mask_downscale = mask_scale(args);
   const fs::path out_dir = args.required("--out");
   if (out_dir.empty()) throw UsageError("--out: expected a folder name");
@@ -152,9 +151,8 @@ int run_vary(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
   // Horse i is serial i of the run, as the parade numbers its horses. Rolls are cheap and
   // deterministic: made once to check them (below, with the coat's GL limits), and again when
   // each horse is written.
-  const auto roll_of = [&](std::uint64_t serial) {
-    return systems::roll_horse(*recipe, systems::horse_seed(seed, serial));
-  };
+  const systems::HorseRoller roller(systems::recipe_roller(*recipe), seed);
+  const auto roll_of = [&](std::uint64_t serial) { return roller.roll(serial); };
   const auto horse_label = [](std::uint64_t serial, const systems::HorseRoll& roll) {
     return "horse " + std::to_string(serial) + " (seed " + std::to_string(roll.seed) + "): ";
   };
@@ -165,11 +163,6 @@ int run_vary(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
   Result<std::unique_ptr<render::Context>> context = render::create_headless_context(logger, context_config);
   if (!context) return fail(err, "cannot create a GL context: " + context.error().message);
   const render::ContextInfo& info = (*context)->info();
-  if (texture_size > info.max_texture_size) {
-    throw UsageError("--texture-size: " + std::to_string(texture_size) +
-                     " is larger than this GPU's largest texture (" + std::to_string(info.max_texture_size) +
-                     ")");
-  }
   render::SteadyClock clock;
   render::ResourceManager resources(clock, logger);
   Result<render::TextureVariator> variator =
@@ -194,7 +187,7 @@ int run_vary(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
                 out_dir.string() + ": cannot make the folder" + (made ? " (" + made.message() + ")" : ""));
   }
 
-  const anim::Image& base = source->model.images[static_cast<std::size_t>(source->base_image)];
+  const anim::Image& base = source->model.images[source->base_image];
   const int channels = base.channels == 4 ? 4 : 3;
   const bool terminal = &err == &std::cerr && scenes::stderr_is_terminal();
   scenes::Progress progress(err, "herd vary", static_cast<std::size_t>(count),
@@ -209,7 +202,7 @@ int run_vary(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
     const std::string stem = horse_stem(i, count);
 
     Result<render::TargetHandle> target =
-        variator->generate(*prepared, roll.texture, texture_size, static_cast<render::OwnerId>(i) + 1);
+        variator->generate(*prepared, roll.texture, coat_size, static_cast<render::OwnerId>(i) + 1);
     if (!target) return fail(err, stem + ": coat: " + target.error().message);
     Result<anim::Image> texture = render::read_texture(resources.get(*target)->texture, channels);
     resources.release(*target);
@@ -231,7 +224,7 @@ int run_vary(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
     // The coat goes in as the PNG written above, not encoded a second time (encoding is most
     // of a horse's time here); the model's other images, if any, are encoded as usual.
     std::vector<std::vector<std::uint8_t>> encoded(horse.images.size());
-    encoded[static_cast<std::size_t>(source->base_image)] = std::move(*png);
+    encoded[source->base_image] = std::move(*png);
     if (Status saved = anim::save_glb(horse, out_dir / (stem + ".glb"), encoded); !saved) {
       return fail(err, saved.error().message);
     }
@@ -263,7 +256,7 @@ int run_vary(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
   report["command"] = "vary";
   report["seed"] = seed;
   report["count"] = count;
-  report["texture_size"] = texture_size;
+  report["texture_size"] = coat_size;
   report["mask_scale"] = mask_downscale;
   report["model"] = source->name;
   report["recipe"] = recipe_file ? *recipe_file : std::string(systems::builtin_recipe_name) + " (built-in)";

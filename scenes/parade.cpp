@@ -1,10 +1,11 @@
 #include "parade.hpp"
 
 #include <algorithm>
+#include <cassert>
 #include <charconv>
-#include <cstdio>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <optional>
 #include <utility>
 
@@ -13,6 +14,7 @@
 
 #include "herd/anim/gltf.hpp"
 #include "herd/anim/horse.hpp"
+#include "herd/anim/model_queries.hpp"
 #include "herd/ecs/registry.hpp"
 #include "herd/render/clock.hpp"
 #include "herd/render/crowd_renderer.hpp"
@@ -171,7 +173,7 @@ constexpr int max_texture_slots = 2047;
 constexpr int auto_texture_size = 1024;
 constexpr int min_auto_texture_size = 64;
 
-bool power_of_two(int n) { return n > 0 && (n & (n - 1)) == 0; }
+[[maybe_unused]] bool power_of_two(int n) { return n > 0 && (n & (n - 1)) == 0; }
 
 std::string describe_bytes(std::uint64_t bytes) {
   const double mib = static_cast<double>(bytes) / (1024.0 * 1024.0);
@@ -210,23 +212,6 @@ render::Camera camera_for(const systems::SceneConfig& scene, int width, int heig
   config.aspect = static_cast<float>(width) / static_cast<float>(std::max(height, 1));
   config.far_plane = std::max(400.0f, 4.0f * length);
   return render::side_camera(config);
-}
-
-// The first textured material's image index, or -1.
-int base_image_index(const anim::Model& model) {
-  for (const anim::Material& material : model.materials) {
-    if (material.base_color_texture >= 0 && material.base_color_texture < static_cast<int>(model.images.size()))
-      return material.base_color_texture;
-  }
-  return -1;
-}
-
-// The walk: a clip named "walk" if there is one, else the first.
-const anim::RawClip* walk_clip(const anim::Model& model) {
-  for (const anim::RawClip& clip : model.clips) {
-    if (clip.name == "walk") return &clip;
-  }
-  return model.clips.empty() ? nullptr : &model.clips.front();
 }
 
 }  // namespace
@@ -301,9 +286,10 @@ Result<std::unique_ptr<Parade>> Parade::create(const ParadeOptions& requested, r
     return Error{"size " + std::to_string(o.size.width) + "x" + std::to_string(o.size.height) +
                  ": each side must be 1 to " + std::to_string(max_frame_edge)};
   }
-  if (o.texture_size != 0 && (!power_of_two(o.texture_size) || o.texture_size < 16 || o.texture_size > 4096)) {
-    return Error{"texture size " + std::to_string(o.texture_size) + ": expected a power of two from 16 to 4096"};
-  }
+  // The command line checked the texture size (cli::texture_size); within GL 4.5's limits.
+  assert((o.texture_size == 0 ||
+          (power_of_two(o.texture_size) && o.texture_size >= 16 && o.texture_size <= 4096)) &&
+         "ParadeOptions::texture_size: 0 or a power of two from 16 to 4096");
   if (o.mask_scale != 1 && o.mask_scale != 2 && o.mask_scale != 4)
     return Error{"mask scale " + std::to_string(o.mask_scale) + ": expected 1, 2 or 4"};
   if (!std::isfinite(o.time_scale) || !(o.time_scale > 0.0) || o.time_scale > 1000.0)
@@ -334,18 +320,25 @@ Result<std::unique_ptr<Parade>> Parade::create(const ParadeOptions& requested, r
     for (const std::string& warning : warnings) logger.log(render::LogLevel::warning, warning);
   }
   const auto model_error = [&](const std::string& message) {
-    // Most messages below come from parts that do not know the file; name it once.
+    // Most messages below come from parts that do not know the file; name it once, in place of
+    // the "model: " of the parts that say only that much.
     if (message.find(s.model_name) != std::string::npos) return Error{message};
+    constexpr std::string_view prefix = "model: ";
+    if (message.starts_with(prefix)) return Error{s.model_name + ": " + message.substr(prefix.size())};
     return Error{s.model_name + ": " + message};
   };
-  const int base = base_image_index(model);
-  if (base < 0) return model_error("materials: no base colour texture (the coats are made from it)");
-  const anim::Image& base_image = model.images[static_cast<std::size_t>(base)];
+  Result<std::size_t> base = anim::base_coat_index(model);
+  if (!base) return model_error(base.error().message);
+  Result<anim::Image> base_coat =
+      anim::base_coat_image(model, o.texture_size > 0 ? o.texture_size : auto_texture_size);
+  if (!base_coat) return model_error(base_coat.error().message);
+  const anim::Image& base_image = *base_coat;
   if (base_image.width <= 0 || base_image.width != base_image.height)
     return model_error("images: base colour texture " + std::to_string(base_image.width) + "x" +
                        std::to_string(base_image.height) + " is not square");
-  const anim::RawClip* walk = walk_clip(model);
-  if (walk == nullptr) return model_error("animations: no clip (a walk cycle is needed)");
+  Result<std::size_t> walk_index = anim::walk_clip(model);
+  if (!walk_index) return model_error(walk_index.error().message);
+  const anim::RawClip* walk = &model.clips[*walk_index];
 
   // The simulation checks the skeleton, the clip and the scene.
   const systems::SceneConfig scene = scene_for(o.horses, o.seed);
@@ -375,7 +368,7 @@ Result<std::unique_ptr<Parade>> Parade::create(const ParadeOptions& requested, r
                  describe_bytes(o.texture_memory) + " texture memory allowed (choose a smaller texture size)"};
   }
   if (base_image.width != o.texture_size) {
-    model.images[static_cast<std::size_t>(base)] = resize_square(base_image, o.texture_size);
+    model.images[*base] = resize_square(base_image, o.texture_size);
   }
 
   // The context: a window when asked or when a display exists, headless otherwise.
@@ -404,10 +397,6 @@ Result<std::unique_ptr<Parade>> Parade::create(const ParadeOptions& requested, r
     s.context = std::move(context).value();
     o.display = DisplayMode::headless;
   }
-  if (o.texture_size > s.context->info().max_texture_size) {
-    return Error{"texture size " + std::to_string(o.texture_size) + ": above the GPU's limit of " +
-                 std::to_string(s.context->info().max_texture_size)};
-  }
 
   s.clock = o.simulated_clock ? static_cast<render::Clock*>(&s.manual_clock) : &s.steady_clock;
   s.dt = o.time_scale / o.frame_rate;
@@ -431,9 +420,9 @@ Result<std::unique_ptr<Parade>> Parade::create(const ParadeOptions& requested, r
   }
 
   s.simulation.emplace(std::move(simulation).value());
-  s.variation = std::make_unique<systems::VariationSystem>(
-      *s.variator, *s.prepared, *s.resources, *s.clock, logger, o.texture_size, s.simulation->roll(), scene.seed,
-      o.budget, o.variations);
+  s.variation = std::make_unique<systems::VariationSystem>(*s.variator, *s.prepared, *s.resources, *s.clock,
+                                                           logger, o.texture_size, s.simulation->roller(),
+                                                           o.budget, o.variations);
   s.simulation->spawn(s.registry, static_cast<std::size_t>(o.horses));
   if (o.warm_start && o.budget.max_per_frame > 0) {
     // Each update() runs at least one coat step while any horse is pending, so this ends.

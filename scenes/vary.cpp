@@ -8,6 +8,7 @@
 #include <glm/gtc/quaternion.hpp>
 
 #include "herd/anim/horse_walk.hpp"
+#include "herd/anim/model_queries.hpp"
 #include "herd/anim/sampling_job.hpp"
 
 namespace herd::scenes {
@@ -45,23 +46,16 @@ Result<VaryModel> prepare_vary_model(anim::Model model, std::string name, const 
   if (!skeleton) return Error{out.name + ": " + skeleton.error().message};
   out.skeleton = std::move(*skeleton);
 
-  if (model.clips.empty()) return Error{out.name + ": animations: none (herd vary needs the walk clip)"};
-  const auto walk = std::ranges::find(model.clips, std::string("walk"), &anim::RawClip::name);
-  out.walk_clip = walk == model.clips.end() ? 0 : static_cast<std::size_t>(walk - model.clips.begin());
+  Result<std::size_t> walk = anim::walk_clip(model);
+  if (!walk) return Error{name_model(walk.error().message, out.name)};
+  out.walk_clip = *walk;
   Result<anim::Clip> clip = anim::build_clip(model.clips[out.walk_clip], out.skeleton);
   if (!clip) return Error{out.name + ": " + clip.error().message};
   out.walk = std::move(*clip);
 
-  // The same image TextureVariator::prepare varies: the first textured material of a primitive.
-  for (const anim::Mesh& mesh : model.meshes) {
-    for (const anim::Primitive& primitive : mesh.primitives) {
-      if (out.base_image >= 0) break;
-      if (primitive.material < 0 || primitive.material >= static_cast<int>(model.materials.size())) continue;
-      const int image = model.materials[static_cast<std::size_t>(primitive.material)].base_color_texture;
-      if (image >= 0 && image < static_cast<int>(model.images.size())) out.base_image = image;
-    }
-  }
-  if (out.base_image < 0) return Error{out.name + ": materials: no base-colour texture to vary"};
+  Result<std::size_t> base = anim::base_coat_index(model);
+  if (!base) return Error{name_model(base.error().message, out.name)};
+  out.base_image = *base;
 
   if (Result<anim::Locomotion> plain = anim::compute_locomotion(out.skeleton, out.skeleton.rest_pose());
       !plain) {
@@ -163,7 +157,7 @@ anim::Model horse_model(const VaryModel& source, const HorseShape& shape, anim::
   model.materials = source.model.materials;
   model.images.reserve(source.model.images.size());
   for (std::size_t i = 0; i < source.model.images.size(); ++i) {
-    if (static_cast<int>(i) == source.base_image) {
+    if (i == source.base_image) {
       model.images.push_back(std::move(texture));
     } else {
       model.images.push_back(source.model.images[i]);

@@ -24,12 +24,12 @@ struct VaryModel {
   anim::Skeleton skeleton;    ///< built from model.skeleton
   anim::Clip walk;            ///< built from model.clips[walk_clip]
   std::size_t walk_clip = 0;  ///< index of the walk in model.clips
-  int base_image = -1;        ///< index in model.images of the base-colour texture the coats replace
+  std::size_t base_image = 0;  ///< index in model.images of the coat (anim::base_coat_index)
 };
 
 /// Checks `model` for `herd vary` and builds its runtime parts: a skeleton that builds and has the
-/// horse contract's legs and root (anim::compute_locomotion works on its rest pose), a clip named
-/// "walk" (or else the first clip), a base-colour texture, and the bones and masks `recipe` uses.
+/// horse contract's legs and root (anim::compute_locomotion works on its rest pose), a walk
+/// (anim::walk_clip), a base coat (anim::base_coat_index), and the bones and masks `recipe` uses.
 /// Errors are one line "NAME: field: reason" (the recipe's own file name for what the recipe
 /// asks of the model).
 [[nodiscard]] Result<VaryModel> prepare_vary_model(anim::Model model, std::string name,

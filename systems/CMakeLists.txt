@@ -9,6 +9,7 @@ target_sources(herd_systems PRIVATE
   src/parameter.cpp
   src/recipe.cpp
   src/horse_roll.cpp
+  src/horse_roller.cpp
   src/movement_system.cpp src/recycle_system.cpp src/skin_system.cpp src/animation_system.cpp src/simulation.cpp
   src/variation_system.cpp src/render_system.cpp
 )

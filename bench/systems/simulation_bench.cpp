@@ -90,7 +90,7 @@ void BM_RecycleScan(benchmark::State& state) {
   // A scene whose edge nobody reaches: the scan and sort work of RecycleSystem without rolls.
   SceneConfig far = w.sim.scene();
   far.end_z = 1e9f;
-  RecycleSystem recycle(far, w.sim.roll(), w.sim.next_serial());
+  RecycleSystem recycle(far, w.sim.roller(), w.sim.next_serial());
   for (auto _ : state) benchmark::DoNotOptimize(recycle.update(w.registry));
 }
 BENCHMARK(BM_RecycleScan)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond)->UseRealTime();
@@ -106,7 +106,7 @@ void BM_RollAndShape(benchmark::State& state) {
   skin.rest_translations.resize(48);
   skin.rest_scales.resize(48);
   for (auto _ : state) {
-    assign_roll(w.sim.roll()(horse_seed(1, serial)), serial, variation, skin);
+    assign_roll(w.sim.roller().roll(serial), serial, variation, skin);
     ++serial;
     const ShapeJob job{&a.skeleton,      &skin.modifier,  scratch, skin.rest_translations,
                        skin.rest_scales, &skin.locomotion};

@@ -13,6 +13,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/type_ptr.hpp>
 
+#include "herd/anim/model_queries.hpp"
 #include "herd/render/shader.hpp"
 
 namespace herd::render {
@@ -180,15 +181,10 @@ Result<CrowdRenderer> CrowdRenderer::create(const anim::Model& model, Logger& lo
   state->joints = static_cast<int>(model.skeleton.joints.size());
   if (state->joints == 0) return Error{"crowd renderer: model: skeleton: no joints"};
 
-  // The base texture: the first textured material's image.
-  const anim::Image* base_image = nullptr;
-  for (const anim::Material& material : model.materials) {
-    if (material.base_color_texture >= 0 &&
-        material.base_color_texture < static_cast<int>(model.images.size())) {
-      base_image = &model.images[static_cast<std::size_t>(material.base_color_texture)];
-      break;
-    }
-  }
+  // The base texture: the coat herd varies (anim::base_coat_image); white when there is none.
+  const Result<anim::Image> base_coat =
+      anim::base_coat_image(model, config.texture_size > 0 ? config.texture_size : default_texture_size);
+  const anim::Image* base_image = base_coat ? &base_coat.value() : nullptr;
   std::vector<std::uint8_t> base_texels;
   if (base_image != nullptr) {
     auto texels = rgba_texels(*base_image);

@@ -9,17 +9,12 @@
 
 namespace herd::systems {
 
-RollFunction recipe_roller(Recipe recipe) {
-  auto shared = std::make_shared<const Recipe>(std::move(recipe));
-  return [shared](std::uint64_t seed) { return roll_horse(*shared, seed); };
-}
-
 Simulation::Simulation(std::unique_ptr<const SimulationAssets> assets, const SceneConfig& scene,
                        RollFunction roll)
     : assets_(std::move(assets)),
       scene_(scene),
-      roll_(std::move(roll)),
-      recycle_(scene, roll_, 0),
+      roller_(std::move(roll), scene.seed),
+      recycle_(scene, roller_, 0),
       skin_(assets_->skeleton, assets_->root_velocity.z),
       movement_(scene),
       animation_(assets_->skeleton, assets_->baked, assets_->root_velocity) {}

@@ -7,8 +7,6 @@
 #include <string>
 #include <utility>
 
-#include "herd/systems/random.hpp"
-
 namespace herd::systems {
 
 namespace {
@@ -23,22 +21,22 @@ render::OwnerId owner_of(std::uint64_t serial) { return serial + 1; }
 
 VariationSystem::VariationSystem(render::TextureVariator& variator, const render::PreparedModel& model,
                                  render::ResourceManager& resources, render::Clock& clock,
-                                 render::Logger& logger, int texture_size, RollFunction roll,
-                                 std::uint64_t run_seed, VariationBudget budget, bool enabled)
+                                 render::Logger& logger, int texture_size, HorseRoller roller,
+                                 VariationBudget budget, bool enabled)
     : variator_(&variator),
       model_(&model),
       resources_(&resources),
       clock_(&clock),
       logger_(&logger),
       texture_size_(texture_size),
-      roll_(std::move(roll)),
-      run_seed_(run_seed),
+      roller_(std::move(roller)),
       budget_(budget),
       enabled_(enabled) {
   assert(budget.max_per_frame >= 0 && "VariationSystem: max_per_frame must not be negative");
   assert(budget.lookahead >= 0 && "VariationSystem: lookahead must not be negative");
   assert(std::isfinite(budget.milliseconds) && "VariationSystem: the time budget must be finite");
-  assert((roll_ || budget.lookahead == 0 || !enabled) && "VariationSystem: lookahead needs a roll function");
+  assert((roller_ || budget.lookahead == 0 || !enabled) &&
+         "VariationSystem: lookahead needs a roll function");
 }
 
 VariationSystem::~VariationSystem() { clear(); }
@@ -168,7 +166,7 @@ VariationFrameStats VariationSystem::update_pending(std::span<VariationComponent
       const auto it = work_.find(horse->serial);
       if (it == work_.end()) continue;
       if (it->second.seed != horse->seed) {
-        // Rolled otherwise than this system expected (another roll function or run seed).
+        // Rolled otherwise than by this system's roller (a horse given a roll by hand).
         drop(it->second);
         work_.erase(it);
         continue;
@@ -219,7 +217,7 @@ VariationFrameStats VariationSystem::update_pending(std::span<VariationComponent
       if (it == work_.end()) {
         if (!may_start(started, steps, start)) break;
         ++started;
-        const HorseRoll roll = roll_(horse_seed(run_seed_, serial));
+        const HorseRoll roll = roller_.roll(serial);
         it = begin_work(serial, roll.seed, roll.texture, true, frame);
         if (it == work_.end()) continue;
       }

@@ -14,6 +14,7 @@ herd_test_executable(herd_anim_tests
     image_io_test.cpp
     gltf_load_test.cpp
     gltf_save_test.cpp
+    model_queries_test.cpp
     uv_raster_test.cpp
     horse_coat_test.cpp
     horse_skeleton_test.cpp horse_mesh_test.cpp horse_uv_atlas_test.cpp horse_preview_test.cpp horse_test.cpp preview_test.cpp

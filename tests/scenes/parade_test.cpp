@@ -290,11 +290,6 @@ TEST(Parade, BadSizesAreErrorsBeforeAnythingStarts) {
   Result<std::unique_ptr<Parade>> parade = Parade::create(options, logger);
   ASSERT_FALSE(parade.has_value());
   EXPECT_NE(parade.error().message.find("size 0x180"), std::string::npos) << parade.error().message;
-  options = small_options();
-  options.texture_size = 100;
-  parade = Parade::create(options, logger);
-  ASSERT_FALSE(parade.has_value());
-  EXPECT_NE(parade.error().message.find("power of two"), std::string::npos) << parade.error().message;
   // A thousand 1024² layers do not fit the default texture memory.
   options = small_options();
   options.horses = 1000;
@@ -376,6 +371,26 @@ TEST(ParadeCommand, BadInputWritesNothing) {
   EXPECT_EQ(run_herd({"parade", "--horses", "0"}).status, 2);
   EXPECT_EQ(run_herd({"parade", "--mask-scale", "8"}).status, 2);
   EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+TEST(ParadeCommand, TheTextureSizeIsAPowerOfTwoFrom16To4096) {
+  // The one check of a coat's size before the variator (cli::texture_size), as parade, soak and
+  // vary take it: exit 2 and one line, before anything is made.
+  const std::vector<std::vector<std::string>> commands = {{"parade", "--headless", "--frames", "1"},
+                                                          {"soak", "--seconds", "2"},
+                                                          {"vary", "--count", "1", "--out", "unused"}};
+  for (const std::vector<std::string>& command : commands) {
+    for (const char* size : {"100", "8", "8192", "0", "1k"}) {
+      std::vector<std::string> args = command;
+      args.insert(args.end(), {"--texture-size", size});
+      const Outcome result = run_herd(args);
+      EXPECT_EQ(result.status, 2) << command[0] << " " << size;
+      EXPECT_EQ(result.err, "herd " + command[0] +
+                                ": --texture-size: expected a power of two from 16 to 4096, got '" + size +
+                                "' (see 'herd " + command[0] + " --help')\n");
+    }
+  }
+  EXPECT_FALSE(std::filesystem::exists("unused"));
 }
 
 TEST(ParadeCommand, HelpNamesTheContractFlags) {

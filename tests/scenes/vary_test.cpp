@@ -223,7 +223,7 @@ TEST(VaryHorse, AModelWithoutAWalkIsRefused) {
   model.clips.clear();
   Result<VaryModel> prepared = prepare_vary_model(std::move(model), "still.glb", *recipe);
   ASSERT_FALSE(prepared.has_value());
-  EXPECT_EQ(prepared.error().message, "still.glb: animations: none (herd vary needs the walk clip)");
+  EXPECT_EQ(prepared.error().message, "still.glb: animations: no clip to walk");
 }
 
 // --- the command ------------------------------------------------------------------------------
@@ -501,7 +501,7 @@ TEST_F(VaryCommand, UsageErrorsExitTwoAndWriteNothing) {
   // Within the parser's range, beyond what GL allows (llvmpipe and today's GPUs stop at 32768).
   expect_failure(
       run_herd({"vary", "--count", "1", "--texture-size", "65536", "--model", model_file(), "--out", out}), 2,
-      "herd vary: --texture-size: 65536 is larger than this GPU's largest texture", "", out);
+      "herd vary: --texture-size: expected a power of two from 16 to 4096, got '65536'", "", out);
 }
 
 TEST_F(VaryCommand, AnOutputFolderThatCannotBeMadeIsAnError) {

@@ -117,7 +117,7 @@ class GpuSystemsTest : public ::testing::Test {
   std::unique_ptr<VariationSystem> make_variation(std::uint64_t seed, VariationBudget budget = {},
                                                   bool enabled = true, int size = kTextureSize) {
     return std::make_unique<VariationSystem>(*variator_, *prepared_, *resources, clock, log, size,
-                                             builtin_roller(), seed, budget, enabled);
+                                             HorseRoller(builtin_roller(), seed), budget, enabled);
   }
 
   /// Held targets other than the prepared model's position maps: the coat textures.

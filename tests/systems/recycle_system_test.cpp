@@ -81,6 +81,7 @@ TEST(RecycleSystem, EveryCrossingIsRerolledOnceAndReentersSpaced) {
   herd::ecs::Registry registry;
   sim.spawn(registry, 20);
   const float dt = 0.1f;
+  const Recipe recipe = builtin_recipe().value();
 
   std::map<herd::ecs::entity, int> recycles;
   std::set<std::uint64_t> serials_seen;
@@ -104,7 +105,7 @@ TEST(RecycleSystem, EveryCrossingIsRerolledOnceAndReentersSpaced) {
             EXPECT_NE(v.serial, before[e]);
             EXPECT_TRUE(serials_seen.insert(v.serial).second)
                 << "horse number " << v.serial << " handed out twice";
-            const HorseRoll roll = sim.roll()(horse_seed(scene.seed, v.serial));
+            const HorseRoll roll = roll_horse(recipe, horse_seed(scene.seed, v.serial));
             EXPECT_EQ(v.seed, roll.seed);
             EXPECT_EQ(v.subsystem, roll.subsystem);
             EXPECT_EQ(s.shape.height, roll.shape.height);

@@ -189,7 +189,7 @@ TEST_F(RenderSystemTest, APendingHorseKeepsItsLayerAndACoatlessOneShowsTheBase) 
   auto horses = by_slot(registry, 2);
   SkinComponent skin;
   const std::uint64_t serial = sim.next_serial();
-  assign_roll(sim.roll()(horse_seed(sim.scene().seed, serial)), serial, *horses[0], skin);
+  assign_roll(sim.roller().roll(serial), serial, *horses[0], skin);
   draw();
   EXPECT_EQ(render.last_layers()[0], 1u);
   EXPECT_EQ(frame_hash(), with_coats);

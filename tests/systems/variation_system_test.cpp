@@ -101,7 +101,7 @@ TEST_F(VariationSystemTest, NoGenerationStartsOnceTheTimeBudgetIsSpent) {
   // Every clock reading is 5 ms later than the one before; the budget is 12 ms.
   SteppingClock stepping(milliseconds(5));
   VariationSystem variation(*variator_, *prepared_, *resources, stepping, log, gpu_test::kTextureSize,
-                            gpu_test::builtin_roller(), 12, VariationBudget{8, 12.0, 0});
+                            HorseRoller(gpu_test::builtin_roller(), 12), VariationBudget{8, 12.0, 0});
   const VariationFrameStats first = variation.update(registry, sim.next_serial());
   EXPECT_GE(first.generated, 1);
   EXPECT_LE(first.generated, 3);  // readings at 5 and 10 ms may start one more each, 15 ms none
@@ -122,7 +122,7 @@ TEST_F(VariationSystemTest, NoGenerationStartsOnceTheTimeBudgetIsSpent) {
   ecs::Registry registry2;
   sim2.spawn(registry2, 3);
   VariationSystem tight(*variator_, *prepared_, *resources, steady, log, gpu_test::kTextureSize,
-                        gpu_test::builtin_roller(), 13, VariationBudget{8, 0.0, 0});
+                        HorseRoller(gpu_test::builtin_roller(), 13), VariationBudget{8, 0.0, 0});
   for (int f = 0; f < 3; ++f) EXPECT_EQ(tight.update(registry2, sim2.next_serial()).generated, 1);
   EXPECT_EQ(tight.update(registry2, sim2.next_serial()).generated, 0);
 }
@@ -369,7 +369,7 @@ TEST_F(VariationSystemTest, ATextureSizePastTheGpuLimitFailsOncePerHorse) {
   VariationComponent& horse = *by_slot(registry, 3)[0];
   SkinComponent skin;
   const std::uint64_t serial = sim.next_serial();
-  assign_roll(sim.roll()(horse_seed(sim.scene().seed, serial)), serial, horse, skin);
+  assign_roll(sim.roller().roll(serial), serial, horse, skin);
   const VariationFrameStats stats = variation->update(registry, serial + 1);
   EXPECT_EQ(stats.generations(), 1);
   EXPECT_EQ(stats.failed, 1);

@@ -4,13 +4,13 @@
 // goes back to the start, spacing behind the last horse of its lane.
 //
 // Determinism: horse numbers are handed out in a fixed order (the crossing horses sorted by z
-// descending, then lane, then old number), and seed = horse_seed(scene seed, number), so the
+// descending, then lane, then old number), and the roll is the run's HorseRoller's for that
+// number (horse_seed(run seed, number)), so the
 // same scene seed gives the same sequence of horses on any registry, whatever order it visits
 // entities in. Nothing depends on time. The numbers also tell a VariationSystem which horses
 // come next (number N, N + 1, ...), so their textures can be made before they are needed.
 
 #include <cstdint>
-#include <functional>
 #include <limits>
 #include <span>
 #include <utility>
@@ -19,13 +19,10 @@
 #include "herd/ecs/concept.hpp"
 #include "herd/systems/components.hpp"
 #include "herd/systems/horse_roll.hpp"
-#include "herd/systems/random.hpp"
+#include "herd/systems/horse_roller.hpp"
 #include "herd/systems/scene_config.hpp"
 
 namespace herd::systems {
-
-/// Makes a horse's roll from its seed (e.g. roll_horse with the run's recipe).
-using RollFunction = std::function<HorseRoll(std::uint64_t seed)>;
 
 /// Writes a roll into a horse's coat and shape components, both left pending for the
 /// VariationSystem and SkinSystem. The coat's texture handle is kept (the VariationSystem gives
@@ -59,13 +56,13 @@ struct RecycleJob {
 };
 
 /// Recycles horses (Transform, Movement, VariationComponent, SkinComponent) through RecycleJob
-/// and the injected roll function. Holds the run's horse counter.
+/// and the run's HorseRoller. Holds the run's horse counter.
 class RecycleSystem {
  public:
-  /// A system for `scene`; the first recycled horse gets number `next_serial` (the number of
-  /// horses spawned before).
-  RecycleSystem(const SceneConfig& scene, RollFunction roll, std::uint64_t next_serial)
-      : scene_(scene), roll_(std::move(roll)), next_serial_(next_serial) {}
+  /// A system for `scene` rolling the horses of `roller`; the first recycled horse gets number
+  /// `next_serial` (the number of horses spawned before).
+  RecycleSystem(const SceneConfig& scene, HorseRoller roller, std::uint64_t next_serial)
+      : scene_(scene), roller_(std::move(roller)), next_serial_(next_serial) {}
 
   /// Recycles every horse past the edge; returns how many.
   template <class R>
@@ -91,7 +88,7 @@ class RecycleSystem {
     for (std::size_t k = 0; k < count; ++k) {
       const Recycled& r = out_[k];
       const Horse& h = horses_[r.index];
-      assign_roll(roll_(horse_seed(scene_.seed, r.serial)), r.serial, *h.variation, *h.skin);
+      assign_roll(roller_.roll(r.serial), r.serial, *h.variation, *h.skin);
       h.transform->position.z = r.z;
     }
     next_serial_ += count;
@@ -113,7 +110,7 @@ class RecycleSystem {
     SkinComponent* skin;
   };
   SceneConfig scene_;
-  RollFunction roll_;
+  HorseRoller roller_;
   std::uint64_t next_serial_ = 0;
   std::uint64_t recycled_ = 0;
   std::vector<Horse> horses_;

@@ -1,7 +1,8 @@
 #pragma once
 // The herd's simulation as one object: the shared assets (skeleton, walk clip baked once), the
-// scene and the roll function, and the systems run in order for a frame on any registry that
-// models herd::ecs::RegistryFor. The palettes of all horses live in one buffer it owns.
+// scene and the run's HorseRoller (the roll function and the scene's seed), and the systems run in order for
+// a frame on any registry that models herd::ecs::RegistryFor. The palettes of all horses live in one buffer
+// it owns.
 //
 // A frame: RecycleSystem (horses past the edge become new horses) → SkinSystem (new shapes) →
 // MovementSystem → AnimationSystem (phases and palettes). The VariationSystem and RenderSystem
@@ -29,6 +30,7 @@
 #include "herd/ecs/concept.hpp"
 #include "herd/systems/animation_system.hpp"
 #include "herd/systems/components.hpp"
+#include "herd/systems/horse_roller.hpp"
 #include "herd/systems/movement_system.hpp"
 #include "herd/systems/recipe.hpp"
 #include "herd/systems/recycle_system.hpp"
@@ -36,9 +38,6 @@
 #include "herd/systems/skin_system.hpp"
 
 namespace herd::systems {
-
-/// A roll function drawing from `recipe` (roll_horse), sharing the recipe between copies.
-[[nodiscard]] RollFunction recipe_roller(Recipe recipe);
 
 /// The immutable assets every horse shares.
 struct SimulationAssets {
@@ -48,12 +47,13 @@ struct SimulationAssets {
   glm::vec3 root_velocity{0.0f};  ///< the clip's mean root velocity (m/s)
 };
 
-/// Owns the assets, the scene, the roll function and the systems; runs a frame.
+/// Owns the assets, the scene, the horse roller and the systems; runs a frame.
 class Simulation {
  public:
   /// Builds the assets from a skeleton and its walk clip (baked at `baked_frames` frames a
-  /// cycle). Error when the skeleton or clip is invalid, the scene is (start_z >= end_z, no
-  /// lanes, spacing <= 0) or the clip does not move its root forward.
+  /// cycle); horse n is roll(horse_seed(scene.seed, n)) (roller()). Error when the skeleton or clip is
+  /// invalid, the scene is (start_z >= end_z, no lanes, spacing <= 0) or the clip does not move its root
+  /// forward.
   [[nodiscard]] static Result<Simulation> create(const anim::RawSkeleton& skeleton, const anim::RawClip& walk,
                                                  const SceneConfig& scene, RollFunction roll,
                                                  int baked_frames = 130);
@@ -81,8 +81,8 @@ class Simulation {
       const auto e = registry.create();
       VariationComponent variation;
       SkinComponent skin;
-      assign_roll(roll_(horse_seed(scene_.seed, serial)), serial, variation, skin);
-      const std::uint64_t phase_bits = mix64(horse_seed(scene_.seed, serial)) >> 40;  // 24 bits
+      assign_roll(roller_.roll(serial), serial, variation, skin);
+      const std::uint64_t phase_bits = mix64(roller_.seed(serial)) >> 40;  // 24 bits
       AnimationComponent animation{0, static_cast<float>(phase_bits) * 0x1p-24f, 1.0f,
                                    static_cast<std::uint32_t>(slots_)};
       registry.template emplace<VariationComponent>(e, std::move(variation));
@@ -125,8 +125,8 @@ class Simulation {
   [[nodiscard]] const SceneConfig& scene() const { return scene_; }
   /// The shared assets.
   [[nodiscard]] const SimulationAssets& assets() const { return *assets_; }
-  /// The roll function.
-  [[nodiscard]] const RollFunction& roll() const { return roll_; }
+  /// The run's horses: the roll function and the scene's seed (for a VariationSystem).
+  [[nodiscard]] const HorseRoller& roller() const { return roller_; }
 
  private:
   Simulation(std::unique_ptr<const SimulationAssets> assets, const SceneConfig& scene, RollFunction roll);
@@ -134,7 +134,7 @@ class Simulation {
   // On the heap so the systems' pointers into it survive moving the Simulation.
   std::unique_ptr<const SimulationAssets> assets_;
   SceneConfig scene_;
-  RollFunction roll_;
+  HorseRoller roller_;
   RecycleSystem recycle_;
   SkinSystem skin_;
   MovementSystem movement_;

@@ -50,6 +50,7 @@
 #include "herd/render/resource_manager.hpp"
 #include "herd/render/texture_variator.hpp"
 #include "herd/systems/components.hpp"
+#include "herd/systems/horse_roller.hpp"
 #include "herd/systems/recycle_system.hpp"
 
 namespace herd::systems {
@@ -96,15 +97,14 @@ struct VariationTotals {
 class VariationSystem {
  public:
   /// A system generating `texture_size`² textures of `model` through `variator`; `resources` is
-  /// the variator's ResourceManager. `roll` and `run_seed` roll the upcoming serials
-  /// (roll(horse_seed(run_seed, serial)), as the RecycleSystem does) for pre-generation.
+  /// the variator's ResourceManager. `roller` rolls the upcoming serials for pre-generation (the
+  /// run's, Simulation::roller(), so they are the horses the RecycleSystem will make).
   /// `clock` times the budget; `logger` gets the failures. All references must outlive the
   /// system, and the GL context must be current whenever it is used (destructor included).
   /// `enabled == false`: nothing is generated, every horse shows the base coat.
   VariationSystem(render::TextureVariator& variator, const render::PreparedModel& model,
                   render::ResourceManager& resources, render::Clock& clock, render::Logger& logger,
-                  int texture_size, RollFunction roll, std::uint64_t run_seed, VariationBudget budget = {},
-                  bool enabled = true);
+                  int texture_size, HorseRoller roller, VariationBudget budget = {}, bool enabled = true);
   VariationSystem(const VariationSystem&) = delete;
   VariationSystem& operator=(const VariationSystem&) = delete;
   /// clear().
@@ -178,8 +178,7 @@ class VariationSystem {
   render::Clock* clock_;
   render::Logger* logger_;
   int texture_size_;
-  RollFunction roll_;
-  std::uint64_t run_seed_;
+  HorseRoller roller_;
   VariationBudget budget_;
   bool enabled_;
   WorkMap work_;                              // by serial: coats in the making or made ahead
