@@ -80,16 +80,34 @@ TEST(HorseRoll, SameSeedSameHorseBitForBit) {
   }
 }
 
-TEST(HorseRoll, PinnedValuesGuardCrossPlatformDeterminism) {
-  // Recorded from this implementation: any change of generator, hashing, conversion or draw
-  // order changes them, and so would change every horse of every saved seed.
-  const HorseRoll roll = roll_horse(parade(), horse_seed(1, 0));
-  Rng rng(stream_seed(horse_seed(1, 0), "/shape/tail"));
-  const double u = rng.uniform01();
-  EXPECT_EQ(roll.value("/shape/tail").value(), u * 0.4 - 0.2);
-  Rng first(0);
-  EXPECT_EQ(first.next_u64(), 0x99ec5f36cb75f2b4ULL);
-  EXPECT_EQ(horse_seed(1, 0), horse_seed(1, 0));
+TEST(HorseRoll, TheBuiltInRecipesHorsesArePinned) {
+  // The determinism contract (README, "Determinism"): horses 0-2 of run seed 1 from the built-in
+  // recipe, worked out by tests/systems/determinism_golden.py from the documented formulas, not
+  // by this code. A change to any of them changes every horse of every saved seed.
+  struct Golden {
+    std::uint64_t serial;
+    const char* subsystem;
+    double height, weight, tail;
+    const char* lightness_path;
+    double lightness;
+  };
+  const Golden golden[] = {
+      {0, "dun", -0.005926481868028525, 0.0094125429364549, -0.09640821223929841,
+       "/subsystems/3/texture_modifiers/0/lightness", 0.6134430880176853},
+      {1, "white", -0.005546645520366245, 0.037921918270248156, 0.08315713332342989,
+       "/subsystems/1/texture_modifiers/0/lightness", 0.9791274000921868},
+      {2, "white", -0.0019080587323317421, 0.012276040258827786, 0.0822871941842796,
+       "/subsystems/1/texture_modifiers/0/lightness", 0.934104030042142},
+  };
+  for (const Golden& g : golden) {
+    const HorseRoll roll = roll_horse(parade(), horse_seed(1, g.serial));
+    EXPECT_EQ(roll.subsystem, g.subsystem) << g.serial;
+    // Exact: the contract is bit for bit.
+    EXPECT_EQ(roll.value("/shape/height").value(), g.height) << g.serial;
+    EXPECT_EQ(roll.value("/shape/weight").value(), g.weight) << g.serial;
+    EXPECT_EQ(roll.value("/shape/tail").value(), g.tail) << g.serial;
+    EXPECT_EQ(roll.value(g.lightness_path).value(), g.lightness) << g.serial;
+  }
 }
 
 TEST(HorseRoll, DifferentSeedsGiveDifferentCoats) {

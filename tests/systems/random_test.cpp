@@ -47,12 +47,24 @@ TEST(Random, SameSeedSameSequenceDifferentSeedDifferent) {
   EXPECT_EQ(differ, 100);
 }
 
+TEST(Random, HorseAndStreamSeedsArePinned) {
+  // The determinism contract (README, "Determinism"): worked out by
+  // tests/systems/determinism_golden.py from the documented formulas, not by this code. A change
+  // to any of them changes every horse of every saved seed.
+  EXPECT_EQ(horse_seed(1, 0), 0x83cd62b96d17d778ULL);
+  EXPECT_EQ(horse_seed(5, 3), 0xcf09db39d6b7bcbaULL);
+  EXPECT_EQ(horse_seed(0xffffffffffffffffULL, 12345), 0x6a8105af41e2dac2ULL);
+  EXPECT_EQ(stream_seed(0x83cd62b96d17d778ULL, "/shape/tail"), 0x261d01addf5cc4ccULL);
+  EXPECT_EQ(stream_seed(7, ""), 0xbe7e6d3fcecf3b31ULL);
+  // The generator seeded by splitmix64 (its first output from seed 0).
+  EXPECT_EQ(Rng(0).next_u64(), 0x99ec5f36cb75f2b4ULL);
+}
+
 TEST(Random, HorseSeedsAreDistinctAndDependOnTheRunSeed) {
   std::set<std::uint64_t> seeds;
   for (std::uint64_t serial = 0; serial < 1000; ++serial) seeds.insert(horse_seed(1, serial));
   for (std::uint64_t serial = 0; serial < 1000; ++serial) seeds.insert(horse_seed(2, serial));
   EXPECT_EQ(seeds.size(), 2000u);
-  EXPECT_EQ(horse_seed(7, 3), horse_seed(7, 3));
   EXPECT_NE(stream_seed(5, "/shape/height"), stream_seed(5, "/shape/weight"));
 }
 
