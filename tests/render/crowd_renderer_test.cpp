@@ -362,6 +362,23 @@ TEST_F(CrowdRendererHorseTest, NineWalkingHorsesFrame) {
   // Written next to the test's working directory (the build tree) for people to look at.
   const Status written = write_image(*image, std::filesystem::current_path() / "crowd_renderer_nine_horses.png");
   EXPECT_TRUE(written.has_value());
+  // Every horse is drawn: its barrel (the root walks up to 0.8 m ahead in the cycle, so a few
+  // points along it) differs from the empty lane; the ground well in front of them does not.
+  ASSERT_TRUE(renderer->draw(target->frame_target(), camera, Light{}, Frame{}.instances()).has_value());
+  auto empty = target->read();
+  ASSERT_TRUE(empty.has_value());
+  for (int i = 0; i < 9; ++i) {
+    const float z = (static_cast<float>(i) - 4.0f) * 3.0f;
+    bool drawn_here = false;
+    for (const float ahead : {0.0f, 0.3f, 0.6f, 0.9f}) {
+      const glm::ivec2 at = project(camera, {0.3f, 1.2f, z + ahead}, width, height);
+      drawn_here = drawn_here || differs(pixel(*image, at), pixel(*empty, at));
+    }
+    EXPECT_TRUE(drawn_here) << "horse " << i << " at z = " << z;
+  }
+  const glm::ivec2 ground = project(camera, {2.5f, 0.0f, 1.5f}, width, height);
+  ASSERT_TRUE(ground.x >= 0 && ground.x < width && ground.y >= 0 && ground.y < height);
+  EXPECT_FALSE(differs(pixel(*image, ground), pixel(*empty, ground)));
   EXPECT_EQ(warnings(), 0u);
 }
 

@@ -10,13 +10,24 @@ herd_test_executable(herd_scenes_tests
   LIBS herd_cli
 )
 
+# What the picture checks read of a PNG (check_png.cmake).
+add_executable(herd_png_probe png_probe.cpp)
+target_link_libraries(herd_png_probe PRIVATE herd::render)
+herd_warnings(herd_png_probe)
+# A run's exit status and output together (expect_run.cmake): PASS_REGULAR_EXPRESSION alone
+# passes whatever the status, and WILL_FAIL takes any failure, a crash included.
+set(herd_expect_run ${CMAKE_CURRENT_SOURCE_DIR}/expect_run.cmake)
+set(herd_check_png -DPROBE=$<TARGET_FILE:herd_png_probe> -P ${CMAKE_CURRENT_SOURCE_DIR}/check_png.cmake)
+
 # The real executable, as scripts call it.
 add_test(NAME herd.help COMMAND herd --help)
 set_tests_properties(herd.help PROPERTIES PASS_REGULAR_EXPRESSION "usage: herd COMMAND" TIMEOUT 30)
 add_test(NAME herd.version COMMAND herd --version)
 set_tests_properties(herd.version PROPERTIES PASS_REGULAR_EXPRESSION "herd ${PROJECT_VERSION}" TIMEOUT 30)
-add_test(NAME herd.unknown_command COMMAND herd trot)
-set_tests_properties(herd.unknown_command PROPERTIES WILL_FAIL TRUE TIMEOUT 30)
+add_test(NAME herd.unknown_command
+         COMMAND ${CMAKE_COMMAND} "-DCMD=$<TARGET_FILE:herd>;trot" -DSTATUS=2
+                 "-DSTDERR=^herd: unknown command 'trot' \\(see 'herd --help'\\)\n$" -P ${herd_expect_run})
+set_tests_properties(herd.unknown_command PROPERTIES TIMEOUT 30)
 
 # `herd info` on a good model (the built-in horse, written first), as text and JSON, and on
 # missing, truncated and corrupt files: each failure exits 1 with one "herd info: FILE: ..." line.
@@ -49,11 +60,10 @@ foreach(bad missing truncated corrupt broken)
     set(file ${herd_info_dir}/broken.gltf)
     set(reason "malformed glTF")
   endif()
-  add_test(NAME herd.info.${bad}_exit COMMAND herd info ${file})
-  set_tests_properties(herd.info.${bad}_exit PROPERTIES WILL_FAIL TRUE TIMEOUT 30)
-  add_test(NAME herd.info.${bad}_message COMMAND herd info ${file})
-  set_tests_properties(herd.info.${bad}_message PROPERTIES TIMEOUT 30
-    PASS_REGULAR_EXPRESSION "^herd info: [^\n]*${bad}[^\n]*: ${reason}[^\n]*\n$")
+  add_test(NAME herd.info.${bad}
+           COMMAND ${CMAKE_COMMAND} "-DCMD=$<TARGET_FILE:herd>;info;${file}" -DSTATUS=1
+                   "-DSTDERR=^herd info: [^\n]*${bad}[^\n]*: ${reason}[^\n]*\n$" -P ${herd_expect_run})
+  set_tests_properties(herd.info.${bad} PROPERTIES TIMEOUT 30)
 endforeach()
 
 # `herd soak`: a short real soak (5 s with variations off, 5 s on, fixed by --seconds whatever the
@@ -70,19 +80,22 @@ set_tests_properties(herd.soak.csv PROPERTIES FIXTURES_REQUIRED herd_soak_output
 add_test(NAME herd.soak.summary COMMAND ${CMAKE_COMMAND} -E cat ${herd_soak_dir}/summary.json)
 set_tests_properties(herd.soak.summary PROPERTIES FIXTURES_REQUIRED herd_soak_output TIMEOUT 30
   PASS_REGULAR_EXPRESSION "\"memory_per_horse\": {.*\"pass\": (true|false),.*\"variations_on\": {.*\"filter_programs\": {.*\"llvmpipe_threads\": \"0\".*\"verdict\": \"herd soak: ")
-add_test(NAME herd.soak.plot COMMAND ${CMAKE_COMMAND} -E md5sum ${herd_soak_dir}/soak.png)
+# The plot: 1600 x 720 RGBA with the host RSS line (its colour) inside each panel's plot area.
+add_test(NAME herd.soak.plot
+         COMMAND ${CMAKE_COMMAND} -DFILE=${herd_soak_dir}/soak.png -DSIZE=1600x720x4
+                 "-DQUERIES=62;90;770;605;31;119;180;845;90;1545;605;31;119;180" ${herd_check_png})
 set_tests_properties(herd.soak.plot PROPERTIES FIXTURES_REQUIRED herd_soak_output TIMEOUT 30)
-add_test(NAME herd.soak.no_seconds COMMAND herd soak --out ${herd_soak_dir}-unused)
-set_tests_properties(herd.soak.no_seconds PROPERTIES TIMEOUT 30
-  PASS_REGULAR_EXPRESSION "^herd soak: --seconds is required[^\n]*\n$")
-add_test(NAME herd.soak.no_seconds_exit COMMAND herd soak --horses 3)
-set_tests_properties(herd.soak.no_seconds_exit PROPERTIES WILL_FAIL TRUE TIMEOUT 30)
+add_test(NAME herd.soak.no_seconds
+         COMMAND ${CMAKE_COMMAND} "-DCMD=$<TARGET_FILE:herd>;soak;--horses;3;--out;${herd_soak_dir}-unused" -DSTATUS=2
+                 "-DSTDERR=^herd soak: --seconds is required[^\n]*\n$" -DABSENT=${herd_soak_dir}-unused
+                 -P ${herd_expect_run})
+set_tests_properties(herd.soak.no_seconds PROPERTIES TIMEOUT 30)
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/soak_not_a_folder "a file where the output folder should be")
-add_test(NAME herd.soak.bad_out COMMAND herd soak --seconds 2 --out ${CMAKE_CURRENT_BINARY_DIR}/soak_not_a_folder)
-set_tests_properties(herd.soak.bad_out PROPERTIES TIMEOUT 30
-  PASS_REGULAR_EXPRESSION "^herd soak: [^\n]*soak_not_a_folder: cannot create folder[^\n]*\n$")
-add_test(NAME herd.soak.bad_out_exit COMMAND herd soak --seconds 2 --out ${CMAKE_CURRENT_BINARY_DIR}/soak_not_a_folder)
-set_tests_properties(herd.soak.bad_out_exit PROPERTIES WILL_FAIL TRUE TIMEOUT 30)
+add_test(NAME herd.soak.bad_out
+         COMMAND ${CMAKE_COMMAND} "-DCMD=$<TARGET_FILE:herd>;soak;--seconds;2;--out;${CMAKE_CURRENT_BINARY_DIR}/soak_not_a_folder"
+                 -DSTATUS=1 "-DSTDERR=^herd soak: [^\n]*soak_not_a_folder: cannot create folder[^\n]*\n$"
+                 -P ${herd_expect_run})
+set_tests_properties(herd.soak.bad_out PROPERTIES TIMEOUT 30)
 # A bad --lp-threads: one line, exit 2, and no output folder made.
 add_test(NAME herd.soak.bad_threads
          COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:herd> -DOUT=${herd_soak_dir}-bad-threads
@@ -99,8 +112,6 @@ set(herd_parade_dir ${CMAKE_CURRENT_BINARY_DIR}/parade)
 file(MAKE_DIRECTORY ${herd_parade_dir})
 file(WRITE ${herd_parade_dir}/bad_recipe.json "{\"version\": 1, \"subsystems\": [")
 file(WRITE ${herd_parade_dir}/bad_model.glb "glTFnot a binary glTF at all")
-file(WRITE ${herd_parade_dir}/absent.cmake
-  "if(EXISTS \"\${DIR}\")\n  message(FATAL_ERROR \"\${DIR} exists\")\nendif()\n")
 add_test(NAME herd.parade.headless_60
          COMMAND herd parade --headless --frames 60 --size 640x360 --texture-size 256 --time-scale 60
                  --out ${herd_parade_dir}/frames)
@@ -109,7 +120,10 @@ set_tests_properties(herd.parade.headless_60 PROPERTIES FIXTURES_SETUP herd_para
 add_test(NAME herd.parade.stats COMMAND ${CMAKE_COMMAND} -E cat ${herd_parade_dir}/frames/stats.json)
 set_tests_properties(herd.parade.stats PROPERTIES FIXTURES_REQUIRED herd_parade_frames TIMEOUT 30
   PASS_REGULAR_EXPRESSION "\"frame_ms\": {[^}]*\"median\": [0-9.e+-]+,[^}]*\"p99\": [0-9.e+-]+.*\"frames\": 60,.*\"recycles\": [1-9][0-9]*,.*\"texture_memory\": {[^}]*\"total_bytes\": [1-9][0-9]*.*\"variations_generated\": [1-9][0-9]*")
-add_test(NAME herd.parade.last_frame COMMAND ${CMAKE_COMMAND} -E md5sum ${herd_parade_dir}/frames/frame_00059.png)
+# The last frame: the requested size, and not the first frame (the horses walked).
+add_test(NAME herd.parade.last_frame
+         COMMAND ${CMAKE_COMMAND} -DFILE=${herd_parade_dir}/frames/frame_00059.png -DSIZE=640x360x4
+                 -DDIFFERS=${herd_parade_dir}/frames/frame_00000.png ${herd_check_png})
 set_tests_properties(herd.parade.last_frame PROPERTIES FIXTURES_REQUIRED herd_parade_frames TIMEOUT 30)
 foreach(run a b c)
   set(seed 3)
@@ -138,24 +152,17 @@ foreach(bad recipe model)
     set(args --model ${herd_parade_dir}/bad_model.glb)
     set(reason "bad_model.glb: GLB version [0-9]+ \\(2 expected\\)")
   endif()
-  add_test(NAME herd.parade.bad_${bad}_exit
-           COMMAND herd parade --headless --frames 2 --out ${herd_parade_dir}/bad_${bad} ${args})
-  set_tests_properties(herd.parade.bad_${bad}_exit PROPERTIES WILL_FAIL TRUE TIMEOUT 60
-    FIXTURES_SETUP herd_parade_bad_${bad})
-  add_test(NAME herd.parade.bad_${bad}_message
-           COMMAND herd parade --headless --frames 2 --out ${herd_parade_dir}/bad_${bad} ${args})
-  set_tests_properties(herd.parade.bad_${bad}_message PROPERTIES TIMEOUT 60
-    PASS_REGULAR_EXPRESSION "^herd parade: [^\n]*${reason}[^\n]*\n$")
-  add_test(NAME herd.parade.bad_${bad}_writes_nothing
-           COMMAND ${CMAKE_COMMAND} -DDIR=${herd_parade_dir}/bad_${bad} -P ${herd_parade_dir}/absent.cmake)
-  set_tests_properties(herd.parade.bad_${bad}_writes_nothing PROPERTIES TIMEOUT 30
-    FIXTURES_REQUIRED herd_parade_bad_${bad})
+  add_test(NAME herd.parade.bad_${bad}
+           COMMAND ${CMAKE_COMMAND}
+                   "-DCMD=$<TARGET_FILE:herd>;parade;--headless;--frames;2;--out;${herd_parade_dir}/bad_${bad};${args}"
+                   -DSTATUS=1 "-DSTDERR=^herd parade: [^\n]*${reason}[^\n]*\n$"
+                   -DABSENT=${herd_parade_dir}/bad_${bad} -P ${herd_expect_run})
+  set_tests_properties(herd.parade.bad_${bad} PROPERTIES TIMEOUT 60)
 endforeach()
-add_test(NAME herd.parade.bad_size COMMAND herd parade --headless --frames 1 --size 0x720)
-set_tests_properties(herd.parade.bad_size PROPERTIES TIMEOUT 30
-  PASS_REGULAR_EXPRESSION "^herd parade: size 0x720: [^\n]*\n$")
-add_test(NAME herd.parade.bad_size_exit COMMAND herd parade --headless --frames 1 --size 0x720)
-set_tests_properties(herd.parade.bad_size_exit PROPERTIES WILL_FAIL TRUE TIMEOUT 30)
+add_test(NAME herd.parade.bad_size
+         COMMAND ${CMAKE_COMMAND} "-DCMD=$<TARGET_FILE:herd>;parade;--headless;--frames;1;--size;0x720" -DSTATUS=1
+                 "-DSTDERR=^herd parade: size 0x720: each side must be 1 to 16384\n$" -P ${herd_expect_run})
+set_tests_properties(herd.parade.bad_size PROPERTIES TIMEOUT 30)
 
 # `herd vary`: two horses at 256 px as scripts run it (files and report checked), one of its GLBs
 # through the Khronos glTF validator when node and the validator from tools/gltf-validator are
@@ -202,16 +209,20 @@ endforeach()
 find_program(HERD_XVFB_RUN xvfb-run)
 file(WRITE ${herd_parade_dir}/lsan.supp "leak:libopenvdb.so\n")
 if(HERD_XVFB_RUN)
+  # Each must end well: exit 0 after the line printed when the frames are done.
   add_test(NAME herd.parade.window_under_xvfb
-           COMMAND ${HERD_XVFB_RUN} -a $<TARGET_FILE:herd> parade --window --frames 5 --size 320x180
-                   --texture-size 128 --horses 3 --out ${herd_parade_dir}/window)
+           COMMAND ${CMAKE_COMMAND}
+                   "-DCMD=${HERD_XVFB_RUN};-a;$<TARGET_FILE:herd>;parade;--window;--frames;5;--size;320x180;--texture-size;128;--horses;3;--out;${herd_parade_dir}/window"
+                   -DSTATUS=0
+                   "-DSTDOUT=^herd parade: 3 horses, window, 320x180[^\n]*\n.*herd parade: done, frame 5: [^\n]*\nherd parade: wrote 5 frames and stats.json to [^\n]*window\n$"
+                   -P ${herd_expect_run})
   set_tests_properties(herd.parade.window_under_xvfb PROPERTIES TIMEOUT 120
-    ENVIRONMENT "LSAN_OPTIONS=suppressions=${herd_parade_dir}/lsan.supp"
-    PASS_REGULAR_EXPRESSION "3 horses, window, 320x180.*wrote 5 frames and stats.json")
+    ENVIRONMENT "LSAN_OPTIONS=suppressions=${herd_parade_dir}/lsan.supp")
   add_test(NAME herd.parade.auto_under_xvfb
-           COMMAND ${HERD_XVFB_RUN} -a $<TARGET_FILE:herd> parade --frames 3 --size 320x180 --texture-size 128
-                   --horses 3)
+           COMMAND ${CMAKE_COMMAND}
+                   "-DCMD=${HERD_XVFB_RUN};-a;$<TARGET_FILE:herd>;parade;--frames;3;--size;320x180;--texture-size;128;--horses;3"
+                   -DSTATUS=0 "-DSTDOUT=^herd parade: 3 horses, window, 320x180[^\n]*\n.*herd parade: done, frame 3: [^\n]*\n$"
+                   -P ${herd_expect_run})
   set_tests_properties(herd.parade.auto_under_xvfb PROPERTIES TIMEOUT 120
-    ENVIRONMENT "LSAN_OPTIONS=suppressions=${herd_parade_dir}/lsan.supp"
-    PASS_REGULAR_EXPRESSION "3 horses, window, 320x180")
+    ENVIRONMENT "LSAN_OPTIONS=suppressions=${herd_parade_dir}/lsan.supp")
 endif()

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <vector>
 
@@ -191,8 +192,18 @@ TEST(Plot, TextIsDrawnFromTheBitmapFont) {
   draw_text(question, 10, 0, "?", {0, 0, 0}, 1);
   EXPECT_EQ(unknown.pixels, question.pixels);
   EXPECT_NE(unknown.pixels, image.pixels);
+  // Clipped: text running off the right and bottom edges leaves exactly what the same text
+  // drawn on a larger picture shows of that corner (no pixel wraps into the next row).
+  anim::Image larger{"larger", 80, 40, 4, std::vector<std::uint8_t>(80u * 40u * 4u, 255)};
+  for (int y = 0; y < 20; ++y) {
+    std::copy_n(image.pixels.begin() + y * 40 * 4, 40 * 4, larger.pixels.begin() + y * 80 * 4);
+  }
   draw_text(image, 35, 15, "WWWW", {0, 0, 0}, 3);
-  EXPECT_EQ(image.pixels.size(), 40u * 20u * 4u);
+  draw_text(larger, 35, 15, "WWWW", {0, 0, 0}, 3);
+  EXPECT_EQ(pixel(image, 35, 15), (Rgb{0, 0, 0}));  // the first W's top-left cell
+  for (int y = 0; y < 20; ++y) {
+    for (int x = 0; x < 40; ++x) ASSERT_EQ(pixel(image, x, y), pixel(larger, x, y)) << x << ", " << y;
+  }
 }
 
 TEST(Plot, GapsBreakTheLine) {

@@ -1,0 +1,39 @@
+// png_probe FILE [X0 Y0 X1 Y1 R G B]...: what check_png.cmake asks of a picture a `herd` run
+// wrote. Prints "size WxHxC", then for each query the pixels of colour (R, G, B) in the
+// rectangle [X0, X1) x [Y0, Y1) (row 0 at the top) as "count N". Exit 1 when the file cannot be
+// read or a query is malformed.
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+#include "herd/render/image_io.hpp"
+
+int main(int argc, char** argv) {
+  if (argc < 2 || (argc - 2) % 7 != 0) {
+    std::fprintf(stderr, "usage: png_probe FILE [X0 Y0 X1 Y1 R G B]...\n");
+    return 1;
+  }
+  herd::Result<herd::anim::Image> image = herd::render::load_image(argv[1]);
+  if (!image) {
+    std::fprintf(stderr, "png_probe: %s\n", image.error().message.c_str());
+    return 1;
+  }
+  const herd::anim::Image& im = *image;
+  std::printf("size %dx%dx%d\n", im.width, im.height, im.channels);
+  for (int q = 2; q + 7 <= argc; q += 7) {
+    int v[7];
+    for (int i = 0; i < 7; ++i) v[i] = std::atoi(argv[q + i]);
+    long count = 0;
+    for (int y = std::max(v[1], 0); y < std::min(v[3], im.height); ++y) {
+      for (int x = std::max(v[0], 0); x < std::min(v[2], im.width); ++x) {
+        const std::size_t at = (static_cast<std::size_t>(y) * static_cast<std::size_t>(im.width) +
+                                static_cast<std::size_t>(x)) *
+                               static_cast<std::size_t>(im.channels);
+        if (im.channels >= 3 && im.pixels[at] == v[4] && im.pixels[at + 1] == v[5] && im.pixels[at + 2] == v[6]) ++count;
+      }
+    }
+    std::printf("count %ld\n", count);
+  }
+  return 0;
+}
