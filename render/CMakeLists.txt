@@ -26,6 +26,7 @@ target_sources(herd_render PRIVATE
   src/texture_blender.cpp
   src/dilation_pass.cpp
   src/mipmap_pass.cpp
+  src/coat_plan.cpp
   src/texture_variator.cpp
   src/crowd_renderer.cpp
   src/driver_memory.cpp

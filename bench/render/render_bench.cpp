@@ -78,7 +78,9 @@ struct Bench {
 };
 
 // A point at fractions (fx, fy, fz) of the horse's bounding box.
-glm::vec3 at(const Bench& b, float fx, float fy, float fz) { return b.lo + (b.hi - b.lo) * glm::vec3(fx, fy, fz); }
+glm::vec3 at(const Bench& b, float fx, float fy, float fz) {
+  return b.lo + (b.hi - b.lo) * glm::vec3(fx, fy, fz);
+}
 
 // The recipe: 4 modifiers, 10 procedural masks, 2 image masks (a spotted, dark-legged horse with
 // a face marking, seed 8.1.1 style).
@@ -171,7 +173,7 @@ void run(benchmark::State& state, const VariatorConfig& config, bool per_pass) {
     glFinish();
     b.resources->release(*handle);
     for (int p = 0; p < variation_pass_count; ++p) total.milliseconds[p] += stats.milliseconds[p];
-    total.procedural_triangles += stats.procedural_triangles;
+    total.procedural_texels += stats.procedural_texels;
     ++n;
   }
   const double loop_ms =
@@ -182,27 +184,24 @@ void run(benchmark::State& state, const VariatorConfig& config, bool per_pass) {
   }
   if (per_pass && n > 0) {
     for (int p = 0; p < variation_pass_count; ++p) {
-      state.counters[std::string(to_string(static_cast<VariationPass>(p))) + "_ms"] = total.milliseconds[p] / n;
+      state.counters[std::string(to_string(static_cast<VariationPass>(p))) + "_ms"] =
+          total.milliseconds[p] / n;
     }
   }
   state.counters["draws_procedural"] = stats.draws[0];
   state.counters["draws_blend"] = stats.draws[1];
   state.counters["draws_filter"] = stats.draws[2];
-  state.counters["procedural_triangles"] = n > 0 ? static_cast<double>(total.procedural_triangles) / n : 0.0;
-  state.counters["variations_per_s"] = benchmark::Counter(static_cast<double>(n), benchmark::Counter::kIsRate);
+  state.counters["procedural_texels"] = n > 0 ? static_cast<double>(total.procedural_texels) / n : 0.0;
+  state.counters["variations_per_s"] =
+      benchmark::Counter(static_cast<double>(n), benchmark::Counter::kIsRate);
   b.resources->trim();
 }
 
 void BM_Variation(benchmark::State& state) { run(state, VariatorConfig{}, false); }
 void BM_VariationPerPass(benchmark::State& state) { run(state, VariatorConfig{}, true); }
-void BM_VariationHalfResMasks(benchmark::State& state) { run(state, VariatorConfig{.mask_downscale = 2}, false); }
-void BM_VariationUnrestricted(benchmark::State& state) {
-  run(state, VariatorConfig{.restrict_to_bounds = false}, false);
+void BM_VariationHalfResMasks(benchmark::State& state) {
+  run(state, VariatorConfig{.mask_downscale = 2}, false);
 }
-void BM_VariationNaive(benchmark::State& state) {
-  run(state, VariatorConfig{.restrict_to_bounds = false, .fuse_procedural = false, .fuse_filters = false}, true);
-}
-
 // The yardstick: one full-screen pass of raw simplex noise (the issue's "about 1.6 ms at 1024²
 // on llvmpipe here"). The ratio of a variation to it carries over between machine loads.
 void BM_NoisePass(benchmark::State& state) {
@@ -229,8 +228,6 @@ BENCHMARK(BM_NoisePass)->Arg(512)->Arg(1024)->Arg(2048)->Unit(benchmark::kMillis
 BENCHMARK(BM_Variation)->Arg(512)->Arg(1024)->Arg(2048)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_VariationPerPass)->Arg(512)->Arg(1024)->Arg(2048)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_VariationHalfResMasks)->Arg(1024)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_VariationUnrestricted)->Arg(1024)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_VariationNaive)->Arg(1024)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // Writes the recipe's texture (and its mip level 3) at each size into `dir`; false on failure.
 bool write_pngs(const std::filesystem::path& dir) {
@@ -253,7 +250,8 @@ bool write_pngs(const std::filesystem::path& dir) {
     }
     if (size == 1024) {
       auto fast = read_texture(texture, 4);
-      auto plain_variator = TextureVariator::create(*b.resources, b.context->info(), {.dilation_iterations = -1});
+      auto plain_variator =
+          TextureVariator::create(*b.resources, b.context->info(), {.dilation_iterations = -1});
       if (!fast || !plain_variator) return false;
       auto plain_prepared = plain_variator->prepare(b.horse);
       if (!plain_prepared) return false;
@@ -272,8 +270,8 @@ bool write_pngs(const std::filesystem::path& dir) {
           (on_chart ? chart : margin) = std::max(on_chart ? chart : margin, d);
         }
       }
-      std::printf("1024: largest difference to the iterative dilation: %d on the charts, %d in the margin\n", chart,
-                  margin);
+      std::printf("1024: largest difference to the iterative dilation: %d on the charts, %d in the margin\n",
+                  chart, margin);
     }
     b.resources->release(*handle);
   }
@@ -323,19 +321,16 @@ double process_cpu_ms() {
   return 1e3 * static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_nsec);
 }
 
-// The fused colour-filter draw of the recipe alone (4 layers: the coat mask, the spots' union
-// restricted by it, the legs' and the face's unions, three unions sharing one RGBA target, as the
-// variator does it), dilated through the DilationMap into a mipmapped RGBA8 target. The second
-// argument picks how the map's tiles are drawn: 0 every live tile through the map, 1 interior
-// tiles without it, 2 also margin-only tiles by a gather of the filtered texels (the default),
-// 3 that with the coat mask kept in the base texture's alpha (one fetch less per texel).
-// --benchmark_enable_random_interleaving=true interleaves the variants.
+// The colour-filter draw of the recipe alone (4 layers: the coat mask, the spots' union
+// restricted by it, the legs' and the face's unions, three unions sharing one RGBA target),
+// dilated through the DilationMap into a mipmapped RGBA8 target, every layer on every live tile
+// (interior tiles without the map, margin-only tiles by a gather of the filtered texels).
 struct FilterSetup {
   std::unique_ptr<UvMesh> mesh;
   std::unique_ptr<DilationMap> map;
-  gl::Texture base, coat, base_with_coat;  // the last: base RGB, coat mask in alpha
+  gl::Texture base, coat;
   TargetHandle positions, shared, output;
-  std::vector<FusedFilterLayer> layers;
+  std::vector<FilterLayer> layers;
 };
 
 bool make_filter_setup(Bench& b, int size, FilterSetup& s) {
@@ -356,29 +351,24 @@ bool make_filter_setup(Bench& b, int size, FilterSetup& s) {
   positions_pass->render(*s.mesh, *b.resources->get(s.positions));
   auto read = read_texture_float(b.resources->get(s.positions)->texture, 4);
   if (!read) return false;
-  anim::Image coverage{"coverage", size, size, 1, std::vector<std::uint8_t>(static_cast<std::size_t>(size) * size)};
-  for (std::size_t i = 0; i < coverage.pixels.size(); ++i) coverage.pixels[i] = read->pixels[4 * i + 3] >= 0.5f ? 255 : 0;
+  anim::Image coverage{"coverage", size, size, 1,
+                       std::vector<std::uint8_t>(static_cast<std::size_t>(size) * size)};
+  for (std::size_t i = 0; i < coverage.pixels.size(); ++i)
+    coverage.pixels[i] = read->pixels[4 * i + 3] >= 0.5f ? 255 : 0;
   auto map = DilationMap::create(coverage, default_dilation_iterations);
   auto tiles = PositionTiles::create(*read, 8);
   if (!map || !tiles) return false;
   s.map = std::make_unique<DilationMap>(std::move(map).value());
   const int material = b.horse.meshes[0].primitives[0].material;
-  const anim::Image& base_image = b.horse.images[static_cast<std::size_t>(b.horse.materials[static_cast<std::size_t>(material)].base_color_texture)];
+  const anim::Image& base_image = b.horse.images[static_cast<std::size_t>(
+      b.horse.materials[static_cast<std::size_t>(material)].base_color_texture)];
   const anim::Image* coat_image = nullptr;
   for (const anim::Image& m : b.horse.masks) coat_image = m.name == "coat" ? &m : coat_image;
   if (coat_image == nullptr || base_image.width != size) return false;
   auto base = upload_texture(base_image);
   auto coat = upload_texture(*coat_image);
   if (coat_image->channels != 1 || coat_image->width != size || base_image.channels < 3) return false;
-  anim::Image packed{"base_with_coat", size, size, 4, std::vector<std::uint8_t>(coat_image->pixels.size() * 4)};
-  for (std::size_t i = 0; i < coat_image->pixels.size(); ++i) {
-    const auto n = static_cast<std::size_t>(base_image.channels);
-    for (std::size_t c = 0; c < 3; ++c) packed.pixels[4 * i + c] = base_image.pixels[n * i + c];
-    packed.pixels[4 * i + 3] = coat_image->pixels[i];
-  }
-  auto base_with_coat = upload_texture(packed);
-  if (!base || !coat || !base_with_coat) return false;
-  s.base_with_coat = std::move(base_with_coat).value();
+  if (!base || !coat) return false;
   s.base = std::move(base).value();
   s.coat = std::move(coat).value();
   const TextureVariation v = recipe(b);
@@ -393,50 +383,39 @@ bool make_filter_setup(Bench& b, int size, FilterSetup& s) {
     }
   }
   const std::uint32_t coat_id = s.coat.id();
-  s.layers.push_back({v.modifiers[0].lightness, v.modifiers[0].saturation, {{coat_id, MaskRole::restrict}}});
-  s.layers.push_back({v.modifiers[1].lightness, v.modifiers[1].saturation, {{rt.texture, MaskRole::unite, 0}, {coat_id, MaskRole::restrict}}});
-  s.layers.push_back({v.modifiers[2].lightness, v.modifiers[2].saturation, {{rt.texture, MaskRole::unite, 1}}});
-  s.layers.push_back({v.modifiers[3].lightness, v.modifiers[3].saturation, {{rt.texture, MaskRole::unite, 2}}});
+  s.layers.push_back({v.modifiers[0].lightness, v.modifiers[0].saturation, coat_id, 0});
+  s.layers.push_back({v.modifiers[1].lightness, v.modifiers[1].saturation, rt.texture, 0});
+  s.layers.back().restrict_by = {coat_id};
+  s.layers.push_back({v.modifiers[2].lightness, v.modifiers[2].saturation, rt.texture, 1});
+  s.layers.push_back({v.modifiers[3].lightness, v.modifiers[3].saturation, rt.texture, 2});
   glFinish();
   return true;
 }
 
-void BM_FusedFilterTiles(benchmark::State& state) {
+void BM_FilterTiles(benchmark::State& state) {
   Bench& b = Bench::get();
   const int size = static_cast<int>(state.range(0));
-  const int variant = static_cast<int>(state.range(1));
   FilterSetup s;
   auto pass = ColourFilterPass::create(b.context->info().max_texture_image_units);
   if (!pass || !make_filter_setup(b, size, s)) {
     for (TargetHandle handle : {s.positions, s.shared, s.output}) {
       if (handle) b.resources->release(handle);
     }
-    state.SkipWithError("fused filter setup failed");
+    state.SkipWithError("filter setup failed");
     return;
   }
-  pass->set_split_tiles(variant >= 1);
-  pass->set_gather_margin(variant >= 2);
-  std::uint32_t source = s.base.id();
-  if (variant == 3) {
-    // The coat mask read from the source's alpha instead of a texture of its own.
-    source = s.base_with_coat.id();
-    for (FusedFilterLayer& layer : s.layers) {
-      for (BlendInput& mask : layer.masks) {
-        if (mask.texture == s.coat.id()) mask = {source, mask.role, 3};
-      }
-    }
-  }
+  const std::uint32_t source = s.base.id();
   const RenderTarget& out = *b.resources->get(s.output);
   for (int i = 0; i < 2; ++i) {
-    if (!pass->apply_fused(0, s.map.get(), source, s.layers, out)) {
-      state.SkipWithError("fused filter failed");
+    if (!pass->apply(0, s.map.get(), source, s.layers, out)) {
+      state.SkipWithError("filter failed");
       return;
     }
   }
   glFinish();
   const double cpu_start = process_cpu_ms();
   for (auto _ : state) {
-    (void)pass->apply_fused(0, s.map.get(), source, s.layers, out);
+    (void)pass->apply(0, s.map.get(), source, s.layers, out);
     glFinish();
   }
   state.counters["process_cpu_ms"] = (process_cpu_ms() - cpu_start) / static_cast<double>(state.iterations());
@@ -463,7 +442,8 @@ void BM_Mipmaps(benchmark::State& state) {
   }
   const RenderTarget& rt = *b.resources->get(*target);
   const int material = b.horse.meshes[0].primitives[0].material;
-  const anim::Image& base = b.horse.images[static_cast<std::size_t>(b.horse.materials[static_cast<std::size_t>(material)].base_color_texture)];
+  const anim::Image& base = b.horse.images[static_cast<std::size_t>(
+      b.horse.materials[static_cast<std::size_t>(material)].base_color_texture)];
   if (base.width == size && base.height == size && base.channels == 4) {
     glTextureSubImage2D(rt.texture, 0, 0, 0, size, size, GL_RGBA, GL_UNSIGNED_BYTE, base.pixels.data());
   }
@@ -502,9 +482,15 @@ void BM_Mipmaps(benchmark::State& state) {
   b.resources->release(*target);
   b.resources->trim();
 }
-BENCHMARK(BM_Mipmaps)->Args({1024, 0, 0})->Args({1024, 1, 0})->Args({1024, 0, 1})->Args({1024, 1, 1})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Mipmaps)
+    ->Args({1024, 0, 0})
+    ->Args({1024, 1, 0})
+    ->Args({1024, 0, 1})
+    ->Args({1024, 1, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
-BENCHMARK(BM_FusedFilterTiles)->Args({1024, 0})->Args({1024, 1})->Args({1024, 2})->Args({1024, 3})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_FilterTiles)->Arg(1024)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 
@@ -576,12 +562,14 @@ void BM_PassFloor(benchmark::State& state) {
   Bench& b = Bench::get();
   constexpr int size = 1024;
   const int reads = static_cast<int>(state.range(0));
-  std::string source = "#version 450 core\nlayout(binding = 0) uniform sampler2D u_a;\n"
-                       "layout(binding = 1) uniform sampler2D u_b;\nlayout(binding = 2) uniform sampler2D u_c;\n"
-                       "layout(location = 0) out vec4 o_colour;\nvoid main() {\n  ivec2 t = ivec2(gl_FragCoord.xy);\n";
-  source += reads == 0   ? "  o_colour = vec4(0.5);\n"
-            : reads == 1 ? "  o_colour = texelFetch(u_a, t, 0);\n"
-                         : "  o_colour = texelFetch(u_a, t, 0) * texelFetch(u_b, t, 0).r * texelFetch(u_c, t, 0).g;\n";
+  std::string source =
+      "#version 450 core\nlayout(binding = 0) uniform sampler2D u_a;\n"
+      "layout(binding = 1) uniform sampler2D u_b;\nlayout(binding = 2) uniform sampler2D u_c;\n"
+      "layout(location = 0) out vec4 o_colour;\nvoid main() {\n  ivec2 t = ivec2(gl_FragCoord.xy);\n";
+  source += reads == 0 ? "  o_colour = vec4(0.5);\n"
+            : reads == 1
+                ? "  o_colour = texelFetch(u_a, t, 0);\n"
+                : "  o_colour = texelFetch(u_a, t, 0) * texelFetch(u_b, t, 0).r * texelFetch(u_c, t, 0).g;\n";
   source += "}\n";
   auto vertex = compile_shader("pass_quad.vert.glsl");
   auto fragment = compile_shader_source("pass floor", ShaderStage::fragment, source);
@@ -598,7 +586,8 @@ void BM_PassFloor(benchmark::State& state) {
   }
   std::vector<gl::Texture> textures;
   for (int i = 0; i < 3; ++i) {
-    anim::Image image{"noise", size, size, 4, std::vector<std::uint8_t>(static_cast<std::size_t>(size) * size * 4)};
+    anim::Image image{"noise", size, size, 4,
+                      std::vector<std::uint8_t>(static_cast<std::size_t>(size) * size * 4)};
     std::uint32_t x = 0x9e3779b9u * static_cast<std::uint32_t>(i + 1);
     for (std::uint8_t& v : image.pixels) {
       x ^= x << 13;
@@ -619,7 +608,8 @@ void BM_PassFloor(benchmark::State& state) {
     glBindFramebuffer(GL_FRAMEBUFFER, rt.framebuffer);
     glViewport(0, 0, size, size);
     glUseProgram(program->id());
-    for (int i = 0; i < 3; ++i) glBindTextureUnit(static_cast<GLuint>(i), textures[static_cast<std::size_t>(i)].id());
+    for (int i = 0; i < 3; ++i)
+      glBindTextureUnit(static_cast<GLuint>(i), textures[static_cast<std::size_t>(i)].id());
     glBindVertexArray(empty.id());
     glDrawArrays(GL_TRIANGLES, 0, 3);
     glFinish();

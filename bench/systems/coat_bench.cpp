@@ -2,9 +2,8 @@
 // variation of the built-in horse, averaged over the rolls of horses 0..19 of one run seed, as
 // whole generate() calls and as VariationJob steps (the largest step is what a frame pays when
 // the VariationSystem spreads a coat, one step a frame). Arguments: the texture size, the mask
-// downscale (1: masks at full size, the default; 2: at half size), whole coats or steps, and
-// whether masks are packed ahead (VariatorConfig::pack_masks, the default) or blended in the
-// filter. The *_ms counters are each pass's share, from one timed generate() of every roll after
+// downscale (1: masks at full size, the default; 2: at half size), and whole coats or steps.
+// The *_ms counters are each pass's share, from one timed generate() of every roll after
 // the timed loop (glFinish after each pass, so they add up to a little more than the time), with
 // mask_texels the texels the masks shaded; process_cpu_ms is the CPU time of every thread per
 // coat (llvmpipe's rasterizer threads too), steadier than the wall clock on a shared machine;
@@ -70,7 +69,8 @@ struct Coats {
     resources = std::make_unique<ResourceManager>(clock, logger);
     horse = anim::build_horse();
     for (int i = 0; i < kRolls; ++i) {
-      rolls.push_back(systems::roll_horse(*recipe, systems::horse_seed(kRunSeed, static_cast<std::uint64_t>(i))).texture);
+      rolls.push_back(
+          systems::roll_horse(*recipe, systems::horse_seed(kRunSeed, static_cast<std::uint64_t>(i))).texture);
     }
   }
 };
@@ -91,9 +91,8 @@ void BM_ParadeCoat(benchmark::State& state) {
   Coats& c = Coats::get();
   const int size = static_cast<int>(state.range(0));
   const bool stepped = state.range(2) != 0;
-  auto variator = TextureVariator::create(
-      *c.resources, c.context->info(),
-      {.mask_downscale = static_cast<int>(state.range(1)), .pack_masks = state.range(3) != 0});
+  auto variator = TextureVariator::create(*c.resources, c.context->info(),
+                                          {.mask_downscale = static_cast<int>(state.range(1))});
   if (!variator) {
     state.SkipWithError(variator.error().message.c_str());
     return;
@@ -157,7 +156,8 @@ void BM_ParadeCoat(benchmark::State& state) {
     bench::report_noise_passes(state, loop_ms / static_cast<double>(n), noise_before,
                                bench::noise_pass_ms(*c.resources));
   }
-  state.counters["variations_per_s"] = benchmark::Counter(static_cast<double>(n), benchmark::Counter::kIsRate);
+  state.counters["variations_per_s"] =
+      benchmark::Counter(static_cast<double>(n), benchmark::Counter::kIsRate);
   std::array<double, variation_pass_count> pass_ms{};
   double shaded = 0.0;
   for (const TextureVariation& roll : c.rolls) {
@@ -168,7 +168,7 @@ void BM_ParadeCoat(benchmark::State& state) {
     for (int p = 0; p < variation_pass_count; ++p) {
       pass_ms[p] += stats.milliseconds[p] / static_cast<double>(c.rolls.size());
     }
-    shaded += static_cast<double>(stats.procedural_triangles) / static_cast<double>(c.rolls.size());
+    shaded += static_cast<double>(stats.procedural_texels) / static_cast<double>(c.rolls.size());
   }
   for (int p = 0; p < variation_pass_count; ++p) {
     state.counters[std::string(to_string(static_cast<VariationPass>(p))) + "_ms"] = pass_ms[p];
@@ -181,14 +181,13 @@ void BM_ParadeCoat(benchmark::State& state) {
   c.resources->trim();
 }
 
-// size, mask downscale, stepped, packed masks
+// size, mask downscale, stepped
 BENCHMARK(BM_ParadeCoat)
-    ->Args({512, 1, 0, 1})
-    ->Args({1024, 1, 0, 1})
-    ->Args({2048, 1, 0, 1})
-    ->Args({1024, 2, 0, 1})
-    ->Args({1024, 1, 1, 1})
-    ->Args({1024, 1, 0, 0})
+    ->Args({512, 1, 0})
+    ->Args({1024, 1, 0})
+    ->Args({2048, 1, 0})
+    ->Args({1024, 2, 0})
+    ->Args({1024, 1, 1})
     ->Iterations(60)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();

@@ -3,8 +3,8 @@
 //   brightness = 0.25·lightness, contrast = 0.40·lightness + 1,
 //   c' = (c − 0.5)·contrast + 0.5 + brightness, then S += saturation in HSV,
 //   out = mix(c, filtered, mask).
-// Alpha is the chart coverage the dilation pass reads: drawn over the mesh in UV space it is 1
-// where the mesh lands (the target is cleared to 0 first); drawn full-screen it comes from the
+// Alpha is the chart coverage: through the dilation map it is the map's (1 on the charts and the
+// margin, 0 past it, on a target cleared to 0 first); without the map it comes from the
 // position map's alpha.
 #ifndef HERD_MASK_UNITS
 #define HERD_MASK_UNITS 8
@@ -27,16 +27,16 @@ layout(location = 0) out vec4 o_colour;
 //   HERD_SOURCE     how the source (RGBA: a mask may sit in a channel of it, read as `source`) is
 //                   read at `texel` / `uv`: texelFetch when it has the target's
 //                   size, else texture()
-//   HERD_COVERAGE   where alpha comes from: a position map's alpha (full-screen) or 1 (mesh drawn)
+//   HERD_COVERAGE   where alpha comes from without the map: a position map's alpha
 //   HERD_DILATE     read every input at the texel the DilationMap names (itself on the charts, the
 //                   nearest covered texel in the margin): the seam dilation folded into this pass
 //   HERD_INTERIOR   a DilationMap tile wholly inside a chart: no map to read, every texel covered
 //   HERD_GATHER     a DilationMap tile of margin only, drawn after the others behind a texture
 //                   barrier: copy the filtered texel the map names from the target itself
 //   HERD_MASK_i     layer i's mask value (1.0 without a mask); layer i exists when it is defined.
-//                   A mask joining several textures (the TextureBlender's job, fused here) ends in
-//                   herd_r8(), the rounding of the blender's r8 target, so both paths agree.
-//                   With HERD_SELECT (masks made ahead, ColourFilterPass::apply_packed) layer
+//                   A mask multiplied by image masks as it is read ends in herd_r8(), the
+//                   rounding of the TextureBlender's r8 target, as if the blender had made it.
+//                   With HERD_SELECT (masks made ahead, ColourFilterPass::apply) layer
 //                   i's mask is a channel of the texture at its unit, picked by f_select[i]: the
 //                   program depends on the number of layers only, not on which layer has which
 //                   mask, and a tiled draw runs it with just the layers that reach its tiles.

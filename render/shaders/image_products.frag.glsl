@@ -1,6 +1,6 @@
 #version 450 core
 // The masks of modifiers that have image masks only, made ahead for a packed filter chain
-// (ColourFilterPass::apply_packed): channel c is the product of the image masks (red, sampled at
+// (ColourFilterPass::apply): channel c is the product of the image masks (red, sampled at
 // the texel's centre) whose u_use[k] has component c at 1. A select by 1.0 or 0.0 is exact, so
 // a channel of one mask is that mask's texel. A colour mask keeps the channels no mask uses.
 #ifndef HERD_IMAGES

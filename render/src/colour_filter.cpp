@@ -74,63 +74,10 @@ Result<ColourFilterPass> ColourFilterPass::create(int texture_units) {
   return pass;
 }
 
-namespace {
-
-std::vector<FusedFilterLayer> as_fused(std::span<const FilterLayer> layers) {
-  std::vector<FusedFilterLayer> fused;
-  for (const FilterLayer& layer : layers) {
-    FusedFilterLayer f{layer.lightness, layer.saturation, {}};
-    if (layer.mask_texture != 0) f.masks.push_back({layer.mask_texture, MaskRole::unite});
-    fused.push_back(std::move(f));
-  }
-  return fused;
-}
-
-}  // namespace
-
-std::size_t packed_units(std::span<const PackedFilterLayer> layers) {
+std::size_t mask_units_of(std::span<const FilterLayer> layers) {
   std::size_t units = layers.size();
-  for (const PackedFilterLayer& layer : layers) units += layer.restrict_by.size();
+  for (const FilterLayer& layer : layers) units += layer.restrict_by.size();
   return units;
-}
-
-Status ColourFilterPass::apply(const UvMesh& mesh, std::uint32_t source, std::span<const FilterLayer> layers,
-                               const RenderTarget& target) const {
-  return draw(&mesh, 0, nullptr, source, as_fused(layers), target, 0, 1);
-}
-
-Status ColourFilterPass::apply_full_screen(std::uint32_t coverage, std::uint32_t source,
-                                           std::span<const FilterLayer> layers, const RenderTarget& target) const {
-  return draw(nullptr, coverage, nullptr, source, as_fused(layers), target, 0, 1);
-}
-
-Status ColourFilterPass::apply_fused(std::uint32_t coverage, const DilationMap* dilation, std::uint32_t source,
-                                     std::span<const FusedFilterLayer> layers, const RenderTarget& target, int slice,
-                                     int slices) const {
-  assert(slices >= 1 && slice >= 0 && slice < slices && "ColourFilterPass::apply_fused: no such slice");
-  assert((slices == 1 || can_slice(dilation)) && "ColourFilterPass::apply_fused: slices need a map and split tiles");
-  return draw(nullptr, coverage, dilation, source, layers, target, slice, slices);
-}
-
-Status ColourFilterPass::apply_packed(std::uint32_t coverage, const DilationMap* dilation, std::uint32_t source,
-                                      std::span<const PackedFilterLayer> layers, const RenderTarget& target,
-                                      int slice, int slices) const {
-  assert(static_cast<int>(layers.size()) <= layers_per_pass_ && "ColourFilterPass::apply_packed: too many layers");
-  assert(slices >= 1 && slice >= 0 && slice < slices && "ColourFilterPass::apply_packed: no such slice");
-  assert(static_cast<int>(packed_units(layers)) <= mask_units_ &&
-         "ColourFilterPass::apply_packed: more textures than units");
-  assert((slices == 1 || dilation != nullptr) && "ColourFilterPass::apply_packed: slices need a map");
-  for (const PackedFilterLayer& layer : layers) {
-    assert(layer.channel >= 0 && layer.channel < 4 && "ColourFilterPass::apply_packed: a channel outside 0..3");
-    assert((layer.restrict_by.empty() || layer.mask != 0) &&
-           "ColourFilterPass::apply_packed: image masks without a mask");
-    assert((layer.tiles == nullptr || dilation == nullptr ||
-            (layer.tiles->tile() == DilationMap::tile_size && layer.tiles->width() == dilation->width() &&
-             layer.tiles->height() == dilation->height())) &&
-           "ColourFilterPass::apply_packed: tiles of another grid than the dilation map's");
-    (void)layer;
-  }
-  return draw_packed(coverage, dilation, source, layers, target, slice, slices);
 }
 
 namespace {
@@ -153,12 +100,13 @@ std::string layer_count_define(std::size_t layers) {
 }
 
 // The source: fetched (F) when it has the target's size, else sampled (S).
-Reads source_reads(std::uint32_t source, bool mesh, const RenderTarget& target) {
+Reads source_reads(std::uint32_t source, const RenderTarget& target) {
   Reads r;
   const bool fetch = detail::same_size(source, target);
   r.key += fetch ? 'F' : 'S';
-  r.defines += fetch ? "#define HERD_SOURCE texelFetch(u_source, texel, 0)\n" : "#define HERD_SOURCE texture(u_source, uv)\n";
-  r.defines += mesh ? "#define HERD_COVERAGE 1.0\n" : "#define HERD_COVERAGE texelFetch(u_coverage, texel, 0).a\n";
+  r.defines += fetch ? "#define HERD_SOURCE texelFetch(u_source, texel, 0)\n"
+                     : "#define HERD_SOURCE texture(u_source, uv)\n";
+  r.defines += "#define HERD_COVERAGE texelFetch(u_coverage, texel, 0).a\n";
   return r;
 }
 
@@ -168,14 +116,14 @@ std::string read_at_texel(const std::string& unit, bool fetch) {
   return fetch ? "texelFetch(u_masks[" + unit + "], texel, 0)" : "texture(u_masks[" + unit + "], uv)";
 }
 
-// apply_packed(): 'C', then per layer its mask's read: F (fetched) or S (sampled) at `texel`, or
+// apply(): 'C', then per layer its mask's read: F (fetched) or S (sampled) at `texel`, or
 // 1 (none, or full where drawn), then f or s per image mask it is multiplied by. Layer i's
 // texture is at unit 2 + i, its channel picked by the one-hot f_select[i]; the image masks'
 // units follow the layers', in order.
-void add_packed_reads(std::span<const PackedFilterLayer> layers, const RenderTarget& target, Reads& r) {
+void add_layer_reads(std::span<const FilterLayer> layers, const RenderTarget& target, Reads& r) {
   r.key += 'C';
   r.defines += "#define HERD_SELECT\n";
-  for (const PackedFilterLayer& layer : layers) r.textures.push_back(layer.mask);
+  for (const FilterLayer& layer : layers) r.textures.push_back(layer.mask);
   for (std::size_t i = 0; i < layers.size(); ++i) {
     const std::string n = std::to_string(i);
     // No mask to read: 1 from a flat input, not a literal the compiler would fold into the mix(),
@@ -195,42 +143,6 @@ void add_packed_reads(std::span<const PackedFilterLayer> layers, const RenderTar
       }
       if (!layers[i].restrict_by.empty()) value = "herd_r8" + value;
     }
-    r.defines += "#define HERD_MASK_" + n + " " + value + "\n";
-  }
-  r.defines += layer_count_define(layers.size());
-}
-
-// apply_fused(): per layer its masks (unit, fetch or sample, role; 's' for a channel of the
-// source) between brackets.
-void add_fused_reads(std::span<const FusedFilterLayer> layers, std::uint32_t source, const RenderTarget& target,
-                     Reads& r) {
-  for (std::size_t i = 0; i < layers.size(); ++i) {
-    const std::string n = std::to_string(i);
-    // Unite inputs first, as the blender orders them.
-    std::vector<BlendInput> ordered(layers[i].masks.begin(), layers[i].masks.end());
-    std::stable_partition(ordered.begin(), ordered.end(), [](const BlendInput& m) { return m.role == MaskRole::unite; });
-    std::string value = "1.0";
-    r.key += '[';
-    for (std::size_t k = 0; k < ordered.size(); ++k) {
-      assert(ordered[k].texture != 0 && "ColourFilterPass: a mask without a texture");
-      assert(ordered[k].channel >= 0 && ordered[k].channel < 4 && "ColourFilterPass: a mask channel outside 0..3");
-      const char channel = "rgba"[ordered[k].channel];
-      const bool unite = ordered[k].role == MaskRole::unite;
-      std::string read;
-      if (ordered[k].texture == source) {
-        // A mask in a channel of the source (its alpha, say): read with the source, no fetch.
-        read = std::string("source.") + channel;
-        r.key += std::string("s") + channel + (unite ? "u" : "r");
-      } else {
-        const std::string unit = std::to_string(detail::index_or_add(r.textures, ordered[k].texture));
-        const bool fetch = detail::same_size(ordered[k].texture, target);
-        read = read_at_texel(unit, fetch) + "." + std::string(1, channel);
-        r.key += unit + (fetch ? "F" : "S") + channel + (unite ? "u" : "r");
-      }
-      value = k == 0 ? read : (unite ? "max(" + value + ", " + read + ")" : "(" + value + " * " + read + ")");
-    }
-    if (ordered.size() >= 2) value = "herd_r8(" + value + ")";
-    r.key += ']';
     r.defines += "#define HERD_MASK_" + n + " " + value + "\n";
   }
   r.defines += layer_count_define(layers.size());
@@ -268,20 +180,88 @@ class LayerUniforms {
   int count_ = 0;
 };
 
-LayerUniforms packed_uniforms(std::span<const PackedFilterLayer> layers) {
+LayerUniforms layer_uniforms(std::span<const FilterLayer> layers) {
   LayerUniforms u;
-  for (const PackedFilterLayer& layer : layers) u.add(layer.lightness, layer.saturation, layer.mask != 0 ? layer.channel : 0);
+  for (const FilterLayer& layer : layers)
+    u.add(layer.lightness, layer.saturation, layer.mask != 0 ? layer.channel : 0);
   return u;
 }
 
 void bind_masks(std::span<const std::uint32_t> textures) {
-  for (std::size_t k = 0; k < textures.size(); ++k) glBindTextureUnit(static_cast<GLuint>(k + 2), textures[k]);
+  for (std::size_t k = 0; k < textures.size(); ++k)
+    glBindTextureUnit(static_cast<GLuint>(k + 2), textures[k]);
 }
 
 }  // namespace
 
-Result<const gl::Program*> ColourFilterPass::program(char variant, const std::string& key, const std::string& defines,
-                                                     int mask_units) const {
+namespace {
+
+// A tile draw's code: bit 31 set for the map's variant, bit i for layer i, bit full_bit + i when
+// layer i's mask is full there.
+constexpr std::uint32_t through_map = 1u << 31;
+constexpr int full_bit = 15;
+
+// Planning of one apply() through a map (CPU only): slice `slice` of the live tiles, grouped by
+// the draw each needs, as rectangles. Each live tile gets the layers it meets, and reads no mask
+// where a layer's is full: an interior tile reads its own texels, the others read through the
+// map up to its margin away. Margin-only tiles are gathered from the target after the rest (in
+// the last slice), so they are in no group.
+std::map<std::uint32_t, TileRects> tile_draws(const DilationMap& dilation,
+                                              std::span<const FilterLayer> layers, int slice, int slices) {
+  assert(layers.size() <= 15 && "ColourFilterPass: a tile's draw is coded in 32 bits");
+  const int reach = (dilation.margin() + DilationMap::tile_size - 1) / DilationMap::tile_size;
+  std::vector<TileSet> near(layers.size());       // the tiles reaching a layer's, through the map
+  std::vector<TileSet> near_full(layers.size());  // the tiles reaching only its full ones
+  for (std::size_t i = 0; i < layers.size(); ++i) {
+    if (layers[i].tiles != nullptr) near[i] = layers[i].tiles->grown(reach);
+    if (layers[i].full != nullptr) near_full[i] = layers[i].full->shrunk(reach);
+  }
+  using Kind = DilationMap::TileKind;
+  const bool gather = dilation.live_tiles(Kind::margin) > 0;
+  const auto filtered = [&](int tx, int ty) {
+    return dilation.live(tx, ty) && (!gather || dilation.kind(tx, ty) != Kind::margin);
+  };
+  const auto draw_of = [&](int tx, int ty) {
+    const bool interior = dilation.kind(tx, ty) == Kind::interior;
+    std::uint32_t code = interior ? 0u : through_map;
+    for (std::size_t i = 0; i < layers.size(); ++i) {
+      const bool meets = layers[i].tiles == nullptr ||
+                         (interior ? layers[i].tiles->contains(tx, ty) : near[i].contains(tx, ty));
+      const bool full = layers[i].full != nullptr &&
+                        (interior ? layers[i].full->contains(tx, ty) : near_full[i].contains(tx, ty));
+      if (meets) code |= 1u << i;
+      if (meets && full) code |= 1u << (full_bit + i);
+    }
+    return code;
+  };
+  std::size_t tiles = 0;
+  for (int ty = 0; ty < dilation.tiles_y(); ++ty) {
+    for (int tx = 0; tx < dilation.tiles_x(); ++tx) tiles += filtered(tx, ty) ? 1 : 0;
+  }
+  const std::size_t first = tiles * static_cast<std::size_t>(slice) / static_cast<std::size_t>(slices);
+  const std::size_t last = tiles * static_cast<std::size_t>(slice + 1) / static_cast<std::size_t>(slices);
+  // This slice's tiles by draw, as rectangles.
+  std::map<std::uint32_t, TileRects> rects;
+  std::size_t index = 0;
+  for_each_run(
+      dilation.tiles_x(), dilation.tiles_y(),
+      [&](int tx, int ty) -> std::optional<std::uint32_t> {
+        if (!filtered(tx, ty)) return std::nullopt;
+        const bool mine = index >= first && index < last;
+        ++index;
+        return mine ? std::optional(draw_of(tx, ty)) : std::nullopt;
+      },
+      [&](int ty, int tx0, int tx1, std::uint32_t code) {
+        rects.try_emplace(code, dilation.width(), dilation.height(), DilationMap::tile_size)
+            .first->second.add_run(ty, tx0, tx1);
+      });
+  return rects;
+}
+
+}  // namespace
+
+Result<const gl::Program*> ColourFilterPass::program(char variant, const std::string& key,
+                                                     const std::string& defines, int mask_units) const {
   const std::string full_key = variant == 'G' ? std::string("G") : variant + key;
   auto found = programs_.find(full_key);
   if (found != programs_.end()) return &found->second;
@@ -291,11 +271,10 @@ Result<const gl::Program*> ColourFilterPass::program(char variant, const std::st
   if (variant == 'G') {
     all_defines = "#define HERD_GATHER\n";
   } else {
-    all_defines += defines + "#define HERD_MASK_UNITS " + std::to_string(mask_units) + "\n#define HERD_FILTER\n";
+    all_defines +=
+        defines + "#define HERD_MASK_UNITS " + std::to_string(mask_units) + "\n#define HERD_FILTER\n";
   }
-  const std::string_view vertex = variant == 'M'   ? "uv_mesh.vert.glsl"
-                                  : variant == 'S' ? "pass_quad_uv.vert.glsl"
-                                                   : "tile_quad_uv.vert.glsl";
+  const std::string_view vertex = variant == 'S' ? "pass_quad_uv.vert.glsl" : "tile_quad_uv.vert.glsl";
   auto built = build_program({vertex, "colour_filter.frag.glsl"}, all_defines);
   if (!built) return built.error();
   const GLuint p = built->id();
@@ -308,8 +287,8 @@ Result<const gl::Program*> ColourFilterPass::program(char variant, const std::st
   return &programs_.emplace(full_key, std::move(built).value()).first->second;
 }
 
-void ColourFilterPass::begin_draw(const RenderTarget& target, std::uint32_t source, std::uint32_t coverage_or_map,
-                                  bool clear) const {
+void ColourFilterPass::begin_draw(const RenderTarget& target, std::uint32_t source,
+                                  std::uint32_t coverage_or_map, bool clear) const {
   detail::bind_target(target);
   if (clear) detail::clear_bound_target();
   glBindTextureUnit(0, source);
@@ -327,152 +306,45 @@ void end_draw(int mask_units) {
 
 }  // namespace
 
-Status ColourFilterPass::draw(const UvMesh* mesh, std::uint32_t coverage, const DilationMap* dilation,
-                              std::uint32_t source, std::span<const FusedFilterLayer> layers,
-                              const RenderTarget& target, int slice, int slices) const {
-  assert(static_cast<int>(layers.size()) <= layers_per_pass_ && "ColourFilterPass: too many layers");
-  assert((dilation == nullptr || (mesh == nullptr && dilation->texture() != 0 &&
-                                  dilation->width() == target.key.width && dilation->height() == target.key.height)) &&
-         "ColourFilterPass: the dilation map must be a GPU map of the target's size, full-screen");
-  Reads reads = source_reads(source, mesh != nullptr, target);
-  add_fused_reads(layers, source, target, reads);
-  assert(static_cast<int>(reads.textures.size()) <= mask_units_ && "ColourFilterPass: more mask textures than units");
-  const int units = reads.mask_units();
-  const auto program_of = [&](char variant) { return program(variant, reads.key, reads.defines, units); };
-  LayerUniforms uniforms;
-  for (const FusedFilterLayer& layer : layers) uniforms.add(layer.lightness, layer.saturation);
-
-  const bool split = dilation != nullptr && split_tiles_;
-  const bool gather = split && gather_margin_ && dilation->live_tiles(DilationMap::TileKind::margin) > 0;
-  // Every variant is built before anything is drawn: a build error leaves the target untouched.
-  auto main_program = program_of(mesh != nullptr ? 'M' : dilation != nullptr ? 'D' : 'S');
-  if (!main_program) return main_program.error();
-  const gl::Program* interior_program = nullptr;
-  const gl::Program* gather_program = nullptr;
-  if (split) {
-    auto built = program_of('I');
-    if (!built) return built.error();
-    interior_program = *built;
+Status ColourFilterPass::apply(std::uint32_t coverage, const DilationMap* dilation, std::uint32_t source,
+                               std::span<const FilterLayer> layers, const RenderTarget& target, int slice,
+                               int slices) const {
+  assert(static_cast<int>(layers.size()) <= layers_per_pass_ && "ColourFilterPass::apply: too many layers");
+  assert(slices >= 1 && slice >= 0 && slice < slices && "ColourFilterPass::apply: no such slice");
+  assert(static_cast<int>(mask_units_of(layers)) <= mask_units_ &&
+         "ColourFilterPass::apply: more textures than units");
+  assert((slices == 1 || dilation != nullptr) && "ColourFilterPass::apply: slices need a map");
+  for (const FilterLayer& layer : layers) {
+    assert(layer.channel >= 0 && layer.channel < 4 && "ColourFilterPass::apply: a channel outside 0..3");
+    assert((layer.restrict_by.empty() || layer.mask != 0) &&
+           "ColourFilterPass::apply: image masks without a mask");
+    assert((layer.tiles == nullptr || dilation == nullptr ||
+            (layer.tiles->tile() == DilationMap::tile_size && layer.tiles->width() == dilation->width() &&
+             layer.tiles->height() == dilation->height())) &&
+           "ColourFilterPass::apply: tiles of another grid than the dilation map's");
+    (void)layer;
   }
-  if (gather) {
-    auto built = program_of('G');
-    if (!built) return built.error();
-    gather_program = *built;
-  }
-
-  begin_draw(target, source, dilation != nullptr ? dilation->texture() : coverage,
-             (mesh != nullptr || dilation != nullptr) && slice == 0);
-  bind_masks(reads.textures);
-  if (mesh != nullptr) {
-    uniforms.use(**main_program);
-    mesh->draw();
-  } else if (split) {
-    // Interior tiles need neither the map nor a coverage test; the others go through the map.
-    const auto share = static_cast<std::size_t>(slice);
-    const auto shares = static_cast<std::size_t>(slices);
-    uniforms.use(*interior_program);
-    dilation->draw_live_tiles(DilationMap::TileKind::interior, share, shares);
-    uniforms.use(**main_program);
-    dilation->draw_live_tiles(DilationMap::TileKind::edge, share, shares);
-    if (slice + 1 == slices) {
-      if (gather) {
-        // Margin-only tiles copy texels the draws above (and earlier slices) wrote: read back
-        // after a barrier.
-        glTextureBarrier();
-        glBindTextureUnit(0, target.texture);
-        glUseProgram(gather_program->id());
-      }
-      dilation->draw_live_tiles(DilationMap::TileKind::margin);
-    }
-  } else if (dilation != nullptr) {
-    uniforms.use(**main_program);
-    dilation->draw_live_tiles();
-  } else {
-    uniforms.use(**main_program);
-    glBindVertexArray(empty_.id());
-    glDrawArrays(GL_TRIANGLES, 0, 3);
-  }
-  end_draw(units);
-  return Ok{};
-}
-
-Status ColourFilterPass::draw_packed(std::uint32_t coverage, const DilationMap* dilation, std::uint32_t source,
-                                     std::span<const PackedFilterLayer> layers, const RenderTarget& target,
-                                     int slice, int slices) const {
   assert((dilation == nullptr || (dilation->texture() != 0 && dilation->width() == target.key.width &&
                                   dilation->height() == target.key.height)) &&
          "ColourFilterPass: the dilation map must be a GPU map of the target's size");
-  const Reads base = source_reads(source, false, target);
+  const Reads base = source_reads(source, target);
   if (dilation == nullptr) {
     // Every layer everywhere, full-screen.
     Reads reads = base;
-    add_packed_reads(layers, target, reads);
+    add_layer_reads(layers, target, reads);
     auto built = program('S', reads.key, reads.defines, reads.mask_units());
     if (!built) return built.error();
     begin_draw(target, source, coverage, false);
     bind_masks(reads.textures);
-    packed_uniforms(layers).use(**built);
+    layer_uniforms(layers).use(**built);
     glBindVertexArray(empty_.id());
     glDrawArrays(GL_TRIANGLES, 0, 3);
     end_draw(reads.mask_units());
     return Ok{};
   }
 
-  // Each live tile with the layers it meets, and without reading the masks that are full there:
-  // an interior tile reads its own texels, the others read through the map up to its margin
-  // away. Margin-only tiles are gathered from the target after the rest (in the last slice),
-  // unless gather_margin_ is off: then they filter like the edge tiles do, in every slice's share.
-  assert(layers.size() <= 15 && "ColourFilterPass: a tile's draw is coded in 32 bits");
-  const int reach = (dilation->margin() + DilationMap::tile_size - 1) / DilationMap::tile_size;
-  std::vector<TileSet> near(layers.size());       // the tiles reaching a layer's, through the map
-  std::vector<TileSet> near_full(layers.size());  // the tiles reaching only its full ones
-  for (std::size_t i = 0; i < layers.size(); ++i) {
-    if (layers[i].tiles != nullptr) near[i] = layers[i].tiles->grown(reach);
-    if (layers[i].full != nullptr) near_full[i] = layers[i].full->shrunk(reach);
-  }
   using Kind = DilationMap::TileKind;
-  const bool gather = gather_margin_ && dilation->live_tiles(Kind::margin) > 0;
-  const auto filtered = [&](int tx, int ty) {
-    return dilation->live(tx, ty) && (!gather || dilation->kind(tx, ty) != Kind::margin);
-  };
-  // A tile's draw: bit 31 set for the map's variant, bit i for layer i, bit 15 + i when its
-  // mask is full.
-  constexpr std::uint32_t through_map = 1u << 31;
-  constexpr int full_bit = 15;
-  const auto draw_of = [&](int tx, int ty) {
-    const bool interior = dilation->kind(tx, ty) == Kind::interior;
-    std::uint32_t code = interior ? 0u : through_map;
-    for (std::size_t i = 0; i < layers.size(); ++i) {
-      const bool meets = layers[i].tiles == nullptr ||
-                         (interior ? layers[i].tiles->contains(tx, ty) : near[i].contains(tx, ty));
-      const bool full = layers[i].full != nullptr &&
-                        (interior ? layers[i].full->contains(tx, ty) : near_full[i].contains(tx, ty));
-      if (meets) code |= 1u << i;
-      if (meets && full) code |= 1u << (full_bit + i);
-    }
-    return code;
-  };
-  std::size_t tiles = 0;
-  for (int ty = 0; ty < dilation->tiles_y(); ++ty) {
-    for (int tx = 0; tx < dilation->tiles_x(); ++tx) tiles += filtered(tx, ty) ? 1 : 0;
-  }
-  const std::size_t first = tiles * static_cast<std::size_t>(slice) / static_cast<std::size_t>(slices);
-  const std::size_t last = tiles * static_cast<std::size_t>(slice + 1) / static_cast<std::size_t>(slices);
-  // This slice's tiles by draw, as rectangles.
-  std::map<std::uint32_t, TileRects> rects;
-  std::size_t index = 0;
-  for_each_run(
-      dilation->tiles_x(), dilation->tiles_y(),
-      [&](int tx, int ty) -> std::optional<std::uint32_t> {
-        if (!filtered(tx, ty)) return std::nullopt;
-        const bool mine = index >= first && index < last;
-        ++index;
-        return mine ? std::optional(draw_of(tx, ty)) : std::nullopt;
-      },
-      [&](int ty, int tx0, int tx1, std::uint32_t code) {
-        rects.try_emplace(code, target.key.width, target.key.height, DilationMap::tile_size)
-            .first->second.add_run(ty, tx0, tx1);
-      });
+  const std::map<std::uint32_t, TileRects> rects = tile_draws(*dilation, layers, slice, slices);
   // Every program first: a build error leaves the target untouched.
   struct Draw {
     const gl::Program* program;
@@ -484,7 +356,7 @@ Status ColourFilterPass::draw_packed(std::uint32_t coverage, const DilationMap* 
   std::vector<Draw> draws;
   std::vector<glm::vec2> quads;
   for (const auto& [code, group] : rects) {
-    std::vector<PackedFilterLayer> met;
+    std::vector<FilterLayer> met;
     for (std::size_t i = 0; i < layers.size(); ++i) {
       if ((code & (1u << i)) == 0) continue;
       met.push_back(layers[i]);
@@ -494,15 +366,15 @@ Status ColourFilterPass::draw_packed(std::uint32_t coverage, const DilationMap* 
       }
     }
     Reads reads = base;
-    add_packed_reads(met, target, reads);
+    add_layer_reads(met, target, reads);
     auto built = program((code & through_map) != 0 ? 'D' : 'I', reads.key, reads.defines, reads.mask_units());
     if (!built) return built.error();
     const auto first_vertex = static_cast<GLint>(quads.size());
     detail::append_quads(quads, group.rects(), target.key.width, target.key.height);
-    draws.push_back({*built, std::move(reads), packed_uniforms(met), first_vertex,
+    draws.push_back({*built, std::move(reads), layer_uniforms(met), first_vertex,
                      static_cast<GLsizei>(quads.size()) - first_vertex});
   }
-  const bool gather_now = gather && slice + 1 == slices;
+  const bool gather_now = dilation->live_tiles(Kind::margin) > 0 && slice + 1 == slices;
   const gl::Program* gather_program = nullptr;
   if (gather_now) {
     auto built = program('G', "", "", 0);

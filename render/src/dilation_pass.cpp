@@ -1,8 +1,8 @@
 #include "herd/render/dilation_pass.hpp"
 
+#include <algorithm>
 #include <cassert>
 #include <cmath>
-#include <algorithm>
 #include <utility>
 #include <vector>
 
@@ -39,7 +39,8 @@ anim::Image dilate_reference(const anim::Image& rgba, int iterations) {
         }
         if (count == 0) continue;
         for (int c = 0; c < 3; ++c) {
-          next.pixels[at + c] = static_cast<std::uint8_t>(std::lround(sum[c] / static_cast<float>(count) * 255.0f));
+          next.pixels[at + c] =
+              static_cast<std::uint8_t>(std::lround(sum[c] / static_cast<float>(count) * 255.0f));
         }
         next.pixels[at + 3] = 255;
       }
@@ -47,80 +48,6 @@ anim::Image dilate_reference(const anim::Image& rgba, int iterations) {
     current.pixels = next.pixels;
   }
   return current;
-}
-
-Result<DilationTiles> DilationTiles::create(const anim::Image& coverage, int iterations, int tile) {
-  const int w = coverage.width;
-  const int h = coverage.height;
-  const int c = coverage.channels;
-  if (w <= 0 || h <= 0 || c <= 0 || coverage.pixels.size() != static_cast<std::size_t>(w) * h * c) {
-    return Error{"dilation tiles: coverage: empty or inconsistent image"};
-  }
-  if (iterations < 0 || tile <= 0) return Error{"dilation tiles: iterations and tile size must be positive"};
-  // Covered texels grown by `iterations` (Chebyshev): a separable max, rows then columns.
-  std::vector<std::uint8_t> covered(static_cast<std::size_t>(w) * h);
-  for (std::size_t i = 0; i < covered.size(); ++i) covered[i] = coverage.pixels[i * c + (c - 1)] >= 128 ? 1 : 0;
-  std::vector<std::uint8_t> rows(covered.size(), 0);
-  for (int y = 0; y < h; ++y) {
-    int last = -(1 << 30);  // nearest covered texel to the left, then to the right
-    for (int x = 0; x < w; ++x) {
-      if (covered[static_cast<std::size_t>(y) * w + x]) last = x;
-      if (x - last <= iterations) rows[static_cast<std::size_t>(y) * w + x] = 1;
-    }
-    last = 1 << 30;
-    for (int x = w - 1; x >= 0; --x) {
-      if (covered[static_cast<std::size_t>(y) * w + x]) last = x;
-      if (last - x <= iterations) rows[static_cast<std::size_t>(y) * w + x] = 1;
-    }
-  }
-  const int tiles_x = (w + tile - 1) / tile;
-  const int tiles_y = (h + tile - 1) / tile;
-  std::vector<std::uint8_t> flagged(static_cast<std::size_t>(tiles_x) * tiles_y, 0);
-  for (int x = 0; x < w; ++x) {
-    int last = -(1 << 30);
-    for (int y = 0; y < h; ++y) {
-      if (rows[static_cast<std::size_t>(y) * w + x]) last = y;
-      if (y - last <= iterations && !covered[static_cast<std::size_t>(y) * w + x]) {
-        flagged[static_cast<std::size_t>(y / tile) * tiles_x + x / tile] = 1;
-      }
-    }
-    last = 1 << 30;
-    for (int y = h - 1; y >= 0; --y) {
-      if (rows[static_cast<std::size_t>(y) * w + x]) last = y;
-      if (last - y <= iterations && !covered[static_cast<std::size_t>(y) * w + x]) {
-        flagged[static_cast<std::size_t>(y / tile) * tiles_x + x / tile] = 1;
-      }
-    }
-  }
-  TileRects rects(w, h, tile);
-  DilationTiles tiles;
-  for (int ty = 0; ty < tiles_y; ++ty) {
-    for (int tx = 0; tx < tiles_x; ++tx) {
-      if (!flagged[static_cast<std::size_t>(ty) * tiles_x + tx]) continue;
-      rects.add_run(ty, tx, tx + 1);
-      ++tiles.tiles_;
-    }
-  }
-  tiles.width_ = w;
-  tiles.height_ = h;
-  tiles.iterations_ = iterations;
-  std::vector<glm::vec2> vertices;
-  detail::append_quads(vertices, rects.rects(), w, h);
-  tiles.quads_ = rects.rects().size();
-  tiles.vertices_ = gl::create_buffer();
-  if (!vertices.empty()) {
-    glNamedBufferStorage(tiles.vertices_.id(), static_cast<GLsizeiptr>(vertices.size() * sizeof(glm::vec2)),
-                         vertices.data(), 0);
-  }
-  tiles.vertex_array_ = detail::quad_vertex_array(tiles.vertices_);
-  return tiles;
-}
-
-void DilationTiles::draw() const {
-  if (quads_ == 0) return;
-  glBindVertexArray(vertex_array_.id());
-  glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(quads_ * 6));
-  glBindVertexArray(0);
 }
 
 Result<DilationMap> DilationMap::compute(const anim::Image& coverage, int margin) {
@@ -134,7 +61,8 @@ Result<DilationMap> DilationMap::compute(const anim::Image& coverage, int margin
   if (margin < 0) return Error{"dilation map: margin: must not be negative"};
   const auto at = [w](int x, int y) { return static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + x; };
   std::vector<std::uint8_t> covered(static_cast<std::size_t>(w) * h);
-  for (std::size_t i = 0; i < covered.size(); ++i) covered[i] = coverage.pixels[i * c + (c - 1)] >= 128 ? 1 : 0;
+  for (std::size_t i = 0; i < covered.size(); ++i)
+    covered[i] = coverage.pixels[i * c + (c - 1)] >= 128 ? 1 : 0;
   // Chebyshev distance to the charts, capped at margin + 1: rows (two sweeps), then columns.
   const int far = margin + 1;
   std::vector<int> row(covered.size(), far);
@@ -194,23 +122,14 @@ Result<DilationMap> DilationMap::compute(const anim::Image& coverage, int margin
       ++map.filled_;
     }
   }
+  map.classify_tiles();
   return map;
 }
 
-Result<DilationMap> DilationMap::create(const anim::Image& coverage, int margin) {
-  auto map = compute(coverage, margin);
-  if (!map) return map;
-  map->texture_ = gl::create_texture(GL_TEXTURE_2D);
-  const GLuint t = map->texture_.id();
-  glTextureStorage2D(t, 1, GL_RG16UI, map->width_, map->height_);
-  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-  glTextureSubImage2D(t, 0, 0, 0, map->width_, map->height_, GL_RG_INTEGER, GL_UNSIGNED_SHORT, map->texels_.data());
-  glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
-  glTextureParameteri(t, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-  glTextureParameteri(t, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+void DilationMap::classify_tiles() {
   constexpr int tile = tile_size;
-  const int w = map->width_;
-  const int h = map->height_;
+  const int w = width_;
+  const int h = height_;
   const int tiles_x = (w + tile - 1) / tile;
   const int tiles_y = (h + tile - 1) / tile;
   // Per tile: covered and filled texels, then its kind (-1: not live).
@@ -219,8 +138,8 @@ Result<DilationMap> DilationMap::create(const anim::Image& coverage, int margin)
   for (int y = 0; y < h; ++y) {
     for (int x = 0; x < w; ++x) {
       const std::size_t i = static_cast<std::size_t>(y) * w + x;
-      if (map->texels_[2 * i] == beyond) continue;
-      const bool self = map->texels_[2 * i] == x && map->texels_[2 * i + 1] == y;
+      if (texels_[2 * i] == beyond) continue;
+      const bool self = texels_[2 * i] == x && texels_[2 * i + 1] == y;
       ++(self ? covered : filled)[static_cast<std::size_t>(y / tile) * tiles_x + x / tile];
     }
   }
@@ -228,7 +147,8 @@ Result<DilationMap> DilationMap::create(const anim::Image& coverage, int margin)
   for (int ty = 0; ty < tiles_y; ++ty) {
     for (int tx = 0; tx < tiles_x; ++tx) {
       const std::size_t t = static_cast<std::size_t>(ty) * tiles_x + tx;
-      const int area = (std::min(w, (tx + 1) * tile) - tx * tile) * (std::min(h, (ty + 1) * tile) - ty * tile);
+      const int area =
+          (std::min(w, (tx + 1) * tile) - tx * tile) * (std::min(h, (ty + 1) * tile) - ty * tile);
       if (covered[t] == area) {
         kind[t] = static_cast<int>(TileKind::interior);
       } else if (covered[t] > 0) {
@@ -238,7 +158,7 @@ Result<DilationMap> DilationMap::create(const anim::Image& coverage, int margin)
       }
     }
   }
-  map->tile_kinds_.assign(kind.begin(), kind.end());
+  tile_kinds_.assign(kind.begin(), kind.end());
   TileRects rects[3] = {{w, h, tile}, {w, h, tile}, {w, h, tile}};
   for_each_run(
       tiles_x, tiles_y,
@@ -248,30 +168,39 @@ Result<DilationMap> DilationMap::create(const anim::Image& coverage, int margin)
       },
       [&](int ty, int tx0, int tx1, int k) {
         rects[k].add_run(ty, tx0, tx1);
-        map->kind_tiles_[k] += static_cast<std::size_t>(tx1 - tx0);
+        kind_tiles_[k] += static_cast<std::size_t>(tx1 - tx0);
       });
-  for (int k = 0; k < 3; ++k) map->kind_rects_[k] = rects[k].rects();
-  map->live_tiles_ = map->kind_tiles_[0] + map->kind_tiles_[1] + map->kind_tiles_[2];
-  std::vector<glm::vec2> vertices;
-  for (int k = 0; k < 3; ++k) {
-    map->kind_first_[k] = vertices.size() / 6;
-    detail::append_quads(vertices, map->kind_rects_[k], w, h);
-  }
-  map->tile_vertices_ = gl::create_buffer();
-  if (!vertices.empty()) {
-    glNamedBufferStorage(map->tile_vertices_.id(), static_cast<GLsizeiptr>(vertices.size() * sizeof(glm::vec2)),
-                         vertices.data(), 0);
-  }
-  map->tile_array_ = detail::quad_vertex_array(map->tile_vertices_);
+  for (int k = 0; k < 3; ++k) kind_rects_[k] = rects[k].rects();
+  live_tiles_ = kind_tiles_[0] + kind_tiles_[1] + kind_tiles_[2];
+}
+
+Result<DilationMap> DilationMap::create(const anim::Image& coverage, int margin) {
+  auto map = compute(coverage, margin);
+  if (!map) return map;
+  map->upload();
   return map;
 }
 
-void DilationMap::draw_live_tiles() const {
-  const std::size_t quads = kind_rects_[0].size() + kind_rects_[1].size() + kind_rects_[2].size();
-  if (quads == 0) return;
-  glBindVertexArray(tile_array_.id());
-  glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(quads * 6));
-  glBindVertexArray(0);
+void DilationMap::upload() {
+  texture_ = gl::create_texture(GL_TEXTURE_2D);
+  const GLuint t = texture_.id();
+  glTextureStorage2D(t, 1, GL_RG16UI, width_, height_);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  glTextureSubImage2D(t, 0, 0, 0, width_, height_, GL_RG_INTEGER, GL_UNSIGNED_SHORT, texels_.data());
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+  glTextureParameteri(t, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glTextureParameteri(t, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  std::vector<glm::vec2> vertices;
+  for (int k = 0; k < 3; ++k) {
+    kind_first_[k] = vertices.size() / 6;
+    detail::append_quads(vertices, kind_rects_[k], width_, height_);
+  }
+  tile_vertices_ = gl::create_buffer();
+  if (!vertices.empty()) {
+    glNamedBufferStorage(tile_vertices_.id(), static_cast<GLsizeiptr>(vertices.size() * sizeof(glm::vec2)),
+                         vertices.data(), 0);
+  }
+  tile_array_ = detail::quad_vertex_array(tile_vertices_);
 }
 
 void DilationMap::draw_live_tiles(TileKind kind, std::size_t slice, std::size_t slices) const {
@@ -289,7 +218,8 @@ void DilationMap::draw_live_tiles(TileKind kind, std::size_t slice, std::size_t 
   }
   if (begin == end) return;
   glBindVertexArray(tile_array_.id());
-  glDrawArrays(GL_TRIANGLES, static_cast<GLint>((kind_first_[k] + begin) * 6), static_cast<GLsizei>((end - begin) * 6));
+  glDrawArrays(GL_TRIANGLES, static_cast<GLint>((kind_first_[k] + begin) * 6),
+               static_cast<GLsizei>((end - begin) * 6));
   glBindVertexArray(0);
 }
 
@@ -301,7 +231,8 @@ long DilationMap::source(int x, int y) const {
 }
 
 anim::Image DilationMap::apply(const anim::Image& rgba) const {
-  assert(rgba.channels == 4 && rgba.width == width_ && rgba.height == height_ && "DilationMap::apply: RGBA of the map's size");
+  assert(rgba.channels == 4 && rgba.width == width_ && rgba.height == height_ &&
+         "DilationMap::apply: RGBA of the map's size");
   anim::Image out = rgba;
   for (int y = 0; y < height_; ++y) {
     for (int x = 0; x < width_; ++x) {
@@ -318,68 +249,31 @@ anim::Image DilationMap::apply(const anim::Image& rgba) const {
 Result<DilationPass> DilationPass::create() {
   auto program = build_program({"pass_quad.vert.glsl", "dilation.frag.glsl"});
   if (!program) return program.error();
-  auto tile_program = build_program({"tile_quad.vert.glsl", "dilation.frag.glsl"});
-  if (!tile_program) return tile_program.error();
-  auto gather_program = build_program({"pass_quad.vert.glsl", "dilation_gather.frag.glsl"});
-  if (!gather_program) return gather_program.error();
   DilationPass pass;
   pass.program_ = std::move(program).value();
-  pass.gather_program_ = std::move(gather_program).value();
-  glProgramUniform1i(pass.gather_program_.id(), detail::uniform_location(pass.gather_program_, "u_source"), 0);
-  glProgramUniform1i(pass.gather_program_.id(), detail::uniform_location(pass.gather_program_, "u_map"), 1);
-  pass.tile_program_ = std::move(tile_program).value();
-  glProgramUniform1i(pass.tile_program_.id(), detail::uniform_location(pass.tile_program_, "u_source"), 0);
   glProgramUniform1i(pass.program_.id(), detail::uniform_location(pass.program_, "u_source"), 0);
   pass.empty_ = gl::create_vertex_array();
   return pass;
 }
 
-int DilationPass::run(const RenderTarget& source, const RenderTarget& spare, int iterations,
-                      const DilationTiles* tiles) const {
+int DilationPass::run(const RenderTarget& source, const RenderTarget& spare, int iterations) const {
   assert(source.key.width == spare.key.width && source.key.height == spare.key.height &&
          source.key.format == spare.key.format && "DilationPass::run: targets differ");
-  assert((tiles == nullptr || (tiles->width() == source.key.width && tiles->height() == source.key.height &&
-                               tiles->iterations() >= iterations)) &&
-         "DilationPass::run: tiles for another size or fewer iterations");
   if (iterations <= 0) return 0;
   const RenderTarget* from = &source;
   const RenderTarget* to = &spare;
-  if (tiles != nullptr) {
-    // Outside the tiles nothing changes: both targets start equal there.
-    glCopyImageSubData(source.texture, GL_TEXTURE_2D, 0, 0, 0, 0, spare.texture, GL_TEXTURE_2D, 0, 0, 0, 0,
-                       source.key.width, source.key.height, 1);
-  }
-  glUseProgram(tiles != nullptr ? tile_program_.id() : program_.id());
+  glUseProgram(program_.id());
   glBindVertexArray(empty_.id());
   for (int i = 0; i < iterations; ++i) {
     detail::bind_target(*to);
     glBindTextureUnit(0, from->texture);
-    if (tiles != nullptr) {
-      tiles->draw();
-    } else {
-      glDrawArrays(GL_TRIANGLES, 0, 3);
-    }
+    glDrawArrays(GL_TRIANGLES, 0, 3);
     std::swap(from, to);
   }
   glBindTextureUnit(0, 0);
   glBindVertexArray(0);
   glUseProgram(0);
   return from == &source ? 0 : 1;
-}
-
-void DilationPass::gather(std::uint32_t source, const DilationMap& map, const RenderTarget& target) const {
-  assert(map.texture() != 0 && map.width() == target.key.width && map.height() == target.key.height &&
-         "DilationPass::gather: a GPU map of the target's size");
-  detail::bind_target(target);
-  glUseProgram(gather_program_.id());
-  glBindTextureUnit(0, source);
-  glBindTextureUnit(1, map.texture());
-  glBindVertexArray(empty_.id());
-  glDrawArrays(GL_TRIANGLES, 0, 3);
-  glBindVertexArray(0);
-  glBindTextureUnit(0, 0);
-  glBindTextureUnit(1, 0);
-  glUseProgram(0);
 }
 
 }  // namespace herd::render

@@ -32,9 +32,10 @@ ProceduralPass::Program ProceduralPass::locate(gl::Program program) {
 }
 
 std::string_view ProceduralPass::variant_defines(int variant) {
-  return variant == 0   ? "#define HERD_PROCEDURAL\n#define HERD_NO_DISTORTION\n"
-         : variant == 1 ? "#define HERD_PROCEDURAL\n"
-                        : "#define HERD_PROCEDURAL\n#define HERD_NO_DISTORTION\n#define HERD_CONSTANT_NOISE\n";
+  return variant == 0 ? "#define HERD_PROCEDURAL\n#define HERD_NO_DISTORTION\n"
+         : variant == 1
+             ? "#define HERD_PROCEDURAL\n"
+             : "#define HERD_PROCEDURAL\n#define HERD_NO_DISTORTION\n#define HERD_CONSTANT_NOISE\n";
 }
 
 int ProceduralPass::variant(const ProceduralTexture& t) {
@@ -59,20 +60,12 @@ Result<ProceduralPass> ProceduralPass::create() {
   ProceduralPass pass;
   for (int v = 0; v < 3; ++v) {
     const std::string_view defines = variant_defines(v);
-    auto mesh = build_program({"uv_mesh.vert.glsl", "procedural.frag.glsl"}, defines);
-    if (!mesh) return mesh.error();
-    auto mapped = build_program({"pass_quad.vert.glsl", "procedural_map.frag.glsl"}, defines);
-    if (!mapped) return mapped.error();
     auto tiled = build_program({"tile_quad.vert.glsl", "procedural_map.frag.glsl"}, defines);
     if (!tiled) return tiled.error();
-    pass.mesh_[v] = locate(std::move(mesh).value());
-    pass.mapped_[v] = locate(std::move(mapped).value());
     pass.tiled_[v] = locate(std::move(tiled).value());
-    for (const Program* program : {&pass.mapped_[v], &pass.tiled_[v]}) {
-      glProgramUniform1i(program->program.id(), detail::uniform_location(program->program, "u_positions"), 0);
-    }
+    glProgramUniform1i(pass.tiled_[v].program.id(),
+                       detail::uniform_location(pass.tiled_[v].program, "u_positions"), 0);
   }
-  pass.empty_ = gl::create_vertex_array();
   pass.quad_buffer_ = gl::create_buffer();
   pass.quad_array_ = detail::quad_vertex_array(pass.quad_buffer_);
   return pass;
@@ -97,64 +90,6 @@ void end_union() {
 }
 
 }  // namespace
-
-std::size_t ProceduralPass::render(const UvMesh& mesh, std::span<const ProceduralTexture> textures,
-                                   const RenderTarget& target, bool restrict_to_bounds) const {
-  begin_union(target);
-  std::size_t drawn = 0;
-  for (const ProceduralTexture& t : textures) {
-    if (is_zero_everywhere(t)) continue;
-    const Program& program = mesh_[variant(t)];
-    glUseProgram(program.program.id());
-    set(program, t);
-    if (restrict_to_bounds) {
-      drawn += mesh.draw_within(t.bounds_min, t.bounds_max);
-    } else {
-      mesh.draw();
-      drawn += mesh.triangle_count();
-    }
-  }
-  end_union();
-  return drawn;
-}
-
-std::size_t ProceduralPass::render_mapped(const UvMesh& mesh, std::uint32_t positions,
-                                          std::span<const ProceduralTexture> textures, const RenderTarget& target,
-                                          bool restrict_to_bounds) const {
-  begin_union(target);
-  glBindTextureUnit(0, positions);
-  glBindVertexArray(empty_.id());
-  const int w = target.key.width;
-  const int h = target.key.height;
-  std::size_t shaded = 0;
-  for (const ProceduralTexture& t : textures) {
-    if (is_zero_everywhere(t)) continue;
-    if (restrict_to_bounds) {
-      const UvMesh::UvRect rect = mesh.uv_rect_within(t.bounds_min, t.bounds_max);
-      if (rect.empty()) continue;
-      // Whole texels around the rectangle, one more each side for the rasteriser's rounding.
-      const int x0 = std::clamp(static_cast<int>(std::floor(rect.min.x * static_cast<float>(w))) - 1, 0, w);
-      const int y0 = std::clamp(static_cast<int>(std::floor(rect.min.y * static_cast<float>(h))) - 1, 0, h);
-      const int x1 = std::clamp(static_cast<int>(std::ceil(rect.max.x * static_cast<float>(w))) + 1, 0, w);
-      const int y1 = std::clamp(static_cast<int>(std::ceil(rect.max.y * static_cast<float>(h))) + 1, 0, h);
-      if (x1 <= x0 || y1 <= y0) continue;
-      glEnable(GL_SCISSOR_TEST);
-      glScissor(x0, y0, x1 - x0, y1 - y0);
-      shaded += static_cast<std::size_t>(x1 - x0) * static_cast<std::size_t>(y1 - y0);
-    } else {
-      glDisable(GL_SCISSOR_TEST);
-      shaded += static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
-    }
-    const Program& program = mapped_[variant(t)];
-    glUseProgram(program.program.id());
-    set(program, t);
-    glDrawArrays(GL_TRIANGLES, 0, 3);
-  }
-  glBindVertexArray(0);
-  glBindTextureUnit(0, 0);
-  end_union();
-  return shaded;
-}
 
 Result<std::size_t> ProceduralPass::render_tiles(std::uint32_t positions, const PositionTiles& tiles,
                                                  std::span<const ProceduralTexture> textures,
@@ -223,7 +158,8 @@ Result<std::size_t> ProceduralPass::render_tiles(std::uint32_t positions, const 
   if (!quads.empty()) {
     detail::stream_quads(quad_buffer_, quads);
     glBindTextureUnit(0, positions);
-    for (std::size_t k = 0; k < restrict_by.size(); ++k) glBindTextureUnit(static_cast<GLuint>(k + 1), restrict_by[k]);
+    for (std::size_t k = 0; k < restrict_by.size(); ++k)
+      glBindTextureUnit(static_cast<GLuint>(k + 1), restrict_by[k]);
     glBindVertexArray(quad_array_.id());
     for (std::size_t i = 0; i < textures.size(); ++i) {
       if (ranges[i].second == 0) continue;
@@ -243,7 +179,8 @@ Result<std::size_t> ProceduralPass::render_tiles(std::uint32_t positions, const 
 Result<PositionTiles> PositionTiles::create(const FloatImage& positions, int tile) {
   const int w = positions.width;
   const int h = positions.height;
-  if (w <= 0 || h <= 0 || positions.channels != 4 || positions.pixels.size() != static_cast<std::size_t>(w) * h * 4) {
+  if (w <= 0 || h <= 0 || positions.channels != 4 ||
+      positions.pixels.size() != static_cast<std::size_t>(w) * h * 4) {
     return Error{"position tiles: positions: empty, inconsistent or not 4 channels"};
   }
   if (tile <= 0) return Error{"position tiles: tile: must be positive"};
@@ -266,8 +203,10 @@ Result<PositionTiles> PositionTiles::create(const FloatImage& positions, int til
       tiles.hi_[t] = glm::max(tiles.hi_[t], p);
     }
   }
-  tiles.row_lo_.assign(static_cast<std::size_t>(tiles.tiles_y_), glm::vec3(std::numeric_limits<float>::max()));
-  tiles.row_hi_.assign(static_cast<std::size_t>(tiles.tiles_y_), glm::vec3(-std::numeric_limits<float>::max()));
+  tiles.row_lo_.assign(static_cast<std::size_t>(tiles.tiles_y_),
+                       glm::vec3(std::numeric_limits<float>::max()));
+  tiles.row_hi_.assign(static_cast<std::size_t>(tiles.tiles_y_),
+                       glm::vec3(-std::numeric_limits<float>::max()));
   const std::size_t blocks = static_cast<std::size_t>(tiles.blocks_x()) * tiles.tiles_y_;
   tiles.block_lo_.assign(blocks, glm::vec3(std::numeric_limits<float>::max()));
   tiles.block_hi_.assign(blocks, glm::vec3(-std::numeric_limits<float>::max()));
@@ -343,7 +282,8 @@ Result<NoiseProbe> NoiseProbe::create() {
   return probe;
 }
 
-void NoiseProbe::render(const RenderTarget& target, glm::vec3 origin, glm::vec3 step_x, glm::vec3 step_y) const {
+void NoiseProbe::render(const RenderTarget& target, glm::vec3 origin, glm::vec3 step_x,
+                        glm::vec3 step_y) const {
   detail::bind_target(target);
   const GLuint p = program_.id();
   glProgramUniform3fv(p, origin_, 1, &origin.x);

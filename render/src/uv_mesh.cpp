@@ -27,7 +27,8 @@ Result<UvMeshData> collect_uv_mesh(const anim::Model& model) {
         return Error{where + ": uvs: " + std::to_string(primitive.uvs.size()) + " texture coordinates for " +
                      std::to_string(primitive.positions.size()) + " vertices"};
       }
-      if (primitive.indices.size() % 3 != 0) return Error{where + ": indices: not a whole number of triangles"};
+      if (primitive.indices.size() % 3 != 0)
+        return Error{where + ": indices: not a whole number of triangles"};
       const auto base = static_cast<std::uint32_t>(data.positions.size());
       for (std::uint32_t index : primitive.indices) {
         if (index >= primitive.positions.size()) {
@@ -44,7 +45,8 @@ Result<UvMeshData> collect_uv_mesh(const anim::Model& model) {
 }
 
 Result<UvMesh> UvMesh::create(UvMeshData data) {
-  if (data.indices.empty() || data.indices.size() % 3 != 0) return Error{"uv mesh: indices: no whole triangles"};
+  if (data.indices.empty() || data.indices.size() % 3 != 0)
+    return Error{"uv mesh: indices: no whole triangles"};
   if (data.uvs.size() != data.positions.size()) return Error{"uv mesh: uvs: not one per vertex"};
   for (std::uint32_t index : data.indices) {
     if (index >= data.positions.size()) return Error{"uv mesh: indices: index past the last vertex"};
@@ -58,30 +60,13 @@ Result<UvMesh> UvMesh::create(UvMeshData data) {
     mesh.bounds_min_ = glm::min(mesh.bounds_min_, p);
     mesh.bounds_max_ = glm::max(mesh.bounds_max_, p);
   }
-  const std::size_t triangles = data.indices.size() / 3;
-  mesh.triangle_min_.resize(triangles);
-  mesh.triangle_max_.resize(triangles);
-  mesh.triangle_uv_min_.resize(triangles);
-  mesh.triangle_uv_max_.resize(triangles);
-  for (std::size_t t = 0; t < triangles; ++t) {
-    const glm::vec3& a = data.positions[data.indices[3 * t]];
-    const glm::vec3& b = data.positions[data.indices[3 * t + 1]];
-    const glm::vec3& c = data.positions[data.indices[3 * t + 2]];
-    mesh.triangle_min_[t] = glm::min(a, glm::min(b, c));
-    mesh.triangle_max_[t] = glm::max(a, glm::max(b, c));
-    const glm::vec2& ua = data.uvs[data.indices[3 * t]];
-    const glm::vec2& ub = data.uvs[data.indices[3 * t + 1]];
-    const glm::vec2& uc = data.uvs[data.indices[3 * t + 2]];
-    mesh.triangle_uv_min_[t] = glm::min(ua, glm::min(ub, uc));
-    mesh.triangle_uv_max_[t] = glm::max(ua, glm::max(ub, uc));
-  }
-
   mesh.vertices_ = gl::create_buffer();
-  glNamedBufferStorage(mesh.vertices_.id(), static_cast<GLsizeiptr>(vertices.size() * sizeof(Vertex)), vertices.data(), 0);
+  glNamedBufferStorage(mesh.vertices_.id(), static_cast<GLsizeiptr>(vertices.size() * sizeof(Vertex)),
+                       vertices.data(), 0);
   mesh.indices_ = gl::create_buffer();
-  glNamedBufferStorage(mesh.indices_.id(), static_cast<GLsizeiptr>(data.indices.size() * sizeof(std::uint32_t)),
+  glNamedBufferStorage(mesh.indices_.id(),
+                       static_cast<GLsizeiptr>(data.indices.size() * sizeof(std::uint32_t)),
                        data.indices.data(), 0);
-  mesh.subset_ = gl::create_buffer();
   mesh.vertex_array_ = gl::create_vertex_array();
   const GLuint vao = mesh.vertex_array_.id();
   glVertexArrayVertexBuffer(vao, 0, mesh.vertices_.id(), 0, sizeof(Vertex));
@@ -97,41 +82,9 @@ Result<UvMesh> UvMesh::create(UvMeshData data) {
 }
 
 void UvMesh::draw() const {
-  glVertexArrayElementBuffer(vertex_array_.id(), indices_.id());
   glBindVertexArray(vertex_array_.id());
   glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(cpu_indices_.size()), GL_UNSIGNED_INT, nullptr);
   glBindVertexArray(0);
-}
-
-std::size_t UvMesh::draw_within(glm::vec3 lo, glm::vec3 hi) const {
-  scratch_.clear();
-  for (std::size_t t = 0; t < triangle_min_.size(); ++t) {
-    const glm::vec3& a = triangle_min_[t];
-    const glm::vec3& b = triangle_max_[t];
-    if (a.x > hi.x || a.y > hi.y || a.z > hi.z || b.x < lo.x || b.y < lo.y || b.z < lo.z) continue;
-    scratch_.insert(scratch_.end(), cpu_indices_.begin() + static_cast<std::ptrdiff_t>(3 * t),
-                    cpu_indices_.begin() + static_cast<std::ptrdiff_t>(3 * t + 3));
-  }
-  if (scratch_.empty()) return 0;
-  glNamedBufferData(subset_.id(), static_cast<GLsizeiptr>(scratch_.size() * sizeof(std::uint32_t)), scratch_.data(),
-                    GL_STREAM_DRAW);
-  glVertexArrayElementBuffer(vertex_array_.id(), subset_.id());
-  glBindVertexArray(vertex_array_.id());
-  glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(scratch_.size()), GL_UNSIGNED_INT, nullptr);
-  glBindVertexArray(0);
-  return scratch_.size() / 3;
-}
-
-UvMesh::UvRect UvMesh::uv_rect_within(glm::vec3 lo, glm::vec3 hi) const {
-  UvRect rect;
-  for (std::size_t t = 0; t < triangle_min_.size(); ++t) {
-    const glm::vec3& a = triangle_min_[t];
-    const glm::vec3& b = triangle_max_[t];
-    if (a.x > hi.x || a.y > hi.y || a.z > hi.z || b.x < lo.x || b.y < lo.y || b.z < lo.z) continue;
-    rect.min = glm::min(rect.min, triangle_uv_min_[t]);
-    rect.max = glm::max(rect.max, triangle_uv_max_[t]);
-  }
-  return rect;
 }
 
 }  // namespace herd::render

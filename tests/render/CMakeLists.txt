@@ -24,6 +24,7 @@ herd_test_executable(herd_render_tests
     noise_test.cpp
     procedural_pass_test.cpp
     tile_set_test.cpp
+    coat_plan_test.cpp
     colour_filter_test.cpp
     texture_blender_test.cpp
     dilation_pass_test.cpp

@@ -23,7 +23,8 @@ anim::Image charts_image(int size) {
       const float dx = static_cast<float>(x) - 0.3f * size;
       const float dy = static_cast<float>(y) - 0.35f * size;
       const bool disc = dx * dx + dy * dy < 0.04f * size * size;
-      const bool bar = std::abs(static_cast<float>(x) - 0.6f * size - 0.3f * y) < 1.5f && y > 8 && y < size - 12;
+      const bool bar =
+          std::abs(static_cast<float>(x) - 0.6f * size - 0.3f * y) < 1.5f && y > 8 && y < size - 12;
       image.pixels[4 * (static_cast<std::size_t>(y) * size + x) + 3] = (disc || bar) ? 255 : 0;
     }
   }
@@ -84,7 +85,8 @@ TEST_F(DilationGpu, FillsEveryTexelWithinTheMarginAndChangesNoChartTexel) {
   int margin = 0;
   for (std::size_t i = 0; i < d.size(); ++i) {
     if (d[i] == 0) {
-      for (int c = 0; c < 4; ++c) ASSERT_EQ(out->pixels[4 * i + c], image.pixels[4 * i + c]) << "chart texel " << i;
+      for (int c = 0; c < 4; ++c)
+        ASSERT_EQ(out->pixels[4 * i + c], image.pixels[4 * i + c]) << "chart texel " << i;
     } else if (d[i] <= iterations) {
       ++margin;
       ASSERT_EQ(out->pixels[4 * i + 3], 255) << "uncovered texel " << i << " within the margin";
@@ -98,38 +100,6 @@ TEST_F(DilationGpu, FillsEveryTexelWithinTheMarginAndChangesNoChartTexel) {
   EXPECT_GT(margin, 1000);
 }
 
-TEST_F(DilationGpu, TilesGiveTheSameResultForLessWork) {
-  constexpr int size = 96;
-  const int iterations = default_dilation_iterations;
-  const anim::Image image = charts_image(size);
-  auto tiles = DilationTiles::create(image, iterations, 16);
-  ASSERT_TRUE(tiles.has_value()) << tiles.error().message;
-  EXPECT_GT(tiles->tile_count(), 0u);
-  EXPECT_LT(tiles->tile_count(), 36u);  // of 6 × 6
-  auto pass = DilationPass::create();
-  ASSERT_TRUE(pass.has_value());
-  anim::Image results[2];
-  for (int tiled = 0; tiled < 2; ++tiled) {
-    auto a = resources().acquire({size, size, TextureFormat::rgba8, false});
-    auto b = resources().acquire({size, size, TextureFormat::rgba8, false});
-    ASSERT_TRUE(a && b);
-    const RenderTarget& ta = *resources().get(*a);
-    const RenderTarget& tb = *resources().get(*b);
-    glTextureSubImage2D(ta.texture, 0, 0, 0, size, size, GL_RGBA, GL_UNSIGNED_BYTE, image.pixels.data());
-    // The spare holds stale pixels: the tiled run must not depend on them.
-    const anim::Image junk = random_image(size, size, 4, 99);
-    glTextureSubImage2D(tb.texture, 0, 0, 0, size, size, GL_RGBA, GL_UNSIGNED_BYTE, junk.pixels.data());
-    const int ended = pass->run(ta, tb, iterations, tiled ? &*tiles : nullptr);
-    auto out = read_texture(ended == 0 ? ta.texture : tb.texture, 4);
-    ASSERT_TRUE(out.has_value());
-    results[tiled] = std::move(out).value();
-    resources().release(*a);
-    resources().release(*b);
-  }
-  EXPECT_EQ(results[0].pixels, results[1].pixels);
-  EXPECT_FALSE(DilationTiles::create(anim::Image{}, iterations).has_value());
-}
-
 TEST(DilationMapCpu, EveryMarginTexelTakesItsNearestCoveredTexel) {
   constexpr int margin = 3;
   const anim::Image image = charts_image(48);
@@ -138,7 +108,9 @@ TEST(DilationMapCpu, EveryMarginTexelTakesItsNearestCoveredTexel) {
   EXPECT_EQ(map->texture(), 0u);
   const std::vector<int> d = distance_to_charts(image);
   const int n = image.width;
-  const auto covered = [&](int x, int y) { return image.pixels[4 * (static_cast<std::size_t>(y) * n + x) + 3] >= 128; };
+  const auto covered = [&](int x, int y) {
+    return image.pixels[4 * (static_cast<std::size_t>(y) * n + x) + 3] >= 128;
+  };
   std::size_t margin_texels = 0;
   for (int y = 0; y < n; ++y) {
     for (int x = 0; x < n; ++x) {
@@ -212,39 +184,14 @@ TEST(DilationMapCpu, EqualsTheIterativeMeanWhereTheChartsAreOneColour) {
       }
       if (left && right) continue;
       ++compared;
-      for (int c = 0; c < 4; ++c) ASSERT_LE(std::abs(gathered.pixels[4 * i + c] - iterative.pixels[4 * i + c]), 1) << i;
+      for (int c = 0; c < 4; ++c)
+        ASSERT_LE(std::abs(gathered.pixels[4 * i + c] - iterative.pixels[4 * i + c]), 1) << i;
     }
   }
   EXPECT_GT(compared, size * size / 4);
 }
 
-TEST_F(DilationGpu, GatherThroughTheMapEqualsItsCpuTwin) {
-  constexpr int size = 96;
-  const anim::Image image = charts_image(size);
-  auto map = DilationMap::create(image, default_dilation_iterations);
-  ASSERT_TRUE(map.has_value()) << map.error().message;
-  ASSERT_NE(map->texture(), 0u);
-  EXPECT_GT(map->live_tiles(), 0u);
-  EXPECT_LT(map->live_tiles(), 36u);  // of 6 × 6
-  auto source = upload_texture(image);
-  auto target = resources().acquire({size, size, TextureFormat::rgba8, false});
-  ASSERT_TRUE(source && target);
-  auto pass = DilationPass::create();
-  ASSERT_TRUE(pass.has_value());
-  pass->gather(source->id(), *map, *resources().get(*target));
-  auto out = read_texture(resources().get(*target)->texture, 4);
-  ASSERT_TRUE(out.has_value());
-  resources().release(*target);
-  EXPECT_EQ(out->pixels, map->apply(image).pixels);
-  // And it fills what the iterative dilation fills.
-  const anim::Image iterative = dilate_reference(image, default_dilation_iterations);
-  for (std::size_t i = 0; i < image.pixels.size() / 4; ++i) {
-    ASSERT_EQ(out->pixels[4 * i + 3] >= 128, iterative.pixels[4 * i + 3] >= 128) << "texel " << i;
-  }
-}
-
-
-TEST_F(DilationGpu, LiveTilesSplitIntoInteriorEdgeAndMarginTiles) {
+TEST(DilationMapCpu, LiveTilesSplitIntoInteriorEdgeAndMarginTiles) {
   constexpr int size = 96;
   constexpr int tile = 16;
   anim::Image image = charts_image(size);
@@ -252,7 +199,7 @@ TEST_F(DilationGpu, LiveTilesSplitIntoInteriorEdgeAndMarginTiles) {
   for (int y = 40; y < 90; ++y) {
     for (int x = 8; x < 60; ++x) image.pixels[4 * (static_cast<std::size_t>(y) * size + x) + 3] = 255;
   }
-  auto map = DilationMap::create(image, default_dilation_iterations);
+  auto map = DilationMap::compute(image, default_dilation_iterations);
   ASSERT_TRUE(map.has_value());
   std::size_t expected[3] = {0, 0, 0};
   for (int ty = 0; ty < size / tile; ++ty) {

@@ -134,19 +134,19 @@ TEST_F(MipmapPassTest, DilatedChartsShowNoSeamDownToAnEighth) {
       image.pixels[4 * (static_cast<std::size_t>(y) * size + x) + 3] = chart ? 255 : 0;
     }
   }
-  auto map = DilationMap::create(image, default_dilation_iterations);
-  auto dilation = DilationPass::create();
+  auto map = DilationMap::compute(image, default_dilation_iterations);
   auto pass = MipmapPass::create();
-  ASSERT_TRUE(map && dilation && pass);
-  auto source = upload_texture(image);
-  ASSERT_TRUE(source.has_value());
-  auto target = resources().acquire({size, size, TextureFormat::rgba8, true});
-  ASSERT_TRUE(target.has_value());
-  dilation->gather(source->id(), *map, *resources().get(*target));
-  pass->generate(*resources().get(*target));
-  auto level3 = read_texture(resources().get(*target)->texture, 4, 3);
+  ASSERT_TRUE(map && pass);
+  // The map applied on the CPU, as the colour filter applies it on the GPU (its tests hold the two equal).
+  anim::Image dilated = map->apply(image);
+  for (std::size_t i = 0; i < dilated.pixels.size(); i += 4) {
+    if (dilated.pixels[i + 3] != 255) std::fill_n(&dilated.pixels[i], 4, std::uint8_t{0});
+  }
+  const TargetHandle target = upload(dilated);
+  pass->generate(*resources().get(target));
+  auto level3 = read_texture(resources().get(target)->texture, 4, 3);
   ASSERT_TRUE(level3.has_value());
-  resources().release(*target);
+  resources().release(target);
   int checked = 0;
   int clear = 0;
   for (int y = 0; y < size / 8; ++y) {

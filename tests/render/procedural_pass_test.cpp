@@ -50,14 +50,30 @@ class ProceduralPassTest : public PassTest {
     return PositionTiles::create(*read, tile);
   }
 
+  // Every tile of a `tile`² grid over the square, once per texture: where an unrestricted mask
+  // is drawn.
+  static std::vector<TileRects> every_tile(std::size_t textures, int tile) {
+    return std::vector<TileRects>(textures, rects_where(kSize, kSize, tile, [](int, int) { return true; }));
+  }
+
+  // The union of `textures` drawn from the mesh's position map, over the tiles their bounds reach
+  // (or, without `restrict_to_bounds`, over every tile); `shaded` gets the texels shaded.
   anim::Image render(std::span<const ProceduralTexture> textures, bool restrict_to_bounds = true,
-                     std::size_t* drawn = nullptr) {
+                     std::size_t* shaded = nullptr) {
+    auto positions = resources().acquire({kSize, kSize, TextureFormat::rgba32f, false});
     auto target = resources().acquire({kSize, kSize, TextureFormat::r8, false});
-    EXPECT_TRUE(target.has_value());
-    const std::size_t n = pass_->render(*mesh_, textures, *resources().get(*target), restrict_to_bounds);
-    if (drawn != nullptr) *drawn = n;
+    EXPECT_TRUE(positions && target);
+    auto tiles = map_tiles(*resources().get(*positions), 8);
+    EXPECT_TRUE(tiles.has_value());
+    const std::vector<TileRects> everywhere =
+        restrict_to_bounds ? std::vector<TileRects>{} : every_tile(textures.size(), 8);
+    auto n = pass_->render_tiles(resources().get(*positions)->texture, *tiles, textures,
+                                 *resources().get(*target), -1, {}, everywhere);
+    EXPECT_TRUE(n.has_value());
+    if (shaded != nullptr) *shaded = n ? *n : 0;
     auto image = read_texture(resources().get(*target)->texture, 1);
     EXPECT_TRUE(image.has_value());
+    resources().release(*positions);
     resources().release(*target);
     return std::move(image).value();
   }
@@ -148,39 +164,7 @@ TEST_F(ProceduralPassTest, SeveralMasksUniteAndRestrictionChangesNothingButTheWo
   EXPECT_GT(compared, kSize * kSize * 9 / 10);
 }
 
-TEST_F(ProceduralPassTest, PositionMapPassesEqualMeshPasses) {
-  ProceduralTexture a;
-  a.frequency = glm::vec3(4.0f);
-  a.threshold = 0.2f;
-  a.sharpness = 3.0f;
-  a.distortion = 0.2f;
-  a.bounds_min = {-1.0f, -1.0f, -1.0f};
-  a.bounds_max = {0.1f, 2.0f, 0.3f};
-  ProceduralTexture b = a;
-  b.displacement = {3.0f, 1.0f, -2.0f};
-  b.bounds_min = {0.3f, -1.0f, 0.0f};
-  b.bounds_max = {1.0f, 2.0f, 1.0f};
-  const ProceduralTexture both[] = {a, b};
-  const anim::Image from_mesh = render(both);
-  auto positions_pass = PositionMapPass::create();
-  ASSERT_TRUE(positions_pass.has_value()) << positions_pass.error().message;
-  auto positions = resources().acquire({kSize, kSize, TextureFormat::rgba32f, false});
-  auto target = resources().acquire({kSize, kSize, TextureFormat::r8, false});
-  ASSERT_TRUE(positions && target);
-  positions_pass->render(*mesh_, *resources().get(*positions));
-  for (bool restrict_to_bounds : {true, false}) {
-    const std::size_t shaded = pass_->render_mapped(*mesh_, resources().get(*positions)->texture, both,
-                                                    *resources().get(*target), restrict_to_bounds);
-    EXPECT_EQ(shaded < 2u * kSize * kSize, restrict_to_bounds);
-    auto image = read_texture(resources().get(*target)->texture, 1);
-    ASSERT_TRUE(image.has_value());
-    EXPECT_EQ(image->pixels, from_mesh.pixels);
-  }
-  resources().release(*positions);
-  resources().release(*target);
-}
-
-TEST_F(ProceduralPassTest, TilesInsideTheBoundsEqualTheWholeMapForLessWork) {
+TEST_F(ProceduralPassTest, TilesInsideTheBoundsEqualEveryTileForLessWork) {
   ProceduralTexture a;
   a.frequency = glm::vec3(4.0f);
   a.threshold = 0.2f;
@@ -205,13 +189,15 @@ TEST_F(ProceduralPassTest, TilesInsideTheBoundsEqualTheWholeMapForLessWork) {
   ASSERT_TRUE(positions && target);
   const RenderTarget& map = *resources().get(*positions);
   positions_pass->render(*mesh_, map);
-  pass_->render_mapped(*mesh_, map.texture, all, *resources().get(*target), false);
-  auto whole = read_texture(resources().get(*target)->texture, 1);
   auto read = read_texture_float(map.texture, 4);
-  ASSERT_TRUE(whole && read);
+  ASSERT_TRUE(read);
   auto tiles = PositionTiles::create(*read, 16);
   ASSERT_TRUE(tiles.has_value()) << tiles.error().message;
   EXPECT_EQ(tiles->covered_tiles(), 36u);  // the grid covers the whole square: 6 × 6 tiles
+  ASSERT_TRUE(
+      pass_->render_tiles(map.texture, *tiles, all, *resources().get(*target), -1, {}, every_tile(3, 16)));
+  auto whole = read_texture(resources().get(*target)->texture, 1);
+  ASSERT_TRUE(whole);
   auto shaded = pass_->render_tiles(map.texture, *tiles, all, *resources().get(*target));
   ASSERT_TRUE(shaded.has_value()) << shaded.error().message;
   auto tiled = read_texture(resources().get(*target)->texture, 1);
@@ -472,10 +458,16 @@ TEST_F(ProceduralPassTest, ConstantNoiseMasksEqualTheNoisePathAndZeroMasksAreSki
 TEST_F(ProceduralPassTest, NoMasksClearsTheTarget) {
   auto target = resources().acquire({kSize, kSize, TextureFormat::r8, false});
   ASSERT_TRUE(target.has_value());
+  auto positions = resources().acquire({kSize, kSize, TextureFormat::rgba32f, false});
+  ASSERT_TRUE(positions.has_value());
+  auto tiles = map_tiles(*resources().get(*positions), 8);
+  ASSERT_TRUE(tiles.has_value());
   ProceduralTexture t;
   t.threshold = -2.0f;
-  pass_->render(*mesh_, std::span(&t, 1), *resources().get(*target));
-  pass_->render(*mesh_, {}, *resources().get(*target));
+  const std::uint32_t map = resources().get(*positions)->texture;
+  ASSERT_TRUE(pass_->render_tiles(map, *tiles, std::span(&t, 1), *resources().get(*target)));
+  ASSERT_TRUE(pass_->render_tiles(map, *tiles, {}, *resources().get(*target)));
+  resources().release(*positions);
   auto image = read_texture(resources().get(*target)->texture, 1);
   ASSERT_TRUE(image.has_value());
   for (auto v : image->pixels) ASSERT_EQ(v, 0);

@@ -104,19 +104,33 @@ class TextureVariatorTest : public PassTest {
   std::unique_ptr<PreparedModel> prepared_;
 };
 
-TEST_F(TextureVariatorTest, ChartTexelsMatchTheCpuReferenceOfThePipeline) {
-  const anim::Model model = test_model();
-  const TextureVariation variation = test_variation();
-  const anim::Image out = generate(variation);
-  const int units = variator_->config().texture_units;
+// How far a coat of test_model() is from the CPU reference of the pipeline (the formulas of
+// noise.hpp, blend_reference() and colour_filter_masked(), no GL) over the islands' texels,
+// leaving out those whose noise sits so near a threshold that the GPU's rounding may cut the
+// other way.
+struct ReferenceComparison {
   int compared = 0;
   float worst = 0.0f;
+  bool covered = true;  // every compared texel has alpha 255
+};
+
+ReferenceComparison compare_with_reference(const anim::Model& model, const TextureVariation& variation,
+                                           const anim::Image& out, int units) {
+  ReferenceComparison result;
+  const auto mask_named = [&](const std::string& name) -> const anim::Image& {
+    for (const anim::Image& mask : model.masks) {
+      if (mask.name == name) return mask;
+    }
+    ADD_FAILURE() << "no mask " << name;
+    return model.masks[0];
+  };
   for (int y = 0; y < kSize; ++y) {
     for (int x = 0; x < kSize; ++x) {
       const glm::vec2 uv{(x + 0.5f) / kSize, (y + 0.5f) / kSize};
       const Island* island = nullptr;
       for (const Island& i : kIslands) {
-        if (glm::all(glm::greaterThan(uv, i.uv0 + 0.5f / kSize)) && glm::all(glm::lessThan(uv, i.uv1 - 0.5f / kSize))) {
+        if (glm::all(glm::greaterThan(uv, i.uv0 + 0.5f / kSize)) &&
+            glm::all(glm::lessThan(uv, i.uv1 - 0.5f / kSize))) {
           island = &i;
         }
       }
@@ -138,25 +152,121 @@ TEST_F(TextureVariatorTest, ChartTexelsMatchTheCpuReferenceOfThePipeline) {
               ambiguous = true;
             }
           }
-          values.push_back(std::round(united * 255.0f) / 255.0f);  // the r8 union target
+          values.push_back(std::round(united * 255.0f) / 255.0f);  // the 8-bit union target
           roles.push_back(MaskRole::unite);
         }
         for (const std::string& name : m.image_masks) {
-          const anim::Image& mask = name == "coat" ? model.masks[0] : model.masks[1];
-          values.push_back(mask.pixels[at] / 255.0f);
+          values.push_back(mask_named(name).pixels[at] / 255.0f);
           roles.push_back(MaskRole::restrict);
         }
         const float mask = values.empty() ? 1.0f : blend_reference(values, roles, units);
         c = colour_filter_masked(c, m.lightness, m.saturation, mask);
       }
       if (ambiguous) continue;
-      ++compared;
-      for (int k = 0; k < 3; ++k) worst = std::max(worst, std::abs(out.pixels[4 * at + k] / 255.0f - c[k]));
-      ASSERT_EQ(out.pixels[4 * at + 3], 255);
+      ++result.compared;
+      for (int k = 0; k < 3; ++k)
+        result.worst = std::max(result.worst, std::abs(out.pixels[4 * at + k] / 255.0f - c[k]));
+      result.covered = result.covered && out.pixels[4 * at + 3] == 255;
     }
   }
-  EXPECT_GT(compared, kSize * kSize / 4);
-  EXPECT_LE(worst, 2.0f / 255.0f);
+  return result;
+}
+
+TEST_F(TextureVariatorTest, ChartTexelsMatchTheCpuReferenceOfThePipeline) {
+  const TextureVariation variation = test_variation();
+  const ReferenceComparison r =
+      compare_with_reference(test_model(), variation, generate(variation), variator_->config().texture_units);
+  EXPECT_TRUE(r.covered);
+  EXPECT_GT(r.compared, kSize * kSize / 4);
+  EXPECT_LE(r.worst, 2.0f / 255.0f);
+}
+
+// A variation with a modifier of every shape: a union restricted by two image masks, two image
+// masks alone (the blender's products pass), a lone image mask, no mask, more modifiers than one
+// filter draw takes (two chunks), and, on a model with more image masks than one draw multiplies
+// by, a modifier with all of them (folded by the TextureBlender first).
+TextureVariation every_shape(const TextureVariation& base) {
+  TextureVariation variation = base;
+  const TextureModifier spotted = variation.modifiers[0];
+  variation.modifiers[0].image_masks = {"coat", "forehead"};
+  variation.modifiers.push_back({true, 0.5f, 0.2f, {}, {"forehead", "coat"}});
+  for (int i = 0; i < 6; ++i) {
+    TextureModifier more = i % 2 == 0 ? spotted : variation.modifiers[1];
+    more.lightness = -0.3f + 0.1f * static_cast<float>(i);
+    variation.modifiers.push_back(more);
+  }
+  return variation;
+}
+
+anim::Model model_with_many_masks() {
+  anim::Model model = test_model();
+  for (int k = 0; k < 4; ++k) {
+    anim::Image mask =
+        random_image(kSize, kSize, 1, 40 + static_cast<std::uint32_t>(k), "extra_" + std::to_string(k));
+    for (auto& p : mask.pixels) p = static_cast<std::uint8_t>(p > 40 ? 255 : p);  // mostly 1, some soft
+    model.masks.push_back(mask);
+  }
+  return model;
+}
+
+TEST_F(TextureVariatorTest, EveryShapeOfModifierMatchesTheCpuReference) {
+  const TextureVariation variation = every_shape(test_variation());
+  ASSERT_GT(variation.modifiers.size(), 9u);  // two chunks of at most 8 enabled modifiers
+  VariationStats stats;
+  auto handle = variator_->generate(*prepared_, variation, kSize, 7, &stats);
+  ASSERT_TRUE(handle.has_value()) << handle.error().message;
+  resources().release(*handle);
+  EXPECT_EQ(stats.draws[static_cast<int>(VariationPass::blend)], 1) << "the products of two image masks";
+  EXPECT_EQ(stats.draws[static_cast<int>(VariationPass::filter)], 2);
+  const int units = variator_->config().texture_units;
+  const ReferenceComparison r = compare_with_reference(test_model(), variation, generate(variation), units);
+  EXPECT_TRUE(r.covered);
+  EXPECT_GT(r.compared, kSize * kSize / 4);
+  EXPECT_LE(r.worst, 3.0f / 255.0f);
+
+  // Three texture units: one modifier a filter draw, eleven chunks, each rounding to 8 bits (well
+  // conditioned without saturation changes, which amplify the rounding of a near-grey texel).
+  TextureVariation unsaturated = variation;
+  for (TextureModifier& m : unsaturated.modifiers) m.saturation = 0.0f;
+  make(VariatorConfig{.texture_units = 3});
+  const ReferenceComparison one_each =
+      compare_with_reference(test_model(), unsaturated, generate(unsaturated), units);
+  EXPECT_TRUE(one_each.covered);
+  EXPECT_LE(one_each.worst, 6.0f / 255.0f);
+
+  // Image masks only, no procedural mask at all.
+  TextureVariation images_only;
+  images_only.modifiers.push_back({true, 0.5f, -0.3f, {}, {"coat"}});
+  images_only.modifiers.push_back({true, -0.4f, 0.4f, {}, {"coat", "forehead"}});
+  images_only.modifiers.push_back({true, 0.2f, 0.2f, {}, {}});
+  make(VariatorConfig{});
+  const ReferenceComparison images =
+      compare_with_reference(test_model(), images_only, generate(images_only), units);
+  EXPECT_TRUE(images.covered);
+  EXPECT_LE(images.worst, 2.0f / 255.0f);
+}
+
+TEST_F(TextureVariatorTest, MoreImageMasksThanOneDrawTakesAreFoldedFirst) {
+  const anim::Model model = model_with_many_masks();
+  auto prepared = variator_->prepare(model);
+  ASSERT_TRUE(prepared.has_value()) << prepared.error().message;
+  prepared_ = std::make_unique<PreparedModel>(std::move(prepared).value());
+  const std::vector<std::string> all = {"coat", "forehead", "extra_0", "extra_1", "extra_2", "extra_3"};
+  ASSERT_GT(all.size(), static_cast<std::size_t>(ProceduralPass::max_restricts));
+  TextureVariation variation = test_variation();
+  variation.modifiers[0].image_masks = all;  // with procedural masks
+  variation.modifiers[1].image_masks = all;  // image masks only
+  VariationStats stats;
+  auto handle = variator_->generate(*prepared_, variation, kSize, 7, &stats);
+  ASSERT_TRUE(handle.has_value()) << handle.error().message;
+  resources().release(*handle);
+  // Six masks fold in one blender pass each (all units at once).
+  EXPECT_EQ(stats.draws[static_cast<int>(VariationPass::blend)], 2);
+  const ReferenceComparison r =
+      compare_with_reference(model, variation, generate(variation), variator_->config().texture_units);
+  EXPECT_TRUE(r.covered);
+  EXPECT_GT(r.compared, kSize * kSize / 8);
+  EXPECT_LE(r.worst, 3.0f / 255.0f);
 }
 
 TEST_F(TextureVariatorTest, SameInputsGiveABitIdenticalTexture) {
@@ -188,32 +298,17 @@ TEST_F(TextureVariatorTest, OutputIsAssignedAndIntermediatesGoBack) {
   for (TargetHandle held : resources().held()) {
     EXPECT_TRUE(held == *handle || resources().owner(held) == PreparedModel::cache_owner);
   }
-  EXPECT_EQ(stats.draws[static_cast<int>(VariationPass::procedural)], 1);  // two masks, one fused target
-  // Union + coat are blended inside the filter draw, and its dilation map dilates as it goes.
+  EXPECT_EQ(stats.draws[static_cast<int>(VariationPass::procedural)], 1);  // two masks, one union
+  // The union is multiplied by the coat as it is drawn; the forehead is read where it lies.
   EXPECT_EQ(stats.draws[static_cast<int>(VariationPass::blend)], 0);
-  EXPECT_EQ(stats.draws[static_cast<int>(VariationPass::filter)], 1);  // three modifiers fused
-  EXPECT_EQ(stats.draws[static_cast<int>(VariationPass::dilation)], 0);
-  EXPECT_GT(stats.procedural_triangles, 0u);
+  EXPECT_EQ(stats.draws[static_cast<int>(VariationPass::filter)],
+            1);  // three modifiers in one draw, dilating
+  EXPECT_EQ(stats.draws[static_cast<int>(VariationPass::mipmaps)], 1);
+  EXPECT_GT(stats.procedural_texels, 0u);
   resources().release(*handle);
   EXPECT_EQ(resources().stats().assigned.targets, 1u);
   prepared_.reset();
   EXPECT_EQ(resources().stats().assigned.targets, 0u);
-}
-
-TEST_F(TextureVariatorTest, FullScreenPassesMatchMeshPasses) {
-  const TextureVariation variation = test_variation();
-  const anim::Image full_screen = generate(variation);
-  make(VariatorConfig{.full_screen_passes = false});
-  const anim::Image mesh = generate(variation);
-  int compared = 0;
-  int worst = 0;
-  for (std::size_t t = 0; t < full_screen.pixels.size() / 4; ++t) {
-    if (full_screen.pixels[4 * t + 3] != 255 || mesh.pixels[4 * t + 3] != 255) continue;
-    ++compared;
-    for (int c = 0; c < 3; ++c) worst = std::max(worst, std::abs(full_screen.pixels[4 * t + c] - mesh.pixels[4 * t + c]));
-  }
-  EXPECT_GT(compared, kSize * kSize / 2);
-  EXPECT_LE(worst, 1);  // the base texture is sampled at the same texel centres, up to uv rounding
 }
 
 TEST_F(TextureVariatorTest, HalfResolutionMasksStayClose) {
@@ -237,16 +332,7 @@ TEST_F(TextureVariatorTest, HalfResolutionMasksStayClose) {
   EXPECT_LT(static_cast<double>(total) / (3.0 * compared), 3.0);  // a smooth mask loses little
 }
 
-TEST_F(TextureVariatorTest, FusedRestrictedMasksEqualOneTargetPerMask) {
-  const TextureVariation variation = test_variation();
-  const anim::Image fused = generate(variation);
-  // One target per procedural mask, nothing restricted, 5 units (3 layers per filter draw, so
-  // still one draw): the seed's plain way of making the masks.
-  make(VariatorConfig{.texture_units = 5, .restrict_to_bounds = false, .fuse_procedural = false});
-  EXPECT_EQ(generate(variation).pixels, fused.pixels);
-}
-
-TEST_F(TextureVariatorTest, UnionsSharingOneTargetEqualOneTargetEach) {
+TEST_F(TextureVariatorTest, UnionsShareTheChannelsOfOneMaskTarget) {
   // Three modifiers with procedural masks: their unions go to the channels of one RGBA target.
   TextureVariation variation = test_variation();
   ProceduralTexture blotch;
@@ -263,81 +349,51 @@ TEST_F(TextureVariatorTest, UnionsSharingOneTargetEqualOneTargetEach) {
   ASSERT_TRUE(handle.has_value()) << handle.error().message;
   resources().release(*handle);
   EXPECT_EQ(stats.draws[static_cast<int>(VariationPass::blend)], 0);
+  EXPECT_EQ(stats.draws[static_cast<int>(VariationPass::procedural)], 3);
   const anim::Image shared = generate(variation);
-  make(VariatorConfig{.restrict_to_bounds = false});  // one r8 target per modifier
-  const anim::Image separate = generate(variation);
-  EXPECT_EQ(shared.pixels, separate.pixels);
+  const ReferenceComparison r =
+      compare_with_reference(test_model(), variation, shared, variator_->config().texture_units);
+  EXPECT_TRUE(r.covered);
+  EXPECT_GT(r.compared, kSize * kSize / 4);
+  EXPECT_LE(r.worst, 2.0f / 255.0f);
   EXPECT_NE(shared.pixels, generate(test_variation()).pixels);
 }
 
-// Texels (RGBA) in which two images of the same size differ.
-int differing_texels(const anim::Image& a, const anim::Image& b) {
-  EXPECT_EQ(a.pixels.size(), b.pixels.size());
-  int differing = 0;
-  for (std::size_t i = 0; i + 4 <= std::min(a.pixels.size(), b.pixels.size()); i += 4) {
-    differing += std::equal(&a.pixels[i], &a.pixels[i] + 4, &b.pixels[i]) ? 0 : 1;
-  }
-  return differing;
-}
-
-// Masks made ahead into channels (VariatorConfig::pack_masks) in every shape a modifier takes:
-// a union restricted by two image masks, two image masks alone (the blender's products pass),
-// a lone image mask, no mask, over two filter chunks, and image masks only; the same masks as
-// the filter blending each modifier's masks, so the same texels but for the odd one whose colour
-// turns on the last bit of a mix() by 1 (the two filter programs round it differently). With
-// half-size masks the unions are packed alone and the filter multiplies each by its image masks
-// at full size, as the blending filter does: the same texels exactly.
-TEST_F(TextureVariatorTest, PackedMasksEqualMasksBlendedInTheFilter) {
-  TextureVariation variation = test_variation();
-  const TextureModifier spotted = variation.modifiers[0];
-  variation.modifiers[0].image_masks = {"coat", "forehead"};
-  variation.modifiers.push_back({true, 0.5f, 0.2f, {}, {"forehead", "coat"}});
-  for (int i = 0; i < 6; ++i) {
-    TextureModifier more = i % 2 == 0 ? spotted : variation.modifiers[1];
-    more.lightness = -0.3f + 0.1f * static_cast<float>(i);
-    variation.modifiers.push_back(more);
-  }
-  ASSERT_GT(variation.modifiers.size(), 9u);  // two chunks of at most 8 enabled modifiers
-  VariationStats stats;
-  auto handle = variator_->generate(*prepared_, variation, kSize, 7, &stats);
-  ASSERT_TRUE(handle.has_value()) << handle.error().message;
-  resources().release(*handle);
-  EXPECT_EQ(stats.draws[static_cast<int>(VariationPass::blend)], 1) << "the products of two image masks";
-  EXPECT_EQ(stats.draws[static_cast<int>(VariationPass::filter)], 2);
-  const anim::Image packed = generate(variation);
+// With masks made at half size the unions are drawn alone and the filter multiplies each by its
+// image masks at full size; every shape of modifier stays near the full-size coat.
+TEST_F(TextureVariatorTest, HalfSizeMasksInEveryShapeStayNearFullSize) {
+  const TextureVariation variation = every_shape(test_variation());
+  const anim::Image full = generate(variation);
   make(VariatorConfig{.mask_downscale = 2});
-  const anim::Image packed_half = generate(variation);
-  make(VariatorConfig{.pack_masks = false});
-  const anim::Image blended = generate(variation);
-  EXPECT_LE(differing_texels(packed, blended), 4);
-  make(VariatorConfig{.mask_downscale = 2, .pack_masks = false});
-  const anim::Image blended_half = generate(variation);
-  EXPECT_EQ(packed_half.pixels, blended_half.pixels);
-  EXPECT_NE(packed_half.pixels, packed.pixels);
-
-  // Image masks only, no procedural mask at all: the same again.
-  TextureVariation images_only;
-  images_only.modifiers.push_back({true, 0.5f, -0.3f, {}, {"coat"}});
-  images_only.modifiers.push_back({true, -0.4f, 0.4f, {}, {"coat", "forehead"}});
-  images_only.modifiers.push_back({true, 0.2f, 0.2f, {}, {}});
-  make(VariatorConfig{.pack_masks = false});
-  const anim::Image blended_images = generate(images_only);
-  make(VariatorConfig{});
-  const anim::Image packed_images = generate(images_only);
-  EXPECT_LE(differing_texels(packed_images, blended_images), 4);
+  const anim::Image half = generate(variation);
+  EXPECT_NE(half.pixels, full.pixels);
+  long long total = 0;
+  int compared = 0;
+  for (std::size_t t = 0; t < full.pixels.size() / 4; ++t) {
+    if (full.pixels[4 * t + 3] != 255) continue;
+    ++compared;
+    EXPECT_EQ(half.pixels[4 * t + 3], 255);
+    for (int c = 0; c < 3; ++c) total += std::abs(full.pixels[4 * t + c] - half.pixels[4 * t + c]);
+  }
+  ASSERT_GT(compared, 0);
+  EXPECT_LT(static_cast<double>(total) / (3.0 * compared), 6.0);
+  auto odd = variator_->generate(*prepared_, variation, kSize + 1, 7);
+  ASSERT_FALSE(odd.has_value());
+  EXPECT_EQ(odd.error().message, "texture variation: size: 65 is not a multiple of the mask scale 2");
 }
 
-TEST_F(TextureVariatorTest, FusedFiltersEqualOneDrawPerModifierUpToRounding) {
+TEST_F(TextureVariatorTest, ChunksOfOneModifierEqualOneDrawUpToRounding) {
   // Without saturation changes the filter is well conditioned, so the 8-bit rounding between
-  // unfused draws moves a channel by at most a step or two (a saturation boost of a near-grey
-  // texel would amplify it: that is the reason to fuse).
+  // one draw per modifier (three texture units) moves a channel by at most a step or two (a
+  // saturation boost of a near-grey texel would amplify it: that is the reason for one draw).
   TextureVariation variation = test_variation();
   for (TextureModifier& m : variation.modifiers) m.saturation = 0.0f;
   const anim::Image fused = generate(variation);
-  make(VariatorConfig{.fuse_filters = false});
+  make(VariatorConfig{.texture_units = 3});
   const anim::Image plain = generate(variation);
   int worst = 0;
-  for (std::size_t i = 0; i < fused.pixels.size(); ++i) worst = std::max(worst, std::abs(fused.pixels[i] - plain.pixels[i]));
+  for (std::size_t i = 0; i < fused.pixels.size(); ++i)
+    worst = std::max(worst, std::abs(fused.pixels[i] - plain.pixels[i]));
   EXPECT_LE(worst, 2);
   EXPECT_NE(fused.pixels, test_model().images[0].pixels);
 }
@@ -373,7 +429,8 @@ TEST_F(TextureVariatorTest, MipLevelsDownToAnEighthSeeNoUncoveredTexelAcrossASea
         for (int fx = 8 * x; fx < 8 * x + 8; ++fx) {
           const glm::vec2 uv{(fx + 0.5f) / kSize, (fy + 0.5f) / kSize};
           for (const Island& i : kIslands) {
-            if (glm::all(glm::greaterThan(uv, i.uv0 + 0.5f / kSize)) && glm::all(glm::lessThan(uv, i.uv1 - 0.5f / kSize))) {
+            if (glm::all(glm::greaterThan(uv, i.uv0 + 0.5f / kSize)) &&
+                glm::all(glm::lessThan(uv, i.uv1 - 0.5f / kSize))) {
               touches_chart = true;
             }
           }
@@ -381,7 +438,8 @@ TEST_F(TextureVariatorTest, MipLevelsDownToAnEighthSeeNoUncoveredTexelAcrossASea
       }
       if (!touches_chart) continue;
       ++checked;
-      ASSERT_EQ(level3.pixels[4 * (static_cast<std::size_t>(y) * level3.width + x) + 3], 255) << x << ", " << y;
+      ASSERT_EQ(level3.pixels[4 * (static_cast<std::size_t>(y) * level3.width + x) + 3], 255)
+          << x << ", " << y;
     }
   }
   EXPECT_GT(checked, 20);
@@ -390,7 +448,8 @@ TEST_F(TextureVariatorTest, MipLevelsDownToAnEighthSeeNoUncoveredTexelAcrossASea
   const auto on_island = [](int x, int y) {
     const glm::vec2 uv{(x + 0.5f) / kSize, (y + 0.5f) / kSize};
     for (const Island& i : kIslands) {
-      if (glm::all(glm::greaterThan(uv, i.uv0 - 1.0f / kSize)) && glm::all(glm::lessThan(uv, i.uv1 + 1.0f / kSize))) {
+      if (glm::all(glm::greaterThan(uv, i.uv0 - 1.0f / kSize)) &&
+          glm::all(glm::lessThan(uv, i.uv1 + 1.0f / kSize))) {
         return true;
       }
     }
@@ -403,7 +462,8 @@ TEST_F(TextureVariatorTest, MipLevelsDownToAnEighthSeeNoUncoveredTexelAcrossASea
   int margin = 0;
   for (int y = 0; y < kSize; ++y) {
     for (int x = 0; x < kSize; ++x) {
-      if (on_island(x, y) || level0.pixels[4 * (static_cast<std::size_t>(y) * kSize + x) + 3] != 255) continue;
+      if (on_island(x, y) || level0.pixels[4 * (static_cast<std::size_t>(y) * kSize + x) + 3] != 255)
+        continue;
       bool found = false;
       for (int qy = std::max(0, y - 8); qy <= std::min(kSize - 1, y + 8) && !found; ++qy) {
         for (int qx = std::max(0, x - 8); qx <= std::min(kSize - 1, x + 8) && !found; ++qx) {
@@ -431,7 +491,8 @@ TEST_F(TextureVariatorTest, BadInputsAreClearErrors) {
   auto unknown = variator_->generate(*prepared_, missing, kSize, 1);
   ASSERT_FALSE(unknown.has_value());
   EXPECT_EQ(unknown.error().message,
-            "texture variation: modifier 1: image mask 'mane_tail': the model has no such mask (it has: coat, forehead)");
+            "texture variation: modifier 1: image mask 'mane_tail': the model has no such mask (it has: "
+            "coat, forehead)");
 
   TextureVariation inverted = variation;
   inverted.modifiers[0].procedural[0].bounds_min.y = 9.0f;
@@ -440,9 +501,11 @@ TEST_F(TextureVariatorTest, BadInputsAreClearErrors) {
   EXPECT_NE(bounds.error().message.find("procedural 0: bounds"), std::string::npos) << bounds.error().message;
   EXPECT_EQ(resources().held().size(), 0u) << "a failed generate leaves nothing acquired";
 
-  auto units = TextureVariator::create(resources(), info(), {.texture_units = info().max_texture_image_units + 1});
+  auto units =
+      TextureVariator::create(resources(), info(), {.texture_units = info().max_texture_image_units + 1});
   ASSERT_FALSE(units.has_value());
-  EXPECT_NE(units.error().message.find("requested but the GPU has"), std::string::npos) << units.error().message;
+  EXPECT_NE(units.error().message.find("requested but the GPU has"), std::string::npos)
+      << units.error().message;
 
   anim::Model no_uvs = test_model();
   no_uvs.meshes[0].primitives[0].uvs.clear();
@@ -480,18 +543,18 @@ void scribble_between_steps(ResourceManager& resources) {
 }
 
 TEST_F(TextureVariatorTest, AJobSpreadOverStepsGivesTheSameTextureAsGenerate) {
-  // Masks in two layers (one shared RGBA mask target); then one filter draw per modifier (several
-  // chunks, a spare target); then the mesh passes (a separate dilation step).
+  // Masks in two layers (one shared RGBA mask target); then one filter draw per modifier (three
+  // texture units: several chunks, a spare target).
   TextureVariation variation = test_variation();
   ProceduralTexture blotch;
   blotch.frequency = glm::vec3(2.2f);
   blotch.threshold = 0.0f;
   blotch.sharpness = 4.0f;
   variation.modifiers[3].procedural.push_back(blotch);
-  const VariatorConfig configs[] = {{}, {.fuse_filters = false}, {.full_screen_passes = false}};
-  // Masks, filter draws (the dilating one in default_filter_slices steps), dilation, mipmaps.
-  const int expected_steps[] = {2 + 3 + 1, 2 + (2 + 3) + 1, 2 + 1 + 1 + 1};
-  for (int c = 0; c < 3; ++c) {
+  const VariatorConfig configs[] = {{}, {.texture_units = 3}};
+  // Masks, filter draws (the dilating one in default_filter_slices steps), mipmaps.
+  const int expected_steps[] = {2 + 3 + 1, 2 + (2 + 3) + 1};
+  for (int c = 0; c < 2; ++c) {
     SCOPED_TRACE(c);
     make(configs[c]);
     const anim::Image whole = generate(variation);

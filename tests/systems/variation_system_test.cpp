@@ -132,8 +132,8 @@ TEST_F(VariationSystemTest, AStepBudgetSpreadsCoatsOverFramesAndGivesTheSameText
   ecs::Registry registry;
   sim.spawn(registry, 5);
   // One step a frame: every coat takes several frames.
-  auto variation = make_variation(14, VariationBudget{.max_per_frame = 1, .milliseconds = 1000.0, .lookahead = 2,
-                                                      .steps_per_frame = 1});
+  auto variation = make_variation(
+      14, VariationBudget{.max_per_frame = 1, .milliseconds = 1000.0, .lookahead = 2, .steps_per_frame = 1});
   int frames = 0;
   int frames_with_a_coat_under_way = 0;
   std::uint64_t finished = 0;
@@ -145,7 +145,8 @@ TEST_F(VariationSystemTest, AStepBudgetSpreadsCoatsOverFramesAndGivesTheSameText
     finished += static_cast<std::uint64_t>(stats.generated + stats.pregenerated);
     if (variation->in_progress_count() > 0) ++frames_with_a_coat_under_way;
     clock.advance(milliseconds(16));
-    if (stats.pending == 0 && variation->pregenerated_count() == 2 && variation->in_progress_count() == 0) break;
+    if (stats.pending == 0 && variation->pregenerated_count() == 2 && variation->in_progress_count() == 0)
+      break;
   }
   EXPECT_EQ(finished, 7u);  // five horses and two made ahead
   EXPECT_GT(frames, 2 * 7) << "at one step a frame, a coat needs at least a masks, filter and mipmap step";
@@ -380,54 +381,40 @@ TEST_F(VariationSystemTest, ATextureSizePastTheGpuLimitFailsOncePerHorse) {
   EXPECT_EQ(held_textures(), 0u);
 }
 
-// The parade's coats with every modifier's mask made ahead (VariatorConfig::pack_masks, the
-// default) equal those whose filter blends each modifier's masks itself, and compile fewer
-// filter programs: a handful per number of modifiers, not one per combination. The same coats
-// with masks at half size, where the filter meets each union with its image masks at full size:
-// more kinds of reads (a union alone, or times one or two image masks), still within the bound.
-TEST_F(GpuSystemsTest, PackedMasksGiveTheSameCoatsForFewerFilterPrograms) {
+// The parade's coats compile few filter programs: one per number of modifiers a tile meets and
+// how their masks are read, not one per combination of masks (llvmpipe keeps each for the run).
+// With masks at half size the filter meets each union with its image masks at full size: more
+// kinds of reads (a union alone, or times one or two image masks), still within the bound. And
+// a program compiled for one coat serves the next: a second round of the same coats compiles
+// nothing.
+TEST_F(GpuSystemsTest, TheParadesCoatsShareAFewFilterPrograms) {
   auto recipe = builtin_recipe();
   ASSERT_TRUE(recipe.has_value());
   for (const int downscale : {1, 2}) {
     SCOPED_TRACE("mask_downscale " + std::to_string(downscale));
-    auto packed = render::TextureVariator::create(*resources, info(), {.mask_downscale = downscale});
-    auto blended =
-        render::TextureVariator::create(*resources, info(), {.mask_downscale = downscale, .pack_masks = false});
-    ASSERT_TRUE(packed.has_value()) << packed.error().message;
-    ASSERT_TRUE(blended.has_value()) << blended.error().message;
-    auto packed_model = packed->prepare(gpu_test::small_horse());
-    auto blended_model = blended->prepare(gpu_test::small_horse());
-    ASSERT_TRUE(packed_model && blended_model);
+    auto variator = render::TextureVariator::create(*resources, info(), {.mask_downscale = downscale});
+    ASSERT_TRUE(variator.has_value()) << variator.error().message;
+    auto model = variator->prepare(gpu_test::small_horse());
+    ASSERT_TRUE(model.has_value());
     int with_image_masks = 0;
-    int identical = 0;
-    for (std::uint64_t serial = 0; serial < 24; ++serial) {
-      const HorseRoll roll = roll_horse(*recipe, horse_seed(12, serial));
-      for (const render::TextureModifier& m : roll.texture.modifiers) with_image_masks += m.image_masks.empty() ? 0 : 1;
-      auto packed_coat = packed->generate(*packed_model, roll.texture, gpu_test::kTextureSize, 1);
-      auto blended_coat = blended->generate(*blended_model, roll.texture, gpu_test::kTextureSize, 2);
-      ASSERT_TRUE(packed_coat && blended_coat);
-      auto a = render::read_texture(resources->get(*packed_coat)->texture, 4, 0);
-      auto b = render::read_texture(resources->get(*blended_coat)->texture, 4, 0);
-      ASSERT_TRUE(a && b);
-      int differing = 0;
-      for (std::size_t i = 0; i < a->pixels.size(); i += 4) {
-        differing += std::equal(&a->pixels[i], &a->pixels[i] + 4, &b->pixels[i]) ? 0 : 1;
+    std::size_t after_first_round = 0;
+    for (int round = 0; round < 2; ++round) {
+      for (std::uint64_t serial = 0; serial < 24; ++serial) {
+        const HorseRoll roll = roll_horse(*recipe, horse_seed(12, serial));
+        for (const render::TextureModifier& m : roll.texture.modifiers)
+          with_image_masks += m.image_masks.empty() ? 0 : 1;
+        auto coat = variator->generate(*model, roll.texture, gpu_test::kTextureSize, 1);
+        ASSERT_TRUE(coat.has_value()) << coat.error().message;
+        resources->release(*coat);
       }
-      identical += differing == 0 ? 1 : 0;
-      EXPECT_LE(differing, 4) << "horse " << serial;
-      resources->release(*packed_coat);
-      resources->release(*blended_coat);
+      if (round == 0) after_first_round = variator->filter_programs();
     }
-    EXPECT_GT(with_image_masks, 24);
-    // The two programs may round a mix() by 1.0 differently in the last bit, and a texel so
-    // close to grey that its hue turns on that bit changes colour: a few texels of a few coats.
-    EXPECT_GE(identical, 20);
-    // Mesh-path variants aside: the dilating and interior-tile variants per (modifiers ≤ 8, lone
-    // image masks ≤ 2 in the parade), and the margin gather.
-    EXPECT_LE(packed->filter_programs(), 2u * 8u * 3u + 1u);
-    if (downscale == 1) {
-      EXPECT_LT(packed->filter_programs(), blended->filter_programs());
-    }
+    EXPECT_GT(with_image_masks, 48);
+    // The dilating and interior-tile variants per (modifiers ≤ 8, lone image masks ≤ 2 in the
+    // parade), and the margin gather.
+    EXPECT_LE(variator->filter_programs(), 2u * 8u * 3u + 1u);
+    EXPECT_GT(variator->filter_programs(), 2u);
+    EXPECT_EQ(variator->filter_programs(), after_first_round);
   }
 }
 

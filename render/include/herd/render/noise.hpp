@@ -49,7 +49,7 @@ float bounds_depth(const ProceduralTexture& texture, glm::vec3 p);
 /// towards its faces: t + (max(t, 1) - t) * (1 - smoothstep(0, falloff, depth)).
 float effective_threshold(const ProceduralTexture& texture, glm::vec3 p);
 
-/// The procedural mask value at p in [0, 1] (what procedural.frag writes).
+/// The procedural mask value at p in [0, 1] (what procedural_map.frag writes).
 float procedural_value(const ProceduralTexture& texture, glm::vec3 p);
 
 }  // namespace herd::render

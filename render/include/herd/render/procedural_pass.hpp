@@ -1,8 +1,9 @@
 #pragma once
-// Pass (a): procedural masks rendered in UV space (seed 3, 4.2.1). The mesh is drawn with its
-// vertices at 2·uv − 1 and every fragment evaluates the mask (noise.hpp) at its interpolated
-// bind-pose position. Several masks go into one target with GL_MAX blending, which is their
-// union exactly as the TextureBlender's unite computes it, without a target per mask.
+// Pass (a): procedural masks rendered in UV space (seed 3, 4.2.1). The mesh is drawn once per size
+// into a position map (its vertices at 2·uv − 1, each texel its interpolated bind-pose position),
+// and every mask evaluates its noise (noise.hpp) at the map's texels, over the tiles its bounds
+// reach. Several masks go into one target with GL_MAX blending, which is their union exactly as
+// the TextureBlender's unite computes it, without a target per mask.
 
 #include <cstddef>
 #include <cstdint>
@@ -64,24 +65,11 @@ class ProceduralPass {
   /// Compiles the pass's shaders; an Error carries the compiler's message.
   [[nodiscard]] static Result<ProceduralPass> create();
 
-  /// Clears `target` to 0 and draws the union (max) of `textures` into its red channel. With
-  /// `restrict_to_bounds`, each mask draws only the triangles overlapping its bounds box (the
-  /// mask is 0 outside it). In every render function, masks that are 0 everywhere
-  /// (is_zero_everywhere()) are skipped, and masks of frequency 0 evaluate no noise per texel
-  /// (theirs is constant_noise()). Returns the number of triangles drawn.
-  std::size_t render(const UvMesh& mesh, std::span<const ProceduralTexture> textures, const RenderTarget& target,
-                     bool restrict_to_bounds = true) const;
-
-  /// The same union, drawn full-screen from a position map of the target's size (xyz = bind-pose
-  /// position, a = coverage; see PositionMap) instead of the mesh: no triangles to set up. With
-  /// `restrict_to_bounds`, each mask is scissored to the UV rectangle of the mesh's triangles
-  /// overlapping its bounds. Returns the number of texels shaded.
-  std::size_t render_mapped(const UvMesh& mesh, std::uint32_t positions, std::span<const ProceduralTexture> textures,
-                            const RenderTarget& target, bool restrict_to_bounds = true) const;
-
-  /// The same union from a position map, each mask shading only the tiles of `tiles` (made from
-  /// that map) that reach its bounds: equal to render_mapped(), for less work. Returns the number
-  /// of texels shaded.
+  /// Draws the union (max) of `textures` into `target` from a position map of its size (xyz =
+  /// bind-pose position, a = coverage; see PositionMapPass), each mask shading only the tiles of
+  /// `tiles` (made from that map) that reach its bounds (it is 0 everywhere else). Masks that are
+  /// 0 everywhere (is_zero_everywhere()) are skipped, and masks of frequency 0 evaluate no noise
+  /// per texel (theirs is constant_noise()). Returns the number of texels shaded.
   /// With `channel` ≥ 0 the target is not cleared and only that channel is written (the caller
   /// clears it once): several unions share one RGBA target, a channel each.
   /// With `restrict_by` (at most max_restricts image masks, read by red: fetched when they all
@@ -112,12 +100,9 @@ class ProceduralPass {
   // constant noise of frequency 0 (no noise evaluated per texel).
   static int variant(const ProceduralTexture& texture);
   static std::string_view variant_defines(int variant);
-  Program mesh_[3];
-  Program mapped_[3];
   Program tiled_[3];
   // Tiled with image masks to multiply by: [fetched][variant][count − 1], built on first use.
   mutable Program restricted_[2][3][max_restricts];
-  gl::VertexArray empty_;
   gl::Buffer quad_buffer_;  // render_tiles()'s quads, re-specified per call
   gl::VertexArray quad_array_;
 };

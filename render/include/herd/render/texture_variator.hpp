@@ -1,25 +1,25 @@
 #pragma once
 // The TextureVariator (seed 4.2): one horse's texture from a prepared model and an ordered list
-// of texture modifiers, through the passes
-//   (a) procedural masks in UV space, restricted to the tiles inside their bounds, fused per
-//       modifier (GL_MAX),
-//   (c) the TextureBlender joining them with the modifier's image masks (inside the filter pass
-//       where the texture units allow),
-//   (d) the colour filters, fused (up to ColourFilterPass::max_layers modifiers per draw; with
-//       the masks made ahead, each tile shaded with the modifiers whose masks reach it only),
-//   (b) seam dilation of the result (through a DilationMap precomputed per size: folded into the
-//       last filter draw), (e) its mipmaps (MipmapPass: a box filter in compute shaders).
+// of texture modifiers. It plans the coat on the CPU (coat_plan.hpp: which layers share a filter
+// draw, which channel holds each mask, which tiles each mask and filter reaches) and runs the
+// plan's steps, each a GL pass:
+//   (a) a modifier's procedural masks, drawn from the position map over the tiles within their
+//       bounds into a channel of a mask target (GL_MAX: their union), times its image masks,
+//   (c) products of image masks (the TextureBlender) where a modifier has only those,
+//   (d) the colour filters of a chunk of modifiers in one draw, each tile shaded with the
+//       modifiers whose masks reach it, with (b) the seam dilation folded in through a
+//       DilationMap (the last chunk's draw, which may be sliced into several steps),
+//   (e) the mipmaps (MipmapPass).
 // Every target comes from the ResourceManager; intermediates go back as soon as they are
 // consumed; the output (RGBA8, full mip chain) is acquired assigned to the caller's owner id.
 //
 // generate() makes a texture at once. begin() returns the same work as a VariationJob whose
-// step() runs one pass at a time (one modifier's masks, a slice of a filter draw, the mipmaps), so a
-// caller with a frame budget can spread a texture over several frames; the texels are the same
-// bit for bit however the steps are spread.
+// step() runs one step of the plan, so a caller with a frame budget can spread a texture over
+// several frames; the texels are the same bit for bit however the steps are spread.
 
 #include <array>
-#include <map>
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -28,6 +28,7 @@
 
 #include "herd/anim/model.hpp"
 #include "herd/anim/result.hpp"
+#include "herd/render/coat_plan.hpp"
 #include "herd/render/colour_filter.hpp"
 #include "herd/render/context.hpp"
 #include "herd/render/dilation_pass.hpp"
@@ -36,7 +37,6 @@
 #include "herd/render/procedural_pass.hpp"
 #include "herd/render/resource_manager.hpp"
 #include "herd/render/texture_blender.hpp"
-#include "herd/render/tile_set.hpp"
 #include "herd/render/uv_mesh.hpp"
 #include "herd/render/variation.hpp"
 
@@ -44,30 +44,13 @@ namespace herd::render {
 
 /// Settings; zero means the default.
 struct VariatorConfig {
-  int texture_units = 0;        ///< units per blend/filter pass; 0 = GL_MAX_TEXTURE_IMAGE_UNITS
+  int texture_units = 0;  ///< units per blend/filter pass; 0 = GL_MAX_TEXTURE_IMAGE_UNITS
   /// Seam dilation margin in texels (the iterations of the iterative rule it replaces);
   /// 0 = default_dilation_iterations (8); negative = no dilation.
   int dilation_iterations = 0;
-  int mask_downscale = 0;       ///< procedural masks at size / this (1, 2, 4); 0 = 1
-  bool restrict_to_bounds = true;  ///< draw each mask's triangles inside its bounds only
-  bool fuse_procedural = true;     ///< one target per modifier (GL_MAX) instead of one per mask
-  bool fuse_filters = true;        ///< all modifiers' filters in one draw instead of one each
-  /// With tiled masks (full_screen_passes and restrict_to_bounds) and fuse_procedural: make each
-  /// modifier's whole mask ahead, in a channel of an RGBA target, four to a target (a union
-  /// times its image masks as it is drawn; two or more image masks alone in one pass per
-  /// target; a lone image mask is read where it lies; at a mask_downscale that divides the
-  /// size, the unions alone, which the filter multiplies by their image masks at full size, and
-  /// image masks only where they lie), so the filter compiles one program per
-  /// number of modifiers and how their masks are read (ColourFilterPass::apply_packed) instead
-  /// of one per combination of masks, each of which llvmpipe keeps for the run; with a dilation,
-  /// each of its tiles is shaded only with the modifiers whose masks reach it. Off, the filter
-  /// blends each modifier's inputs itself. The masks are the same either way; the filter
-  /// programs differ, so the odd texel so near grey that its hue turns on the last bit of a
-  /// mix() can change colour.
-  bool pack_masks = true;
-  /// Draw the mesh once per size into a position map and run masks, filter and dilation as
-  /// full-screen (scissored / tiled) passes over it, instead of redrawing the mesh every pass.
-  bool full_screen_passes = true;
+  /// Procedural masks at size / this (1, 2, 4; it must divide the coat's size); 0 = 1. Masks
+  /// made smaller are sampled up: faster, with softer edges.
+  int mask_downscale = 0;
   /// The last filter draw (through the dilation map) as this many steps of a VariationJob from
   /// begin(), each a share of the tiles; 0 = default_filter_slices. generate(), which runs
   /// every step at once, draws it in one (the slices' bookkeeping costs a parade coat about
@@ -79,17 +62,17 @@ struct VariatorConfig {
 inline constexpr int default_filter_slices = 3;
 
 /// The passes, for timings.
-enum class VariationPass : std::uint8_t { procedural, blend, filter, dilation, mipmaps };
-inline constexpr int variation_pass_count = 5;
-/// "procedural", "blend", "filter", "dilation", "mipmaps".
+enum class VariationPass : std::uint8_t { procedural, blend, filter, mipmaps };
+inline constexpr int variation_pass_count = 4;
+/// "procedural", "blend", "filter", "mipmaps".
 [[nodiscard]] std::string_view to_string(VariationPass pass);
 
 /// What one generate() did; timing it waits for the GPU after every pass (glFinish).
 struct VariationStats {
   std::array<double, variation_pass_count> milliseconds{};  ///< per pass, when timed
   std::array<int, variation_pass_count> draws{};            ///< render passes per kind
-  std::size_t procedural_triangles = 0;  ///< triangles (mesh passes) or texels (full-screen) of pass (a)
-  int steps = 0;                         ///< VariationJob steps run (generate(): all of its job's)
+  std::size_t procedural_texels = 0;                        ///< texels shaded by pass (a)
+  int steps = 0;  ///< VariationJob steps run (generate(): all of its job's)
 };
 
 /// A model uploaded once for any number of variations: its UV mesh, base texture and masks, and
@@ -122,17 +105,8 @@ class PreparedModel {
   int base_height_ = 0;
   std::vector<std::pair<std::string, gl::Texture>> masks_;
   struct SizeCache {
-    TargetHandle positions;                // rgba32f, xyz = bind-pose position, a = coverage
-    std::unique_ptr<DilationTiles> tiles;  // for the dilation at this size, once needed
-    std::unique_ptr<DilationMap> dilation;      // the precomputed dilation, once needed
-    std::unique_ptr<PositionTiles> mask_tiles;  // per-tile position boxes, once needed
-    // With the dilation map: per image mask (as masks_), the map's tiles where it is non-zero
-    // and where it is 1 throughout.
-    struct ImageMaskTiles {
-      TileSet non_zero;
-      TileSet full;
-    };
-    std::vector<ImageMaskTiles> image_mask_tiles;
+    TargetHandle positions;  // rgba32f, xyz = bind-pose position, a = coverage
+    SizeLayout layout;       // its tiles for the masks, its dilation map, its image masks' tiles, once needed
   };
   struct Cache {
     ResourceManager* resources = nullptr;
@@ -215,12 +189,11 @@ class TextureVariator {
   /// generate() checks, makes the size's caches on first use and acquires the output now, so the
   /// steps fail only when a later target cannot be had. With `timed`, each pass is timed in the
   /// job's stats (waiting for the GPU at the start and end of each step).
-  [[nodiscard]] Result<VariationJob> begin(const PreparedModel& model, const TextureVariation& variation, int size,
-                                           OwnerId owner, bool timed = false) const;
+  [[nodiscard]] Result<VariationJob> begin(const PreparedModel& model, const TextureVariation& variation,
+                                           int size, OwnerId owner, bool timed = false) const;
 
   /// Colour filter programs compiled so far (llvmpipe keeps about a megabyte of code for each):
-  /// with pack_masks, one per number of modifiers a tile meets and how their masks are read (and
-  /// variant).
+  /// one per number of modifiers a tile meets and how their masks are read (and variant).
   [[nodiscard]] std::size_t filter_programs() const { return filter_.programs_built(); }
 
   /// The settings with defaults filled in.
@@ -242,23 +215,19 @@ class TextureVariator {
         max_texture_size_(max_texture_size) {}
 
   // begin() with the dilating filter draw in `slices` steps.
-  Result<VariationJob> start(const PreparedModel& model, const TextureVariation& variation, int size, OwnerId owner,
-                             bool timed, int slices) const;
+  Result<VariationJob> start(const PreparedModel& model, const TextureVariation& variation, int size,
+                             OwnerId owner, bool timed, int slices) const;
   // One step of `job` (VariationJob::step).
   Status advance(VariationJob::State& job) const;
-  // The first mask step of a chunk of layers: its shared mask target, the image-mask-only layers.
-  Status start_chunk(VariationJob::State& job) const;
-  // start_chunk() for a packed chunk (VariatorConfig::pack_masks): its targets, cleared, with
-  // the image-mask-only layers' masks made; leaves the chunk unpacked when it does not fit.
-  Status start_packed_chunk(VariationJob::State& job) const;
-  // One modifier's procedural masks.
-  Status draw_masks(VariationJob::State& job, std::size_t layer) const;
-  // A slice of a chunk's filter draw (the first slice also makes the blender passes of layers the
-  // filter cannot blend itself, in prepare_filter).
-  Status filter_chunk(VariationJob::State& job) const;
-  Status prepare_filter(VariationJob::State& job) const;
-  // How many steps the filter draw of the job's chunk `chunk` takes.
-  [[nodiscard]] int filter_slices(const VariationJob::State& job, int chunk) const;
+  // A chunk's first step: its folded image masks and its mask targets, cleared, with the
+  // products of image masks made.
+  Status start_chunk(VariationJob::State& job, const CoatChunk& chunk) const;
+  // One layer's procedural masks, into its channel.
+  Status draw_masks(VariationJob::State& job, const PlannedLayer& layer) const;
+  // A slice of a chunk's filter draw.
+  Status filter_chunk(VariationJob::State& job, int chunk, int slice) const;
+  // The GL texture of an image mask as a plan names it.
+  [[nodiscard]] std::uint32_t image_texture(const VariationJob::State& job, ImageMaskRef ref) const;
 
   // The position map of `size`, made on first use, with (when asked) its dilation map (and where
   // the image masks are non-zero and full on its tiles) and its tiles for the masks; `dilated`:

@@ -35,20 +35,8 @@ class UvMesh {
 
   /// Draws every triangle (program and target already bound).
   void draw() const;
-  /// Draws only the triangles whose bounding box overlaps the box [lo, hi]; returns how many.
-  std::size_t draw_within(glm::vec3 lo, glm::vec3 hi) const;
-
-  /// The UV rectangle [min, max] of the triangles whose bounding box overlaps [lo, hi];
-  /// min > max when there are none.
-  struct UvRect {
-    glm::vec2 min{1.0f};
-    glm::vec2 max{0.0f};
-    [[nodiscard]] bool empty() const { return min.x > max.x || min.y > max.y; }
-  };
-  [[nodiscard]] UvRect uv_rect_within(glm::vec3 lo, glm::vec3 hi) const;
-
   /// Number of triangles.
-  [[nodiscard]] std::size_t triangle_count() const { return triangle_min_.size(); }
+  [[nodiscard]] std::size_t triangle_count() const { return cpu_indices_.size() / 3; }
   /// Bounding box of all positions.
   [[nodiscard]] glm::vec3 bounds_min() const { return bounds_min_; }
   [[nodiscard]] glm::vec3 bounds_max() const { return bounds_max_; }
@@ -59,15 +47,9 @@ class UvMesh {
   gl::VertexArray vertex_array_;
   gl::Buffer vertices_;
   gl::Buffer indices_;
-  gl::Buffer subset_;  // re-specified per draw_within (orphaned, so no wait on earlier draws)
   std::vector<std::uint32_t> cpu_indices_;
-  std::vector<glm::vec3> triangle_min_;
-  std::vector<glm::vec3> triangle_max_;
-  std::vector<glm::vec2> triangle_uv_min_;
-  std::vector<glm::vec2> triangle_uv_max_;
   glm::vec3 bounds_min_{0.0f};
   glm::vec3 bounds_max_{0.0f};
-  mutable std::vector<std::uint32_t> scratch_;
 };
 
 }  // namespace herd::render
