@@ -9,6 +9,7 @@
 
 #include <epoxy/gl.h>
 
+#include "herd/anim/model_queries.hpp"
 #include "herd/render/image_io.hpp"
 #include "pass_gl.hpp"
 
@@ -168,18 +169,10 @@ Result<PreparedModel> TextureVariator::prepare(const anim::Model& model) const {
   auto data = collect_uv_mesh(model);
   if (!data) return data.error();
 
-  // TODO(lead): anim::base_coat_image once it lands.
-  int base_index = -1;
-  for (const anim::Mesh& mesh : model.meshes) {
-    for (const anim::Primitive& primitive : mesh.primitives) {
-      if (base_index >= 0) break;
-      if (primitive.material < 0 || primitive.material >= static_cast<int>(model.materials.size())) continue;
-      const int texture = model.materials[static_cast<std::size_t>(primitive.material)].base_color_texture;
-      if (texture >= 0 && texture < static_cast<int>(model.images.size())) base_index = texture;
-    }
-  }
-  if (base_index < 0) return Error{"model: materials: no base-colour texture to vary"};
-  const anim::Image* base_image = &model.images[static_cast<std::size_t>(base_index)];
+  // The coat every scene and the renderer read too.
+  auto base_index = anim::base_coat_index(model);
+  if (!base_index) return base_index.error();
+  const anim::Image* base_image = &model.images[*base_index];
 
   PreparedModel prepared;
   prepared.cache_ = std::make_unique<PreparedModel::Cache>();
