@@ -5,6 +5,7 @@ herd_config_dependency(glm)
 find_package(TinyGLTF REQUIRED)
 herd_config_dependency(TinyGLTF)
 herd_pkg_config(OpenImageIO)  # see cmake/herd_module.cmake for why pkg-config
+herd_pkg_config(libpng)       # PNG decoding with herd's own error handlers (image_io.cpp)
 
 herd_module(anim)
 target_sources(herd_anim PRIVATE
@@ -27,7 +28,7 @@ target_sources(herd_anim PRIVATE
   src/model_queries.cpp
 )
 target_link_libraries(herd_anim PUBLIC glm::glm)
-target_link_libraries(herd_anim PRIVATE TinyGLTF::TinyGLTF PkgConfig::OpenImageIO)
+target_link_libraries(herd_anim PRIVATE TinyGLTF::TinyGLTF PkgConfig::OpenImageIO PkgConfig::libpng)
 
 # The herd's per-frame hot loop: -O3 lets GCC vectorise the per-joint matrix products that -O2
 # leaves scalar (bench/anim, 10,000 horses: 3.96 ms a frame at -O2, 2.74 ms at -O3).

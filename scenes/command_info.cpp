@@ -127,7 +127,7 @@ int run_info(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
   }
   const nlohmann::json info = describe(file, *model, warnings);
   if (args.has("--json")) {
-    out << info.dump(2) << '\n';
+    out << info.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << '\n';
   } else {
     print_text(info, out);
     for (const std::string& warning : warnings) err << "herd info: warning: " << warning << '\n';

@@ -197,7 +197,10 @@ int run_soak_command(const ParsedArgs& args, std::ostream& out, std::ostream& er
     err << "herd soak: " << written.error().message << '\n';
     return 1;
   }
-  if (Status written = scenes::write_text_file(json, scenes::soak_json(summary, settings).dump(2) + "\n");
+  // Names that are not UTF-8 come out as U+FFFD instead of failing the dump.
+  const std::string text =
+      scenes::soak_json(summary, settings).dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
+  if (Status written = scenes::write_text_file(json, text + "\n");
       !written) {
     err << "herd soak: " << written.error().message << '\n';
     return 1;

@@ -267,7 +267,9 @@ int run_vary(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
   report["ms_per_variation"] = std::move(per_variation);
   report["texture_ms"] = summary(texture_ms);
   report["horses"] = std::move(horses);
-  if (Status written = scenes::write_text_file(out_dir / "report.json", report.dump(2) + "\n"); !written) {
+  // Names that are not UTF-8 come out as U+FFFD instead of failing the dump.
+  const std::string text = report.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
+  if (Status written = scenes::write_text_file(out_dir / "report.json", text + "\n"); !written) {
     return fail(err, written.error().message);
   }
 

@@ -642,7 +642,7 @@ std::string parade_report_json(const Parade& parade, int indent) {
     std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(frame_hash(parade.last_frame())));
     report["last_frame_hash"] = hash;
   }
-  return report.dump(indent);
+  return report.dump(indent, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 }  // namespace herd::scenes

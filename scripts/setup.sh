@@ -20,7 +20,7 @@ done
 
 packages=(
   build-essential cmake pkg-config
-  libglm-dev libglfw3-dev libtinygltf-dev libopenimageio-dev openimageio-tools
+  libglm-dev libglfw3-dev libtinygltf-dev libopenimageio-dev openimageio-tools libpng-dev
   libegl-dev libegl1 libegl-mesa0 libgl1-mesa-dri libepoxy-dev
   nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev
   xvfb xauth

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <iomanip>
 #include <limits>
 #include <map>
 #include <optional>
@@ -21,6 +22,7 @@
 #include "gltf_common.hpp"
 #include "herd/anim/gltf.hpp"
 #include "herd/anim/image_io.hpp"
+#include "herd/anim/limits.hpp"
 
 namespace herd::anim {
 namespace {
@@ -32,8 +34,7 @@ using gltf_internal::trs_matrix;
 constexpr std::uint32_t glb_magic = 0x46546C67;  // "glTF"
 constexpr std::uint32_t chunk_json = 0x4E4F534A;
 constexpr std::uint32_t chunk_bin = 0x004E4942;
-// tinygltf takes the file length as an unsigned int.
-constexpr std::uintmax_t max_file_size = std::uintmax_t{1} << 31;
+static_assert(limits::max_file_bytes < (std::uintmax_t{1} << 31), "tinygltf takes a length as unsigned int");
 
 // Extensions whose absence changes nothing we read; any other required extension is refused.
 constexpr std::array<std::string_view, 4> harmless_required = {
@@ -50,11 +51,87 @@ std::string first_line(const std::string& text) {
   return "unknown error";
 }
 
-std::string quoted_name(const std::string& name) {
-  return name.empty() ? std::string() : " (\"" + name + "\")";
+// A name or URI from the file, made safe for a one-line message: control bytes become '?'.
+std::string printable(const std::string& text) {
+  std::string out = text.substr(0, 200);
+  for (char& c : out) {
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
+  }
+  return text.size() > out.size() ? out + "..." : out;
 }
 
-std::uint32_t read_u32(const std::vector<unsigned char>& bytes, std::size_t at) {
+std::string quoted_name(const std::string& name) {
+  return name.empty() ? std::string() : " (\"" + printable(name) + "\")";
+}
+
+std::string seconds_text(double seconds) {
+  std::ostringstream out;
+  out << std::setprecision(10) << seconds << " s";
+  return out.str();
+}
+
+std::string mib_text(std::uintmax_t bytes) {
+  return std::to_string((bytes + limits::mib - 1) / limits::mib) + " MiB";
+}
+
+// The member `key` of an object, or null: tinygltf's own Get asserts the value is an object,
+// and `extras` is null in files that have none.
+const tinygltf::Value& member(const tinygltf::Value& object, const char* key) {
+  static const tinygltf::Value none;
+  return object.IsObject() && object.Has(key) ? object.Get(key) : none;
+}
+
+// Checks the JSON text before tinygltf parses it: tinygltf turns `extras` into Values by
+// recursion, so a deep enough nesting overflows the stack, and every value costs it a few
+// hundred bytes, however short its text. Counts array elements and object members outside
+// strings (an upper bound on the values); returns the reason it is refused, or nothing.
+std::optional<std::string> check_json(std::span<const unsigned char> text) {
+  int depth = 0;
+  std::size_t values = 1;
+  bool in_string = false;
+  bool escaped = false;
+  for (std::size_t at = 0; at < text.size(); ++at) {
+    const unsigned char c = text[at];
+    if (in_string) {
+      if (escaped) {
+        escaped = false;
+      } else if (c == '\\') {
+        escaped = true;
+      } else if (c == '"') {
+        in_string = false;
+      }
+      continue;
+    }
+    switch (c) {
+      case '"':
+        in_string = true;
+        break;
+      case '{':
+      case '[':
+        if (++depth > limits::max_json_depth) {
+          return "JSON nests deeper than the limit of " + std::to_string(limits::max_json_depth) +
+                 " levels (at byte " + std::to_string(at) + ")";
+        }
+        ++values;
+        break;
+      case '}':
+      case ']':
+        --depth;
+        break;
+      case ',':
+        ++values;
+        break;
+      default:
+        break;
+    }
+    if (values > limits::max_json_values) {
+      return "JSON holds more than the limit of " + std::to_string(limits::max_json_values) + " values";
+    }
+  }
+  return std::nullopt;
+}
+
+std::uint32_t read_u32(std::span<const unsigned char> bytes, std::size_t at) {
   std::uint32_t value = 0;
   std::memcpy(&value, bytes.data() + at, 4);  // GLB is little-endian, like every target we build for
   return value;
@@ -62,7 +139,7 @@ std::uint32_t read_u32(const std::vector<unsigned char>& bytes, std::size_t at) 
 
 // Checks the GLB container before tinygltf sees it (its own checks miss a chunk header running
 // past the end); returns the reason the file is malformed, or nothing.
-std::optional<std::string> check_glb(const std::vector<unsigned char>& bytes) {
+std::optional<std::string> check_glb(std::span<const unsigned char> bytes) {
   const std::size_t size = bytes.size();
   if (size < 12) return "truncated GLB header (" + std::to_string(size) + " bytes, 12 needed)";
   if (const std::uint32_t version = read_u32(bytes, 4); version != 2) {
@@ -98,23 +175,53 @@ std::optional<std::string> check_glb(const std::vector<unsigned char>& bytes) {
   return std::nullopt;
 }
 
-// Filesystem callbacks for tinygltf: plain reads, no shell-style path expansion, no writes.
+// Filesystem callbacks for tinygltf: plain reads of regular files inside the model's folder, no
+// shell-style path expansion, no writes. tinygltf joins each URI to the folder (and then to ".",
+// which is refused here unless it is the folder); a URI that is absolute or climbs out with ".."
+// is refused by name before anything is opened, so nothing about a file outside shows.
+struct FsContext {
+  std::string prefix;   ///< the model's folder as tinygltf joins it, with its '/'; empty: none
+  std::string refused;  ///< the first URI refused
+  std::string reason;
+};
+
+std::string fs_expand_path(const std::string& joined, void* user) {
+  auto& context = *static_cast<FsContext*>(user);
+  auto refuse = [&](const std::string& uri, const char* reason) {
+    if (context.refused.empty()) {
+      context.refused = uri;
+      context.reason = reason;
+    }
+    return std::string();
+  };
+  if (context.prefix.empty()) return refuse(joined, "external files are not read for a model given as bytes");
+  if (joined.rfind(context.prefix, 0) != 0) return std::string();  // the search in "."
+  const std::string uri = joined.substr(context.prefix.size());
+  const fs::path relative(uri);
+  if (uri.empty() || relative.has_root_directory() || relative.has_root_name()) {
+    return refuse(uri, "is not a relative path inside the model's folder");
+  }
+  for (const fs::path& part : relative) {
+    if (part == "..") return refuse(uri, "leaves the model's folder (\"..\")");
+  }
+  return joined;
+}
 bool fs_file_exists(const std::string& path, void*) {
   std::error_code error;
-  return fs::is_regular_file(path, error);
+  return !path.empty() && fs::is_regular_file(path, error);
 }
-std::string fs_expand_path(const std::string& path, void*) { return path; }
 bool fs_read_file(std::vector<unsigned char>* out, std::string* err, const std::string& path, void*) {
   std::error_code error;
   const auto size = fs::file_size(path, error);
-  if (error || size > max_file_size) {
-    if (err) *err += "cannot read " + path + "\n";
+  if (error || size > limits::max_file_bytes) {
+    if (err)
+      *err += error ? "cannot read\n" : "larger than the limit of " + mib_text(limits::max_file_bytes) + "\n";
     return false;
   }
   std::ifstream in(path, std::ios::binary);
   out->resize(static_cast<std::size_t>(size));
   if (!in || !in.read(reinterpret_cast<char*>(out->data()), static_cast<std::streamsize>(size))) {
-    if (err) *err += "cannot read " + path + "\n";
+    if (err) *err += "cannot read\n";
     return false;
   }
   return true;
@@ -128,6 +235,8 @@ struct ImageContext {
   const tinygltf::Model* model = nullptr;  // the model tinygltf is filling: buffers and views come first
   std::string file;
   std::vector<std::string>* warnings = nullptr;
+  std::size_t bytes_left = limits::max_image_bytes;  ///< of the decoded-image budget
+  std::string fatal;                                 ///< an image over the limits: the load's error
 };
 
 // tinygltf's image-loader callback: checks the bytes' range (tinygltf does not for buffer views),
@@ -151,7 +260,31 @@ bool load_image(tinygltf::Image* image, const int index, std::string* err, std::
     }
   }
   if (size < 0 || (size > 0 && bytes == nullptr)) return false;
-  auto decoded = decode_image(std::span<const std::uint8_t>(bytes, std::size_t(size)), element);
+  const std::span<const std::uint8_t> encoded(bytes, std::size_t(size));
+  auto header = read_image_header(encoded, element);
+  if (!header) {
+    context.warnings->push_back(context.file + ": " + header.error().message);
+    return true;
+  }
+  // Over a limit is an error, not a texture that falls back: the file asks for too much.
+  const std::size_t cost =
+      std::size_t(header->width) * std::size_t(header->height) * std::size_t(header->channels);
+  if (header->width > limits::max_image_side || header->height > limits::max_image_side) {
+    context.fatal = context.file + ": " + element + ": " + std::to_string(header->width) + "x" +
+                    std::to_string(header->height) + " pixels exceeds the limit of " +
+                    std::to_string(limits::max_image_side) + " a side";
+    return false;
+  }
+  if (cost > context.bytes_left) {
+    context.fatal = context.file + ": " + element + ": decoding it takes the images past the limit of " +
+                    mib_text(limits::max_image_bytes) + " for all of a model's images";
+    return false;
+  }
+  // Charged before decoding: a forged header that decodes to nothing still costs its allocation.
+  context.bytes_left -= cost;
+  std::vector<std::string> decode_warnings;
+  auto decoded = decode_image(encoded, element, &decode_warnings);
+  for (const std::string& line : decode_warnings) context.warnings->push_back(context.file + ": " + line);
   if (!decoded) {
     context.warnings->push_back(context.file + ": " + decoded.error().message);
     return true;
@@ -304,8 +437,14 @@ std::uint32_t read_unsigned(const unsigned char* p, int component_type) {
 
 class Loader {
  public:
-  Loader(const tinygltf::Model& gltf, std::string file, std::vector<std::string>& warnings)
-      : gltf_(gltf), file_(std::move(file)), warnings_(warnings) {}
+  /// `input_bytes`: what the file and its buffers hold, the base of the decoding budget.
+  Loader(const tinygltf::Model& gltf, std::string file, std::vector<std::string>& warnings,
+         std::uintmax_t input_bytes)
+      : gltf_(gltf), file_(std::move(file)), warnings_(warnings) {
+    const std::uintmax_t budget = input_bytes * limits::decode_factor + limits::decode_allowance;
+    decode_left_ = std::size_t(std::min<std::uintmax_t>(budget, limits::max_decoded_bytes));
+    decode_budget_ = decode_left_;
+  }
 
   Result<Model> run(const std::string& fallback_name);
 
@@ -330,6 +469,7 @@ class Loader {
 
   Result<AccessorView> view(int index, const std::string& element, std::initializer_list<int> types,
                             std::initializer_list<int> component_types);
+  Status charge(const AccessorView& view, int index, const std::string& element);
   Result<std::vector<float>> read_floats(int index, const std::string& element,
                                          std::initializer_list<int> types,
                                          std::initializer_list<int> component_types);
@@ -361,6 +501,8 @@ class Loader {
   std::vector<int> image_of_gltf_;       // glTF image -> Model::images index, -1 if none
   std::set<int> mask_images_;
   std::vector<int> mesh_order_;  // glTF meshes to import, in order
+  std::size_t decode_budget_ = 0;
+  std::size_t decode_left_ = 0;  // bytes the accessors may still decode to
 };
 
 Result<AccessorView> Loader::view(int index, const std::string& element, std::initializer_list<int> types,
@@ -385,9 +527,8 @@ Result<AccessorView> Loader::view(int index, const std::string& element, std::in
   const std::size_t element_size =
       std::size_t(out.components) * std::size_t(component_size(accessor.componentType));
   if (accessor.bufferView < 0) {
-    // glTF: an accessor without a buffer view reads as zeros. Cap it so a forged count cannot
-    // make us allocate without bound.
-    if (accessor.count > (std::size_t{1} << 24)) return error(where, "count too large");
+    // glTF: an accessor without a buffer view reads as zeros, from no bytes at all; charge()
+    // keeps a forged count from allocating without bound.
     out.stride = element_size;
     return out;
   }
@@ -427,12 +568,31 @@ Result<AccessorView> Loader::view(int index, const std::string& element, std::in
   return out;
 }
 
+// Every accessor read is charged to one budget before its elements are allocated: a file cannot
+// decode to more than a multiple of its own bytes, whether by zeros without a buffer view or by
+// one accessor read by ten thousand primitives.
+Status Loader::charge(const AccessorView& v, int index, const std::string& element) {
+  const std::size_t components = std::size_t(v.components);
+  const std::size_t cost_limit = decode_left_ / 4 / std::max<std::size_t>(components, 1);
+  if (v.count > cost_limit) {
+    return error(element + " (accessors[" + std::to_string(index) + "])",
+                 std::to_string(v.count) + " elements take the accessors past the limit of " +
+                     mib_text(decode_budget_) + " decoded for this file (" +
+                     std::to_string(limits::decode_factor) + " times its bytes plus " +
+                     mib_text(limits::decode_allowance) + ", at most " + mib_text(limits::max_decoded_bytes) +
+                     ")");
+  }
+  decode_left_ -= v.count * components * 4;
+  return Ok{};
+}
+
 Result<std::vector<float>> Loader::read_floats(int index, const std::string& element,
                                                std::initializer_list<int> types,
                                                std::initializer_list<int> component_types) {
   auto found = view(index, element, types, component_types);
   if (!found) return found.error();
   const AccessorView& v = *found;
+  if (auto ok = charge(v, index, element); !ok) return ok.error();
   std::vector<float> out(v.count * std::size_t(v.components), 0.0f);
   if (v.data == nullptr) return out;
   const std::size_t size = std::size_t(component_size(v.component_type));
@@ -456,6 +616,7 @@ Result<std::vector<std::uint32_t>> Loader::read_uints(int index, const std::stri
   auto found = view(index, element, types, component_types);
   if (!found) return found.error();
   const AccessorView& v = *found;
+  if (auto ok = charge(v, index, element); !ok) return ok.error();
   std::vector<std::uint32_t> out(v.count * std::size_t(v.components), 0);
   if (v.data == nullptr) return out;
   const std::size_t size = std::size_t(component_size(v.component_type));
@@ -505,6 +666,10 @@ Result<glm::mat4> Loader::local_matrix(int node) {
 
 Status Loader::build_hierarchy() {
   const std::size_t count = gltf_.nodes.size();
+  if (count > limits::max_nodes) {
+    return error("nodes",
+                 std::to_string(count) + " nodes exceeds the limit of " + std::to_string(limits::max_nodes));
+  }
   parent_.assign(count, -1);
   local_.resize(count);
   for (std::size_t i = 0; i < count; ++i) {
@@ -523,12 +688,17 @@ Status Loader::build_hierarchy() {
     if (!local) return local.error();
     local_[i] = *local;
   }
-  // With one parent per node a cycle is the only way a walk up never reaches a root.
+  // With one parent per node a cycle is the only way a walk up never reaches a root. Each walk
+  // stops at a node already known to reach one, so a long chain costs its length, not its square.
+  std::vector<std::uint8_t> reaches_root(count, 0);
+  std::vector<int> walked;
   for (std::size_t i = 0; i < count; ++i) {
-    std::size_t steps = 0;
-    for (int n = int(i); n != -1; n = parent_[std::size_t(n)]) {
-      if (++steps > count) return error("nodes[" + std::to_string(i) + "]", "is part of a node loop");
+    walked.clear();
+    for (int n = int(i); n != -1 && !reaches_root[std::size_t(n)]; n = parent_[std::size_t(n)]) {
+      if (walked.size() > count) return error("nodes[" + std::to_string(i) + "]", "is part of a node loop");
+      walked.push_back(n);
     }
+    for (int n : walked) reaches_root[std::size_t(n)] = 1;
   }
   return Ok{};
 }
@@ -547,7 +717,10 @@ Status Loader::build_skeleton(Model& model, const std::string& fallback_name) {
   const tinygltf::Skin& skin = gltf_.skins[std::size_t(skin_)];
   const std::string element = "skins[" + std::to_string(skin_) + "]" + quoted_name(skin.name);
   if (skin.joints.empty()) return error(element, "no joints");
-  if (skin.joints.size() > 65535) return error(element, "more than 65535 joints");
+  if (skin.joints.size() > limits::max_joints) {
+    return error(element + ".joints", std::to_string(skin.joints.size()) + " joints exceeds the limit of " +
+                                          std::to_string(limits::max_joints));
+  }
 
   joint_of_node_.assign(gltf_.nodes.size(), -1);
   std::vector<int> slot_of_node(gltf_.nodes.size(), -1);
@@ -684,13 +857,13 @@ Status Loader::build_skeleton(Model& model, const std::string& fallback_name) {
 Status Loader::build_images(Model& model) {
   image_of_gltf_.assign(gltf_.images.size(), -1);
   // Masks written by save_glb: extras.herd_masks = [{"name": ..., "image": i}, ...].
-  const tinygltf::Value& masks = gltf_.extras.Get("herd_masks");
+  const tinygltf::Value& masks = member(gltf_.extras, "herd_masks");
   if (masks.IsArray()) {
     for (std::size_t i = 0; i < masks.ArrayLen(); ++i) {
       const tinygltf::Value& entry = masks.Get(int(i));
       const std::string element = "extras.herd_masks[" + std::to_string(i) + "]";
-      const tinygltf::Value& name = entry.Get("name");
-      const tinygltf::Value& index = entry.Get("image");
+      const tinygltf::Value& name = member(entry, "name");
+      const tinygltf::Value& index = member(entry, "image");
       if (!name.IsString() || !index.IsInt() || index.GetNumberAsInt() < 0 ||
           std::size_t(index.GetNumberAsInt()) >= gltf_.images.size()) {
         warn(element, "not a {name, image} pair naming an existing image; ignored");
@@ -1112,6 +1285,15 @@ Status Loader::build_clips(Model& model) {
                                {TINYGLTF_COMPONENT_TYPE_FLOAT});
       if (!times) return times.error();
       if (times->empty()) return error(sampler_where + ".input", "no keys");
+      if (times->size() > limits::max_clip_keys) {
+        return error(sampler_where + ".input", std::to_string(times->size()) + " keys exceeds the limit of " +
+                                                   std::to_string(limits::max_clip_keys));
+      }
+      if (times->back() > limits::max_clip_duration) {
+        return error(sampler_where + ".input", "last key at " + seconds_text(times->back()) +
+                                                   " exceeds the limit of " +
+                                                   seconds_text(limits::max_clip_duration) + " a clip");
+      }
       for (std::size_t k = 0; k < times->size(); ++k) {
         if ((*times)[k] < 0.0f)
           return error(sampler_where + ".input", "negative time at key " + std::to_string(k));
@@ -1178,9 +1360,14 @@ Status Loader::build_clips(Model& model) {
       continue;
     }
     // save_glb records the clip's own length (a loop may end after its last key).
-    const tinygltf::Value& duration = animation.extras.Get("duration");
+    const tinygltf::Value& duration = member(animation.extras, "duration");
     if (duration.IsNumber() && duration.GetNumberAsDouble() >= clip.duration &&
         std::isfinite(duration.GetNumberAsDouble())) {
+      if (duration.GetNumberAsDouble() > double(limits::max_clip_duration)) {
+        return error(element + ".extras.duration", seconds_text(duration.GetNumberAsDouble()) +
+                                                       " exceeds the limit of " +
+                                                       seconds_text(limits::max_clip_duration) + " a clip");
+      }
       clip.duration = float(duration.GetNumberAsDouble());
     }
     model.clips.push_back(std::move(clip));
@@ -1215,30 +1402,36 @@ Result<Model> Loader::run(const std::string& fallback_name) {
   return model;
 }
 
-Result<Model> load(const fs::path& path, std::vector<std::string>& warnings) {
-  const std::string file = path.string();
-  std::error_code error;
-  const auto size = fs::file_size(path, error);
-  if (error) return Error{file + ": cannot open (" + error.message() + ")"};
-  if (size > max_file_size) return Error{file + ": larger than 2 GiB"};
-  std::vector<unsigned char> bytes(static_cast<std::size_t>(size));
-  std::ifstream in(path, std::ios::binary);
-  if (!in || !in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(size))) {
-    return Error{file + ": cannot read"};
+// `folder`: where external URIs resolve; empty for bytes that come from no folder.
+Result<Model> load_bytes(std::span<const unsigned char> bytes, const std::string& file,
+                         const fs::path& folder, const std::string& fallback_name,
+                         std::vector<std::string>& warnings) {
+  if (bytes.size() > limits::max_file_bytes) {
+    return Error{file + ": " + std::to_string(bytes.size()) + " bytes exceeds the limit of " +
+                 mib_text(limits::max_file_bytes)};
   }
-
   tinygltf::Model gltf;
   tinygltf::TinyGLTF parser;
-  ImageContext images{&gltf, file, &warnings};
+  ImageContext images;
+  images.model = &gltf;
+  images.file = file;
+  images.warnings = &warnings;
+  FsContext files;
+  if (!folder.empty()) {
+    files.prefix = folder.string();
+    if (files.prefix.back() != '/') files.prefix += '/';
+  }
   parser.SetImageLoader(&load_image, &images);
-  parser.SetFsCallbacks({&fs_file_exists, &fs_expand_path, &fs_read_file, &fs_write_file, nullptr});
+  parser.SetFsCallbacks({&fs_file_exists, &fs_expand_path, &fs_read_file, &fs_write_file, &files});
   parser.SetStoreOriginalJSONForExtrasAndExtensions(false);
   std::string err;
   std::string warn;
-  const std::string base_dir = path.parent_path().empty() ? std::string(".") : path.parent_path().string();
+  const std::string base_dir = folder.empty() ? std::string() : folder.string();
   bool ok = false;
   if (bytes.size() >= 4 && read_u32(bytes, 0) == glb_magic) {
     if (auto problem = check_glb(bytes)) return Error{file + ": " + *problem};
+    if (auto problem = check_json(bytes.subspan(20, read_u32(bytes, 12))))
+      return Error{file + ": " + *problem};
     ok = parser.LoadBinaryFromMemory(&gltf, &err, &warn, bytes.data(),
                                      static_cast<unsigned int>(bytes.size()), base_dir);
   } else {
@@ -1249,19 +1442,43 @@ Result<Model> load(const fs::path& path, std::vector<std::string>& warnings) {
     if (start == bytes.size() || bytes[start] != '{') {
       return Error{file + ": not a glTF file (neither GLB nor a JSON object)"};
     }
+    if (auto problem = check_json(bytes)) return Error{file + ": " + *problem};
     ok = parser.LoadASCIIFromString(&gltf, &err, &warn, reinterpret_cast<const char*>(bytes.data()),
                                     static_cast<unsigned int>(bytes.size()), base_dir);
   }
+  if (!files.refused.empty())
+    return Error{file + ": uri \"" + printable(files.refused) + "\": " + files.reason};
+  if (!images.fatal.empty()) return Error{images.fatal};
   if (!warn.empty()) {
     std::istringstream lines(warn);
     for (std::string line; std::getline(lines, line);) {
-      if (!line.empty()) warnings.push_back(file + ": " + line);
+      if (!line.empty()) warnings.push_back(file + ": " + printable(line));
     }
   }
-  if (!ok) return Error{file + ": malformed glTF: " + first_line(err)};
+  if (!ok) return Error{file + ": malformed glTF: " + printable(first_line(err))};
 
-  Loader loader(gltf, file, warnings);
-  return loader.run(path.stem().string());
+  std::uintmax_t input_bytes = bytes.size();
+  for (const tinygltf::Buffer& buffer : gltf.buffers) input_bytes += buffer.data.size();
+  Loader loader(gltf, file, warnings, input_bytes);
+  return loader.run(fallback_name);
+}
+
+Result<Model> load(const fs::path& path, std::vector<std::string>& warnings) {
+  const std::string file = path.string();
+  std::error_code error;
+  const auto size = fs::file_size(path, error);
+  if (error) return Error{file + ": cannot open (" + error.message() + ")"};
+  if (size > limits::max_file_bytes) {
+    return Error{file + ": " + std::to_string(size) + " bytes exceeds the limit of " +
+                 mib_text(limits::max_file_bytes)};
+  }
+  std::vector<unsigned char> bytes(static_cast<std::size_t>(size));
+  std::ifstream in(path, std::ios::binary);
+  if (!in || !in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(size))) {
+    return Error{file + ": cannot read"};
+  }
+  const fs::path folder = path.parent_path().empty() ? fs::path(".") : path.parent_path();
+  return load_bytes(bytes, file, folder, path.stem().string(), warnings);
 }
 
 }  // namespace
@@ -1274,6 +1491,17 @@ Result<Model> load_gltf(const std::filesystem::path& path, std::vector<std::stri
   } catch (const std::exception& exception) {
     // tinygltf and the standard library may throw (bad_alloc on forged sizes, JSON type errors).
     return Error{path.string() + ": " + exception.what()};
+  }
+}
+
+Result<Model> load_gltf(std::span<const std::uint8_t> bytes, const std::string& name,
+                        std::vector<std::string>* warnings) {
+  std::vector<std::string> local;
+  std::vector<std::string>& sink = warnings != nullptr ? *warnings : local;
+  try {
+    return load_bytes(bytes, name, fs::path(), fs::path(name).stem().string(), sink);
+  } catch (const std::exception& exception) {
+    return Error{name + ": " + exception.what()};
   }
 }
 

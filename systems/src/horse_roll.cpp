@@ -156,7 +156,7 @@ std::string roll_report_json(const HorseRoll& roll, int indent) {
   nlohmann::ordered_json values = nlohmann::ordered_json::object();
   for (const RolledValue& v : roll.values) values[v.path] = v.value;
   report["values"] = std::move(values);
-  return report.dump(indent);
+  return report.dump(indent, ' ', false, nlohmann::ordered_json::error_handler_t::replace);
 }
 
 }  // namespace herd::systems

@@ -5,6 +5,7 @@
 #include "gltf_test_support.hpp"
 #include "herd/anim/gltf.hpp"
 #include "herd/anim/image_io.hpp"
+#include "herd/anim/limits.hpp"
 
 namespace herd::anim {
 namespace {
@@ -421,6 +422,174 @@ TEST_F(GltfLoad, AnimationErrors) {
   sampler["interpolation"] = "LINEAR";
   parts_.json["animations"][0]["channels"][0]["sampler"] = 17;
   expect_error(write(parts_), "animations[0].channels[0]: sampler 17 out of range");
+}
+
+// ---- Files made to hurt: every limit of anim/limits.hpp is one error, met before it costs.
+
+std::filesystem::path write_text(const std::filesystem::path& path, const std::string& text) {
+  test::write_bytes(path, std::vector<std::uint8_t>(text.begin(), text.end()));
+  return path;
+}
+
+TEST_F(GltfLoad, DeepExtrasAreRefusedBeforeTheyRecurse) {
+  // 100,000 levels overflowed the stack inside tinygltf; the depth is checked on the bytes first.
+  const std::string deep = std::string(100000, '[') + std::string(100000, ']');
+  std::string json = parts_.json.dump();
+  json.insert(json.size() - 1, ",\"extras\":" + deep);
+  GlbParts glb = parts_;
+  const auto gltf = write_text(dir_ / "deep.gltf", json);
+  expect_error(gltf, "JSON nests deeper than the limit of 64 levels");
+  parts_.json["extras"] = nlohmann::json::array();
+  nlohmann::json* at = &parts_.json["extras"];
+  for (int level = 0; level < 70; ++level) {
+    at->push_back(nlohmann::json::array());
+    at = &(*at)[0];
+  }
+  expect_error(write(parts_, "deep.glb"), "JSON nests deeper than the limit of 64 levels");
+  // Brackets inside strings are text, not nesting.
+  glb.json["asset"]["copyright"] = std::string(1000, '[') + "\"\\";
+  auto loaded = load_gltf(write(glb, "brackets.glb"));
+  EXPECT_TRUE(loaded.has_value()) << loaded.error().message;
+}
+
+TEST_F(GltfLoad, TooManyJsonValues) {
+  parts_.json["extras"] = std::vector<int>(limits::max_json_values, 0);
+  expect_error(write(parts_), "JSON holds more than the limit of 1048576 values");
+}
+
+TEST_F(GltfLoad, FilesWithoutExtrasOrWithOddOnesLoad) {
+  // tinygltf's Value::Get asserts on a value that is not an object; null extras are the common case.
+  GlbParts bare = parts_;
+  bare.json.erase("extras");
+  bare.json["animations"][0].erase("extras");
+  auto loaded = load_gltf(write(bare, "bare.glb"));
+  ASSERT_TRUE(loaded.has_value()) << loaded.error().message;
+  EXPECT_TRUE(loaded->masks.empty());
+  parts_.json["extras"] = {{"herd_masks", {5, "mask", nullptr}}};
+  parts_.json["animations"][0]["extras"] = 3;
+  std::vector<std::string> warnings;
+  loaded = load_gltf(write(parts_), &warnings);
+  ASSERT_TRUE(loaded.has_value()) << loaded.error().message;
+  EXPECT_TRUE(any_contains(warnings, "extras.herd_masks[0]: not a {name, image} pair"));
+}
+
+TEST_F(GltfLoad, AccessorWithoutBufferViewIsCappedByTheFileSize) {
+  // 2^24 zero positions from a file of a few kilobytes: 200 MB for nothing.
+  const int position = primitive()["attributes"]["POSITION"];
+  parts_.json["accessors"][position].erase("bufferView");
+  parts_.json["accessors"][position]["count"] = 1 << 24;
+  const std::string message = expect_error(write(parts_), "attributes.POSITION (accessors[");
+  EXPECT_TRUE(contains(message,
+                       "16777216 elements take the accessors past the limit of 65 MiB decoded for this file"))
+      << message;
+}
+
+TEST_F(GltfLoad, TooManyNodesOrJoints) {
+  GlbParts nodes = parts_;
+  for (std::size_t i = 0; i < limits::max_nodes; ++i) nodes.json["nodes"].push_back(nlohmann::json::object());
+  expect_error(write(nodes, "nodes.glb"),
+               "nodes: " + std::to_string(nodes.json["nodes"].size()) + " nodes exceeds the limit of 65536");
+
+  const std::size_t first = parts_.json["nodes"].size();
+  for (std::size_t i = 0; i <= limits::max_joints; ++i) {
+    parts_.json["nodes"].push_back(nlohmann::json::object());
+    parts_.json["skins"][0]["joints"].push_back(first + i);
+  }
+  expect_error(write(parts_),
+               "skins[0] (\"quad_rig\").joints: " + std::to_string(parts_.json["skins"][0]["joints"].size()) +
+                   " joints exceeds the limit of 1024");
+}
+
+TEST_F(GltfLoad, ClipDurationAndKeys) {
+  const std::vector<float> times = {0.0f, 0.5f, 1e4f};
+  auto& sampler = parts_.json["animations"][0]["samplers"][0];
+  GlbParts base = parts_;
+  sampler["input"] = test::append_accessor(parts_, times.data(), times.size() * 4, 5126, "SCALAR", 3, false);
+  parts_.json["accessors"].back()["min"] = {0.0f};
+  parts_.json["accessors"].back()["max"] = {1e4f};
+  expect_error(write(parts_),
+               "animations[0].samplers[0].input: last key at 10000 s exceeds the limit of 600 s a clip");
+
+  base.json["animations"][0]["extras"]["duration"] = 1e5;
+  expect_error(write(base, "long.glb"),
+               "animations[0] (\"wave\").extras.duration: 100000 s exceeds the limit of 600 s a clip");
+
+  // Keys need bytes (they must increase), so a key count over the limit is a real, large file:
+  // here its times accessor without a bufferView, which decodes to zeros that do not increase.
+  GlbParts many = base;
+  many.json["animations"][0]["extras"].erase("duration");
+  const int input = many.json["animations"][0]["samplers"][0]["input"];
+  many.json["accessors"][input].erase("bufferView");
+  many.json["accessors"][input]["count"] = limits::max_clip_keys + 1;
+  expect_error(write(many, "keys.glb"),
+               "animations[0].samplers[0].input: 1048577 keys exceeds the limit of 1048576");
+}
+
+TEST_F(GltfLoad, ImagesOverTheLimitsAreErrors) {
+  auto png = encode_png(test::make_image("small", 4, 4, 1, 3));
+  ASSERT_TRUE(png.has_value());
+  auto embed = [&](GlbParts parts, const std::vector<std::vector<std::uint8_t>>& images) {
+    parts.json["images"] = nlohmann::json::array();
+    for (const auto& image : images) {
+      parts.json["images"].push_back({{"uri", "data:image/png;base64," + test::base64(image)}});
+    }
+    parts.json.erase("extras");
+    return parts;
+  };
+  const auto wide = test::png_claiming(*png, 9000, 4);
+  expect_error(write(embed(parts_, {wide}), "wide.glb"),
+               "images[0]: 9000x4 pixels exceeds the limit of 8192 a side");
+  // Nine grey 8192² images are 576 MiB, over the 512 MiB all of a model's images may take; the
+  // headers are forged, so each decodes to nothing but is charged all the same.
+  const auto big = test::png_claiming(*png, 8192, 8192);
+  const std::string message =
+      expect_error(write(embed(parts_, std::vector(9, big)), "many.glb"), "images[8]:");
+  EXPECT_TRUE(contains(message, "past the limit of 512 MiB for all of a model's images")) << message;
+}
+
+TEST_F(GltfLoad, ExternalUrisStayInsideTheModelsFolder) {
+  // A .gltf in dir/model/ whose buffer or image climbs out to a file that exists.
+  std::filesystem::create_directories(dir_ / "model");
+  test::write_bytes(dir_ / "outside.bin", parts_.bin);
+  test::write_bytes(dir_ / "model" / "quad.bin", parts_.bin);
+  auto try_uri = [&](const std::string& buffer_uri, const std::string& image_uri) {
+    auto json = parts_.json;
+    json["buffers"][0]["uri"] = buffer_uri;
+    if (!image_uri.empty()) {
+      json["images"][0].erase("bufferView");
+      json["images"][0].erase("mimeType");
+      json["images"][0]["uri"] = image_uri;
+    }
+    return write_text(dir_ / "model" / "quad.gltf", json.dump());
+  };
+  std::string message =
+      expect_error(try_uri("../outside.bin", ""), "uri \"../outside.bin\": leaves the model's folder");
+  EXPECT_FALSE(contains(message, std::to_string(parts_.bin.size())))
+      << "no size of a file outside: " << message;
+  expect_error(try_uri("sub/../../outside.bin", ""),
+               "uri \"sub/../../outside.bin\": leaves the model's folder");
+  expect_error(try_uri("%2e%2e/outside.bin", ""), "uri \"../outside.bin\": leaves the model's folder");
+  const std::string absolute = (dir_ / "outside.bin").string();
+  expect_error(try_uri(absolute, ""),
+               "uri \"" + absolute + "\": is not a relative path inside the model's folder");
+  expect_error(try_uri("quad.bin", "../outside.png"), "uri \"../outside.png\": leaves the model's folder");
+  auto loaded = load_gltf(try_uri("quad.bin", ""));
+  EXPECT_TRUE(loaded.has_value()) << loaded.error().message;
+}
+
+TEST_F(GltfLoad, LoadsFromBytes) {
+  const auto bytes = test::join_glb(parts_);
+  std::vector<std::string> warnings;
+  auto loaded = load_gltf(bytes, "quad.glb", &warnings);
+  ASSERT_TRUE(loaded.has_value()) << loaded.error().message;
+  test::expect_same_model(test::two_joint_quad(), *loaded);
+  auto json = parts_.json;
+  json["buffers"][0]["uri"] = "quad.bin";
+  const std::string text = json.dump();
+  auto external = load_gltf(std::vector<std::uint8_t>(text.begin(), text.end()), "quad.gltf");
+  ASSERT_FALSE(external.has_value());
+  EXPECT_EQ(external.error().message,
+            "quad.gltf: uri \"quad.bin\": external files are not read for a model given as bytes");
 }
 
 }  // namespace

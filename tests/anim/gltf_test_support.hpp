@@ -211,6 +211,25 @@ inline std::string base64(const std::vector<std::uint8_t>& bytes) {
   return out;
 }
 
+/// A PNG whose header claims width x height, with the pixels of a small image after it: what a
+/// file made to hurt looks like, costing nothing to build.
+inline std::vector<std::uint8_t> png_claiming(const std::vector<std::uint8_t>& png, std::uint32_t width,
+                                              std::uint32_t height) {
+  std::vector<std::uint8_t> out = png;
+  auto put_be = [&](std::size_t at, std::uint32_t v) {
+    for (int i = 0; i < 4; ++i) out[at + std::size_t(i)] = std::uint8_t(v >> (24 - 8 * i));
+  };
+  put_be(16, width);  // IHDR data starts at 16: width, height, ...
+  put_be(20, height);
+  std::uint32_t crc = 0xffffffffu;  // over the chunk type and its 13 data bytes
+  for (std::size_t i = 12; i < 29; ++i) {
+    crc ^= out[i];
+    for (int bit = 0; bit < 8; ++bit) crc = (crc >> 1) ^ (0xedb88320u & (0u - (crc & 1u)));
+  }
+  put_be(29, crc ^ 0xffffffffu);
+  return out;
+}
+
 inline void expect_same_images(const std::vector<Image>& a, const std::vector<Image>& b) {
   ASSERT_EQ(a.size(), b.size());
   for (std::size_t i = 0; i < a.size(); ++i) {

@@ -56,6 +56,40 @@ TEST(ImageIo, BadBytesAreErrorsNamingTheImage) {
   EXPECT_FALSE(decode_image({}, "empty").has_value());
 }
 
+TEST(ImageIo, LibpngPrintsNothingOfItsOwn) {
+  // Damaged pixel data used to print "libpng error: ..." on stderr before herd's message.
+  auto png = *encode_png(test::make_image("tile", 8, 8, 3, 0));
+  const std::string text(png.begin(), png.end());
+  const std::size_t idat = text.find("IDAT");
+  ASSERT_NE(idat, std::string::npos);
+  for (std::size_t i = idat + 4; i < idat + 10; ++i) png[i] ^= 0x5a;
+  ::testing::internal::CaptureStderr();
+  auto damaged = decode_image(png, "damaged.png");
+  auto forged = decode_image(test::png_claiming(*encode_png(test::make_image("tile", 8, 8, 3, 0)), 64, 64),
+                             "forged.png");
+  const std::string printed = ::testing::internal::GetCapturedStderr();
+  EXPECT_EQ(printed, "");
+  ASSERT_FALSE(damaged.has_value());
+  ASSERT_FALSE(forged.has_value());
+  EXPECT_EQ(forged.error().message, "forged.png: cannot decode png (Not enough image data)");
+}
+
+TEST(ImageIo, HeaderTellsTheCostAndTheSideLimitHolds) {
+  const auto png = *encode_png(test::make_image("grey", 6, 3, 1, 0));
+  auto header = read_image_header(png, "grey.png");
+  ASSERT_TRUE(header.has_value()) << header.error().message;
+  EXPECT_EQ(header->width, 6);
+  EXPECT_EQ(header->height, 3);
+  EXPECT_EQ(header->channels, 1);
+  const auto wide = test::png_claiming(png, std::uint32_t(limits::max_image_side) + 1, 3);
+  header = read_image_header(wide, "wide.png");
+  ASSERT_TRUE(header.has_value()) << header.error().message;
+  EXPECT_EQ(header->width, limits::max_image_side + 1);
+  auto decoded = decode_image(wide, "wide.png");
+  ASSERT_FALSE(decoded.has_value());
+  EXPECT_EQ(decoded.error().message, "wide.png: 8193x3 pixels exceeds the limit of 8192 a side");
+}
+
 TEST(ImageIo, EncodeRefusesInconsistentImages) {
   Image image = test::make_image("odd", 4, 4, 2, 0);
   auto result = encode_png(image);

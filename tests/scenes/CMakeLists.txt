@@ -2,6 +2,7 @@
 herd_test_executable(herd_scenes_tests
   SOURCES
     cli_test.cpp
+    command_info_test.cpp
     output_file_test.cpp
     soak_test.cpp
     plot_test.cpp

@@ -17,7 +17,14 @@ namespace herd::anim {
 /// Problems that still leave a usable model (a texture that cannot be loaded, ignored morph
 /// targets, channels on non-joint nodes, ...) are appended to `warnings` when it is given, one
 /// line each; everything else is an Error "FILE: ELEMENT: reason".
+/// Files that ask too much (anim/limits.hpp) are an Error before the allocation; external URIs
+/// resolve only inside the file's folder (an absolute path or a ".." is an Error naming the URI).
 Result<Model> load_gltf(const std::filesystem::path& path, std::vector<std::string>* warnings = nullptr);
+
+/// Loads a model from bytes in memory (a GLB, or a .gltf's JSON), named `name` in messages.
+/// Buffers and images must be inside (GLB chunks, data URIs): external URIs are an Error.
+Result<Model> load_gltf(std::span<const std::uint8_t> bytes, const std::string& name,
+                        std::vector<std::string>* warnings = nullptr);
 
 /// Writes a model as a self-contained GLB: one buffer, images as PNG in buffer views, masks as
 /// extra images listed in the root's extras ("herd_masks"), clip durations in animation extras.
