@@ -27,6 +27,7 @@ target_sources(herd_render PRIVATE
   src/dilation_pass.cpp
   src/mipmap_pass.cpp
   src/coat_plan.cpp
+  src/coat_encoder.cpp
   src/texture_variator.cpp
   src/crowd_renderer.cpp
   src/driver_memory.cpp

@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
@@ -22,10 +23,13 @@
 
 #include <benchmark/benchmark.h>
 #include <epoxy/gl.h>
+#include <squish.h>
 
 #include "herd/anim/horse.hpp"
 #include "herd/render/clock.hpp"
+#include "herd/render/coat_encoder.hpp"
 #include "herd/render/context.hpp"
+#include "herd/render/image_io.hpp"
 #include "herd/render/log.hpp"
 #include "herd/render/resource_manager.hpp"
 #include "herd/render/texture_variator.hpp"
@@ -189,6 +193,120 @@ BENCHMARK(BM_ParadeCoat)
     ->Args({1024, 2, 0})
     ->Args({1024, 1, 1})
     ->Iterations(60)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// Block compression of the parade's coats (issue 18): ms to encode a size² coat with its mip
+// chain into a layer, and psnr_db, the colour's PSNR over the chart texels of level 0 (alpha
+// 255 in the coat) decoded by GL against the uncompressed coat, all 20 coats' errors pooled.
+// make_ms is a coat's making (generate(), glFinish) timed in the same run, encode_share the
+// encoding's time over it (the issue's target: at most 0.3 on llvmpipe). Formats: 1 herd's BC1 on the GPU, 2
+// herd's BC7 (mode 6), 3 libsquish's BC1 (cluster fit, on the CPU, every level), the anchor herd's BC1 is
+// held to.
+void BM_CompressCoat(benchmark::State& state) {
+  Coats& c = Coats::get();
+  const int size = static_cast<int>(state.range(0));
+  const int kind = static_cast<int>(state.range(1));
+  const CoatFormat format = kind == 2 ? CoatFormat::bc7 : CoatFormat::bc1;
+  auto variator = TextureVariator::create(*c.resources, c.context->info());
+  auto encoder = CoatEncoder::create();
+  if (!variator || !encoder) {
+    state.SkipWithError("variator or encoder failed");
+    return;
+  }
+  auto prepared = variator->prepare(c.horse);
+  if (!prepared) {
+    state.SkipWithError(prepared.error().message.c_str());
+    return;
+  }
+  std::vector<TargetHandle> coats;
+  double make_ms = 0.0;
+  for (int round = 0; round < 2; ++round) {  // the first round compiles and fills the pool
+    for (TargetHandle handle : coats) c.resources->release(handle);
+    coats.clear();
+    const auto start = std::chrono::steady_clock::now();
+    for (const TextureVariation& roll : c.rolls) {
+      auto made = variator->generate(*prepared, roll, size, 1);
+      if (!made) {
+        state.SkipWithError(made.error().message.c_str());
+        return;
+      }
+      coats.push_back(*made);
+    }
+    glFinish();
+    make_ms = since(start) / static_cast<double>(c.rolls.size());
+  }
+  const gl::Texture layer = create_coat_layers(size, format, 1);
+  // The coats' texels, for libsquish and for the PSNR.
+  std::vector<std::vector<anim::Image>> chains;
+  for (TargetHandle handle : coats) {
+    std::vector<anim::Image>& chain = chains.emplace_back();
+    for (int level = 0; level < mip_levels(size); ++level) {
+      auto read = read_texture(c.resources->get(handle)->texture, 4, level);
+      if (!read) {
+        state.SkipWithError(read.error().message.c_str());
+        return;
+      }
+      chain.push_back(std::move(read).value());
+    }
+  }
+  std::vector<std::uint8_t> squished;
+  const auto encode = [&](std::size_t i) -> bool {
+    if (kind != 3) {
+      return encoder->encode(c.resources->get(coats[i])->texture, size, format, layer.id(), 0).has_value();
+    }
+    for (int level = 0; level < mip_levels(size); ++level) {
+      const anim::Image& image = chains[i][static_cast<std::size_t>(level)];
+      squished.resize(
+          static_cast<std::size_t>(squish::GetStorageRequirements(image.width, image.height, squish::kDxt1)));
+      squish::CompressImage(image.pixels.data(), image.width, image.height, squished.data(),
+                            squish::kDxt1 | squish::kColourClusterFit);
+      glCompressedTextureSubImage3D(layer.id(), level, 0, 0, 0, image.width, image.height, 1,
+                                    GL_COMPRESSED_RGB_S3TC_DXT1_EXT, static_cast<GLsizei>(squished.size()),
+                                    squished.data());
+    }
+    return true;
+  };
+  std::size_t next = 0;
+  std::uint64_t n = 0;
+  const auto loop_start = std::chrono::steady_clock::now();
+  for (auto _ : state) {
+    ++n;
+    if (!encode(next)) {
+      state.SkipWithError("encoding failed");
+      return;
+    }
+    glFinish();
+    next = (next + 1) % coats.size();
+  }
+  const double encode_ms = n > 0 ? since(loop_start) / static_cast<double>(n) : 0.0;
+  // Quality: every coat once more, level 0 decoded by GL.
+  std::vector<anim::Image> decoded;
+  std::vector<anim::Image> originals;
+  for (std::size_t i = 0; i < coats.size(); ++i) {
+    (void)encode(i);
+    auto read = read_coat_layer(layer.id(), size, 0, 0);
+    if (!read) {
+      state.SkipWithError(read.error().message.c_str());
+      return;
+    }
+    decoded.push_back(std::move(read).value());
+    originals.push_back(chains[i][0]);
+  }
+  for (TargetHandle handle : coats) c.resources->release(handle);
+  state.counters["psnr_db"] = chart_psnr(originals, decoded);
+  state.counters["make_ms"] = make_ms;
+  state.counters["bytes"] = static_cast<double>(coat_bytes(size, format));
+  state.counters["encode_share"] = make_ms > 0.0 ? encode_ms / make_ms : 0.0;
+  c.resources->trim();
+}
+
+// size, format (1 BC1, 2 BC7, 3 libsquish's BC1)
+BENCHMARK(BM_CompressCoat)
+    ->Args({1024, 1})
+    ->Args({1024, 2})
+    ->Args({1024, 3})
+    ->Iterations(20)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

@@ -25,6 +25,7 @@ herd_test_executable(herd_render_tests
     procedural_pass_test.cpp
     tile_set_test.cpp
     coat_plan_test.cpp
+    coat_encoder_test.cpp
     colour_filter_test.cpp
     texture_blender_test.cpp
     dilation_pass_test.cpp
