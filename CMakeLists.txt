@@ -11,6 +11,7 @@ endif()
 option(HERD_BUILD_TESTS "Build herd's tests" ${herd_default_extras})
 option(HERD_BUILD_BENCH "Build herd's benchmarks" ${herd_default_extras})
 option(HERD_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(HERD_FUZZ "Build the libFuzzer targets in tests/fuzz (clang; ASan, UBSan, assertions on)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -35,6 +36,17 @@ endif()
 include(GNUInstallDirs)
 include(cmake/herd_module.cmake)
 
+if(HERD_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "HERD_FUZZ needs clang and libFuzzer (-DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang)")
+  endif()
+  # Every library is instrumented for coverage and checked; -UNDEBUG keeps assertions on whatever
+  # the build type, so a fuzz run is a debug-style run at the optimiser's speed.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined -UNDEBUG)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 add_subdirectory(ecs)
 add_subdirectory(anim)
 add_subdirectory(render)
@@ -47,6 +59,9 @@ if(HERD_BUILD_TESTS)
 endif()
 if(HERD_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(HERD_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 # Install and export: find_package(herd) gives herd::ecs and the other module targets.

@@ -24,6 +24,7 @@ packages=(
   libegl-dev libegl1 libegl-mesa0 libgl1-mesa-dri libepoxy-dev
   nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev libsquish-dev
   xvfb xauth
+  clang libclang-rt-14-dev  # the fuzz targets (-DHERD_FUZZ=ON) and CI's fuzz phase
 )
 
 missing=()
