@@ -8,6 +8,7 @@
 #include "commands.hpp"
 #include "herd/anim/gltf.hpp"
 #include "herd/anim/horse.hpp"
+#include "output_file.hpp"
 
 namespace herd::cli {
 
@@ -20,11 +21,18 @@ constexpr std::array<OptionSpec, 1> options = {{
 int run_horse(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
   const std::filesystem::path target = args.required("--out");
   if (target.empty() || target.filename().empty()) throw UsageError("--out: expected a file name");
+  std::filesystem::path partial = target;
+  partial += ".partial";
+  // A device or FIFO at --out is never replaced by a regular file (rename would).
+  for (const auto& path : {target, partial}) {
+    if (Status ok = scenes::check_output_file(path); !ok) {
+      err << "herd horse: " << ok.error().message << '\n';
+      return 1;
+    }
+  }
   const anim::Model horse = anim::build_horse();
 
   // Written beside the target and renamed over it, so a failed run never leaves half a file.
-  std::filesystem::path partial = target;
-  partial += ".partial";
   const Status saved = anim::save_glb(horse, partial);
   if (!saved) {
     std::error_code ignored;
