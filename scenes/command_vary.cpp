@@ -144,6 +144,12 @@ int run_vary(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
   Result<anim::Model> loaded = model_file ? anim::load_gltf(*model_file, &warnings) : anim::build_horse();
   if (!loaded) return fail(err, loaded.error().message);
   for (const std::string& warning : warnings) err << "herd vary: warning: " << warning << '\n';
+  if (Status ready = systems::prepare_model_for_recipe(*recipe, *loaded, coat_size); !ready) {
+    // The recipe's mask files are named by the recipe; the model's own faults by the model.
+    const std::string& message = ready.error().message;
+    if (!message.starts_with("model: ")) return fail(err, message);
+    return fail(err, scenes::name_model(message, model_file ? *model_file : std::string(builtin_model_name)));
+  }
   Result<scenes::VaryModel> source =
       scenes::prepare_vary_model(std::move(*loaded), model_file ? *model_file : builtin_model_name, *recipe);
   if (!source) return fail(err, source.error().message);

@@ -327,6 +327,12 @@ Result<std::unique_ptr<Parade>> Parade::create(const ParadeOptions& requested, r
     if (message.starts_with(prefix)) return Error{s.model_name + ": " + message.substr(prefix.size())};
     return Error{s.model_name + ": " + message};
   };
+  const int flat_size = o.texture_size > 0 ? o.texture_size : auto_texture_size;
+  if (Status ready = systems::prepare_model_for_recipe(*recipe, model, flat_size); !ready) {
+    // The recipe's mask files are named by the recipe; the model's own faults by the model.
+    if (!ready.error().message.starts_with("model: ")) return ready.error();
+    return model_error(ready.error().message);
+  }
   Result<std::size_t> base = anim::base_coat_index(model);
   if (!base) return model_error(base.error().message);
   Result<anim::Image> base_coat =

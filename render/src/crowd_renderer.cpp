@@ -83,12 +83,20 @@ constexpr float default_ground_size = 400.0f;
 constexpr float default_fade_distance = 120.0f;
 constexpr float shadow_strength = 0.45f;
 
+// How a primitive gets its colour; the values are the skin shader's `textured` uniform.
+enum class Shading : int {
+  factor = 0,  // its material's base colour factor
+  coat = 1,    // the instance's coat layer (the coat herd varies)
+  own = 2,     // a texture of its own that is not the coat, as it is
+};
+
 struct GpuPrimitive {
   gl::VertexArray vao;
   std::array<gl::Buffer, 6> buffers;  // position, normal, uv, joints, weights, indices
   GLsizei index_count = 0;
   glm::vec4 base_colour{1.0f};
-  bool textured = false;
+  Shading shading = Shading::factor;
+  std::size_t own_texture = 0;  // index into State::own_textures when shading is own
 };
 
 template <class T>
@@ -136,6 +144,33 @@ void upload_storage(gl::Buffer& buffer, const void* data, std::size_t bytes) {
   if (bytes > 0) glNamedBufferSubData(buffer.id(), 0, static_cast<GLsizeiptr>(bytes), data);
 }
 
+// A base-colour image (sRGB, any size) as a mipmapped GL_SRGB8_ALPHA8 texture.
+Result<gl::Texture> upload_srgb(const anim::Image& image) {
+  const std::size_t count = static_cast<std::size_t>(std::max(image.width, 0)) *
+                            static_cast<std::size_t>(std::max(image.height, 0));
+  const auto c = static_cast<std::size_t>(image.channels);
+  if (count == 0 || image.channels < 1 || image.channels > 4 || image.pixels.size() != count * c) {
+    return Error{"image '" + image.name + "': pixels: size does not match " + std::to_string(image.width) +
+                 "x" + std::to_string(image.height) + "x" + std::to_string(image.channels)};
+  }
+  std::vector<std::uint8_t> rgba(count * 4);
+  for (std::size_t i = 0; i < count; ++i) {
+    const std::uint8_t* p = &image.pixels[i * c];
+    rgba[i * 4 + 0] = p[0];
+    rgba[i * 4 + 1] = c >= 3 ? p[1] : p[0];
+    rgba[i * 4 + 2] = c >= 3 ? p[2] : p[0];
+    rgba[i * 4 + 3] = c == 4 ? p[3] : (c == 2 ? p[1] : 255);
+  }
+  gl::Texture texture = gl::create_texture(GL_TEXTURE_2D);
+  glTextureStorage2D(texture.id(), mip_count(std::max(image.width, image.height)), GL_SRGB8_ALPHA8,
+                     image.width, image.height);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  glTextureSubImage2D(texture.id(), 0, 0, 0, image.width, image.height, GL_RGBA, GL_UNSIGNED_BYTE,
+                      rgba.data());
+  glGenerateTextureMipmap(texture.id());
+  return texture;
+}
+
 }  // namespace
 
 struct CrowdRenderer::State {
@@ -146,6 +181,7 @@ struct CrowdRenderer::State {
   int levels = 1;
   int layers = 1;
   std::vector<GpuPrimitive> primitives;
+  std::vector<gl::Texture> own_textures;  // the images of primitives not on the coat
   glm::vec3 footprint_centre{0.0f};
   glm::vec2 shadow_radii{0.5f};
   gl::Program skin, sky, ground, shadow;
@@ -207,6 +243,8 @@ Result<CrowdRenderer> CrowdRenderer::create(const anim::Model& model, Logger& lo
   }
 
   // Primitives.
+  const Result<std::size_t> coat_index = anim::base_coat_index(model);
+  std::vector<std::size_t> own_images;  // model.images index of each of state->own_textures
   glm::vec3 lo(std::numeric_limits<float>::max());
   glm::vec3 hi(std::numeric_limits<float>::lowest());
   for (std::size_t m = 0; m < model.meshes.size(); ++m) {
@@ -259,10 +297,29 @@ Result<CrowdRenderer> CrowdRenderer::create(const anim::Model& model, Logger& lo
       glVertexArrayAttribIFormat(vao, 3, 4, GL_UNSIGNED_SHORT, 0);
       glVertexArrayAttribFormat(vao, 4, 4, GL_FLOAT, GL_FALSE, 0);
       glVertexArrayElementBuffer(vao, gpu.buffers[5].id());
-      if (prim.material >= 0 && prim.material < static_cast<int>(model.materials.size())) {
-        const anim::Material& material = model.materials[static_cast<std::size_t>(prim.material)];
-        gpu.base_colour = material.base_color;
-        gpu.textured = material.base_color_texture >= 0 && base_image != nullptr;
+      const anim::Material* material =
+          prim.material >= 0 && prim.material < static_cast<int>(model.materials.size())
+              ? &model.materials[static_cast<std::size_t>(prim.material)]
+              : nullptr;
+      if (material != nullptr) gpu.base_colour = material->base_color;
+      if (base_image != nullptr && anim::on_base_coat(model, prim)) {
+        gpu.shading = Shading::coat;
+        // A flat coat (no texture in the model) has each primitive's factor painted in already.
+        if (!coat_index) gpu.base_colour = glm::vec4(1.0f);
+      } else if (material != nullptr && material->base_color_texture >= 0 &&
+                 material->base_color_texture < static_cast<int>(model.images.size())) {
+        // Another texture than the coat's: drawn as it is, uploaded once however many use it.
+        const auto image = static_cast<std::size_t>(material->base_color_texture);
+        auto known = std::find(own_images.begin(), own_images.end(), image);
+        if (known == own_images.end()) {
+          auto texture = upload_srgb(model.images[image]);
+          if (!texture) return Error{where + ": base colour texture: " + texture.error().message};
+          state->own_textures.push_back(std::move(texture).value());
+          own_images.push_back(image);
+          known = own_images.end() - 1;
+        }
+        gpu.shading = Shading::own;
+        gpu.own_texture = static_cast<std::size_t>(known - own_images.begin());
       }
       state->primitives.push_back(std::move(gpu));
     }
@@ -467,14 +524,18 @@ Status CrowdRenderer::draw(const FrameTarget& target, const Camera& camera, cons
     glUniform1f(9, c.fade_distance);
     glBindTextureUnit(0, s.coats.id());
     glBindSampler(0, s.sampler.id());
+    glBindSampler(1, s.sampler.id());
     for (const GpuPrimitive& prim : s.primitives) {
       glUniform4fv(6, 1, glm::value_ptr(prim.base_colour));
-      glUniform1i(7, prim.textured ? 1 : 0);
+      glUniform1i(7, static_cast<int>(prim.shading));
+      if (prim.shading == Shading::own) glBindTextureUnit(1, s.own_textures[prim.own_texture].id());
       glBindVertexArray(prim.vao.id());
       glDrawElementsInstanced(GL_TRIANGLES, prim.index_count, GL_UNSIGNED_INT, nullptr, instance_count);
     }
     glBindSampler(0, 0);
     glBindTextureUnit(0, 0);
+    glBindSampler(1, 0);
+    glBindTextureUnit(1, 0);
     for (GLuint binding = 0; binding < 3; ++binding) glBindBufferBase(GL_SHADER_STORAGE_BUFFER, binding, 0);
   }
 

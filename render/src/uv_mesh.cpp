@@ -6,6 +6,8 @@
 
 #include <epoxy/gl.h>
 
+#include "herd/anim/model_queries.hpp"
+
 namespace herd::render {
 namespace {
 
@@ -21,8 +23,13 @@ Result<UvMeshData> collect_uv_mesh(const anim::Model& model) {
   for (const anim::Mesh& mesh : model.meshes) {
     for (std::size_t p = 0; p < mesh.primitives.size(); ++p) {
       const anim::Primitive& primitive = mesh.primitives[p];
+      // Another texture's UVs lie in another image: drawn here they would paint its masks over
+      // the coat's texels.
+      if (!anim::on_base_coat(model, primitive)) continue;
       const std::string where = "mesh '" + mesh.name + "' primitive " + std::to_string(p);
-      if (primitive.uvs.empty()) return Error{where + ": uvs: the mesh has no texture coordinates"};
+      if (primitive.uvs.empty()) {
+        return Error{where + ": uvs: no TEXCOORD_0 (herd paints coats and their masks in UV space)"};
+      }
       if (primitive.uvs.size() != primitive.positions.size()) {
         return Error{where + ": uvs: " + std::to_string(primitive.uvs.size()) + " texture coordinates for " +
                      std::to_string(primitive.positions.size()) + " vertices"};
@@ -40,7 +47,7 @@ Result<UvMeshData> collect_uv_mesh(const anim::Model& model) {
       data.positions.insert(data.positions.end(), primitive.positions.begin(), primitive.positions.end());
     }
   }
-  if (data.indices.empty()) return Error{"model: meshes: no triangles to texture"};
+  if (data.indices.empty()) return Error{"model: meshes: no triangles on the coat to texture"};
   return data;
 }
 

@@ -13,6 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "herd/anim/model_queries.hpp"
 #include "herd/render/image_io.hpp"
 #include "herd/render/variation.hpp"
 
@@ -690,6 +691,19 @@ Status add_image_masks(const Recipe& recipe, anim::Model& model, int coat_width,
     loaded.push_back(std::move(image).value());
   }
   for (anim::Image& image : loaded) model.masks.push_back(std::move(image));
+  return Ok{};
+}
+
+Status prepare_model_for_recipe(const Recipe& recipe, anim::Model& model, int flat_size) {
+  anim::Model ready = model;
+  int width = 0, height = 0;  // a flat coat has no texels a mask must line up with
+  if (Result<std::size_t> coat = anim::base_coat_index(model)) {
+    width = model.images[*coat].width;
+    height = model.images[*coat].height;
+  }
+  if (Status added = add_image_masks(recipe, ready, width, height); !added) return added;
+  if (Status baked = anim::bake_flat_coat(ready, flat_size); !baked) return baked;
+  model = std::move(ready);
   return Ok{};
 }
 

@@ -197,6 +197,51 @@ TEST_F(CrowdRendererTest, EachInstanceShowsItsOwnTextureLayer) {
   EXPECT_EQ(warnings(), 0u);
 }
 
+TEST_F(CrowdRendererTest, APrimitiveWithAnotherTextureKeepsItAndAFlatCoatIsNotTintedTwice) {
+  constexpr int size = 8;
+  // A second box beside the first (z + 2.5) on the same skin, with a blue texture of its own.
+  anim::Model model = box_model(size);
+  anim::Primitive beside = model.meshes[0].primitives[0];
+  for (glm::vec3& p : beside.positions) p.z += 2.5f;
+  beside.material = 1;
+  model.meshes.push_back({"beside", {beside}});
+  model.materials.push_back({"blue", glm::vec4(1.0f), 1});
+  anim::Image blue{"blue", 4, 4, 3, {}};
+  for (int i = 0; i < 16; ++i) blue.pixels.insert(blue.pixels.end(), {30, 30, 220});
+  model.images.push_back(blue);
+  auto renderer = CrowdRenderer::create(model, log, {.texture_slots = 1});
+  ASSERT_TRUE(renderer.has_value()) << renderer.error().message;
+  anim::Image red{"red", size, size, 4, {}};
+  for (int i = 0; i < size * size; ++i) red.pixels.insert(red.pixels.end(), {220, 30, 30, 255});
+  auto coat = upload_texture(red, true);
+  ASSERT_TRUE(coat.has_value());
+  ASSERT_TRUE(renderer->set_layer(1, coat->id()).has_value());
+  Frame frame = lane_frame({-1.0f});
+  frame.layers = {1};
+  const anim::Image image = render(*renderer, frame);
+  const Camera camera = side_camera(camera_config(frame_width, frame_height));
+  const glm::ivec3 on_coat = pixel(image, project(camera, {0.3f, 0.9f, -1.0f}, frame_width, frame_height));
+  const glm::ivec3 own = pixel(image, project(camera, {0.3f, 0.9f, 1.5f}, frame_width, frame_height));
+  EXPECT_GT(on_coat.r, on_coat.b + 60) << "the coat layer";
+  EXPECT_GT(own.b, own.r + 60) << "its own texture, not the coat";
+
+  // No texture anywhere: a grey factor is painted into the flat coat and drawn once, not squared.
+  anim::Model flat = box_model(size);
+  flat.images.clear();
+  flat.materials[0] = {"grey", glm::vec4(0.5f, 0.5f, 0.5f, 1.0f), -1};
+  auto flat_renderer = CrowdRenderer::create(flat, log, {.texture_slots = 1, .texture_size = size});
+  ASSERT_TRUE(flat_renderer.has_value()) << flat_renderer.error().message;
+  anim::Model textured = box_model(size, 188);  // 188 is linear 0.5 in sRGB
+  auto textured_renderer = CrowdRenderer::create(textured, log, {.texture_slots = 1});
+  ASSERT_TRUE(textured_renderer.has_value()) << textured_renderer.error().message;
+  const Frame still = lane_frame({0.0f});
+  const glm::ivec2 at = project(camera, {0.3f, 0.9f, 0.0f}, frame_width, frame_height);
+  const glm::ivec3 a = pixel(render(*flat_renderer, still), at);
+  const glm::ivec3 b = pixel(render(*textured_renderer, still), at);
+  EXPECT_LE(std::abs(a.r - b.r) + std::abs(a.g - b.g) + std::abs(a.b - b.b), 6) << a.r << " vs " << b.r;
+  EXPECT_EQ(warnings(), 0u);
+}
+
 TEST_F(CrowdRendererTest, TwoRendersAreBitIdentical) {
   auto renderer = CrowdRenderer::create(box_model(), log, {.texture_slots = 2});
   ASSERT_TRUE(renderer.has_value()) << renderer.error().message;

@@ -511,7 +511,8 @@ TEST_F(TextureVariatorTest, BadInputsAreClearErrors) {
   no_uvs.meshes[0].primitives[0].uvs.clear();
   auto prepared = variator_->prepare(no_uvs);
   ASSERT_FALSE(prepared.has_value());
-  EXPECT_EQ(prepared.error().message, "mesh 'patches' primitive 0: uvs: the mesh has no texture coordinates");
+  EXPECT_EQ(prepared.error().message,
+            "mesh 'patches' primitive 0: uvs: no TEXCOORD_0 (herd paints coats and their masks in UV space)");
 
   anim::Model no_base = test_model();
   no_base.materials[0].base_color_texture = -1;

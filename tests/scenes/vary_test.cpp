@@ -466,6 +466,73 @@ TEST_F(VaryCommand, ABadRecipeIsOneLineAndWritesNothing) {
                  "herd vary: " + none + ": cannot read", "", out);
 }
 
+TEST_F(VaryCommand, RecipeMaskFilesAreReadAndABadOneIsOneLineAndWritesNothing) {
+  const fs::path out = root_ / "out";
+  // The built-in recipe with its first body filter also restricted to a mask from a file.
+  std::string json(systems::builtin_recipe_json());
+  const std::string masks = "\"masks\": [\"coat\"]";
+  ASSERT_NE(json.find(masks), std::string::npos);
+  json.replace(json.find(masks), masks.size(), "\"masks\": [\"coat\", \"belly\"]");
+  json.replace(json.find('{'), 1, "{\"image_masks\": {\"belly\": \"masks/belly.png\"},");
+  fs::create_directories(root_ / "recipes" / "masks");
+  write_text(root_ / "recipes" / "belly.json", json);
+  const std::string recipe = (root_ / "recipes" / "belly.json").string();
+  const std::string mask = (root_ / "recipes" / "masks" / "belly.png").string();
+  const auto vary = [&] {
+    return run_herd({"vary", "--count", "1", "--texture-size", "64", "--recipe", recipe, "--model",
+                     model_file(), "--out", out.string()});
+  };
+  expect_failure(vary(), 1, "herd vary: " + recipe + ": /image_masks/belly: " + mask + ": ", "no such file",
+                 out);
+  const auto write_mask = [&](int size, int channels) {
+    anim::Image image{"belly", size, size, channels, {}};
+    image.pixels.assign(std::size_t(size) * std::size_t(size) * std::size_t(channels), 255);
+    auto png = anim::encode_png(image);
+    ASSERT_TRUE(png.has_value()) << png.error().message;
+    std::ofstream file(mask, std::ios::binary);
+    file.write(reinterpret_cast<const char*>(png->data()), static_cast<std::streamsize>(png->size()));
+  };
+  write_mask(32, 1);  // the small horse's coat is 128²
+  expect_failure(vary(), 1, "herd vary: " + recipe + ": /image_masks/belly: " + mask + ": ",
+                 "32x32, the base coat is 128x128", out);
+  write_mask(128, 3);
+  expect_failure(vary(), 1, "herd vary: " + recipe + ": /image_masks/belly: " + mask + ": ", "3 channels",
+                 out);
+  write_mask(128, 1);
+  const Outcome good = vary();
+  ASSERT_EQ(good.status, 0) << good.err;
+  EXPECT_TRUE(fs::exists(out / "horse_0000.png"));
+}
+
+TEST_F(VaryCommand, AModelWithNoTextureVariesAFlatCoatOfItsBaseColour) {
+  // The small horse with its texture taken away: a chestnut base colour factor only.
+  anim::Model plain = small_horse();
+  plain.images.clear();
+  for (anim::Material& material : plain.materials) {
+    material.base_color_texture = -1;
+    material.base_color = glm::vec4(0.45f, 0.18f, 0.06f, 1.0f);
+  }
+  ASSERT_TRUE(anim::save_glb(plain, root_ / "plain.glb").has_value());
+  const fs::path out = root_ / "out";
+  const Outcome result = run_herd({"vary", "--count", "3", "--seed", "4", "--texture-size", "64", "--model",
+                                   (root_ / "plain.glb").string(), "--out", out.string()});
+  ASSERT_EQ(result.status, 0) << result.err;
+  std::vector<std::uint64_t> hashes;
+  for (int i = 0; i < 3; ++i) {
+    Result<anim::Model> horse = anim::load_gltf(out / ("horse_000" + std::to_string(i) + ".glb"));
+    ASSERT_TRUE(horse.has_value()) << horse.error().message;
+    // The coat is the GLB's texture, and the factor is not applied over it again.
+    ASSERT_EQ(horse->images.size(), 1u);
+    EXPECT_EQ(horse->images[0].width, 64);
+    for (const anim::Material& material : horse->materials) EXPECT_EQ(material.base_color, glm::vec4(1.0f));
+    std::uint64_t h = 1469598103934665603ULL;
+    for (std::uint8_t b : horse->images[0].pixels) h = (h ^ b) * 1099511628211ULL;
+    hashes.push_back(h);
+  }
+  std::ranges::sort(hashes);
+  EXPECT_EQ(std::ranges::unique(hashes).begin(), hashes.end()) << "the three coats should differ";
+}
+
 TEST_F(VaryCommand, ABadModelIsOneLineAndWritesNothing) {
   const fs::path out = root_ / "out";
   write_text(root_ / "corrupt.glb", "glTFnot a binary glTF at all");

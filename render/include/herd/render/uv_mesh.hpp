@@ -23,8 +23,10 @@ struct UvMeshData {
   std::vector<std::uint32_t> indices;  ///< triangles
 };
 
-/// Every primitive of every mesh of `model`, concatenated. An Error naming the mesh and primitive
-/// when one has no UVs (or not one per vertex), no triangles at all, or an index out of range.
+/// Every primitive of `model` drawn with its coat (anim::on_base_coat: every mesh on the skin
+/// whose material uses the coat's image), concatenated. An Error naming the mesh and primitive
+/// when one has no UVs (or not one per vertex) or an index out of range, or when no triangle is
+/// on the coat.
 [[nodiscard]] Result<UvMeshData> collect_uv_mesh(const anim::Model& model);
 
 /// A UvMeshData uploaded to GL (vertex array: location 0 = uv, 1 = position). Move-only.
