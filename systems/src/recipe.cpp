@@ -1,6 +1,7 @@
 #include "herd/systems/recipe.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -569,6 +570,49 @@ std::string parse_reason(const std::string& what) {
   return what.substr(colon + 2);
 }
 
+// Edit distance between two names, letters compared without case.
+std::size_t distance(std::string_view a, std::string_view b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t above = row[j];
+      const bool same = std::tolower(static_cast<unsigned char>(a[i - 1])) ==
+                        std::tolower(static_cast<unsigned char>(b[j - 1]));
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (same ? 0 : 1)});
+      diagonal = above;
+    }
+  }
+  return row[b.size()];
+}
+
+std::string lower(std::string_view text) {
+  std::string out(text);
+  for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return out;
+}
+
+// The (up to) three joint names nearest to `name`, for a message: "; nearest: a, b, c". Names
+// that contain it (or that it contains) come first, "tail" finding every tail bone; then by
+// edit distance.
+std::string nearest_names(std::string_view name, std::span<const std::string> names) {
+  const std::string wanted = lower(name);
+  std::vector<std::pair<std::size_t, std::string_view>> ranked;
+  for (const std::string& candidate : names) {
+    const std::string have = lower(candidate);
+    const bool related = have.find(wanted) != std::string::npos || wanted.find(have) != std::string::npos;
+    ranked.emplace_back((related ? 0 : 1000) + distance(name, candidate), candidate);
+  }
+  std::stable_sort(ranked.begin(), ranked.end(),
+                   [](const auto& x, const auto& y) { return x.first < y.first; });
+  std::string out;
+  for (std::size_t i = 0; i < ranked.size() && i < 3; ++i)
+    out += (i == 0 ? "" : ", ") + std::string(ranked[i].second);
+  return out.empty() ? std::string() : "; nearest: " + out;
+}
+
 Status check_names(const Recipe& recipe, const std::vector<SkeletonModifierSpec>& modifiers,
                    std::span<const std::string> joint_names, const std::string& skeleton) {
   for (const SkeletonModifierSpec& m : modifiers) {
@@ -576,7 +620,8 @@ Status check_names(const Recipe& recipe, const std::vector<SkeletonModifierSpec>
       for (std::size_t i = 0; i < op.bones.size(); ++i) {
         if (std::find(joint_names.begin(), joint_names.end(), op.bones[i]) == joint_names.end()) {
           return Error{recipe.source + ": " + op.path + "/bones/" + std::to_string(i) + ": unknown bone " +
-                       quote_text(op.bones[i]) + " (not in " + skeleton + ")"};
+                       quote_text(op.bones[i]) + " (not in " + skeleton +
+                       nearest_names(op.bones[i], joint_names) + ")"};
         }
       }
     }
@@ -670,11 +715,6 @@ Status add_image_masks(const Recipe& recipe, anim::Model& model, int coat_width,
   std::vector<anim::Image> loaded;
   for (const ImageMaskFile& mask : recipe.image_masks) {
     const std::string where = recipe.source + ": " + mask.path + ": ";
-    const auto taken = [&](const anim::Image& m) { return m.name == mask.name; };
-    if (std::any_of(model.masks.begin(), model.masks.end(), taken)) {
-      return Error{where + "the model already has a mask " + quote_text(mask.name) +
-                   " (give the file's mask another name)"};
-    }
     Result<anim::Image> image = render::load_image(mask.file);
     if (!image) return Error{where + image.error().message};
     const std::string file = mask.file.string();
@@ -690,7 +730,17 @@ Status add_image_masks(const Recipe& recipe, anim::Model& model, int coat_width,
     image->name = mask.name;
     loaded.push_back(std::move(image).value());
   }
-  for (anim::Image& image : loaded) model.masks.push_back(std::move(image));
+  for (anim::Image& image : loaded) {
+    // The file wins over a mask of the same name in the model: a GLB herd vary wrote carries the
+    // recipe's masks, and varying it again with the same recipe must still work.
+    const auto same = std::find_if(model.masks.begin(), model.masks.end(),
+                                   [&](const anim::Image& m) { return m.name == image.name; });
+    if (same != model.masks.end()) {
+      *same = std::move(image);
+    } else {
+      model.masks.push_back(std::move(image));
+    }
+  }
   return Ok{};
 }
 

@@ -276,13 +276,25 @@ TEST(Recipe, UnknownBonesAndMasksAreErrorsAtValidation) {
   ASSERT_FALSE(b);
   EXPECT_EQ(
       b.error().message,
-      "r.json: /skeleton_modifiers/0/operations/0/bones/1: unknown bone 'wing_l' (not in skeleton 'horse')");
+      "r.json: /skeleton_modifiers/0/operations/0/bones/1: unknown bone 'wing_l' (not in skeleton 'horse'; "
+      "nearest: spine_1, spine_2, spine_3)");
   const std::vector<std::string> joints = {"root", "pelvis"};
   const Status bl = validate_recipe(*bone, joints, mask_names());
   ASSERT_FALSE(bl);
   EXPECT_EQ(
       bl.error().message,
-      "r.json: /skeleton_modifiers/0/operations/0/bones/0: unknown bone 'humerus_fl' (not in the skeleton)");
+      "r.json: /skeleton_modifiers/0/operations/0/bones/0: unknown bone 'humerus_fl' (not in the skeleton; "
+      "nearest: root, pelvis)");
+  // Names that contain the one asked for come first: a misspelt or shortened bone finds its own.
+  Result<Recipe> tail = parse_recipe(replaced(small_recipe, R"(["humerus_fl"])", R"(["Tail"])"), "r.json");
+  ASSERT_TRUE(tail) << tail.error().message;
+  const std::vector<std::string> fox_joints = {"b_Hip_01", "b_Tail01_012", "b_Tail02_013", "b_Spine01_02",
+                                               "b_Tail03_014"};
+  const Status t = validate_recipe(*tail, fox_joints, mask_names());
+  ASSERT_FALSE(t);
+  EXPECT_EQ(t.error().message,
+            "r.json: /skeleton_modifiers/0/operations/0/bones/0: unknown bone 'Tail' (not in the skeleton; "
+            "nearest: b_Tail01_012, b_Tail02_013, b_Tail03_014)");
 
   Result<Recipe> mask = parse_recipe(
       replaced(small_recipe, R"("masks": ["coat"]},)", R"("masks": ["coat", "tail"]},)"), "r.json");
@@ -345,12 +357,11 @@ TEST(Recipe, ImageMaskFilesAreReadRelativeToTheRecipe) {
   anim::Model flat;
   ASSERT_TRUE(add_image_masks(*r, flat, 0, 0));
   EXPECT_EQ(flat.masks.size(), 1u);
-  // Added twice: the name is taken, and the model stays as it was.
-  const Status twice = add_image_masks(*r, model, 32, 32);
-  ASSERT_FALSE(twice);
-  EXPECT_EQ(twice.error().message, file.string() +
-                                       ": /image_masks/belly: the model already has a mask 'belly' (give the "
-                                       "file's mask another name)");
+  // Added again (a GLB herd vary wrote carries the recipe's masks): the file replaces it.
+  model.masks[1].pixels.assign(model.masks[1].pixels.size(), 0);
+  const Status again = add_image_masks(*r, model, 32, 32);
+  ASSERT_TRUE(again) << again.error().message;
+  EXPECT_EQ(model.masks[1].pixels, belly.pixels);
   EXPECT_EQ(model.masks.size(), 2u);
   std::filesystem::remove_all(dir);
 }

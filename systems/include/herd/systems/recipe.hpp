@@ -135,9 +135,9 @@ struct Recipe {
 
 /// Reads the recipe's image mask files and appends them to `model.masks`. Each must be one
 /// channel (a greyscale image) of `coat_width` × `coat_height` texels, the base coat's size
-/// (0 × 0: any size, for a coat with no texels to line up with), and its name must be new to the
-/// model. An Error naming the recipe, the mask's JSON pointer and the reason; `model` is left
-/// unchanged then.
+/// (0 × 0: any size, for a coat with no texels to line up with); it replaces a model mask of the
+/// same name. An Error naming the recipe, the mask's JSON pointer and the reason; `model` is
+/// left unchanged then.
 [[nodiscard]] Status add_image_masks(const Recipe& recipe, anim::Model& model, int coat_width,
                                      int coat_height);
 
