@@ -169,10 +169,18 @@ Result<PreparedModel> TextureVariator::prepare(const anim::Model& model) const {
   auto data = collect_uv_mesh(model);
   if (!data) return data.error();
 
-  // The coat every scene and the renderer read too.
-  auto base_index = anim::base_coat_index(model);
-  if (!base_index) return base_index.error();
-  const anim::Image* base_image = &model.images[*base_index];
+  // The coat every scene and the renderer read too; a model with no base-colour texture varies
+  // the flat coat of its colours (the scenes bake it at their texture size first).
+  anim::Image flat_coat;
+  const anim::Image* base_image = nullptr;
+  if (auto base_index = anim::base_coat_index(model)) {
+    base_image = &model.images[*base_index];
+  } else {
+    auto flat = anim::base_coat_image(model, default_flat_coat_size);
+    if (!flat) return flat.error();
+    flat_coat = std::move(flat).value();
+    base_image = &flat_coat;
+  }
 
   PreparedModel prepared;
   prepared.cache_ = std::make_unique<PreparedModel::Cache>();

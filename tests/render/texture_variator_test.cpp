@@ -514,11 +514,13 @@ TEST_F(TextureVariatorTest, BadInputsAreClearErrors) {
   EXPECT_EQ(prepared.error().message,
             "mesh 'patches' primitive 0: uvs: no TEXCOORD_0 (herd paints coats and their masks in UV space)");
 
+  // No base-colour texture: the flat coat of the material's colour, varied like any other.
   anim::Model no_base = test_model();
   no_base.materials[0].base_color_texture = -1;
+  no_base.materials[0].base_color = glm::vec4(0.5f, 0.25f, 0.125f, 1.0f);
   auto base = variator_->prepare(no_base);
-  ASSERT_FALSE(base.has_value());
-  EXPECT_NE(base.error().message.find("base-colour texture"), std::string::npos);
+  ASSERT_TRUE(base.has_value()) << base.error().message;
+  EXPECT_EQ(base->base_width(), default_flat_coat_size);
 
   anim::Model empty_mask = test_model();
   empty_mask.masks[1].pixels.clear();

@@ -58,6 +58,9 @@ struct VariatorConfig {
   int filter_slices = 0;
 };
 
+/// The edge of the flat coat TextureVariator::prepare() makes for a model with no base-colour texture.
+inline constexpr int default_flat_coat_size = 1024;
+
 /// The filter's slices when VariatorConfig::filter_slices is 0: the largest pass in thirds.
 inline constexpr int default_filter_slices = 3;
 
@@ -169,8 +172,10 @@ class TextureVariator {
   [[nodiscard]] static Result<TextureVariator> create(ResourceManager& resources, const ContextInfo& info,
                                                       const VariatorConfig& config = {});
 
-  /// Uploads a model's UV mesh, base-colour texture and image masks. An Error naming the part
-  /// for a mesh without UVs, a missing base texture or an empty mask.
+  /// Uploads a model's UV mesh, base-colour texture (anim::base_coat_image(): for a model with
+  /// none, the flat coat of its colours at default_flat_coat_size², unless anim::bake_flat_coat()
+  /// gave it one of another size) and image masks. An Error naming the part for a mesh without
+  /// UVs or an empty mask.
   [[nodiscard]] Result<PreparedModel> prepare(const anim::Model& model) const;
 
   /// Checks a variation against a prepared model without rendering (unknown mask names, bad
