@@ -89,7 +89,7 @@ int run_parade(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
   if (args.has("--headless") && args.has("--window")) throw UsageError("--headless and --window exclude each other");
   if (args.has("--headless")) o.display = scenes::DisplayMode::headless;
   if (args.has("--window")) o.display = scenes::DisplayMode::window;
-  o.horses = static_cast<int>(args.integer("--horses", 9, 1, 100000));
+  o.horses = static_cast<int>(args.integer("--horses", 9, 1, scenes::max_parade_horses));
   o.seed = static_cast<std::uint64_t>(args.integer("--seed", 1, 0, std::numeric_limits<std::int64_t>::max()));
   o.frames = static_cast<std::uint64_t>(args.integer("--frames", 0, 1, 100000000));
   if (auto dir = args.value("--out")) {
@@ -102,6 +102,8 @@ int run_parade(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
   if (auto size = args.value("--size")) {
     Result<scenes::FrameSize> parsed = scenes::parse_frame_size(*size);
     if (!parsed) throw UsageError("--size: " + parsed.error().message);
+    // Out of range is a bad command line too (exit 2), found before anything is allocated.
+    if (Status fits = scenes::check_frame_size(*parsed); !fits) throw UsageError("--size: " + fits.error().message);
     o.size = *parsed;
   }
   o.texture_size = texture_size(args, 0);

@@ -53,6 +53,17 @@ Result<FrameSize> parse_frame_size(std::string_view text) {
   return size;
 }
 
+Status check_frame_size(FrameSize size) {
+  const std::string what = "size " + std::to_string(size.width) + "x" + std::to_string(size.height);
+  if (size.width < 1 || size.height < 1 || size.width > max_frame_edge || size.height > max_frame_edge) {
+    return Error{what + ": each side must be 1 to " + std::to_string(max_frame_edge)};
+  }
+  if (std::int64_t{size.width} * size.height > max_frame_pixels) {
+    return Error{what + ": more than the limit of " + std::to_string(max_frame_pixels) + " pixels (8192x8192)"};
+  }
+  return Ok{};
+}
+
 // --- FrameTimeHistogram ---------------------------------------------------------------------
 
 void FrameTimeHistogram::add(double milliseconds) {
@@ -166,8 +177,7 @@ namespace {
 
 using Milliseconds = std::chrono::duration<double, std::milli>;
 
-constexpr int max_horses = 100000;
-constexpr int max_frame_edge = 16384;
+constexpr int max_horses = max_parade_horses;
 // GL 4.5 guarantees at least 2048 array layers; one is the base coat.
 constexpr int max_texture_slots = 2047;
 constexpr int auto_texture_size = 1024;
@@ -282,10 +292,7 @@ Result<std::unique_ptr<Parade>> Parade::create(const ParadeOptions& requested, r
   // Plain options first: nothing is loaded for a command line that cannot work.
   if (o.horses < 1 || o.horses > max_horses)
     return Error{"horses: " + std::to_string(o.horses) + ": expected 1 to " + std::to_string(max_horses)};
-  if (o.size.width < 1 || o.size.height < 1 || o.size.width > max_frame_edge || o.size.height > max_frame_edge) {
-    return Error{"size " + std::to_string(o.size.width) + "x" + std::to_string(o.size.height) +
-                 ": each side must be 1 to " + std::to_string(max_frame_edge)};
-  }
+  if (Status size = check_frame_size(o.size); !size) return size.error();
   // The command line checked the texture size (cli::texture_size); within GL 4.5's limits.
   assert((o.texture_size == 0 ||
           (power_of_two(o.texture_size) && o.texture_size >= 16 && o.texture_size <= 4096)) &&

@@ -45,6 +45,16 @@ struct FrameSize {
 /// Parses "WxH" (e.g. "1280x720"); an Error naming the text otherwise. Sizes are checked later.
 [[nodiscard]] Result<FrameSize> parse_frame_size(std::string_view text);
 
+/// Largest frame side, and most pixels a frame may have: a 16384² frame took 4.5 GB, so the
+/// whole frame is bounded too (8192², about 1.1 GB with its targets and read-back).
+inline constexpr int max_frame_edge = 16384;
+inline constexpr std::int64_t max_frame_pixels = std::int64_t{8192} * 8192;
+/// Most horses in a parade (100,000 took 3.8 GB; 10,000 stay well under 2 GB).
+inline constexpr int max_parade_horses = 10000;
+
+/// Checks a frame size against the limits above; an Error "size WxH: reason" otherwise.
+[[nodiscard]] Status check_frame_size(FrameSize size);
+
 /// How a parade runs. Zero means "the default" where noted.
 struct ParadeOptions {
   DisplayMode display = DisplayMode::automatic;

@@ -161,8 +161,9 @@ foreach(bad recipe model)
   set_tests_properties(herd.parade.bad_${bad} PROPERTIES TIMEOUT 60)
 endforeach()
 add_test(NAME herd.parade.bad_size
-         COMMAND ${CMAKE_COMMAND} "-DCMD=$<TARGET_FILE:herd>;parade;--headless;--frames;1;--size;0x720" -DSTATUS=1
-                 "-DSTDERR=^herd parade: size 0x720: each side must be 1 to 16384\n$" -P ${herd_expect_run})
+         COMMAND ${CMAKE_COMMAND} "-DCMD=$<TARGET_FILE:herd>;parade;--headless;--frames;1;--size;0x720" -DSTATUS=2
+                 "-DSTDERR=^herd parade: --size: size 0x720: each side must be 1 to 16384 \\(see 'herd parade --help'\\)\n$"
+                 -P ${herd_expect_run})
 set_tests_properties(herd.parade.bad_size PROPERTIES TIMEOUT 30)
 
 # `herd vary`: two horses at 256 px as scripts run it (files and report checked), one of its GLBs

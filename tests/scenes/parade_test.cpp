@@ -283,6 +283,35 @@ TEST(Parade, ABadModelIsAnErrorNamingTheFile) {
   EXPECT_NE(parade.error().message.find("missing.glb"), std::string::npos) << parade.error().message;
 }
 
+TEST(ParseFrameSize, FramesAreBoundedEachWayAndInAll) {
+  EXPECT_TRUE(check_frame_size({8192, 8192}).has_value());
+  EXPECT_TRUE(check_frame_size({16384, 16}).has_value());
+  for (FrameSize bad : {FrameSize{0, 0}, FrameSize{-5, 10}, FrameSize{16385, 1}}) {
+    const Status checked = check_frame_size(bad);
+    ASSERT_FALSE(checked.has_value());
+    EXPECT_NE(checked.error().message.find("each side must be 1 to 16384"), std::string::npos);
+  }
+  const Status huge = check_frame_size({16384, 16384});
+  ASSERT_FALSE(huge.has_value());
+  EXPECT_EQ(huge.error().message, "size 16384x16384: more than the limit of 67108864 pixels (8192x8192)");
+}
+
+TEST(ParadeCommand, OutOfRangeSizesAndCrowdsAreBadCommandLines) {
+  // They exited 1 (a failure) after loading; a bad command line is 2, before anything runs.
+  const std::vector<std::vector<std::string>> lines = {
+      {"parade", "--headless", "--frames", "1", "--size", "0x0"},
+      {"parade", "--headless", "--frames", "1", "--size", "16384x16384"},
+      {"parade", "--headless", "--frames", "1", "--horses", "100000"},
+      {"parade", "--headless", "--frames", "1", "--texture-size", "17"},
+  };
+  for (const auto& line : lines) {
+    const auto outcome = cli::test_support::run_herd(line);
+    EXPECT_EQ(outcome.status, 2) << line.back() << ": " << outcome.err;
+    EXPECT_EQ(outcome.err.find("herd parade: --"), 0u) << outcome.err;
+    EXPECT_EQ(std::count(outcome.err.begin(), outcome.err.end(), '\n'), 1) << outcome.err;
+  }
+}
+
 TEST(Parade, BadSizesAreErrorsBeforeAnythingStarts) {
   render::NullLogger logger;
   ParadeOptions options = small_options();
