@@ -4,6 +4,8 @@ find_package(glm REQUIRED)
 herd_config_dependency(glm)
 find_package(TinyGLTF REQUIRED)
 herd_config_dependency(TinyGLTF)
+find_package(meshoptimizer REQUIRED)
+herd_config_dependency(meshoptimizer)
 herd_pkg_config(OpenImageIO)  # see cmake/herd_module.cmake for why pkg-config
 herd_pkg_config(libpng)       # PNG decoding with herd's own error handlers (image_io.cpp)
 
@@ -26,9 +28,10 @@ target_sources(herd_anim PRIVATE
   src/gltf_load.cpp
   src/gltf_save.cpp
   src/model_queries.cpp
+  src/levels.cpp
 )
 target_link_libraries(herd_anim PUBLIC glm::glm)
-target_link_libraries(herd_anim PRIVATE TinyGLTF::TinyGLTF PkgConfig::OpenImageIO PkgConfig::libpng)
+target_link_libraries(herd_anim PRIVATE TinyGLTF::TinyGLTF PkgConfig::OpenImageIO PkgConfig::libpng meshoptimizer::meshoptimizer)
 
 # The herd's per-frame hot loop: -O3 lets GCC vectorise the per-joint matrix products that -O2
 # leaves scalar (bench/anim, 10,000 horses: 3.96 ms a frame at -O2, 2.74 ms at -O3).

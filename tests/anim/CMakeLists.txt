@@ -15,11 +15,15 @@ herd_test_executable(herd_anim_tests
     gltf_load_test.cpp
     gltf_save_test.cpp
     model_queries_test.cpp
+    levels_test.cpp
     uv_raster_test.cpp
     horse_coat_test.cpp
     horse_skeleton_test.cpp horse_mesh_test.cpp horse_uv_atlas_test.cpp horse_preview_test.cpp horse_test.cpp preview_test.cpp
   LIBS herd::anim
 )
+if(HERD_FOX_MODEL)
+  target_compile_definitions(herd_anim_tests PRIVATE HERD_FOX_MODEL="${HERD_FOX_MODEL}")
+endif()
 
 # `herd horse`: the built-in horse passes the Khronos glTF validator (registered when node and the
 # validator from tools/gltf-validator are installed), and a bad --out fails cleanly.

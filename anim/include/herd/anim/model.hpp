@@ -67,6 +67,12 @@ struct Image {
   std::vector<std::uint8_t> pixels;
 };
 
+/// A coarser level of detail of a primitive: its own triangles over the primitive's vertices.
+struct Level {
+  std::vector<std::uint32_t> indices;  ///< triangles, indices into the primitive's vertex arrays
+  float error = 0.0f;                  ///< the simplifier's geometric error, model units (metres)
+};
+
 /// One drawable piece of a mesh, skinned, with one material.
 struct Primitive {
   std::vector<glm::vec3> positions;  ///< bind pose, model space
@@ -78,6 +84,8 @@ struct Primitive {
   int material = -1;                 ///< index into Model::materials, -1 for none
   /// Vertex colours (glTF COLOR_0), linear RGBA, one per vertex; empty when the file has none.
   std::vector<glm::vec4> colors;
+  /// Coarser levels after `indices` (level 0), finer first; empty until build_levels() runs.
+  std::vector<Level> levels;
 };
 
 struct Mesh {

@@ -1,0 +1,50 @@
+#pragma once
+// Levels of detail as model data: each primitive gets a chain of coarser index buffers over its
+// own, untouched vertices, so a level needs no vertex data of its own and skins with the same
+// palette, UVs and weights as the full mesh. Choosing a level is systems/' job; drawing it,
+// render/'s.
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "herd/anim/model.hpp"
+
+namespace herd::anim {
+
+/// How build_levels() simplifies.
+struct LevelOptions {
+  /// Target triangle counts as fractions of the full primitive's, finer first.
+  std::vector<float> ratios{1.0f / 2.0f, 1.0f / 4.0f, 1.0f / 10.0f, 1.0f / 30.0f};
+  /// Keep vertices on open edges (a hole's rim, a cut at a chart border that is not a UV seam
+  /// over one surface) where they are, so coarser levels open no gaps there.
+  bool lock_border = true;
+  /// A level is kept only when it has at most this fraction of the previous level's triangles:
+  /// one the simplifier could not reduce further would cost a draw and save nothing.
+  float min_reduction = 0.9f;
+  /// Where edge collapse cannot reach that (a mesh of separate faces, or complex edges), build
+  /// the level with meshopt_simplifySloppy, which ignores topology and the locked border.
+  bool sloppy_fallback = true;
+};
+
+/// Replaces every primitive's levels with a chain built by meshoptimizer from its full indices:
+/// corners that differ only in their normal are welded, simplified to each target (edge
+/// collapse, else clustering), then reordered for the vertex cache. Vertex order is kept (no
+/// vertex-fetch reordering), so every level indexes the primitive's original vertices. Each
+/// level's error is in the model's units.
+void build_levels(Model& model, const LevelOptions& options = {});
+
+/// The model's levels as one chain: entry l is the largest error of level l over its primitives,
+/// level 0 (the full mesh) first with error 0. A primitive whose chain is shorter draws its
+/// coarsest level at the levels beyond (level_indices()), and that error counts there.
+[[nodiscard]] std::vector<float> level_errors(const Model& model);
+
+/// The triangles a primitive draws at model level `level`: its indices at 0, else
+/// levels[level - 1], its coarsest where its chain is shorter.
+[[nodiscard]] const std::vector<std::uint32_t>& level_indices(const Primitive& primitive, std::size_t level);
+
+/// The number of distinct vertices the given triangles reference.
+[[nodiscard]] std::size_t referenced_vertices(const std::vector<std::uint32_t>& indices,
+                                              std::size_t vertex_count);
+
+}  // namespace herd::anim

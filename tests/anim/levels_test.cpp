@@ -1,0 +1,150 @@
+#include "herd/anim/levels.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "herd/anim/horse.hpp"
+#if defined(HERD_FOX_MODEL)
+#include "herd/anim/gltf.hpp"
+#endif
+
+namespace herd::anim {
+namespace {
+
+// Every level of every primitive: only the primitive's own vertices, whole triangles, fewer
+// triangles and a larger error than the level before.
+void expect_a_chain(const Model& model, const std::string& what) {
+  std::size_t primitives_with_levels = 0;
+  for (const Mesh& mesh : model.meshes) {
+    for (const Primitive& primitive : mesh.primitives) {
+      std::size_t previous_triangles = primitive.indices.size() / 3;
+      float previous_error = 0.0f;
+      if (!primitive.levels.empty()) ++primitives_with_levels;
+      for (std::size_t l = 0; l < primitive.levels.size(); ++l) {
+        const Level& level = primitive.levels[l];
+        SCOPED_TRACE(what + " level " + std::to_string(l + 1));
+        ASSERT_EQ(level.indices.size() % 3, 0u);
+        for (const std::uint32_t index : level.indices) ASSERT_LT(index, primitive.positions.size());
+        const std::size_t triangles = level.indices.size() / 3;
+        EXPECT_GT(triangles, 0u);
+        EXPECT_LT(triangles, previous_triangles);
+        EXPECT_GT(level.error, previous_error);
+        previous_triangles = triangles;
+        previous_error = level.error;
+      }
+    }
+  }
+  EXPECT_GT(primitives_with_levels, 0u) << what;
+}
+
+const Model& horse_with_levels() {
+  static const Model model = [] {
+    Model horse = build_horse(64);  // the coat's size does not matter to the mesh
+    build_levels(horse);
+    return horse;
+  }();
+  return model;
+}
+
+TEST(Levels, TheHorseGetsAChainOverItsOwnVertices) {
+  const Model& horse = horse_with_levels();
+  expect_a_chain(horse, "horse");
+  // Vertex order and data are the full mesh's: the same build without levels has them all.
+  const Model plain = build_horse(64);
+  ASSERT_EQ(plain.meshes.size(), horse.meshes.size());
+  for (std::size_t m = 0; m < plain.meshes.size(); ++m) {
+    for (std::size_t p = 0; p < plain.meshes[m].primitives.size(); ++p) {
+      const Primitive& a = plain.meshes[m].primitives[p];
+      const Primitive& b = horse.meshes[m].primitives[p];
+      EXPECT_EQ(a.positions, b.positions);
+      EXPECT_EQ(a.uvs, b.uvs);
+      EXPECT_EQ(a.indices, b.indices);
+    }
+  }
+}
+
+TEST(Levels, TheHorsesCoarsestLevelHasAtMost1500Triangles) {
+  std::size_t coarsest = 0;
+  for (const Mesh& mesh : horse_with_levels().meshes) {
+    for (const Primitive& primitive : mesh.primitives) {
+      ASSERT_FALSE(primitive.levels.empty());
+      coarsest += primitive.levels.back().indices.size() / 3;
+    }
+  }
+  EXPECT_LE(coarsest, 1500u);
+}
+
+// A flat grid has an open rim everywhere; locking the border keeps every rim vertex in every
+// level, so the outline does not shrink, while the inside still simplifies.
+TEST(Levels, LockedBordersKeepTheRim) {
+  constexpr int n = 20;
+  Model model;
+  Primitive grid;
+  for (int y = 0; y <= n; ++y) {
+    for (int x = 0; x <= n; ++x) {
+      // A gentle bump so the inside has an error to measure.
+      const float fx = float(x) / n - 0.5f;
+      const float fy = float(y) / n - 0.5f;
+      grid.positions.emplace_back(float(x), float(y), 2.0f * (0.25f - fx * fx - fy * fy));
+    }
+  }
+  std::vector<bool> rim;
+  for (int y = 0; y <= n; ++y) {
+    for (int x = 0; x <= n; ++x) rim.push_back(x == 0 || y == 0 || x == n || y == n);
+  }
+  for (int y = 0; y < n; ++y) {
+    for (int x = 0; x < n; ++x) {
+      const auto v = std::uint32_t(y * (n + 1) + x);
+      grid.indices.insert(grid.indices.end(), {v, v + 1, v + n + 1, v + 1, v + n + 2, v + n + 1});
+    }
+  }
+  model.meshes.push_back(Mesh{"grid", {grid}});
+  LevelOptions locked;
+  locked.sloppy_fallback = false;  // clustering ignores the lock; only edge collapse keeps it
+  build_levels(model, locked);
+  const Primitive& built = model.meshes[0].primitives[0];
+  ASSERT_FALSE(built.levels.empty());
+  for (const Level& level : built.levels) {
+    std::vector<bool> used(built.positions.size(), false);
+    for (const std::uint32_t index : level.indices) used[index] = true;
+    for (std::size_t v = 0; v < rim.size(); ++v) EXPECT_TRUE(!rim[v] || used[v]) << "rim vertex " << v;
+    EXPECT_LT(level.indices.size(), built.indices.size());
+  }
+}
+
+TEST(Levels, AShorterChainDrawsItsCoarsestBeyondItsEnd) {
+  Model model;
+  Primitive a;
+  a.indices = {0, 1, 2, 0, 2, 3};
+  a.levels = {Level{{0, 1, 2}, 0.5f}};
+  Primitive b;
+  b.indices = {0, 1, 2, 0, 2, 3, 1, 2, 3};
+  b.levels = {Level{{0, 1, 2, 0, 2, 3}, 0.25f}, Level{{0, 1, 2}, 2.0f}};
+  model.meshes.push_back(Mesh{"m", {a, b}});
+  EXPECT_EQ(level_errors(model), (std::vector<float>{0.0f, 0.5f, 2.0f}));
+  const Primitive& first = model.meshes[0].primitives[0];
+  EXPECT_EQ(&level_indices(first, 0), &first.indices);
+  EXPECT_EQ(&level_indices(first, 2), &first.levels[0].indices);
+  EXPECT_EQ(level_errors(Model{}), (std::vector<float>{0.0f}));
+}
+
+TEST(Levels, ReferencedVerticesCountsDistinctOnes) {
+  EXPECT_EQ(referenced_vertices({0, 1, 2, 2, 1, 0, 5, 5, 5}, 6), 4u);
+  EXPECT_EQ(referenced_vertices({}, 6), 0u);
+}
+
+#if defined(HERD_FOX_MODEL)
+// A model herd did not make gets levels too.
+TEST(Levels, TheFoxGetsAChain) {
+  Result<Model> fox = load_gltf(HERD_FOX_MODEL);
+  ASSERT_TRUE(fox) << fox.error().message;
+  build_levels(*fox);
+  expect_a_chain(*fox, "fox");
+}
+#endif
+
+}  // namespace
+}  // namespace herd::anim
