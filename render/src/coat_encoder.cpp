@@ -47,6 +47,18 @@ std::uint32_t gl_internal_format(CoatFormat format) {
   return 0;
 }
 
+std::uint32_t gl_srgb_internal_format(CoatFormat format) {
+  switch (format) {
+    case CoatFormat::rgba8:
+      return GL_SRGB8_ALPHA8;
+    case CoatFormat::bc1:
+      return GL_COMPRESSED_SRGB_S3TC_DXT1_EXT;
+    case CoatFormat::bc7:
+      return GL_COMPRESSED_SRGB_ALPHA_BPTC_UNORM;
+  }
+  return 0;
+}
+
 std::size_t level_bytes(int width, int height, CoatFormat format) {
   const auto w = static_cast<std::size_t>(std::max(width, 1));
   const auto h = static_cast<std::size_t>(std::max(height, 1));
@@ -161,7 +173,9 @@ Status CoatEncoder::encode_level(std::uint32_t source, int level, int size, Coat
                       bytes, nullptr);
     glBindBuffer(GL_PIXEL_PACK_BUFFER, 0);
     glBindBuffer(GL_PIXEL_UNPACK_BUFFER, small_level_.id());
-    glCompressedTextureSubImage3D(destination, level, 0, 0, layer, side, side, 1, gl_internal_format(format),
+    GLint stored = 0;  // the layer's own format (the sRGB twin, say), which the upload must name
+    glGetTextureLevelParameteriv(destination, level, GL_TEXTURE_INTERNAL_FORMAT, &stored);
+    glCompressedTextureSubImage3D(destination, level, 0, 0, layer, side, side, 1, static_cast<GLenum>(stored),
                                   bytes, nullptr);
     glBindBuffer(GL_PIXEL_UNPACK_BUFFER, 0);
   }

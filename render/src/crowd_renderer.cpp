@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -69,8 +70,9 @@ Result<anim::Image> OffscreenTarget::read() const {
   // GL's row 0 is the bottom of the frame; images are stored top to bottom.
   image.pixels.resize(bottom_up.size());
   for (int y = 0; y < height_; ++y) {
-    std::copy_n(bottom_up.begin() + static_cast<std::ptrdiff_t>(row * static_cast<std::size_t>(height_ - 1 - y)),
-                row, image.pixels.begin() + static_cast<std::ptrdiff_t>(row * static_cast<std::size_t>(y)));
+    std::copy_n(
+        bottom_up.begin() + static_cast<std::ptrdiff_t>(row * static_cast<std::size_t>(height_ - 1 - y)), row,
+        image.pixels.begin() + static_cast<std::ptrdiff_t>(row * static_cast<std::size_t>(y)));
   }
   return image;
 }
@@ -144,6 +146,16 @@ void upload_storage(gl::Buffer& buffer, const void* data, std::size_t bytes) {
   if (bytes > 0) glNamedBufferSubData(buffer.id(), 0, static_cast<GLsizeiptr>(bytes), data);
 }
 
+// Every level of layer `from` of a coat array into layer `to`, texel for texel (block for block
+// when compressed: whole levels, so the small levels' partial blocks copy too).
+void copy_layer(GLuint coats, int levels, int size, int from, int to) {
+  for (int level = 0; level < levels; ++level) {
+    const int edge = std::max(1, size >> level);
+    glCopyImageSubData(coats, GL_TEXTURE_2D_ARRAY, level, 0, 0, from, coats, GL_TEXTURE_2D_ARRAY, level, 0, 0,
+                       to, edge, edge, 1);
+  }
+}
+
 // A base-colour image (sRGB, any size) as a mipmapped GL_SRGB8_ALPHA8 texture.
 Result<gl::Texture> upload_srgb(const anim::Image& image) {
   const std::size_t count = static_cast<std::size_t>(std::max(image.width, 0)) *
@@ -189,6 +201,7 @@ struct CrowdRenderer::State {
   gl::Buffer palettes, transforms, layer_ids;
   gl::Texture coats;
   gl::Sampler sampler;
+  std::optional<CoatEncoder> encoder;  // with compressed coats
 
   Status fail(std::string message) const {
     logger->log(LogLevel::warning, message);
@@ -205,6 +218,10 @@ int CrowdRenderer::joint_count() const { return state_->joints; }
 int CrowdRenderer::layer_count() const { return state_->layers; }
 int CrowdRenderer::texture_size() const { return state_->size; }
 std::uint32_t CrowdRenderer::texture_array() const { return state_->coats.id(); }
+CoatFormat CrowdRenderer::coat_format() const { return state_->config.coat_format; }
+std::size_t CrowdRenderer::layer_bytes() const {
+  return coat_bytes(state_->size, state_->config.coat_format);
+}
 
 Result<CrowdRenderer> CrowdRenderer::create(const anim::Model& model, Logger& logger,
                                             const CrowdRendererConfig& config) {
@@ -229,7 +246,8 @@ Result<CrowdRenderer> CrowdRenderer::create(const anim::Model& model, Logger& lo
     state->size = base_image->width;
   } else {
     state->size = config.texture_size > 0 ? config.texture_size : default_texture_size;
-    base_texels.assign(static_cast<std::size_t>(state->size) * static_cast<std::size_t>(state->size) * 4, 255);
+    base_texels.assign(static_cast<std::size_t>(state->size) * static_cast<std::size_t>(state->size) * 4,
+                       255);
   }
   if (config.texture_size > 0 && config.texture_size != state->size) {
     return Error{"crowd renderer: config: texture_size " + std::to_string(config.texture_size) +
@@ -250,14 +268,16 @@ Result<CrowdRenderer> CrowdRenderer::create(const anim::Model& model, Logger& lo
   for (std::size_t m = 0; m < model.meshes.size(); ++m) {
     for (std::size_t p = 0; p < model.meshes[m].primitives.size(); ++p) {
       const anim::Primitive& prim = model.meshes[m].primitives[p];
-      const std::string where = "crowd renderer: mesh " + std::to_string(m) + " primitive " + std::to_string(p);
+      const std::string where =
+          "crowd renderer: mesh " + std::to_string(m) + " primitive " + std::to_string(p);
       const std::size_t n = prim.positions.size();
       if (n == 0 || prim.indices.empty() || prim.indices.size() % 3 != 0) {
         return Error{where + ": indices: empty or not triangles"};
       }
       if (prim.normals.size() != n || prim.uvs.size() != n || prim.joints.size() != n ||
           prim.weights.size() != n) {
-        return Error{where + ": attributes: normals, uvs, joints and weights must have one entry per position"};
+        return Error{where +
+                     ": attributes: normals, uvs, joints and weights must have one entry per position"};
       }
       for (const auto& j : prim.joints) {
         for (std::uint16_t index : j) {
@@ -352,13 +372,37 @@ Result<CrowdRenderer> CrowdRenderer::create(const anim::Model& model, Logger& lo
   state->layers = slots + 1;
   state->coats = gl::create_texture(GL_TEXTURE_2D_ARRAY);
   const GLuint coats = state->coats.id();
-  glTextureStorage3D(coats, state->levels, GL_SRGB8_ALPHA8, state->size, state->size, state->layers);
+  const CoatFormat format = config.coat_format;
+  glTextureStorage3D(coats, state->levels, gl_srgb_internal_format(format), state->size, state->size,
+                     state->layers);
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-  for (int layer = 0; layer < state->layers; ++layer) {
-    glTextureSubImage3D(coats, 0, 0, 0, layer, state->size, state->size, 1, GL_RGBA, GL_UNSIGNED_BYTE,
+  if (format == CoatFormat::rgba8) {
+    for (int layer = 0; layer < state->layers; ++layer) {
+      glTextureSubImage3D(coats, 0, 0, 0, layer, state->size, state->size, 1, GL_RGBA, GL_UNSIGNED_BYTE,
+                          base_texels.data());
+    }
+    glGenerateTextureMipmap(coats);
+  } else {
+    // The base coat's chain made as the RGBA8 layers' is (sRGB-aware), encoded into layer 0 from
+    // an RGBA8 view of it (the encoder reads the stored bytes), then copied block for block.
+    auto encoder = CoatEncoder::create();
+    if (!encoder) return Error{"crowd renderer: " + encoder.error().message};
+    state->encoder = std::move(encoder).value();
+    gl::Texture base = gl::create_texture(GL_TEXTURE_2D);
+    glTextureStorage2D(base.id(), state->levels, GL_SRGB8_ALPHA8, state->size, state->size);
+    glTextureSubImage2D(base.id(), 0, 0, 0, state->size, state->size, GL_RGBA, GL_UNSIGNED_BYTE,
                         base_texels.data());
+    glGenerateTextureMipmap(base.id());
+    GLuint bytes_view = 0;
+    glGenTextures(1, &bytes_view);
+    glTextureView(bytes_view, GL_TEXTURE_2D, base.id(), GL_RGBA8, 0, static_cast<GLuint>(state->levels), 0,
+                  1);
+    const Status encoded = state->encoder->encode(bytes_view, state->size, format, coats, 0);
+    glDeleteTextures(1, &bytes_view);
+    if (!encoded) return Error{"crowd renderer: " + encoded.error().message};
+    for (int layer = 1; layer < state->layers; ++layer)
+      copy_layer(coats, state->levels, state->size, 0, layer);
   }
-  glGenerateTextureMipmap(coats);
   state->sampler = gl::create_sampler();
   glSamplerParameteri(state->sampler.id(), GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
   glSamplerParameteri(state->sampler.id(), GL_TEXTURE_MAG_FILTER, GL_LINEAR);
@@ -396,6 +440,14 @@ Status CrowdRenderer::set_layer(std::uint32_t layer, std::uint32_t texture) {
     return s.fail("crowd renderer: set_layer: texture has " + std::to_string(levels) + " mip levels, " +
                   std::to_string(s.levels) + " needed");
   }
+  if (s.encoder) {
+    if (Status encoded =
+            s.encoder->encode(texture, s.size, s.config.coat_format, s.coats.id(), static_cast<int>(layer));
+        !encoded) {
+      return s.fail("crowd renderer: set_layer: " + encoded.error().message);
+    }
+    return Ok{};
+  }
   for (int level = 0; level < s.levels; ++level) {
     const int edge = std::max(1, s.size >> level);
     glCopyImageSubData(texture, GL_TEXTURE_2D, level, 0, 0, 0, s.coats.id(), GL_TEXTURE_2D_ARRAY, level, 0, 0,
@@ -410,11 +462,7 @@ Status CrowdRenderer::clear_layer(std::uint32_t layer) {
     return s.fail("crowd renderer: clear_layer: layer " + std::to_string(layer) + " outside 1.." +
                   std::to_string(s.layers - 1));
   }
-  for (int level = 0; level < s.levels; ++level) {
-    const int edge = std::max(1, s.size >> level);
-    glCopyImageSubData(s.coats.id(), GL_TEXTURE_2D_ARRAY, level, 0, 0, 0, s.coats.id(), GL_TEXTURE_2D_ARRAY,
-                       level, 0, 0, static_cast<GLint>(layer), edge, edge, 1);
-  }
+  copy_layer(s.coats.id(), s.levels, s.size, 0, static_cast<int>(layer));
   return Ok{};
 }
 
@@ -438,9 +486,9 @@ Status CrowdRenderer::draw(const FrameTarget& target, const Camera& camera, cons
   }
   for (std::size_t i = 0; i < count; ++i) {
     if (instances.layers[i] >= static_cast<std::uint32_t>(s.layers)) {
-      return s.fail("crowd renderer: draw: layers[" + std::to_string(i) + "] = " +
-                    std::to_string(instances.layers[i]) + " outside 0.." + std::to_string(s.layers - 1) +
-                    "; frame skipped");
+      return s.fail("crowd renderer: draw: layers[" + std::to_string(i) +
+                    "] = " + std::to_string(instances.layers[i]) + " outside 0.." +
+                    std::to_string(s.layers - 1) + "; frame skipped");
     }
   }
   if (target.framebuffer != 0 && glIsFramebuffer(target.framebuffer) != GL_TRUE) {

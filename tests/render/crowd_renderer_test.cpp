@@ -3,6 +3,7 @@
 #include <epoxy/gl.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <vector>
@@ -13,6 +14,7 @@
 #include "herd/anim/clip.hpp"
 #include "herd/anim/horse.hpp"
 #include "herd/anim/local_to_model_job.hpp"
+#include "herd/anim/model_queries.hpp"
 #include "herd/anim/sampling_job.hpp"
 #include "herd/anim/skeleton.hpp"
 #include "herd/anim/skinning_palette_job.hpp"
@@ -83,7 +85,8 @@ glm::ivec2 project(const Camera& camera, glm::vec3 p, int width, int height) {
 
 glm::ivec3 pixel(const anim::Image& image, glm::ivec2 at) {
   const std::size_t i = (static_cast<std::size_t>(at.y) * static_cast<std::size_t>(image.width) +
-                         static_cast<std::size_t>(at.x)) * 4;
+                         static_cast<std::size_t>(at.x)) *
+                        4;
   return {image.pixels[i], image.pixels[i + 1], image.pixels[i + 2]};
 }
 
@@ -276,9 +279,12 @@ TEST_F(CrowdRendererTest, BadInputDrawsNothingAndIsLogged) {
 
   Frame missing_layers = lane_frame({0.0f});
   missing_layers.layers.clear();
-  EXPECT_FALSE(renderer->draw(target->frame_target(), camera, Light{}, missing_layers.instances()).has_value());
-  EXPECT_FALSE(renderer->draw({target->frame_target().framebuffer, 0, 0}, camera, Light{},
-                              lane_frame({0.0f}).instances()).has_value());
+  EXPECT_FALSE(
+      renderer->draw(target->frame_target(), camera, Light{}, missing_layers.instances()).has_value());
+  EXPECT_FALSE(
+      renderer
+          ->draw({target->frame_target().framebuffer, 0, 0}, camera, Light{}, lane_frame({0.0f}).instances())
+          .has_value());
   EXPECT_FALSE(renderer->draw({987654, 16, 16}, camera, Light{}, lane_frame({0.0f}).instances()).has_value());
   EXPECT_EQ(log.count(LogLevel::warning, "frame skipped"), 5u);
 
@@ -405,7 +411,8 @@ TEST_F(CrowdRendererHorseTest, NineWalkingHorsesFrame) {
   auto image = target->read();
   ASSERT_TRUE(image.has_value());
   // Written next to the test's working directory (the build tree) for people to look at.
-  const Status written = write_image(*image, std::filesystem::current_path() / "crowd_renderer_nine_horses.png");
+  const Status written =
+      write_image(*image, std::filesystem::current_path() / "crowd_renderer_nine_horses.png");
   EXPECT_TRUE(written.has_value());
   // Every horse is drawn: its barrel (the root walks up to 0.8 m ahead in the cycle, so a few
   // points along it) differs from the empty lane; the ground well in front of them does not.
@@ -424,6 +431,79 @@ TEST_F(CrowdRendererHorseTest, NineWalkingHorsesFrame) {
   const glm::ivec2 ground = project(camera, {2.5f, 0.0f, 1.5f}, width, height);
   ASSERT_TRUE(ground.x >= 0 && ground.x < width && ground.y >= 0 && ground.y < height);
   EXPECT_FALSE(differs(pixel(*image, ground), pixel(*empty, ground)));
+  EXPECT_EQ(warnings(), 0u);
+}
+
+}  // namespace
+}  // namespace herd::render
+
+namespace herd::render {
+namespace {
+
+// PSNR of RGB over the pixels where `a` and `b` (frames of one size) differ from `background`
+// in either: the horses' pixels.
+double horse_psnr(const anim::Image& a, const anim::Image& b, const anim::Image& background, int* pixels) {
+  double squared = 0.0;
+  *pixels = 0;
+  for (std::size_t i = 0; i + 3 < a.pixels.size(); i += 4) {
+    bool horse = false;
+    for (int c = 0; c < 3; ++c) horse = horse || a.pixels[i + c] != background.pixels[i + c];
+    if (!horse) continue;
+    ++*pixels;
+    for (int c = 0; c < 3; ++c) {
+      const double d = static_cast<double>(a.pixels[i + c]) - static_cast<double>(b.pixels[i + c]);
+      squared += d * d;
+    }
+  }
+  if (*pixels == 0) return 0.0;
+  return squared == 0.0 ? 99.0 : 10.0 * std::log10(255.0 * 255.0 * 3.0 * *pixels / squared);
+}
+
+// Compressed layers (issue 18): the base coat and a coat given to set_layer() are encoded into
+// the array's blocks, a layer is 0.7 MB (BC1) or 1.4 MB (BC7) at 1024², and the horses drawn from
+// them look like the RGBA8 ones; clear_layer() copies the base layer's blocks back.
+TEST_F(CrowdRendererHorseTest, CompressedLayersDrawHorsesLikeTheRgba8Ones) {
+  const Frame frame = walking_horses(*horse, 3, 3.5f);
+  Frame on_layer_1 = frame;
+  for (std::uint32_t& layer : on_layer_1.layers) layer = 1;
+  // A coat for layer 1: the base coat with its colours inverted (a mipmapped RGBA8 texture).
+  auto index = anim::base_coat_index(*horse);
+  ASSERT_TRUE(index.has_value());
+  anim::Image inverted = horse->images[*index];
+  for (std::size_t i = 0; i < inverted.pixels.size(); ++i) {
+    if (inverted.channels < 4 || i % 4 != 3)
+      inverted.pixels[i] = static_cast<std::uint8_t>(255 - inverted.pixels[i]);
+  }
+  auto coat = upload_texture(inverted, true);
+  ASSERT_TRUE(coat.has_value()) << coat.error().message;
+  glGenerateTextureMipmap(coat->id());
+  anim::Image reference[2];
+  anim::Image background;
+  for (CoatFormat format : {CoatFormat::rgba8, CoatFormat::bc1, CoatFormat::bc7}) {
+    SCOPED_TRACE(std::string(to_string(format)));
+    auto renderer = CrowdRenderer::create(*horse, log, {.texture_slots = 1, .coat_format = format});
+    ASSERT_TRUE(renderer.has_value()) << renderer.error().message;
+    EXPECT_EQ(renderer->coat_format(), format);
+    EXPECT_EQ(renderer->layer_bytes(), coat_bytes(renderer->texture_size(), format));
+    ASSERT_TRUE(renderer->set_layer(1, coat->id()));
+    const anim::Image base = render(*renderer, frame);
+    const anim::Image varied = render(*renderer, on_layer_1);
+    ASSERT_TRUE(renderer->clear_layer(1));
+    const anim::Image cleared = render(*renderer, on_layer_1);
+    EXPECT_EQ(cleared.pixels, base.pixels) << "clear_layer() puts the base coat back";
+    if (format == CoatFormat::rgba8) {
+      reference[0] = base;
+      reference[1] = varied;
+      background = render(*renderer, lane_frame({}, 48));
+      continue;
+    }
+    int pixels = 0;
+    EXPECT_GE(horse_psnr(reference[0], base, background, &pixels), 30.0);
+    EXPECT_GT(pixels, 2000);
+    EXPECT_GE(horse_psnr(reference[1], varied, background, &pixels), 30.0);
+    EXPECT_LT(horse_psnr(reference[0], varied, background, &pixels), 20.0) << "layer 1 holds the coat given";
+  }
+  EXPECT_LT(coat_bytes(1024, CoatFormat::bc1), 750000u);
   EXPECT_EQ(warnings(), 0u);
 }
 

@@ -35,6 +35,8 @@ enum class CoatFormat : std::uint8_t {
 [[nodiscard]] std::optional<CoatFormat> coat_format_named(std::string_view name);
 /// The GL internal format of a layer in `format`.
 [[nodiscard]] std::uint32_t gl_internal_format(CoatFormat format);
+/// Its sRGB twin (the same bits, sampled as sRGB-encoded colour, as the crowd renderer's coats are).
+[[nodiscard]] std::uint32_t gl_srgb_internal_format(CoatFormat format);
 /// Bytes of one level of `width` × `height` in `format` (blocks round up).
 [[nodiscard]] std::size_t level_bytes(int width, int height, CoatFormat format);
 /// Bytes of one size² coat with its full mip chain in `format`.
@@ -62,8 +64,8 @@ class CoatEncoder {
   [[nodiscard]] static Result<CoatEncoder> create();
 
   /// Encodes level `level` of `source` (an RGBA8 texture with that level) into level `level` of
-  /// layer `layer` of `destination`, a 2D array texture of gl_internal_format(`format`) (bc1 or
-  /// bc7) whose level has the same size. An Error for rgba8 (nothing to encode).
+  /// layer `layer` of `destination`, a 2D array texture of gl_internal_format(`format`) or its
+  /// sRGB twin (bc1 or bc7) whose level has the same size. An Error for rgba8 (nothing to encode).
   [[nodiscard]] Status encode_level(std::uint32_t source, int level, int size, CoatFormat format,
                                     std::uint32_t destination, int layer) const;
   /// Every level of a size² coat, in turn.

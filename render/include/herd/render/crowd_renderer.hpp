@@ -20,6 +20,7 @@
 
 #include "herd/anim/model.hpp"
 #include "herd/anim/result.hpp"
+#include "herd/render/coat_encoder.hpp"
 #include "herd/render/gl.hpp"
 #include "herd/render/log.hpp"
 
@@ -35,12 +36,12 @@ struct Camera {
 /// The parade's side view: the eye on +X looking along −X at a lane of horses walking toward +Z
 /// (which runs right to left on screen), seeing their left side.
 struct SideCameraConfig {
-  float scene_width = 12.0f;     ///< metres of the lane visible across the screen at the lane
+  float scene_width = 12.0f;                ///< metres of the lane visible across the screen at the lane
   glm::vec3 lane_centre{0.0f, 0.0f, 0.0f};  ///< a point on the lane's centre line, on the ground
-  float look_height = 0.9f;      ///< height of the point the camera looks at (above lane_centre)
-  float eye_height = 1.4f;       ///< height of the eye above the ground
-  float fov_y_degrees = 30.0f;   ///< vertical field of view
-  float aspect = 16.0f / 9.0f;   ///< width / height of the target
+  float look_height = 0.9f;                 ///< height of the point the camera looks at (above lane_centre)
+  float eye_height = 1.4f;                  ///< height of the eye above the ground
+  float fov_y_degrees = 30.0f;              ///< vertical field of view
+  float aspect = 16.0f / 9.0f;              ///< width / height of the target
   float near_plane = 0.1f;
   float far_plane = 400.0f;
 };
@@ -90,10 +91,13 @@ struct CrowdRendererConfig {
   int texture_slots = 0;  ///< texture layers besides the base layer 0; 0 → 32
   int texture_size = 0;   ///< layer width = height; 0 → the model's base texture size (1024 if none)
   float ground_size = 0;  ///< edge of the square ground plane in metres; 0 → 400
-  glm::vec3 sky_zenith{0.18f, 0.34f, 0.62f};   ///< linear RGB at the top of the sky
-  glm::vec3 sky_horizon{0.62f, 0.72f, 0.82f};  ///< linear RGB at the horizon (also the ground's fade)
+  glm::vec3 sky_zenith{0.18f, 0.34f, 0.62f};     ///< linear RGB at the top of the sky
+  glm::vec3 sky_horizon{0.62f, 0.72f, 0.82f};    ///< linear RGB at the horizon (also the ground's fade)
   glm::vec3 ground_colour{0.16f, 0.26f, 0.07f};  ///< linear RGB of the grass
   float fade_distance = 0;  ///< distance at which the ground has faded into the horizon; 0 → 120
+  /// How each layer keeps its coat: RGBA8, or block-compressed by the GPU as set_layer() takes
+  /// it (BC1: 0.7 MB a 1024² coat with mips, BC7: 1.4 MB, against 5.6 MB).
+  CoatFormat coat_format = CoatFormat::rgba8;
 };
 
 /// What one frame draws: instance i uses palettes[i·J .. i·J+J) (J = joint count), transforms[i]
@@ -127,8 +131,9 @@ class CrowdRenderer {
   [[nodiscard]] int texture_size() const;
 
   /// Copies a GL_TEXTURE_2D (RGBA8, texture_size², at least as many mip levels as the array) into
-  /// `layer` (1 .. layer_count()-1) with glCopyImageSubData, every level. An Error (and nothing
-  /// copied) for layer 0 or out of range, or a texture of another size, format or fewer levels.
+  /// `layer` (1 .. layer_count()-1) with glCopyImageSubData, every level (encoded into the
+  /// layer's blocks when the coats are compressed). An Error (and nothing copied) for layer 0 or
+  /// out of range, or a texture of another size, format or fewer levels.
   Status set_layer(std::uint32_t layer, std::uint32_t texture);
   /// Puts the base texture back into `layer` (e.g. when its horse is recycled).
   Status clear_layer(std::uint32_t layer);
@@ -141,6 +146,9 @@ class CrowdRenderer {
 
   /// The GL texture array (GL_TEXTURE_2D_ARRAY, SRGB8_ALPHA8), for inspection.
   [[nodiscard]] std::uint32_t texture_array() const;
+  /// How the layers keep their coats, and the bytes of one layer with its mips.
+  [[nodiscard]] CoatFormat coat_format() const;
+  [[nodiscard]] std::size_t layer_bytes() const;
 
  private:
   struct State;
