@@ -10,6 +10,7 @@ add_library(herd_cli STATIC
   command_horse.cpp
   command_info.cpp
   output_file.cpp
+  stop_on_signal.cpp
   command_vary.cpp
   vary.cpp
   progress.cpp

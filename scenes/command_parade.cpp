@@ -13,6 +13,7 @@
 #include <system_error>
 
 #include "commands.hpp"
+#include "stop_on_signal.hpp"
 #include "output_file.hpp"
 #include "herd/render/image_io.hpp"
 #include "herd/render/log.hpp"
@@ -21,30 +22,7 @@
 namespace herd::cli {
 namespace {
 
-volatile std::sig_atomic_t stop_signal = 0;
-
-extern "C" void request_stop(int signal) { stop_signal = signal; }
-
-// Installs the stop handlers for SIGINT and SIGTERM and puts the previous ones back.
-class StopOnSignal {
- public:
-  StopOnSignal() {
-    stop_signal = 0;
-    previous_int_ = std::signal(SIGINT, request_stop);
-    previous_term_ = std::signal(SIGTERM, request_stop);
-  }
-  StopOnSignal(const StopOnSignal&) = delete;
-  StopOnSignal& operator=(const StopOnSignal&) = delete;
-  ~StopOnSignal() {
-    std::signal(SIGINT, previous_int_ == SIG_ERR ? SIG_DFL : previous_int_);
-    std::signal(SIGTERM, previous_term_ == SIG_ERR ? SIG_DFL : previous_term_);
-  }
-  [[nodiscard]] bool stopped() const { return stop_signal != 0; }
-
- private:
-  void (*previous_int_)(int) = SIG_DFL;
-  void (*previous_term_)(int) = SIG_DFL;
-};
+using scenes::StopOnSignal;
 
 constexpr std::array<OptionSpec, 16> options = {{
     {"--headless", "", "render offscreen (EGL), even when a display exists"},

@@ -37,6 +37,7 @@
 #include "herd/systems/scene_config.hpp"
 #include "output_file.hpp"
 #include "progress.hpp"
+#include "stop_on_signal.hpp"
 #include "vary.hpp"
 
 namespace herd::cli {
@@ -186,12 +187,29 @@ int run_vary(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
     }
   }
 
+  // Everything is written into DIR.partial and moved into DIR once complete (report included):
+  // a failure or a stop by SIGINT/SIGTERM removes DIR.partial and leaves DIR as it was.
   std::error_code made;
-  fs::create_directories(out_dir, made);
-  if (made || !fs::is_directory(out_dir)) {
-    return fail(err,
-                out_dir.string() + ": cannot make the folder" + (made ? " (" + made.message() + ")" : ""));
+  if (fs::exists(fs::symlink_status(out_dir, made)) && !fs::is_directory(out_dir, made)) {
+    return fail(err, out_dir.string() + ": exists and is not a folder");
   }
+  fs::path partial_dir = out_dir;
+  partial_dir += ".partial";
+  if (const auto status = fs::symlink_status(partial_dir, made); fs::exists(status)) {
+    if (!fs::is_directory(status)) return fail(err, partial_dir.string() + ": exists and is not a folder");
+    fs::remove_all(partial_dir, made);  // left by a run that was killed outright
+  }
+  made.clear();
+  fs::create_directories(partial_dir, made);
+  if (made || !fs::is_directory(partial_dir)) {
+    return fail(err, out_dir.string() + ": cannot make the folder" + (made ? " (" + made.message() + ")" : ""));
+  }
+  const auto fail_clean = [&](const std::string& message) {
+    std::error_code ignored;
+    fs::remove_all(partial_dir, ignored);
+    return fail(err, message);
+  };
+  scenes::StopOnSignal signals;
 
   const anim::Image& base = source->model.images[source->base_image];
   const int channels = base.channels == 4 ? 4 : 3;
@@ -203,36 +221,37 @@ int run_vary(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
   std::vector<double> texture_ms;
   nlohmann::ordered_json horses = nlohmann::ordered_json::array();
   for (std::uint64_t i = 0; i < static_cast<std::uint64_t>(count); ++i) {
+    if (signals.stopped()) return fail_clean("stopped by signal; " + out_dir.string() + " not written");
     const Clock::time_point start = Clock::now();
     const systems::HorseRoll roll = roll_of(i);
     const std::string stem = horse_stem(i, count);
 
     Result<render::TargetHandle> target =
         variator->generate(*prepared, roll.texture, coat_size, static_cast<render::OwnerId>(i) + 1);
-    if (!target) return fail(err, stem + ": coat: " + target.error().message);
+    if (!target) return fail_clean(stem + ": coat: " + target.error().message);
     Result<anim::Image> texture = render::read_texture(resources.get(*target)->texture, channels);
     resources.release(*target);
-    if (!texture) return fail(err, stem + ": coat: " + texture.error().message);
+    if (!texture) return fail_clean(stem + ": coat: " + texture.error().message);
     texture->name = stem;
     const double coat_ms = milliseconds_since(start);
 
     Result<std::vector<std::uint8_t>> png = anim::encode_png(*texture);
-    if (!png) return fail(err, stem + ": " + png.error().message);
-    if (Status written = scenes::write_file(out_dir / (stem + ".png"), *png); !written) {
-      return fail(err, written.error().message);
+    if (!png) return fail_clean(stem + ": " + png.error().message);
+    if (Status written = scenes::write_file(partial_dir / (stem + ".png"), *png); !written) {
+      return fail_clean(written.error().message);
     }
 
     Result<scenes::HorseShape> shape = scenes::shape_horse(source->skeleton, roll.skeleton);
-    if (!shape) return fail(err, stem + ": " + shape.error().message);
+    if (!shape) return fail_clean(stem + ": " + shape.error().message);
     Result<anim::RawClip> walk = scenes::horse_walk_clip(source->skeleton, source->walk, *shape);
-    if (!walk) return fail(err, stem + ": " + walk.error().message);
+    if (!walk) return fail_clean(stem + ": " + walk.error().message);
     const anim::Model horse = scenes::horse_model(*source, *shape, std::move(*walk), std::move(*texture));
     // The coat goes in as the PNG written above, not encoded a second time (encoding is most
     // of a horse's time here); the model's other images, if any, are encoded as usual.
     std::vector<std::vector<std::uint8_t>> encoded(horse.images.size());
     encoded[source->base_image] = std::move(*png);
-    if (Status saved = anim::save_glb(horse, out_dir / (stem + ".glb"), encoded); !saved) {
-      return fail(err, saved.error().message);
+    if (Status saved = anim::save_glb(horse, partial_dir / (stem + ".glb"), encoded); !saved) {
+      return fail_clean(saved.error().message);
     }
     const double ms = milliseconds_since(start);
     total_ms.push_back(ms);
@@ -275,8 +294,24 @@ int run_vary(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
   report["horses"] = std::move(horses);
   // Names that are not UTF-8 come out as U+FFFD instead of failing the dump.
   const std::string text = report.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
-  if (Status written = scenes::write_text_file(out_dir / "report.json", text + "\n"); !written) {
-    return fail(err, written.error().message);
+  if (Status written = scenes::write_text_file(partial_dir / "report.json", text + "\n"); !written) {
+    return fail_clean(written.error().message);
+  }
+  if (signals.stopped()) return fail_clean("stopped by signal; " + out_dir.string() + " not written");
+  if (!fs::exists(out_dir)) {
+    fs::rename(partial_dir, out_dir, made);
+    if (made) return fail_clean(out_dir.string() + ": cannot write: " + made.message());
+  } else {
+    // An existing folder keeps what else it holds; each file of this run replaces its namesake.
+    for (const auto& entry : fs::directory_iterator(partial_dir)) {
+      const fs::path target = out_dir / entry.path().filename();
+      if (Status ok = scenes::check_output_file(target); !ok) return fail_clean(ok.error().message);
+    }
+    for (const auto& entry : fs::directory_iterator(partial_dir)) {
+      fs::rename(entry.path(), out_dir / entry.path().filename(), made);
+      if (made) return fail_clean(out_dir.string() + ": cannot write: " + made.message());
+    }
+    fs::remove(partial_dir, made);
   }
 
   char figures[128];

@@ -228,3 +228,11 @@ if(HERD_XVFB_RUN)
   set_tests_properties(herd.parade.auto_under_xvfb PROPERTIES TIMEOUT 120
     ENVIRONMENT "LSAN_OPTIONS=suppressions=${herd_parade_dir}/lsan.supp")
 endif()
+
+# `herd vary` stopped half-way (SIGTERM, a full disk as RLIMIT_FSIZE) leaves no DIR and no DIR.partial.
+foreach(mode signal full)
+  add_test(NAME herd.vary.interrupted_${mode}
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/vary_interrupted.sh ${mode} $<TARGET_FILE:herd>
+                   ${CMAKE_CURRENT_BINARY_DIR}/vary_interrupted_${mode})
+  set_tests_properties(herd.vary.interrupted_${mode} PROPERTIES TIMEOUT 180 PASS_REGULAR_EXPRESSION "nothing left behind")
+endforeach()
