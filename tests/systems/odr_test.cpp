@@ -3,6 +3,7 @@
 #include "herd/systems/components.hpp"
 #include "herd/systems/horse_roll.hpp"
 #include "herd/systems/horse_roller.hpp"
+#include "herd/systems/lod_job.hpp"
 #include "herd/systems/movement_system.hpp"
 #include "herd/systems/parameter.hpp"
 #include "herd/systems/random.hpp"
