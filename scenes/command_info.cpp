@@ -10,6 +10,7 @@
 
 #include "commands.hpp"
 #include "herd/anim/gltf.hpp"
+#include "herd/anim/levels.hpp"
 
 namespace herd::cli {
 namespace {
@@ -38,16 +39,27 @@ nlohmann::json describe(const std::string& file, const anim::Model& model,
   for (const anim::Mesh& mesh : model.meshes) {
     std::size_t mesh_vertices = 0;
     std::size_t mesh_triangles = 0;
+    nlohmann::json primitives = nlohmann::json::array();
     for (const anim::Primitive& primitive : mesh.primitives) {
       mesh_vertices += primitive.positions.size();
       mesh_triangles += primitive.indices.size() / 3;
+      // Level 0 is the full primitive; the rest are the chain build_levels() made.
+      nlohmann::json levels = nlohmann::json::array();
+      for (std::size_t level = 0; level <= primitive.levels.size(); ++level) {
+        const std::vector<std::uint32_t>& indices = anim::level_indices(primitive, level);
+        levels.push_back({{"triangles", indices.size() / 3},
+                          {"vertices", anim::referenced_vertices(indices, primitive.positions.size())},
+                          {"error_m", level == 0 ? 0.0f : primitive.levels[level - 1].error}});
+      }
+      primitives.push_back({{"vertices", primitive.positions.size()}, {"levels", levels}});
     }
     vertices += mesh_vertices;
     triangles += mesh_triangles;
     out["meshes"].push_back({{"name", mesh.name},
                              {"primitives", mesh.primitives.size()},
                              {"vertices", mesh_vertices},
-                             {"triangles", mesh_triangles}});
+                             {"triangles", mesh_triangles},
+                             {"levels", primitives}});
   }
   out["vertices"] = vertices;
   out["triangles"] = triangles;
@@ -86,6 +98,17 @@ void print_text(const nlohmann::json& info, std::ostream& out) {
   for (const auto& mesh : info["meshes"]) {
     out << "  " << mesh["name"].get<std::string>() << ": " << mesh["vertices"] << " vertices, "
         << mesh["triangles"] << " triangles, " << mesh["primitives"] << " primitive(s)\n";
+    std::size_t index = 0;
+    for (const auto& primitive : mesh["levels"]) {
+      out << "    primitive " << index++ << " levels:";
+      for (const auto& level : primitive["levels"]) {
+        char error[32];
+        std::snprintf(error, sizeof error, "%.4g", level["error_m"].get<double>());
+        out << ' ' << level["triangles"] << " tris/" << level["vertices"] << " verts/" << error << " m";
+        if (&level != &primitive["levels"].back()) out << ',';
+      }
+      out << '\n';
+    }
   }
   out << "joints: " << info["joints"]["count"] << '\n';
   std::size_t column = 0;  // names wrap at 100 columns
@@ -103,9 +126,9 @@ void print_text(const nlohmann::json& info, std::ostream& out) {
   for (const auto& clip : info["clips"]) {
     char duration[32];
     std::snprintf(duration, sizeof duration, "%.3f", clip["duration"].get<double>());
-    out << "  " << clip["name"].get<std::string>() << ": " << duration << " s, " << clip["frames"] << " frames at "
-        << std::lround(clip["fps"].get<double>()) << " fps, " << clip["channels"] << " channels, " << clip["keys"]
-        << " keys\n";
+    out << "  " << clip["name"].get<std::string>() << ": " << duration << " s, " << clip["frames"]
+        << " frames at " << std::lround(clip["fps"].get<double>()) << " fps, " << clip["channels"]
+        << " channels, " << clip["keys"] << " keys\n";
   }
   for (const char* kind : {"textures", "masks"}) {
     out << kind << ": " << info[kind].size() << '\n';
@@ -125,6 +148,7 @@ int run_info(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
     err << "herd info: " << model.error().message << '\n';
     return 1;
   }
+  anim::build_levels(*model);
   const nlohmann::json info = describe(file, *model, warnings);
   if (args.has("--json")) {
     out << info.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << '\n';
@@ -147,7 +171,9 @@ const Command& info_command() {
       "describe a glTF model: meshes, joints, clips, textures",
       "FILE",
       "Loads FILE (.glb, or .gltf with its external or embedded buffers and images) as herd does\n"
-      "and prints its meshes (vertices, triangles), joints (count and names), clips (duration,\n"
+      "and prints its meshes (vertices, triangles, and each primitive's levels of detail as herd\n"
+      "builds them: triangles, vertices referenced, error in metres), joints (count and names), clips "
+      "(duration,\n"
       "frames and frame rate, keys), textures and masks (size, channels). Problems that leave a usable\n"
       "model are printed as warnings; an unusable file is one error line and exit status 1.",
       info_options,

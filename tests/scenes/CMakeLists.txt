@@ -45,6 +45,14 @@ set_tests_properties(herd.info.text PROPERTIES FIXTURES_REQUIRED herd_info_model
 add_test(NAME herd.info.json COMMAND herd info --json ${herd_info_dir}/horse.glb)
 set_tests_properties(herd.info.json PROPERTIES FIXTURES_REQUIRED herd_info_model TIMEOUT 60
   PASS_REGULAR_EXPRESSION "\"frames\": 130,.*\"joints\": {\n *\"count\": 48,")
+# Each primitive's levels of detail: level 0 (the full mesh, no error) and the four simplified
+# levels, in text and in JSON.
+add_test(NAME herd.info.levels COMMAND herd info ${herd_info_dir}/horse.glb)
+set_tests_properties(herd.info.levels PROPERTIES FIXTURES_REQUIRED herd_info_model TIMEOUT 60
+  PASS_REGULAR_EXPRESSION "primitive 0 levels: [0-9]+ tris/[0-9]+ verts/0 m(, [0-9]+ tris/[0-9]+ verts/[0-9.e-]+ m)(, [0-9]+ tris/[0-9]+ verts/[0-9.e-]+ m)(, [0-9]+ tris/[0-9]+ verts/[0-9.e-]+ m)(, [0-9]+ tris/[0-9]+ verts/[0-9.e-]+ m)\n")
+add_test(NAME herd.info.levels_json COMMAND herd info --json ${herd_info_dir}/horse.glb)
+set_tests_properties(herd.info.levels_json PROPERTIES FIXTURES_REQUIRED herd_info_model TIMEOUT 60
+  PASS_REGULAR_EXPRESSION "\"levels\": \\[\n *{\n *\"levels\": \\[\n *{\n *\"error_m\": 0.0,\n *\"triangles\": [0-9]+,")
 add_test(NAME herd.info.ok_exit COMMAND herd info ${herd_info_dir}/horse.glb)
 set_tests_properties(herd.info.ok_exit PROPERTIES FIXTURES_REQUIRED herd_info_model TIMEOUT 60)
 foreach(bad missing truncated corrupt broken)
