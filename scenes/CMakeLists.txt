@@ -1,33 +1,27 @@
-# The `herd` executable: command-line front end over the modules.
-configure_file(version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/version.hpp @ONLY)
+# The `herd` executable and the scenes it runs. Each folder is a small library, apart from the
+# command line that drives it:
+#   output/   files that appear only once complete, the progress bar       herd_scene_output
+#   plot/     herd's bitmap font and its line charts                        herd_plot
+#   parade/   the parade: options, model, stage, coat memory, frame times,
+#             images, the report (stats.json) and the loop                  herd_parade
+#   vary/     herd vary's horses (shape, walk clip, GLB model), its report  herd_vary
+#   soak/     the memory soak: the runs, summary and verdict, its report
+#             (samples.csv, summary.json), its plot (soak.png)              herd_soak
+#   commands/ the command line: parsing, the table of commands, one
+#             command_NAME.cpp each, main()                                 herd_cli, herd
 find_package(nlohmann_json REQUIRED)
 
-# The commands live in a library so tests can drive them in-process.
-# One source per line: each command appends its own.
-add_library(herd_cli STATIC
-  cli.cpp
-  commands.cpp
-  command_horse.cpp
-  command_info.cpp
-  output_file.cpp
-  stop_on_signal.cpp
-  command_vary.cpp
-  vary.cpp
-  progress.cpp
-  soak.cpp
-  plot.cpp
-  parade.cpp
-  command_parade.cpp
-  soak_runner.cpp
-  command_soak.cpp
-)
-target_include_directories(herd_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR})
-target_compile_features(herd_cli PUBLIC cxx_std_20)
-# Public: soak.hpp names nlohmann::json (json_fwd.hpp) in its interface.
-target_link_libraries(herd_cli PUBLIC herd::anim herd::render herd::systems nlohmann_json::nlohmann_json)
-herd_warnings(herd_cli)
+# One static library per scene folder; its headers are included by name ("parade.hpp").
+function(herd_scene_library name)
+  add_library(${name} STATIC ${ARGN})
+  target_include_directories(${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_features(${name} PUBLIC cxx_std_20)
+  herd_warnings(${name})
+endfunction()
 
-add_executable(herd main.cpp)
-target_link_libraries(herd PRIVATE herd_cli)
-herd_warnings(herd)
-install(TARGETS herd RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+add_subdirectory(output)
+add_subdirectory(plot)
+add_subdirectory(parade)
+add_subdirectory(vary)
+add_subdirectory(soak)
+add_subdirectory(commands)

@@ -6,6 +6,8 @@ herd_test_executable(herd_scenes_tests
     output_file_test.cpp
     soak_test.cpp
     plot_test.cpp
+    font_test.cpp
+    coat_memory_test.cpp
     parade_test.cpp
     vary_test.cpp
   LIBS herd_cli

@@ -13,8 +13,11 @@
 #include <nlohmann/json.hpp>
 
 #include "cli.hpp"
-#include "run_herd.hpp"
+#include "coat_memory.hpp"
+#include "frame_image.hpp"
 #include "herd/systems/recipe.hpp"
+#include "parade_report.hpp"
+#include "run_herd.hpp"
 
 namespace herd::scenes {
 namespace {
@@ -70,22 +73,20 @@ void write_file(const std::filesystem::path& file, const std::string& text) {
   out << text;
 }
 
-TEST(ParseFrameSize, ReadsWidthByHeight) {
-  Result<FrameSize> size = parse_frame_size("1280x720");
-  ASSERT_TRUE(size.has_value());
-  EXPECT_EQ(size->width, 1280);
-  EXPECT_EQ(size->height, 720);
-  for (const char* bad : {"", "1280", "x720", "1280x", "12a0x720", "1280x720x3", "-5x10"}) {
-    Result<FrameSize> parsed = parse_frame_size(bad);
-    if (std::string(bad) == "-5x10") {
-      // Parsed; the range is create()'s business.
-      ASSERT_TRUE(parsed.has_value());
-      EXPECT_EQ(parsed->width, -5);
-      continue;
-    }
-    ASSERT_FALSE(parsed.has_value()) << bad;
-    EXPECT_NE(parsed.error().message.find("expected WxH"), std::string::npos);
+TEST(ParadeCommand, TheSizeIsWidthByHeight) {
+  // Parsed and checked on the command line (command_parade.cpp): exit 2.
+  for (const char* bad : {"", "1280", "x720", "1280x", "12a0x720", "1280x720x3"}) {
+    const cli::test_support::Outcome result =
+        cli::test_support::run_herd({"parade", "--headless", "--frames", "1", "--size", bad});
+    EXPECT_EQ(result.status, 2) << bad;
+    EXPECT_EQ(result.err, "herd parade: --size: size '" + std::string(bad) +
+                              "': expected WxH, e.g. 1280x720 (see 'herd parade --help')\n");
   }
+  const cli::test_support::Outcome negative =
+      cli::test_support::run_herd({"parade", "--headless", "--frames", "1", "--size", "-5x10"});
+  EXPECT_EQ(negative.status, 2);
+  EXPECT_EQ(negative.err,
+            "herd parade: --size: size -5x10: each side must be 1 to 16384 (see 'herd parade --help')\n");
 }
 
 TEST(FrameTimeHistogram, QuantilesWithinHalfAPercentOfTheExactOnes) {

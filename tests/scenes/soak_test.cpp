@@ -1,4 +1,6 @@
 #include "soak.hpp"
+#include "process_memory.hpp"
+#include "soak_report.hpp"
 
 #include <gtest/gtest.h>
 

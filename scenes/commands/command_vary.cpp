@@ -39,6 +39,7 @@
 #include "progress.hpp"
 #include "stop_on_signal.hpp"
 #include "vary.hpp"
+#include "vary_report.hpp"
 
 namespace herd::cli {
 namespace {
@@ -87,28 +88,6 @@ std::uint64_t parse_seed(const ParsedArgs& args) {
 
 double milliseconds_since(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-}
-
-double median(std::vector<double> values) {
-  if (values.empty()) return 0.0;
-  std::ranges::sort(values);
-  const std::size_t half = values.size() / 2;
-  return values.size() % 2 == 1 ? values[half] : 0.5 * (values[half - 1] + values[half]);
-}
-
-double mean(const std::vector<double>& values) {
-  if (values.empty()) return 0.0;
-  return std::accumulate(values.begin(), values.end(), 0.0) / static_cast<double>(values.size());
-}
-
-// Milliseconds rounded to microseconds: enough for a report, short to read.
-double rounded(double ms) { return std::round(ms * 1000.0) / 1000.0; }
-
-nlohmann::ordered_json summary(const std::vector<double>& ms) {
-  return {{"mean", rounded(mean(ms))},
-          {"median", rounded(median(ms))},
-          {"min", rounded(ms.empty() ? 0.0 : *std::ranges::min_element(ms))},
-          {"max", rounded(ms.empty() ? 0.0 : *std::ranges::max_element(ms))}};
 }
 
 // "horse_0007": zero-padded so the files sort by serial.
@@ -217,9 +196,7 @@ int run_vary(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
   scenes::Progress progress(err, "herd vary", static_cast<std::size_t>(count),
                             terminal ? scenes::ProgressStyle::terminal : scenes::ProgressStyle::plain,
                             terminal ? scenes::stderr_columns() : 80);
-  std::vector<double> total_ms;
-  std::vector<double> texture_ms;
-  nlohmann::ordered_json horses = nlohmann::ordered_json::array();
+  scenes::VaryReport report;
   for (std::uint64_t i = 0; i < static_cast<std::uint64_t>(count); ++i) {
     if (signals.stopped()) return fail_clean("stopped by signal; " + out_dir.string() + " not written");
     const Clock::time_point start = Clock::now();
@@ -254,22 +231,8 @@ int run_vary(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
       return fail_clean(saved.error().message);
     }
     const double ms = milliseconds_since(start);
-    total_ms.push_back(ms);
-    texture_ms.push_back(coat_ms);
 
-    nlohmann::ordered_json entry;
-    entry["serial"] = i;
-    const nlohmann::ordered_json rolled = nlohmann::ordered_json::parse(systems::roll_report_json(roll));
-    for (const auto& [key, value] : rolled.items()) entry[key] = value;
-    const anim::Locomotion& locomotion = shape->locomotion;
-    entry["locomotion"] = {{"front_ratio", locomotion.front_ratio},
-                           {"hind_ratio", locomotion.hind_ratio},
-                           {"ground_offset", locomotion.ground_offset},
-                           {"pitch", locomotion.pitch},
-                           {"stride_scale", locomotion.stride_scale}};
-    entry["files"] = {{"texture", stem + ".png"}, {"model", stem + ".glb"}};
-    entry["ms"] = {{"total", rounded(ms)}, {"texture", rounded(coat_ms)}};
-    horses.push_back(std::move(entry));
+    report.add(i, roll, shape->locomotion, stem, ms, coat_ms);
 
     char note[64];
     std::snprintf(note, sizeof note, " %.0f ms", ms);
@@ -277,23 +240,13 @@ int run_vary(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
   }
   progress.finish();
 
-  nlohmann::ordered_json report;
-  report["command"] = "vary";
-  report["seed"] = seed;
-  report["count"] = count;
-  report["texture_size"] = coat_size;
-  report["mask_scale"] = mask_downscale;
-  report["model"] = source->name;
-  report["recipe"] = recipe_file ? *recipe_file : std::string(systems::builtin_recipe_name) + " (built-in)";
-  report["renderer"] = info.renderer;
-  nlohmann::ordered_json per_variation = summary(total_ms);
-  per_variation["each"] = nlohmann::ordered_json::array();
-  for (double ms : total_ms) per_variation["each"].push_back(rounded(ms));
-  report["ms_per_variation"] = std::move(per_variation);
-  report["texture_ms"] = summary(texture_ms);
-  report["horses"] = std::move(horses);
+  scenes::VaryRun run{
+      seed,         count,
+      coat_size,    mask_downscale,
+      source->name, recipe_file ? *recipe_file : std::string(systems::builtin_recipe_name) + " (built-in)",
+      info.renderer};
   // Names that are not UTF-8 come out as U+FFFD instead of failing the dump.
-  const std::string text = report.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
+  const std::string text = report.json(run).dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
   if (Status written = scenes::write_text_file(partial_dir / "report.json", text + "\n"); !written) {
     return fail_clean(written.error().message);
   }
@@ -315,8 +268,8 @@ int run_vary(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
   }
 
   char figures[128];
-  std::snprintf(figures, sizeof figures, "%.1f ms per variation (median %.1f ms)", mean(total_ms),
-                median(total_ms));
+  std::snprintf(figures, sizeof figures, "%.1f ms per variation (median %.1f ms)", report.mean_ms(),
+                report.median_ms());
   out << "herd vary: wrote " << count << (count == 1 ? " horse" : " horses") << " to " << out_dir.string()
       << ", " << figures << '\n';
   return 0;

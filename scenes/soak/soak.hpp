@@ -1,7 +1,9 @@
 #pragma once
-// The memory soak's bookkeeping (issue 6): what one sample holds, the CSV it is written to, the
-// summary of a run (peak, mean, drift), the verdict, and the figure of memory per live horse.
-// Pure arithmetic over samples; the runner that takes them lives in soak_runner.hpp.
+// The memory soak's bookkeeping (issue 6): what one sample holds, the summary of a run (peak,
+// mean, drift), the verdict, and the figure of memory per live horse. Pure arithmetic over
+// samples. Beside it: the loop that takes them (soak_runner.hpp), the report they are written to
+// (soak_report.hpp: samples.csv, summary.json), the plot (soak_plot.hpp) and the process's
+// memory figures (process_memory.hpp). The command line is scenes/commands/command_soak.cpp.
 
 #include <cstdint>
 #include <filesystem>
@@ -10,8 +12,6 @@
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include <nlohmann/json_fwd.hpp>
 
 #include "herd/anim/result.hpp"
 
@@ -108,10 +108,10 @@ struct RunSummary {
   std::optional<SeriesStats> driver_used;  ///< total − free, when the driver gives both
   std::uint64_t hits = 0;                  ///< over the whole run
   std::uint64_t misses = 0;
-  std::optional<double> hit_rate;         ///< over the whole run; none when nothing was acquired
-  std::uint64_t steady_acquires = 0;      ///< acquires after the warm-up
-  std::optional<double> steady_hit_rate;  ///< after the warm-up; none when nothing was acquired
-  std::vector<SoakKeyCounts> keys;        ///< the run's per-key counters
+  std::optional<double> hit_rate;            ///< over the whole run; none when nothing was acquired
+  std::uint64_t steady_acquires = 0;         ///< acquires after the warm-up
+  std::optional<double> steady_hit_rate;     ///< after the warm-up; none when nothing was acquired
+  std::vector<SoakKeyCounts> keys;           ///< the run's per-key counters
   std::uint64_t filter_programs_steady = 0;  ///< colour filter programs compiled by the warm-up's end
   std::uint64_t filter_programs = 0;         ///< by the run's end (each one's code stays in RSS)
   // The verdict's checks.
@@ -151,43 +151,5 @@ struct SoakSummary {
 /// Summaries of every run; the per-horse figure when both an off and an on run are present.
 [[nodiscard]] SoakSummary summarise(std::span<const SoakRun> runs, std::size_t horses, double layer_bytes,
                                     const VerdictLimits& limits = {});
-
-/// The CSV header line's column names, in order.
-[[nodiscard]] std::span<const std::string_view> soak_csv_columns();
-/// Every run's samples as CSV (header, then one line per sample, the run's name first; driver
-/// figures empty where the driver gives none).
-[[nodiscard]] std::string soak_csv(std::span<const SoakRun> runs);
-/// The summary as JSON (`settings` is copied in as "settings").
-[[nodiscard]] nlohmann::json soak_json(const SoakSummary& summary, const nlohmann::json& settings);
-
-/// This process's resident set in bytes (from /proc/self/statm); 0 when it cannot be read.
-[[nodiscard]] std::uint64_t resident_set_bytes();
-
-/// The C library's heap, summed over its arenas.
-struct HeapFigures {
-  std::uint64_t in_use_bytes = 0;   ///< allocated from the heap (not counting own-mmap blocks)
-  std::uint64_t free_bytes = 0;     ///< free chunks inside the heap: memory kept, not given back
-  std::uint64_t mmapped_bytes = 0;  ///< blocks the allocator mapped on their own (freed = unmapped)
-};
-/// The heap's figures (glibc's mallinfo2); none with another allocator (or under AddressSanitizer).
-[[nodiscard]] std::optional<HeapFigures> heap_figures();
-
-/// The C library allocator's settings a soak runs under (see tune_allocator()).
-struct AllocatorSettings {
-  bool tuned = false;                ///< false: the C library's defaults (or no glibc)
-  std::uint64_t mmap_threshold = 0;  ///< blocks of at least this get their own mapping (tuned only)
-  std::uint64_t trim_threshold = 0;  ///< free heap top kept before it is given back (tuned only)
-};
-/// The soak's allocator settings for this process (glibc's allocator only; else untuned): a fixed
-/// mmap threshold of 256 KiB and a trim threshold of 64 MiB. Why: glibc raises its mmap threshold
-/// to the size of every mmapped block freed (up to 32 MiB), so after the first render target is
-/// deleted, llvmpipe's texture storage (5.6 MB per 1024² coat) comes from the heap, between the
-/// driver's transient scene memory; freed there it is not given back, and the resident set creeps
-/// up and swings with variations on. With a fixed threshold a block from 256 KiB up that the heap
-/// has no free room for gets its own mapping, returned when freed (one the heap has room for still
-/// comes from the heap). Fixing it also stops glibc's dynamic trim threshold; 64 MiB is where that
-/// rule ends (twice its largest mmap threshold), so the heap keeps its working set as glibc would.
-/// Call once, before the soak allocates. Any process can do the same (mallopt or GLIBC_TUNABLES).
-AllocatorSettings tune_allocator();
 
 }  // namespace herd::scenes

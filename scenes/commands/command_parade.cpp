@@ -2,6 +2,7 @@
 // a display exists, headless otherwise, until Esc / the window is closed / SIGINT or SIGTERM.
 // `--frames N --out DIR` writes frame_00000.png ... and stats.json.
 #include <array>
+#include <charconv>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -10,6 +11,7 @@
 #include <limits>
 #include <ostream>
 #include <string>
+#include <string_view>
 #include <system_error>
 
 #include "commands.hpp"
@@ -17,7 +19,9 @@
 #include "output_file.hpp"
 #include "herd/render/image_io.hpp"
 #include "herd/render/log.hpp"
+#include "output_file.hpp"
 #include "parade.hpp"
+#include "parade_report.hpp"
 
 namespace herd::cli {
 namespace {
@@ -44,6 +48,21 @@ constexpr std::array<OptionSpec, 16> options = {{
     {"--quiet", "", "no status lines"},
 }};
 
+// "WxH" (e.g. "1280x720"); an Error naming the text otherwise. Sizes are checked by the parade.
+Result<scenes::FrameSize> parse_frame_size(std::string_view text) {
+  const auto bad = [&] { return Error{"size '" + std::string(text) + "': expected WxH, e.g. 1280x720"}; };
+  const std::size_t x = text.find_first_of("xX");
+  if (x == std::string_view::npos || x == 0 || x + 1 == text.size()) return bad();
+  scenes::FrameSize size;
+  const char* begin = text.data();
+  const char* mid = begin + x;
+  const char* end = begin + text.size();
+  auto [w_end, w_error] = std::from_chars(begin, mid, size.width);
+  auto [h_end, h_error] = std::from_chars(mid + 1, end, size.height);
+  if (w_error != std::errc{} || w_end != mid || h_error != std::errc{} || h_end != end) return bad();
+  return size;
+}
+
 std::string frame_name(std::uint64_t frame) {
   char name[32];
   std::snprintf(name, sizeof name, "frame_%05llu.png", static_cast<unsigned long long>(frame));
@@ -53,18 +72,20 @@ std::string frame_name(std::uint64_t frame) {
 void print_status(std::ostream& out, const scenes::Parade& parade, const char* prefix) {
   const scenes::ParadeStats stats = parade.stats();
   char line[256];
-  std::snprintf(line, sizeof line,
-                "%sframe %llu: %.1f ms median, %.1f ms p99, %llu recycles, %llu variations, %.0f MiB textures",
-                prefix, static_cast<unsigned long long>(stats.frames), stats.frame_ms_median, stats.frame_ms_p99,
-                static_cast<unsigned long long>(stats.counters.recycles),
-                static_cast<unsigned long long>(stats.counters.variations_generated),
-                static_cast<double>(stats.texture_bytes) / (1024.0 * 1024.0));
+  std::snprintf(
+      line, sizeof line,
+      "%sframe %llu: %.1f ms median, %.1f ms p99, %llu recycles, %llu variations, %.0f MiB textures", prefix,
+      static_cast<unsigned long long>(stats.frames), stats.frame_ms_median, stats.frame_ms_p99,
+      static_cast<unsigned long long>(stats.counters.recycles),
+      static_cast<unsigned long long>(stats.counters.variations_generated),
+      static_cast<double>(stats.texture_bytes) / (1024.0 * 1024.0));
   out << line << std::endl;
 }
 
 int run_parade(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
   scenes::ParadeOptions o;
-  if (args.has("--headless") && args.has("--window")) throw UsageError("--headless and --window exclude each other");
+  if (args.has("--headless") && args.has("--window"))
+    throw UsageError("--headless and --window exclude each other");
   if (args.has("--headless")) o.display = scenes::DisplayMode::headless;
   if (args.has("--window")) o.display = scenes::DisplayMode::window;
   o.horses = static_cast<int>(args.integer("--horses", 9, 1, scenes::max_parade_horses));
@@ -78,7 +99,7 @@ int run_parade(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
   if (auto model = args.value("--model")) o.model = *model;
   if (auto recipe = args.value("--recipe")) o.recipe = *recipe;
   if (auto size = args.value("--size")) {
-    Result<scenes::FrameSize> parsed = scenes::parse_frame_size(*size);
+    Result<scenes::FrameSize> parsed = parse_frame_size(*size);
     if (!parsed) throw UsageError("--size: " + parsed.error().message);
     // Out of range is a bad command line too (exit 2), found before anything is allocated.
     if (Status fits = scenes::check_frame_size(*parsed); !fits) throw UsageError("--size: " + fits.error().message);
@@ -139,9 +160,9 @@ int run_parade(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
 
   if (!quiet) {
     out << "herd parade: " << resolved.horses << " horses, " << to_string(resolved.display) << ", "
-        << resolved.size.width << "x" << resolved.size.height << ", textures " << resolved.texture_size << "px on "
-        << parade.context_info().renderer
-        << (o.frames == 0 ? " (endless: Ctrl-C to stop)" : "") << std::endl;
+        << resolved.size.width << "x" << resolved.size.height << ", textures " << resolved.texture_size
+        << "px on " << parade.context_info().renderer << (o.frames == 0 ? " (endless: Ctrl-C to stop)" : "")
+        << std::endl;
   }
   StopOnSignal signals;
   auto last_status = std::chrono::steady_clock::now();
@@ -163,7 +184,9 @@ int run_parade(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
     }
   }
   if (!frames_dir.empty()) {
-    if (Status written = scenes::write_text_file(frames_dir / "stats.json", scenes::parade_report_json(parade) + "\n"); !written)
+    if (Status written =
+            scenes::write_text_file(frames_dir / "stats.json", scenes::parade_report_json(parade) + "\n");
+        !written)
       return fail(written.error().message);
     if (!partial_dir.empty()) {
       std::error_code error;
@@ -173,7 +196,8 @@ int run_parade(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
   }
   if (!quiet) {
     print_status(out, parade, signals.stopped() ? "herd parade: stopped by signal, " : "herd parade: done, ");
-    if (!o.out.empty()) out << "herd parade: wrote " << frame << " frames and stats.json to " << o.out.string() << '\n';
+    if (!o.out.empty())
+      out << "herd parade: wrote " << frame << " frames and stats.json to " << o.out.string() << '\n';
   }
   return 0;
 }

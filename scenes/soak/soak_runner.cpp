@@ -9,8 +9,10 @@
 #include <thread>
 #include <vector>
 
+#include "coat_memory.hpp"
 #include "herd/render/driver_memory.hpp"
 #include "herd/render/resource_manager.hpp"
+#include "process_memory.hpp"
 
 namespace herd::scenes {
 

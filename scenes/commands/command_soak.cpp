@@ -17,7 +17,10 @@
 #include "commands.hpp"
 #include "output_file.hpp"
 #include "plot.hpp"
+#include "process_memory.hpp"
 #include "soak.hpp"
+#include "soak_plot.hpp"
+#include "soak_report.hpp"
 #include "soak_runner.hpp"
 
 namespace herd::cli {
@@ -37,65 +40,6 @@ constexpr std::array<OptionSpec, 11> options = {{
     {"--default-malloc", "", "keep the C library's allocator defaults (no fixed mmap threshold)"},
     {"--lp-threads", "N", "llvmpipe rasterizer threads (default 0: the rendering thread; -1: its default)"},
 }};
-
-struct Category {
-  const char* label;
-  scenes::Rgb colour;
-  double (*value)(const scenes::SoakSample&);
-};
-
-double mb(std::uint64_t bytes) { return static_cast<double>(bytes) / 1e6; }
-
-const std::array<Category, 7> categories = {{
-    {"host rss", {31, 119, 180}, [](const scenes::SoakSample& s) { return mb(s.rss_bytes); }},
-    {"tracked gpu", {255, 127, 14}, [](const scenes::SoakSample& s) { return mb(s.tracked_gpu_bytes()); }},
-    {"coat layers", {127, 127, 127}, [](const scenes::SoakSample& s) { return mb(s.fixed_gpu_bytes); }},
-    {"assigned", {44, 160, 44}, [](const scenes::SoakSample& s) { return mb(s.assigned_bytes); }},
-    {"intermediate", {214, 39, 40}, [](const scenes::SoakSample& s) { return mb(s.intermediate_bytes); }},
-    {"idle", {148, 103, 189}, [](const scenes::SoakSample& s) { return mb(s.idle_bytes); }},
-    {"free stack", {140, 86, 75}, [](const scenes::SoakSample& s) { return mb(s.free_stack_bytes); }},
-}};
-
-anim::Image plot(const scenes::SoakOptions& options, const scenes::SoakSummary& summary,
-                 const std::vector<scenes::SoakRun>& runs) {
-  std::vector<scenes::PlotPanel> panels;
-  for (std::size_t r = 0; r < runs.size(); ++r) {
-    const scenes::SoakRun& run = runs[r];
-    scenes::PlotPanel panel;
-    panel.title = std::string(run.variations ? "variations on" : "variations off") + ": " +
-                  (summary.runs[r].pass() ? "pass" : "fail");
-    for (const Category& category : categories) {
-      scenes::PlotSeries series{category.label, category.colour, {}, {}};
-      for (const scenes::SoakSample& s : run.samples) {
-        series.x.push_back(s.seconds);
-        series.y.push_back(category.value(s));
-      }
-      panel.series.push_back(std::move(series));
-    }
-    const bool driver = !run.samples.empty() && run.samples.front().driver_total_bytes.has_value();
-    if (driver) {
-      scenes::PlotSeries series{"driver used", {227, 119, 194}, {}, {}};
-      for (const scenes::SoakSample& s : run.samples) {
-        series.x.push_back(s.seconds);
-        series.y.push_back(s.driver_total_bytes && s.driver_free_bytes
-                               ? mb(*s.driver_total_bytes - *s.driver_free_bytes)
-                               : std::numeric_limits<double>::quiet_NaN());
-      }
-      panel.series.push_back(std::move(series));
-    }
-    panels.push_back(std::move(panel));
-  }
-  scenes::ChartConfig chart;
-  chart.width = 1600;
-  chart.height = 720;
-  char title[160];
-  std::snprintf(title, sizeof title, "herd soak: memory over time (%d horses, %d px coats, %.1f recycles/s)",
-                options.horses, options.texture_size, options.recycle_rate);
-  chart.title = title;
-  chart.x_label = "time (s)";
-  chart.y_label = "MB";
-  return scenes::draw_chart(chart, panels);
-}
 
 int run_soak_command(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
   scenes::SoakOptions options;
@@ -193,7 +137,7 @@ int run_soak_command(const ParsedArgs& args, std::ostream& out, std::ostream& er
     err << "herd soak: " << written.error().message << '\n';
     return 1;
   }
-  if (Status written = scenes::write_png(plot(options, summary, outcome->runs), png); !written) {
+  if (Status written = scenes::write_png(scenes::soak_plot(options, summary, outcome->runs), png); !written) {
     err << "herd soak: " << written.error().message << '\n';
     return 1;
   }

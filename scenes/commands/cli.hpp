@@ -52,7 +52,8 @@ class ParsedArgs {
 
 /// The commands that make coats share this option: procedural masks at 1/N of the coat's size.
 inline constexpr OptionSpec mask_scale_option{
-    "--mask-scale", "N", "procedural masks at 1/N of the coat size: 1 (default), 2 or 4; faster, softer edges"};
+    "--mask-scale", "N",
+    "procedural masks at 1/N of the coat size: 1 (default), 2 or 4; faster, softer edges"};
 /// --mask-scale: 1, 2 or 4 (1 when absent); UsageError otherwise.
 [[nodiscard]] int mask_scale(const ParsedArgs& args);
 
@@ -71,10 +72,10 @@ ParsedArgs parse_args(std::string_view command, std::span<const OptionSpec> spec
 /// One `herd` subcommand.
 struct Command {
   std::string_view name;
-  std::string_view summary;              ///< one line for `herd --help`
-  std::string_view synopsis;             ///< positional part of the usage line, e.g. "FILE.glb"
-  std::string_view description;          ///< paragraph for `herd NAME --help`
-  std::span<const OptionSpec> options;   ///< without --help, which every command has
+  std::string_view summary;             ///< one line for `herd --help`
+  std::string_view synopsis;            ///< positional part of the usage line, e.g. "FILE.glb"
+  std::string_view description;         ///< paragraph for `herd NAME --help`
+  std::span<const OptionSpec> options;  ///< without --help, which every command has
   std::size_t max_positional = 0;
   int (*run)(const ParsedArgs& args, std::ostream& out, std::ostream& err) = nullptr;
 };

@@ -7,108 +7,20 @@
 #include <cstdio>
 #include <limits>
 
+#include "font.hpp"
 #include "herd/render/image_io.hpp"
 
 namespace herd::scenes {
 
 namespace {
 
-// The font: 7 rows of 5 cells per glyph, '#' lit.
-struct Glyph {
-  char c;
-  std::string_view rows;  // 35 characters, row by row
-};
-
-// clang-format off
-constexpr std::array<Glyph, 56> font = {{
-    {'0', ".###.#...##..###.#.###..##...#.###."},
-    {'1', "..#...##....#....#....#....#...###."},
-    {'2', ".###.#...#....#...#...#...#...#####"},
-    {'3', "#####...#...#.....#.....##...#.###."},
-    {'4', "...#...##..#.#.#..#.#####...#....#."},
-    {'5', "######....####.....#....##...#.###."},
-    {'6', "..##..#...#....####.#...##...#.###."},
-    {'7', "#####....#...#...#...#....#....#..."},
-    {'8', ".###.#...##...#.###.#...##...#.###."},
-    {'9', ".###.#...##...#.####....#...#..##.."},
-    {'A', ".###.#...##...#######...##...##...#"},
-    {'B', "####.#...##...#####.#...##...#####."},
-    {'C', ".###.#...##....#....#....#...#.###."},
-    {'D', "###..#..#.#...##...##...##..#.###.."},
-    {'E', "######....#....####.#....#....#####"},
-    {'F', "######....#....####.#....#....#...."},
-    {'G', ".###.#...##....#.####...##...#.####"},
-    {'H', "#...##...##...#######...##...##...#"},
-    {'I', ".###...#....#....#....#....#...###."},
-    {'J', "..###...#....#....#....#.#..#..##.."},
-    {'K', "#...##..#.#.#..##...#.#..#..#.#...#"},
-    {'L', "#....#....#....#....#....#....#####"},
-    {'M', "#...###.###.#.##.#.##...##...##...#"},
-    {'N', "#...##...###..##.#.##..###...##...#"},
-    {'O', ".###.#...##...##...##...##...#.###."},
-    {'P', "####.#...##...#####.#....#....#...."},
-    {'Q', ".###.#...##...##...##.#.##..#..##.#"},
-    {'R', "####.#...##...#####.#.#..#..#.#...#"},
-    {'S', ".#####....#.....###.....#....#####."},
-    {'T', "#####..#....#....#....#....#....#.."},
-    {'U', "#...##...##...##...##...##...#.###."},
-    {'V', "#...##...##...##...##...#.#.#...#.."},
-    {'W', "#...##...##...##.#.##.#.##.#.#.#.#."},
-    {'X', "#...##...#.#.#...#...#.#.#...##...#"},
-    {'Y', "#...##...#.#.#...#....#....#....#.."},
-    {'Z', "#####....#...#...#...#...#....#####"},
-    {' ', "..................................."},
-    {'.', "..........................##...##.."},
-    {',', ".....................##....#...#..."},
-    {'-', "...............#####..............."},
-    {'+', ".......#....#..#####..#....#......."},
-    {'%', "##...##..#...#...#...#...#..##...##"},
-    {'(', "...#...#...#....#....#.....#.....#."},
-    {')', ".#.....#.....#....#....#...#...#..."},
-    {'/', "....#....#...#...#...#...#....#...."},
-    {':', "......##...##........##...##......."},
-    {'=', "..........#####.....#####.........."},
-    {'_', "..............................#####"},
-    {'?', ".###.#...#....#...#...#.........#.."},
-    {'|', "..#....#....#....#....#....#....#.."},
-    {'<', "...#...#...#...#.....#.....#.....#."},
-    {'>', ".#.....#.....#.....#...#...#...#..."},
-    {'*', ".......#..#.#.#.###.#.#.#..#......."},
-    {'#', ".#.#..#.#.#####.#.#.#####.#.#..#.#."},
-    {'\'', "..#....#...#......................."},
-    {'"', ".#.#..#.#.........................."},
-}};
-// clang-format on
-
-constexpr int glyph_width = 5;
-constexpr int glyph_height = 7;
-
-const Glyph* find_glyph(char c) {
-  if (c >= 'a' && c <= 'z') c = static_cast<char>(c - 'a' + 'A');
-  for (const Glyph& glyph : font) {
-    if (glyph.c == c) return &glyph;
-  }
-  return nullptr;
-}
-
 const Rgb black{0, 0, 0};
 const Rgb grid{226, 226, 226};
 const Rgb axis_text{40, 40, 40};
 
-void put(anim::Image& image, int x, int y, Rgb colour) {
-  if (x < 0 || y < 0 || x >= image.width || y >= image.height) return;
-  std::uint8_t* p = &image.pixels[(static_cast<std::size_t>(y) * static_cast<std::size_t>(image.width) +
-                                   static_cast<std::size_t>(x)) *
-                                  4];
-  p[0] = colour.r;
-  p[1] = colour.g;
-  p[2] = colour.b;
-  p[3] = 255;
-}
-
 void fill(anim::Image& image, const PixelRect& rect, Rgb colour) {
   for (int y = rect.y; y < rect.y + rect.height; ++y) {
-    for (int x = rect.x; x < rect.x + rect.width; ++x) put(image, x, y, colour);
+    for (int x = rect.x; x < rect.x + rect.width; ++x) put_pixel(image, x, y, colour);
   }
 }
 
@@ -127,7 +39,7 @@ void line(anim::Image& image, Pixel a, Pixel b, Rgb colour, const PixelRect& cli
         const int px = x + dx;
         const int py = y + dy;
         if (px >= clip.x && px < clip.x + clip.width && py >= clip.y && py < clip.y + clip.height)
-          put(image, px, py, colour);
+          put_pixel(image, px, py, colour);
       }
     }
   };
@@ -224,25 +136,6 @@ std::vector<PixelRect> legend_swatches(const PlotPanel& panel, int left, int rig
 }
 
 }  // namespace
-
-int text_width(std::string_view text, int scale) {
-  if (text.empty()) return 0;
-  return static_cast<int>(text.size()) * (glyph_width + 1) * scale - scale;
-}
-
-void draw_text(anim::Image& image, int x, int y, std::string_view text, Rgb colour, int scale) {
-  for (char c : text) {
-    const Glyph* glyph = find_glyph(c);
-    if (glyph == nullptr) glyph = find_glyph('?');
-    for (int row = 0; row < glyph_height; ++row) {
-      for (int column = 0; column < glyph_width; ++column) {
-        if (glyph->rows[static_cast<std::size_t>(row * glyph_width + column)] != '#') continue;
-        fill(image, {x + column * scale, y + row * scale, scale, scale}, colour);
-      }
-    }
-    x += (glyph_width + 1) * scale;
-  }
-}
 
 ChartLayout layout_chart(const ChartConfig& config, std::span<const PlotPanel> panels) {
   ChartLayout layout;

@@ -2,6 +2,8 @@
 // The pieces of `herd vary` that make one horse's files: its shape (the rolled skeleton modifier
 // on the model's rest pose, and the locomotion of that pose), the walk clip as that horse plays
 // it, and the model written as its GLB (modified rest pose, that clip, its own coat texture).
+// Its report is vary_report.hpp; the loop over the horses is the command's
+// (scenes/commands/command_vary.cpp).
 
 #include <cstddef>
 #include <string>
@@ -19,11 +21,11 @@ namespace herd::scenes {
 
 /// A model checked for variation, with the runtime skeleton and walk clip built from it.
 struct VaryModel {
-  anim::Model model;          ///< as loaded (or built)
-  std::string name;           ///< file name (or "built-in horse") for messages
-  anim::Skeleton skeleton;    ///< built from model.skeleton
-  anim::Clip walk;            ///< built from model.clips[walk_clip]
-  std::size_t walk_clip = 0;  ///< index of the walk in model.clips
+  anim::Model model;           ///< as loaded (or built)
+  std::string name;            ///< file name (or "built-in horse") for messages
+  anim::Skeleton skeleton;     ///< built from model.skeleton
+  anim::Clip walk;             ///< built from model.clips[walk_clip]
+  std::size_t walk_clip = 0;   ///< index of the walk in model.clips
   std::size_t base_image = 0;  ///< index in model.images of the coat (anim::base_coat_index)
 };
 

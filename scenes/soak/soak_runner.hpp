@@ -1,6 +1,7 @@
 #pragma once
 // The memory soak's runs (issue 6): the parade headless with recycling sped up, once with
-// variations off and once on, sampled at a fixed interval. The bookkeeping is in soak.hpp.
+// variations off and once on, sampled at a fixed interval: the soak's loop. The bookkeeping is in
+// soak.hpp, the report in soak_report.hpp.
 //
 // Recycling speed: a short calibration (the same scene, simulation only) measures recycles per
 // simulated second; the time scale is three times the requested recycle rate over that, frames

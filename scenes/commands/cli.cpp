@@ -124,7 +124,8 @@ ParsedArgs parse_args(std::string_view command, std::span<const OptionSpec> spec
     } else if (inline_value) {
       parsed.options_.emplace(name, *inline_value);
     } else {
-      if (i + 1 == args.size()) throw UsageError(std::string(name) + " needs a value " + std::string(spec->value_name));
+      if (i + 1 == args.size())
+        throw UsageError(std::string(name) + " needs a value " + std::string(spec->value_name));
       parsed.options_.emplace(name, args[++i]);
     }
   }
@@ -170,7 +171,8 @@ int run(std::span<const std::string> args, std::ostream& out, std::ostream& err)
     ParsedArgs parsed = parse_args(command->name, command->options, rest, command->max_positional);
     return command->run(parsed, out, err);
   } catch (const UsageError& error) {
-    err << "herd " << command->name << ": " << error.what() << " (see 'herd " << command->name << " --help')\n";
+    err << "herd " << command->name << ": " << error.what() << " (see 'herd " << command->name
+        << " --help')\n";
     return 2;
   } catch (const std::exception& error) {
     err << "herd " << command->name << ": " << error.what() << '\n';

@@ -1,8 +1,8 @@
 #pragma once
 // Line charts drawn by the project itself into an RGBA8 image: one or more panels side by side,
 // each with labelled axes, tick values, a line per series and a legend, under a common title.
-// Text comes from a built-in 5x7 bitmap font (digits, capitals, a few symbols; lower case is
-// drawn as capitals). Used by `herd soak` for its memory-over-time plot.
+// Text comes from the bitmap font in font.hpp. Used by `herd soak` for its memory-over-time plot
+// (scenes/soak/soak_plot.cpp says what it shows).
 
 #include <cstdint>
 #include <filesystem>
@@ -11,18 +11,11 @@
 #include <string_view>
 #include <vector>
 
+#include "font.hpp"
 #include "herd/anim/model.hpp"
 #include "herd/anim/result.hpp"
 
 namespace herd::scenes {
-
-/// An 8-bit RGB colour.
-struct Rgb {
-  std::uint8_t r = 0;
-  std::uint8_t g = 0;
-  std::uint8_t b = 0;
-  friend bool operator==(Rgb, Rgb) = default;
-};
 
 /// One line: points (x[i], y[i]) joined in order; a non-finite y breaks the line.
 struct PlotSeries {
@@ -87,11 +80,6 @@ struct Pixel {
 /// Draws the chart: white background, grid, axes with tick values, lines, legends, titles.
 /// Asserts a size of at least 320 × 240.
 [[nodiscard]] anim::Image draw_chart(const ChartConfig& config, std::span<const PlotPanel> panels);
-
-/// Width in pixels of `text` in the bitmap font at `scale` (each glyph 5 × 7 cells plus a gap).
-[[nodiscard]] int text_width(std::string_view text, int scale);
-/// Draws `text` with its top-left corner at (x, y), clipped to the image (RGBA8).
-void draw_text(anim::Image& image, int x, int y, std::string_view text, Rgb colour, int scale);
 
 /// Writes the chart as PNG (through the project's image I/O: temporary file, then rename).
 [[nodiscard]] Status write_png(const anim::Image& image, const std::filesystem::path& file);

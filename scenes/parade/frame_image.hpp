@@ -1,0 +1,17 @@
+#pragma once
+// Pictures the parade handles as plain images: a frame's hash (stats.json's last_frame_hash, the
+// tests' same-seed checks) and the base coat resampled to the coat size.
+
+#include <cstdint>
+
+#include "herd/anim/model.hpp"
+
+namespace herd::scenes {
+
+/// FNV-1a (64-bit) over an image's size, channel count and pixels: equal frames, equal hashes.
+[[nodiscard]] std::uint64_t frame_hash(const anim::Image& image);
+
+/// Resamples an 8-bit image to size × size (box filter when shrinking, bilinear when growing).
+[[nodiscard]] anim::Image resize_square(const anim::Image& image, int size);
+
+}  // namespace herd::scenes

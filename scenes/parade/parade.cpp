@@ -1,0 +1,330 @@
+#include "parade.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <optional>
+#include <utility>
+
+#include "coat_memory.hpp"
+#include "frame_image.hpp"
+#include "herd/ecs/registry.hpp"
+#include "herd/render/clock.hpp"
+#include "herd/render/crowd_renderer.hpp"
+#include "herd/render/texture_variator.hpp"
+#include "herd/render/window.hpp"
+#include "herd/systems/recipe.hpp"
+#include "herd/systems/render_system.hpp"
+#include "herd/systems/scene_config.hpp"
+#include "herd/systems/simulation.hpp"
+#include "parade_model.hpp"
+#include "stage.hpp"
+
+namespace herd::scenes {
+namespace {
+
+using Milliseconds = std::chrono::duration<double, std::milli>;
+
+// GL 4.5 guarantees at least 2048 array layers; one is the base coat.
+constexpr int max_texture_slots = 2047;
+
+}  // namespace
+
+struct Parade::State {
+  render::Logger* logger = nullptr;
+  ParadeOptions options;
+  std::string model_name;
+  std::string recipe_name;
+  render::SteadyClock steady_clock;
+  render::ManualClock manual_clock;
+  render::Clock* clock = nullptr;
+  double dt = 0.0;
+  std::int64_t dt_micros = 0;
+  double time_debt_micros = 0.0;  // fractional microseconds not yet given to the manual clock
+
+  // GL objects, declared after the context so they are destroyed before it.
+  std::unique_ptr<render::Context> context;
+  render::Window* window = nullptr;
+  std::unique_ptr<render::ResourceManager> resources;
+  std::optional<render::TextureVariator> variator;
+  std::optional<render::PreparedModel> prepared;
+  std::optional<render::CrowdRenderer> renderer;
+  std::optional<render::OffscreenTarget> target;
+  std::optional<systems::Simulation> simulation;
+  ecs::Registry registry;
+  std::unique_ptr<systems::VariationSystem> variation;
+  std::unique_ptr<systems::RenderSystem> render_system;
+
+  render::Camera camera;
+  render::Light light;
+  int camera_width = 0;
+  int camera_height = 0;
+  anim::Image last_frame;
+  std::uint64_t frames = 0;
+  std::uint64_t resource_bytes_peak = 0;
+  FrameTimeHistogram total_ms;
+  FrameTimeHistogram simulation_ms;
+  FrameTimeHistogram variation_ms;
+  FrameTimeHistogram render_ms;
+
+  ~State() {
+    // Everything below holds GL objects: the context must be current while they go.
+    if (context) (void)context->make_current();
+    render_system.reset();
+    variation.reset();
+    simulation.reset();
+    target.reset();
+    renderer.reset();
+    prepared.reset();
+    variator.reset();
+    resources.reset();
+  }
+};
+
+Parade::Parade(std::unique_ptr<State> state) : state_(std::move(state)) {}
+Parade::~Parade() = default;
+
+Result<std::unique_ptr<Parade>> Parade::create(const ParadeOptions& requested, render::Logger& logger) {
+  auto state = std::make_unique<State>();
+  State& s = *state;
+  s.logger = &logger;
+  s.options = requested;
+  ParadeOptions& o = s.options;
+
+  if (Status checked = check_parade_options(o); !checked) return checked.error();
+
+  // The recipe, then the model: nothing is loaded for options that cannot work.
+  Result<systems::Recipe> recipe =
+      o.recipe.empty() ? systems::builtin_recipe() : systems::load_recipe(o.recipe);
+  if (!recipe) return recipe.error();
+  s.recipe_name = o.recipe.empty() ? std::string(systems::builtin_recipe_name) : o.recipe.string();
+  Result<ParadeModel> loaded = load_parade_model(o.model, *recipe, o.texture_size, logger);
+  if (!loaded) return loaded.error();
+  ParadeModel& m = *loaded;
+  s.model_name = m.name;
+
+  // The simulation checks the skeleton, the clip and the scene.
+  const systems::SceneConfig scene = scene_for(o.horses, o.seed);
+  std::vector<std::string> mask_names;
+  for (const anim::Image& mask : m.model.masks) mask_names.push_back(mask.name);
+  systems::Recipe checked = *recipe;
+  Result<systems::Simulation> simulation = systems::Simulation::create(
+      m.model.skeleton, m.model.clips[m.walk], scene, systems::recipe_roller(std::move(*recipe)));
+  if (!simulation) return m.error(simulation.error().message);
+  if (Status valid = systems::validate_recipe(checked, simulation->assets().skeleton, mask_names); !valid)
+    return Error{valid.error().message + " (model " + s.model_name + ")"};
+
+  // The coat size: one layer per horse (up to max_texture_slots) and the base coat.
+  const int slots = std::min(o.horses, max_texture_slots);
+  anim::Image& base_image = m.model.images[m.base_coat];
+  Result<int> coat_size = coat_texture_size(o.texture_size, base_image.width, slots + 1, o.texture_memory);
+  if (!coat_size) return coat_size.error();
+  o.texture_size = *coat_size;
+  if (base_image.width != o.texture_size) base_image = resize_square(base_image, o.texture_size);
+  const anim::Model& model = m.model;
+
+  // The context: a window when asked or when a display exists, headless otherwise.
+  if (o.display != DisplayMode::headless && o.render) {
+    render::WindowConfig config;
+    config.width = o.size.width;
+    config.height = o.size.height;
+    config.title = "herd parade";
+    config.vsync = o.vsync;
+    config.debug = o.debug_context;
+    Result<std::unique_ptr<render::Window>> window = render::create_window(logger, config);
+    if (window) {
+      s.window = window->get();
+      s.context = std::move(window).value();
+      o.display = DisplayMode::window;
+    } else if (o.display == DisplayMode::window) {
+      return Error{"window: " + window.error().message};
+    } else {
+      logger.log(render::LogLevel::info, "no window (" + window.error().message + "): running headless");
+    }
+  }
+  if (!s.context) {
+    Result<std::unique_ptr<render::Context>> context =
+        render::create_headless_context(logger, {.debug = o.debug_context, .prefer_device = true});
+    if (!context) return context.error();
+    s.context = std::move(context).value();
+    o.display = DisplayMode::headless;
+  }
+
+  s.clock = o.simulated_clock ? static_cast<render::Clock*>(&s.manual_clock) : &s.steady_clock;
+  s.dt = o.time_scale / o.frame_rate;
+  s.resources = std::make_unique<render::ResourceManager>(*s.clock, logger);
+  Result<render::TextureVariator> variator =
+      render::TextureVariator::create(*s.resources, s.context->info(), {.mask_downscale = o.mask_scale});
+  if (!variator) return variator.error();
+  s.variator.emplace(std::move(variator).value());
+  Result<render::PreparedModel> prepared = s.variator->prepare(model);
+  if (!prepared) return m.error(prepared.error().message);
+  s.prepared.emplace(std::move(prepared).value());
+  if (o.render) {
+    Result<render::CrowdRenderer> renderer = render::CrowdRenderer::create(
+        model, logger, {.texture_slots = slots, .texture_size = o.texture_size});
+    if (!renderer) return m.error(renderer.error().message);
+    s.renderer.emplace(std::move(renderer).value());
+    Result<render::OffscreenTarget> target = render::OffscreenTarget::create(o.size.width, o.size.height);
+    if (!target) return target.error();
+    s.target.emplace(std::move(target).value());
+    s.render_system = std::make_unique<systems::RenderSystem>(*s.renderer, *s.resources);
+  }
+
+  s.simulation.emplace(std::move(simulation).value());
+  s.variation = std::make_unique<systems::VariationSystem>(*s.variator, *s.prepared, *s.resources, *s.clock,
+                                                           logger, o.texture_size, s.simulation->roller(),
+                                                           o.budget, o.variations);
+  s.simulation->spawn(s.registry, static_cast<std::size_t>(o.horses));
+  if (o.warm_start && o.budget.max_per_frame > 0) {
+    // Each update() runs at least one coat step while any horse is pending, so this ends.
+    for (;;) {
+      const systems::VariationFrameStats made = s.variation->update(s.registry, s.simulation->next_serial());
+      if (made.pending == 0) break;
+    }
+  }
+  s.camera = camera_for(scene, o.size.width, o.size.height);
+  s.camera_width = o.size.width;
+  s.camera_height = o.size.height;
+  return std::unique_ptr<Parade>(new Parade(std::move(state)));
+}
+
+Result<FrameTimings> Parade::step() {
+  State& s = *state_;
+  FrameTimings timings;
+  const auto start = std::chrono::steady_clock::now();
+  // Another parade (or context) may have been made current since the last frame.
+  if (Status current = s.context->make_current(); !current) return current.error();
+  if (s.options.simulated_clock) {
+    // Whole microseconds, the remainder carried, so simulated time never drifts.
+    s.time_debt_micros += s.dt * 1e6;
+    const auto whole = static_cast<std::int64_t>(std::floor(s.time_debt_micros));
+    s.time_debt_micros -= static_cast<double>(whole);
+    s.manual_clock.advance(render::Microseconds{whole});
+  }
+
+  const std::uint64_t recycled_before = s.simulation->recycled();
+  if (Status stepped = s.simulation->step(s.registry, static_cast<float>(s.dt)); !stepped)
+    s.logger->log(render::LogLevel::warning, "parade: " + stepped.error().message);
+  timings.recycled = s.simulation->recycled() - recycled_before;
+  const auto simulated = std::chrono::steady_clock::now();
+
+  timings.variation = s.variation->update(s.registry, s.simulation->next_serial());
+  const auto varied = std::chrono::steady_clock::now();
+
+  Status frame = Ok{};
+  if (s.options.render) {
+    if (s.window != nullptr) {
+      s.window->poll_events();
+      const int width = s.window->framebuffer_width();
+      const int height = s.window->framebuffer_height();
+      if (width > 0 && height > 0) {
+        if (width != s.camera_width || height != s.camera_height) {
+          s.camera = camera_for(s.simulation->scene(), width, height);
+          s.camera_width = width;
+          s.camera_height = height;
+        }
+        frame = s.render_system->draw(s.registry, s.simulation->palettes(),
+                                      render::FrameTarget{0, width, height}, s.camera, s.light);
+      }
+      if (frame && s.options.capture) {
+        // The saved frame has the requested size, whatever the window's is.
+        const render::Camera camera =
+            camera_for(s.simulation->scene(), s.target->width(), s.target->height());
+        frame = s.render_system->draw(s.registry, s.simulation->palettes(), s.target->frame_target(), camera,
+                                      s.light);
+      }
+    } else {
+      frame = s.render_system->draw(s.registry, s.simulation->palettes(), s.target->frame_target(), s.camera,
+                                    s.light);
+    }
+    if (frame && s.options.capture) {
+      Result<anim::Image> image = s.target->read();
+      if (image) {
+        s.last_frame = std::move(image).value();
+      } else {
+        frame = image.error();
+      }
+    }
+    if (s.window != nullptr) s.window->swap_buffers();
+  }
+  // Expiry also happens on frames that acquire nothing.
+  s.resources->update();
+  if (s.frames == 0 && s.options.warm_start && s.options.render) {
+    // The warm start made a whole herd's coats at once and this first draw adopted them: their
+    // targets are idle now, many more than one coat at a time needs. Give the burst back, so the
+    // pool starts from its steady working set instead of shedding the surplus over seconds.
+    s.resources->trim();
+  }
+  const auto end = std::chrono::steady_clock::now();
+
+  timings.simulation_ms = Milliseconds(simulated - start).count();
+  timings.variation_ms = Milliseconds(varied - simulated).count();
+  timings.render_ms = Milliseconds(end - varied).count();
+  timings.total_ms = Milliseconds(end - start).count();
+  s.total_ms.add(timings.total_ms);
+  s.simulation_ms.add(timings.simulation_ms);
+  s.variation_ms.add(timings.variation_ms);
+  s.render_ms.add(timings.render_ms);
+  ++s.frames;
+  s.resource_bytes_peak = std::max(s.resource_bytes_peak, s.resources->stats().live_bytes);
+  if (!frame) return Error{"parade: frame " + std::to_string(s.frames) + ": " + frame.error().message};
+  return timings;
+}
+
+bool Parade::should_close() const { return state_->window != nullptr && state_->window->should_close(); }
+const ParadeOptions& Parade::options() const { return state_->options; }
+const std::string& Parade::model_name() const { return state_->model_name; }
+const std::string& Parade::recipe_name() const { return state_->recipe_name; }
+const render::ContextInfo& Parade::context_info() const { return state_->context->info(); }
+const render::ResourceStats& Parade::resource_stats() const { return state_->resources->stats(); }
+const anim::Image& Parade::last_frame() const { return state_->last_frame; }
+
+ParadeCounters Parade::counters() const {
+  const State& s = *state_;
+  ParadeCounters c;
+  c.frames = s.frames;
+  c.recycles = s.simulation->recycled();
+  const systems::VariationTotals& totals = s.variation->totals();
+  c.variations_generated = totals.generated + totals.pregenerated;
+  c.generated = totals.generated;
+  c.pregenerated = totals.pregenerated;
+  s.registry.view<systems::VariationComponent>().each([&c](auto, const systems::VariationComponent& v) {
+    if (v.state == systems::ComponentState::pending) ++c.pending;
+  });
+  c.lookahead_hits = totals.lookahead_hits;
+  c.failed = totals.failed;
+  c.layer_copies = s.render_system ? s.render_system->stats().copies : 0;
+  c.filter_programs = s.variator ? s.variator->filter_programs() : 0;
+  return c;
+}
+
+int Parade::texture_layers() const { return state_->renderer ? state_->renderer->layer_count() : 0; }
+
+std::uint64_t Parade::texture_array_bytes() const {
+  if (!state_->renderer) return 0;
+  return static_cast<std::uint64_t>(state_->renderer->layer_count()) *
+         mipmapped_rgba8_bytes(state_->renderer->texture_size());
+}
+
+ParadeStats Parade::stats() const {
+  const State& s = *state_;
+  ParadeStats stats;
+  stats.frames = s.frames;
+  stats.frame_ms_median = s.total_ms.quantile(0.5);
+  stats.frame_ms_p99 = s.total_ms.quantile(0.99);
+  stats.frame_ms_mean = s.total_ms.mean();
+  stats.frame_ms_max = s.total_ms.max();
+  stats.simulation_ms_median = s.simulation_ms.quantile(0.5);
+  stats.variation_ms_median = s.variation_ms.quantile(0.5);
+  stats.render_ms_median = s.render_ms.quantile(0.5);
+  stats.counters = counters();
+  stats.texture_array_bytes = texture_array_bytes();
+  stats.resources = s.resources->stats();
+  stats.resource_bytes = stats.resources.live_bytes;
+  stats.texture_bytes = stats.texture_array_bytes + stats.resource_bytes;
+  stats.resource_bytes_peak = std::max(s.resource_bytes_peak, stats.resource_bytes);
+  return stats;
+}
+
+}  // namespace herd::scenes

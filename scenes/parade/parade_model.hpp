@@ -1,0 +1,35 @@
+#pragma once
+// The model a parade shows, loaded and inspected: the built-in horse or a glTF file, named once
+// for messages, with its coat (anim::base_coat_image, square) and its walk (anim::walk_clip).
+// Everything about the model that can be wrong without a GL context is found here.
+
+#include <cstddef>
+#include <filesystem>
+#include <string>
+
+#include "herd/anim/model.hpp"
+#include "herd/anim/result.hpp"
+#include "herd/render/log.hpp"
+#include "herd/systems/recipe.hpp"
+
+namespace herd::scenes {
+
+/// A model checked for the parade.
+struct ParadeModel {
+  anim::Model model;
+  std::string name;           ///< "built-in horse" or the file, for messages
+  std::size_t base_coat = 0;  ///< index in model.images of the coat
+  std::size_t walk = 0;       ///< index in model.clips of the walk
+
+  /// `message` (from a part that may not know the file) as one line naming the model.
+  [[nodiscard]] Error error(const std::string& message) const;
+};
+
+/// Loads `file` (the built-in horse when empty; glTF warnings go to `logger`), readies it for
+/// `recipe` (systems::prepare_model_for_recipe: its mask files, a flat coat of `coat_size`, 0 for
+/// automatic, for a model with no texture) and checks it has a square base coat and a walk.
+/// Errors name the file (the recipe's own mask files are named by the recipe).
+[[nodiscard]] Result<ParadeModel> load_parade_model(const std::filesystem::path& file, const systems::Recipe& recipe,
+                                                    int coat_size, render::Logger& logger);
+
+}  // namespace herd::scenes

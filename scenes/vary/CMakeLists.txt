@@ -1,0 +1,3 @@
+herd_scene_library(herd_vary vary.cpp vary_report.cpp)
+# Public: vary_report.hpp names nlohmann::ordered_json in its interface.
+target_link_libraries(herd_vary PUBLIC herd::anim herd::systems nlohmann_json::nlohmann_json)
