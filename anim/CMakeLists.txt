@@ -19,6 +19,7 @@ target_sources(herd_anim PRIVATE
   src/skinning_palette_job.cpp
   src/skeleton_modifier.cpp
   src/locomotion.cpp
+  src/gait.cpp
   src/horse_walk.cpp
   src/baked_clip.cpp
   src/crowd_palette_job.cpp

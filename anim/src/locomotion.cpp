@@ -1,5 +1,6 @@
 #include "herd/anim/locomotion.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cassert>
 #include <cmath>
@@ -56,7 +57,8 @@ Result<Locomotion> compute_locomotion(const Skeleton& skeleton, std::span<const 
     top[l] = skeleton.find_joint(legs[l].top);
     hoof[l] = skeleton.find_joint(legs[l].hoof);
     for (const auto& [index, name] : {std::pair{top[l], legs[l].top}, std::pair{hoof[l], legs[l].hoof}}) {
-      if (index < 0) return Error{where + ": no joint '" + std::string(name) + "' (a horse contract leg joint)"};
+      if (index < 0)
+        return Error{where + ": no joint '" + std::string(name) + "' (a horse contract leg joint)"};
     }
   }
   const std::vector<glm::mat4> original = model_matrices(skeleton, skeleton.rest_pose());
@@ -79,7 +81,8 @@ Result<Locomotion> compute_locomotion(const Skeleton& skeleton, std::span<const 
     const auto h = static_cast<std::size_t>(hoof[l]);
     const auto t = static_cast<std::size_t>(top[l]);
     const glm::vec3 hoof_at_rest = glm::vec3(original[h][3]);
-    const glm::vec4 sole_local = glm::inverse(original[h]) * glm::vec4(hoof_at_rest.x, 0.0f, hoof_at_rest.z, 1.0f);
+    const glm::vec4 sole_local =
+        glm::inverse(original[h]) * glm::vec4(hoof_at_rest.x, 0.0f, hoof_at_rest.z, 1.0f);
     const glm::vec3 sole_original = glm::vec3(original[h] * sole_local);
     const glm::vec3 sole_modified = glm::vec3(modified[h] * sole_local);
     const glm::vec3 top_modified = glm::vec3(modified[t][3]);
@@ -126,11 +129,75 @@ Result<Locomotion> compute_locomotion(const Skeleton& skeleton, std::span<const 
   return result;
 }
 
+bool has_horse_legs(const Skeleton& skeleton) {
+  if (skeleton.find_joint("root") < 0) return false;
+  return std::ranges::all_of(legs, [&](const Leg& leg) {
+    return skeleton.find_joint(leg.top) >= 0 && skeleton.find_joint(leg.hoof) >= 0;
+  });
+}
+
+Result<Locomotion> compute_locomotion(const Skeleton& skeleton, std::span<const Transform> modified_rest,
+                                      const Gait& gait) {
+  if (has_horse_legs(skeleton)) return compute_locomotion(skeleton, modified_rest);
+  const std::string where = "skeleton '" + skeleton.name() + "': locomotion";
+  const auto joints = static_cast<std::size_t>(skeleton.num_joints());
+  if (modified_rest.size() != joints) {
+    return Error{where + ": pose: " + std::to_string(modified_rest.size()) + " transforms for " +
+                 std::to_string(joints) + " joints"};
+  }
+  if (gait.root < 0 || static_cast<std::size_t>(gait.root) >= joints || gait.feet.empty()) {
+    return Error{where + ": the gait names no root or no feet of this skeleton"};
+  }
+  const std::vector<glm::mat4> original = model_matrices(skeleton, skeleton.rest_pose());
+  const std::vector<glm::mat4> modified = model_matrices(skeleton, modified_rest);
+  Locomotion result;
+  result.root_joint = gait.root;
+  result.root_rest = modified_rest[static_cast<std::size_t>(gait.root)].translation;
+  float ratio_sum = 0.0f;
+  float raise_sum = 0.0f;
+  float front_sum = 0.0f;
+  float hind_sum = 0.0f;
+  int fronts = 0;
+  for (const Foot& foot : gait.feet) {
+    if (foot.joint < 0 || static_cast<std::size_t>(foot.joint) >= joints || foot.limb_top < 0 ||
+        static_cast<std::size_t>(foot.limb_top) >= joints) {
+      return Error{where + ": the gait's feet are not joints of this skeleton"};
+    }
+    const auto h = static_cast<std::size_t>(foot.joint);
+    const auto t = static_cast<std::size_t>(foot.limb_top);
+    const glm::vec3 end_at_rest = glm::vec3(original[h][3]);
+    const glm::vec4 sole_local =
+        glm::inverse(original[h]) * glm::vec4(end_at_rest.x, gait.ground, end_at_rest.z, 1.0f);
+    const glm::vec3 sole_original = glm::vec3(original[h] * sole_local);
+    const glm::vec3 sole_modified = glm::vec3(modified[h] * sole_local);
+    const float length_original = glm::distance(glm::vec3(original[t][3]), sole_original);
+    if (!(length_original > 1e-6f)) {
+      return Error{where + ": limb '" + skeleton.joint_names()[t] + "' has zero length in the rest pose"};
+    }
+    const float ratio = glm::distance(glm::vec3(modified[t][3]), sole_modified) / length_original;
+    ratio_sum += ratio;
+    // The sole sits at the clip's ground height at rest; the body rises by what it sank and
+    // by the ground height, so the clip's lowest foot point lands on y = 0.
+    raise_sum -= sole_modified.y;
+    (foot.front ? front_sum : hind_sum) += ratio;
+    fronts += foot.front ? 1 : 0;
+  }
+  const auto feet = static_cast<float>(gait.feet.size());
+  const int hinds = static_cast<int>(gait.feet.size()) - fronts;
+  result.stride_scale = ratio_sum / feet;
+  result.front_ratio = fronts > 0 ? front_sum / static_cast<float>(fronts) : result.stride_scale;
+  result.hind_ratio = hinds > 0 ? hind_sum / static_cast<float>(hinds) : result.stride_scale;
+  result.ground_offset = raise_sum / feet;
+  if (gait.root_motion && !gait.root_translates) result.stride_scale = 1.0f;
+  return result;
+}
+
 void apply_locomotion(const Locomotion& locomotion, std::span<Transform> pose) {
   assert(locomotion.root_joint >= 0 && static_cast<std::size_t>(locomotion.root_joint) < pose.size() &&
          "apply_locomotion: root joint outside the pose");
   Transform& root = pose[static_cast<std::size_t>(locomotion.root_joint)];
-  root.translation = locomotion.root_rest + locomotion.stride_scale * (root.translation - locomotion.root_rest) +
+  root.translation = locomotion.root_rest +
+                     locomotion.stride_scale * (root.translation - locomotion.root_rest) +
                      glm::vec3(0.0f, locomotion.ground_offset, 0.0f);
   if (locomotion.pitch != 0.0f) {
     const glm::vec3 x(1.0f, 0.0f, 0.0f);

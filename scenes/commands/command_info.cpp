@@ -9,8 +9,11 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "herd/anim/clip.hpp"
+#include "herd/anim/gait.hpp"
 #include "herd/anim/gltf.hpp"
 #include "herd/anim/levels.hpp"
+#include "herd/anim/skeleton.hpp"
 
 namespace herd::cli {
 namespace {
@@ -27,6 +30,32 @@ std::size_t key_count(const anim::RawClip& clip) {
   std::size_t keys = 0;
   for (const anim::RawChannel& channel : clip.channels) keys += channel.times.size();
   return keys;
+}
+
+// Rounded for reading: millimetres and thousandths, as the text output prints them.
+double rounded(double value, double per_unit) { return std::round(value * per_unit) / per_unit; }
+
+// The locomotion herd derives from `clip` (anim::analyse_gait), in metres; an "error" member
+// when the clip cannot be analysed.
+nlohmann::json describe_gait(const anim::Model& model, const Result<anim::Skeleton>& skeleton,
+                             const anim::RawClip& raw, float metres) {
+  if (!skeleton) return {{"error", skeleton.error().message}};
+  Result<anim::Clip> clip = anim::build_clip(raw, *skeleton);
+  if (!clip) return {{"error", clip.error().message}};
+  Result<anim::Gait> gait = anim::analyse_gait(model, *skeleton, *clip);
+  if (!gait) return {{"error", gait.error().message}};
+  nlohmann::json duty = nlohmann::json::object();
+  for (const anim::Foot& foot : gait->feet) {
+    duty[skeleton->joint_names()[static_cast<std::size_t>(foot.joint)]] = rounded(foot.duty_factor, 1000.0);
+  }
+  return {{"root_motion", gait->root_motion},
+          {"moves", gait->moves},
+          {"forward", anim::forward_name(gait->forward)},
+          {"speed_mps", rounded(gait->speed * metres, 1000.0)},
+          {"stride_m", rounded(gait->stride * metres, 1000.0)},
+          {"strides_per_cycle", gait->strides_per_cycle},
+          {"ground_m", rounded(gait->ground * metres, 1000.0)},
+          {"duty_factors", duty}};
 }
 
 nlohmann::json describe(const std::string& file, const anim::Model& model,
@@ -66,6 +95,11 @@ nlohmann::json describe(const std::string& file, const anim::Model& model,
   nlohmann::json names = nlohmann::json::array();
   for (const anim::RawJoint& joint : model.skeleton.joints) names.push_back(joint.name);
   out["joints"] = {{"count", model.skeleton.joints.size()}, {"names", names}};
+  const Result<anim::Skeleton> skeleton = anim::build_skeleton(model.skeleton);
+  if (skeleton)
+    out["joints"]["root"] = skeleton->joint_names()[static_cast<std::size_t>(anim::root_joint(*skeleton))];
+  const float metres = anim::metres_per_unit(anim::model_bounds(model));
+  out["metres_per_unit"] = metres;
   out["clips"] = nlohmann::json::array();
   for (const anim::RawClip& clip : model.clips) {
     out["clips"].push_back({{"name", clip.name},
@@ -73,7 +107,8 @@ nlohmann::json describe(const std::string& file, const anim::Model& model,
                             {"frames", frame_count(clip)},
                             {"fps", clip.duration > 0.0f ? double(frame_count(clip)) / clip.duration : 0.0},
                             {"channels", clip.channels.size()},
-                            {"keys", key_count(clip)}});
+                            {"keys", key_count(clip)},
+                            {"locomotion", describe_gait(model, skeleton, clip, metres)}});
   }
   auto images = [](const std::vector<anim::Image>& list) {
     nlohmann::json array = nlohmann::json::array();
@@ -110,7 +145,9 @@ void print_text(const nlohmann::json& info, std::ostream& out) {
       out << '\n';
     }
   }
-  out << "joints: " << info["joints"]["count"] << '\n';
+  out << "joints: " << info["joints"]["count"];
+  if (info["joints"].contains("root")) out << " (root " << info["joints"]["root"].get<std::string>() << ")";
+  out << '\n';
   std::size_t column = 0;  // names wrap at 100 columns
   for (const auto& name : info["joints"]["names"]) {
     const auto& text = name.get_ref<const std::string&>();
@@ -122,6 +159,8 @@ void print_text(const nlohmann::json& info, std::ostream& out) {
     column += (column == 0 ? 2 : 1) + text.size();
   }
   if (column > 0) out << '\n';
+  out << "units: " << (info["metres_per_unit"].get<double>() == 1.0 ? "metres" : "centimetres")
+      << " (from the model's size)\n";
   out << "clips: " << info["clips"].size() << '\n';
   for (const auto& clip : info["clips"]) {
     char duration[32];
@@ -129,6 +168,25 @@ void print_text(const nlohmann::json& info, std::ostream& out) {
     out << "  " << clip["name"].get<std::string>() << ": " << duration << " s, " << clip["frames"]
         << " frames at " << std::lround(clip["fps"].get<double>()) << " fps, " << clip["channels"]
         << " channels, " << clip["keys"] << " keys\n";
+    const nlohmann::json& gait = clip["locomotion"];
+    if (gait.contains("error")) {
+      out << "    locomotion: " << gait["error"].get<std::string>() << '\n';
+      continue;
+    }
+    char figures[96];
+    std::snprintf(figures, sizeof figures, "%.3f m/s, stride %.3f m, ground %.3f m",
+                  gait["speed_mps"].get<double>(), gait["stride_m"].get<double>(),
+                  gait["ground_m"].get<double>());
+    out << "    locomotion: " << (gait["root_motion"].get<bool>() ? "root motion" : "in place")
+        << (gait["moves"].get<bool>() ? "" : ", stands") << ", forward " << gait["forward"].get<std::string>()
+        << ", " << figures << '\n';
+    out << "    duty factors:";
+    for (const auto& [foot, duty] : gait["duty_factors"].items()) {
+      char value[16];
+      std::snprintf(value, sizeof value, "%.3f", duty.get<double>());
+      out << ' ' << foot << ' ' << value;
+    }
+    out << '\n';
   }
   for (const char* kind : {"textures", "masks"}) {
     out << kind << ": " << info[kind].size() << '\n';
@@ -172,9 +230,10 @@ const Command& info_command() {
       "FILE",
       "Loads FILE (.glb, or .gltf with its external or embedded buffers and images) as herd does\n"
       "and prints its meshes (vertices, triangles, and each primitive's levels of detail as herd\n"
-      "builds them: triangles, vertices referenced, error in metres), joints (count and names), clips "
-      "(duration,\n"
-      "frames and frame rate, keys), textures and masks (size, channels). Problems that leave a usable\n"
+      "builds them: triangles, vertices referenced, error in metres), joints (count, names and the\n"
+      "skin's root), the units herd takes it to be in, clips (duration, frames and frame rate, keys,\n"
+      "and the locomotion herd derives: root motion or in place, forward axis, speed, stride, ground\n"
+      "height and each foot's duty factor), textures and masks (size, channels). Problems that leave a usable\n"
       "model are printed as warnings; an unusable file is one error line and exit status 1.",
       info_options,
       1,

@@ -8,6 +8,7 @@ herd_test_executable(herd_anim_tests
     skinning_palette_job_test.cpp
     skeleton_modifier_test.cpp
     locomotion_test.cpp
+    gait_test.cpp
     horse_walk_test.cpp
     baked_clip_test.cpp
     crowd_palette_job_test.cpp

@@ -43,10 +43,10 @@ add_test(NAME herd.info.setup COMMAND herd horse --out ${herd_info_dir}/horse.gl
 set_tests_properties(herd.info.setup PROPERTIES FIXTURES_SETUP herd_info_model TIMEOUT 120)
 add_test(NAME herd.info.text COMMAND herd info ${herd_info_dir}/horse.glb)
 set_tests_properties(herd.info.text PROPERTIES FIXTURES_REQUIRED herd_info_model TIMEOUT 60
-  PASS_REGULAR_EXPRESSION "joints: 48\n  root pelvis spine_1.*clips: 1\n  [^:]+: 1.300 s, 130 frames at 100 fps")
+  PASS_REGULAR_EXPRESSION "joints: 48 \\(root root\\)\n  root pelvis spine_1.*units: metres.*clips: 1\n  [^:]+: 1.300 s, 130 frames at 100 fps[^\n]*\n    locomotion: root motion, forward \\+z, [0-9.]+ m/s, stride [0-9.]+ m, ground [-0-9.]+ m\n    duty factors: hoof_fl [0-9.]+ hoof_fr [0-9.]+ hoof_hl [0-9.]+ hoof_hr [0-9.]+\n")
 add_test(NAME herd.info.json COMMAND herd info --json ${herd_info_dir}/horse.glb)
 set_tests_properties(herd.info.json PROPERTIES FIXTURES_REQUIRED herd_info_model TIMEOUT 60
-  PASS_REGULAR_EXPRESSION "\"frames\": 130,.*\"joints\": {\n *\"count\": 48,")
+  PASS_REGULAR_EXPRESSION "\"frames\": 130,.*\"locomotion\": {\n *\"duty_factors\": {\n *\"hoof_fl\": [0-9.]+,\n *\"hoof_fr\": [0-9.]+,\n *\"hoof_hl\": [0-9.]+,\n *\"hoof_hr\": [0-9.]+\n *},\n *\"forward\": \"\\+z\",.*\"root_motion\": true,\n *\"speed_mps\": [0-9.]+,\n *\"stride_m\": [0-9.]+,.*\"joints\": {\n *\"count\": 48,")
 # Each primitive's levels of detail: level 0 (the full mesh, no error) and the four simplified
 # levels, in text and in JSON.
 add_test(NAME herd.info.levels COMMAND herd info ${herd_info_dir}/horse.glb)
@@ -55,6 +55,12 @@ set_tests_properties(herd.info.levels PROPERTIES FIXTURES_REQUIRED herd_info_mod
 add_test(NAME herd.info.levels_json COMMAND herd info --json ${herd_info_dir}/horse.glb)
 set_tests_properties(herd.info.levels_json PROPERTIES FIXTURES_REQUIRED herd_info_model TIMEOUT 60
   PASS_REGULAR_EXPRESSION "\"levels\": \\[\n *{\n *\"levels\": \\[\n *{\n *\"error_m\": 0.0,\n *\"triangles\": [0-9]+,")
+if(HERD_FOX_MODEL)
+  # The Fox's clips walk in place; herd finds its units, its root and each clip's locomotion.
+  add_test(NAME herd.info.fox COMMAND herd info ${HERD_FOX_MODEL})
+  set_tests_properties(herd.info.fox PROPERTIES TIMEOUT 60
+    PASS_REGULAR_EXPRESSION "joints: 24 \\(root _rootJoint\\).*units: centimetres.*Survey: [^\n]*\n    locomotion: in place, stands,.*Walk: [^\n]*\n    locomotion: in place, forward \\+z, 1\\.[0-9]+ m/s, stride 0\\.[0-9]+ m[^\n]*\n    duty factors: b_LeftFoot02_018 0\\.[0-9]+ b_LeftHand_011 0\\.[0-9]+ b_RightFoot02_022 0\\.[0-9]+ b_RightHand_08 0\\.[0-9]+\n")
+endif()
 add_test(NAME herd.info.ok_exit COMMAND herd info ${herd_info_dir}/horse.glb)
 set_tests_properties(herd.info.ok_exit PROPERTIES FIXTURES_REQUIRED herd_info_model TIMEOUT 60)
 foreach(bad missing truncated corrupt broken)

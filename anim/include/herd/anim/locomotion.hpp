@@ -13,6 +13,7 @@
 #include <glm/glm.hpp>
 
 #include "herd/anim/clip.hpp"
+#include "herd/anim/gait.hpp"
 #include "herd/anim/model.hpp"
 #include "herd/anim/result.hpp"
 #include "herd/anim/skeleton.hpp"
@@ -35,6 +36,18 @@ struct Locomotion {
 /// `skeleton`, e.g. from a SkeletonModifier) against `skeleton.rest_pose()`. Error when the
 /// skeleton lacks the contract's leg joints or the pose has the wrong size.
 Result<Locomotion> compute_locomotion(const Skeleton& skeleton, std::span<const Transform> modified_rest);
+
+/// True when `skeleton` has the horse contract's root and leg joints (the overload above works).
+[[nodiscard]] bool has_horse_legs(const Skeleton& skeleton);
+
+/// Locomotion for any model: the horse contract's (above) when the skeleton has its legs, else
+/// from `gait` (analyse_gait on the model's own clip): each foot's limb from its top joint to its
+/// sole, the point at the gait's ground height below the foot at rest; the ground offset that
+/// puts the soles at y = 0 (the mean of the feet's), the stride scale their mean length ratio
+/// (1 when the clip's root motion is carried below the root, which apply_locomotion does not
+/// scale), no pitch. Error when the pose has the wrong size or a limb has zero length.
+Result<Locomotion> compute_locomotion(const Skeleton& skeleton, std::span<const Transform> modified_rest,
+                                      const Gait& gait);
 
 /// Adjusts a sampled pose for the horse: root translation ← root_rest + stride_scale ·
 /// (translation − root_rest) + (0, ground_offset, 0); root rotation ← Rx(pitch) · rotation and
