@@ -165,6 +165,26 @@ float metres_per_unit(const Bounds& bounds) {
   return std::max({size.x, size.y, size.z}) > centimetre_span ? 0.01f : 1.0f;
 }
 
+void scale_model(Model& model, float factor) {
+  for (Mesh& mesh : model.meshes) {
+    for (Primitive& primitive : mesh.primitives) {
+      for (glm::vec3& p : primitive.positions) p *= factor;
+    }
+  }
+  for (RawJoint& joint : model.skeleton.joints) {
+    joint.rest.translation *= factor;
+    // Uniform scaling leaves a joint's rotation and scale and moves its origin: the inverse of
+    // [A t] is [A⁻¹ −A⁻¹t], so only its translation column scales too.
+    joint.inverse_bind[3] = glm::vec4(glm::vec3(joint.inverse_bind[3]) * factor, joint.inverse_bind[3].w);
+  }
+  for (RawClip& clip : model.clips) {
+    for (RawChannel& channel : clip.channels) {
+      if (channel.target != ChannelTarget::translation) continue;
+      for (float& v : channel.values) v *= factor;
+    }
+  }
+}
+
 int root_joint(const Skeleton& skeleton) {
   const std::span<const int> parents = skeleton.parents();
   std::vector<int> descendants(parents.size(), 0);

@@ -29,10 +29,11 @@ int frame_of_phase(float phase, int num_frames) {
 }
 
 glm::mat4 palette_world(const Transform& transform, glm::vec3 root_velocity, float stride_scale,
-                        float frame_time) {
+                        float frame_time, float model_yaw) {
   const glm::vec3 drift = root_velocity * (stride_scale * frame_time);
-  const float c = std::cos(transform.heading);
-  const float s = std::sin(transform.heading);
+  const float angle = model_yaw == 0.0f ? transform.heading : transform.heading + model_yaw;
+  const float c = std::cos(angle);
+  const float s = std::sin(angle);
   // translate(position) · rotateY(heading) · translate(−drift), written out.
   glm::mat4 w(1.0f);
   w[0] = glm::vec4(c, 0.0f, -s, 0.0f);
@@ -64,8 +65,8 @@ bool HerdPaletteJob::run() const {
         clip, h.frame, parents, inverse_binds, h.rest_translations, h.rest_scales, h.locomotion, model, out};
     crowd.run();
     const glm::mat4 w = palette_world(h.transform, root_velocity, h.locomotion->stride_scale,
-                                      static_cast<float>(h.frame) * frame_seconds);
-    if (h.transform.heading == 0.0f) {
+                                      static_cast<float>(h.frame) * frame_seconds, model_yaw);
+    if (h.transform.heading == 0.0f && model_yaw == 0.0f) {
       // W is a translation: only the palette's translation column moves (the common case).
       const glm::vec3 t(w[3]);
       for (glm::mat4& m : out) m[3] += glm::vec4(t * m[3].w, 0.0f);

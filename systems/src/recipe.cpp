@@ -9,12 +9,14 @@
 #include <iterator>
 #include <set>
 #include <sstream>
+#include <string_view>
 #include <system_error>
 #include <utility>
 
 #include <nlohmann/json.hpp>
 
 #include "herd/anim/model_queries.hpp"
+#include "herd/anim/gait.hpp"
 #include "herd/render/image_io.hpp"
 #include "herd/render/variation.hpp"
 
@@ -507,9 +509,9 @@ class Parser {
   }
 
   void recipe(const json& j) {
-    check_keys(
-        j, "",
-        {"version", "name", "description", "shape", "skeleton_modifiers", "image_masks", "subsystems"});
+    check_keys(j, "",
+               {"version", "name", "description", "clip", "speed", "forward", "shape", "skeleton_modifiers",
+                "image_masks", "subsystems"});
     if (const json* v = member(j, "version")) {
       expect_type(*v, "/version", v->is_number_integer() || v->is_number_unsigned(), "an integer");
       if (*v != recipe_version) {
@@ -519,6 +521,22 @@ class Parser {
     }
     if (const json* n = member(j, "name")) recipe_.name = string(*n, "/name");
     if (const json* d = member(j, "description")) recipe_.description = string(*d, "/description");
+    if (const json* c = member(j, "clip")) {
+      recipe_.clip = string(*c, "/clip");
+      if (recipe_.clip.empty()) fail("/clip", "a clip name must not be empty");
+    }
+    if (const json* v = member(j, "speed")) {
+      const double speed = number(*v, "/speed");
+      if (!(speed > 0.0) || !(speed <= 1000.0))
+        fail("/speed", "expected metres a second above 0 and at most 1000");
+      recipe_.speed = static_cast<float>(speed);
+    }
+    if (const json* f = member(j, "forward")) {
+      const std::string axis = string(*f, "/forward");
+      recipe_.forward = anim::parse_forward(axis);
+      if (!recipe_.forward)
+        fail("/forward", "expected \"+x\", \"-x\", \"+z\" or \"-z\", got " + quote_text(axis));
+    }
     const json empty = json::object();
     const json* shape = member(j, "shape");
     if (shape != nullptr) check_keys(*shape, "/shape", {"height", "weight", "tail"});

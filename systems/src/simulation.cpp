@@ -15,12 +15,13 @@ Simulation::Simulation(std::unique_ptr<const SimulationAssets> assets, const Sce
       scene_(scene),
       roller_(std::move(roll), scene.seed),
       recycle_(scene, roller_, 0),
-      skin_(assets_->skeleton, assets_->root_velocity.z),
+      skin_(assets_->skeleton, assets_->walk_speed, &assets_->gait),
       movement_(scene),
-      animation_(assets_->skeleton, assets_->baked, assets_->root_velocity) {}
+      animation_(assets_->skeleton, assets_->baked, assets_->root_velocity, assets_->model_yaw) {}
 
 Result<Simulation> Simulation::create(const anim::RawSkeleton& skeleton, const anim::RawClip& walk,
-                                      const SceneConfig& scene, RollFunction roll, int baked_frames) {
+                                      const SceneConfig& scene, RollFunction roll, int baked_frames,
+                                      const WalkOptions& options) {
   if (!std::isfinite(scene.start_z) || !std::isfinite(scene.end_z) || !(scene.start_z < scene.end_z)) {
     return Error{"scene: start_z must be finite and below end_z"};
   }
@@ -38,10 +39,38 @@ Result<Simulation> Simulation::create(const anim::RawSkeleton& skeleton, const a
   Result<anim::BakedClip> baked = anim::bake_clip(assets->clip, assets->skeleton, baked_frames);
   if (!baked) return Error{baked.error().message};
   assets->baked = std::move(*baked);
-  const int root = assets->skeleton.find_joint("root");
-  assets->root_velocity = anim::root_velocity(assets->clip, root < 0 ? 0 : root);
-  if (!(assets->root_velocity.z > 0.0f)) {
-    return Error{"clip " + assets->clip.name() + ": the root does not move forward (+Z)"};
+  Result<anim::Gait> gait = anim::analyse_gait(assets->skeleton, assets->clip, {.forward = options.forward});
+  if (!gait) return Error{gait.error().message};
+  assets->gait = std::move(*gait);
+  if (options.ground) assets->gait.ground = *options.ground;
+  const std::string named = "clip '" + assets->clip.name() + "'";
+  if (anim::has_horse_legs(assets->skeleton)) {
+    // The horse contract: its root motion along +Z, as the contract's walk is made.
+    if (options.speed)
+      return Error{named + ": speed: the horse's walk moves its root; a speed is for a clip in place"};
+    const int root = assets->skeleton.find_joint("root");
+    assets->root_velocity = anim::root_velocity(assets->clip, root);
+    if (!(assets->root_velocity.z > 0.0f))
+      return Error{"clip " + assets->clip.name() + ": the root does not move forward (+Z)"};
+    assets->walk_speed = assets->root_velocity.z;
+  } else {
+    const anim::Gait& g = assets->gait;
+    const glm::vec3 f = g.forward;
+    assets->model_yaw = std::atan2(-f.x, f.z);
+    if (g.root_motion) {
+      if (options.speed)
+        return Error{named + ": speed: the clip moves its root; a speed is for a clip in place"};
+      assets->root_velocity = g.root_velocity;
+      assets->walk_speed = glm::dot(g.root_velocity, f);
+    } else {
+      assets->walk_speed = options.speed ? *options.speed : g.speed;
+    }
+    if (!(assets->walk_speed > 0.0f)) {
+      return Error{named + (g.moves
+                                ? ": walks backwards along its forward axis " + anim::forward_name(f)
+                                : ": does not walk (its feet stay where they are); choose a walking clip or "
+                                  "give the recipe a \"speed\"")};
+    }
   }
   return Simulation(std::move(assets), scene, std::move(roll));
 }

@@ -15,13 +15,17 @@ Status ShapeJob::run() const {
   const std::span<const anim::Transform> rest = skeleton->rest_pose();
   std::copy(rest.begin(), rest.end(), scratch.begin());
   Status status = modifier->apply(*skeleton, scratch);
-  Result<anim::Locomotion> computed = status ? anim::compute_locomotion(*skeleton, scratch)
-                                             : Result<anim::Locomotion>(Error{status.error().message});
+  const auto locomotion_of = [&] {
+    return gait != nullptr ? anim::compute_locomotion(*skeleton, scratch, *gait)
+                           : anim::compute_locomotion(*skeleton, scratch);
+  };
+  Result<anim::Locomotion> computed =
+      status ? locomotion_of() : Result<anim::Locomotion>(Error{status.error().message});
   if (!computed) {
     // Keep the horse drawable: its modelled shape and plain locomotion.
     std::copy(rest.begin(), rest.end(), scratch.begin());
     *locomotion = anim::Locomotion{};
-    Result<anim::Locomotion> plain = anim::compute_locomotion(*skeleton, scratch);
+    Result<anim::Locomotion> plain = locomotion_of();
     if (plain) *locomotion = *plain;
   } else {
     *locomotion = *computed;

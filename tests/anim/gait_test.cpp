@@ -111,6 +111,17 @@ TEST(Gait, UnitsFromTheModelsSize) {
   EXPECT_EQ(metres_per_unit(model_bounds(testing::walker_model())), 1.0f);
 }
 
+TEST(Gait, AModelInCentimetresScaledToMetresWalksAsOneMadeInMetres) {
+  Model model = testing::walker_model({.unit = 100.0f});
+  scale_model(model, metres_per_unit(model_bounds(model)));
+  const Bounds bounds = model_bounds(model);
+  EXPECT_NEAR(bounds.max.y, 1.25f, 1e-5f);  // the skull's box
+  const Loaded w = prepare(std::move(model));
+  const Gait gait = analyse_gait(w.model, w.skeleton, w.clips[0]).value();
+  EXPECT_NEAR(gait.speed, testing::walker_speed, 0.01f * testing::walker_speed);
+  EXPECT_NEAR(gait.ground, -0.05f, 1e-5f);
+}
+
 TEST(Gait, TheBuiltInHorsesWalk) {
   const Loaded& h = horse();
   const Result<Gait> gait = analyse_gait(h.model, h.skeleton, h.clips[0]);

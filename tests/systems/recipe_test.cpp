@@ -175,9 +175,8 @@ TEST(Recipe, EveryErrorNamesFilePathAndReason) {
   const std::vector<ErrorCase> cases = {
       // Unknown keys, at several depths.
       {R"("name": "small",)", R"("name": "small", "colour": 1,)",
-       "r.json: /: unknown key 'colour' (expected one of version, name, description, shape, "
-       "skeleton_modifiers, "
-       "image_masks, subsystems)"},
+       "r.json: /: unknown key 'colour' (expected one of version, name, description, clip, speed, forward, "
+       "shape, skeleton_modifiers, image_masks, subsystems)"},
       {R"("saturation": 0.1,)", R"("saturatoin": 0.1,)",
        "r.json: /subsystems/0/texture_modifiers/0: unknown key 'saturatoin' (expected one of name, "
        "description, "
@@ -257,8 +256,14 @@ TEST(Recipe, EveryErrorNamesFilePathAndReason) {
       {R"({"normal": [0, 0.04]})", R"({"bind": "/shape/weight"})",
        "r.json: /shape/height/bind: binding cycle /shape/height -> /shape/weight -> /shape/height"},
       {R"("subsystems": [)", R"("subsystems": [], "x": [)",
-       "r.json: /: unknown key 'x' (expected one of version, name, description, shape, skeleton_modifiers, "
-       "image_masks, subsystems)"},
+       "r.json: /: unknown key 'x' (expected one of version, name, description, clip, speed, forward, shape, "
+       "skeleton_modifiers, image_masks, subsystems)"},
+      {R"("name": "small",)", R"("name": "small", "clip": "",)",
+       "r.json: /clip: a clip name must not be empty"},
+      {R"("name": "small",)", R"("name": "small", "speed": 0,)",
+       "r.json: /speed: expected metres a second above 0 and at most 1000"},
+      {R"("name": "small",)", R"("name": "small", "forward": "+y",)",
+       "r.json: /forward: expected \"+x\", \"-x\", \"+z\" or \"-z\", got '+y'"},
   };
   for (const ErrorCase& c : cases) {
     EXPECT_EQ(parse_error(replaced(small_recipe, c.from, c.to)), c.message) << c.to;

@@ -1,9 +1,12 @@
 #include "herd/systems/simulation.hpp"
 
+#include <cmath>
 #include <set>
 
 #include <gtest/gtest.h>
 
+#include "../anim/walker_model.hpp"
+#include "herd/anim/gltf.hpp"
 #include "herd/anim/horse.hpp"
 #include "herd/anim/horse_walk.hpp"
 #include "herd/ecs/registry.hpp"
@@ -103,5 +106,181 @@ TEST(Simulation, RejectsABadScene) {
   EXPECT_FALSE(Simulation::create(skeleton, still, SceneConfig{}, roll));
   EXPECT_TRUE(Simulation::create(skeleton, walk, SceneConfig{}, roll));
 }
+
+}  // namespace
+
+namespace {
+
+namespace anim = herd::anim;
+using herd::Result;
+
+// A scene long enough that nobody is recycled in the frames a sliding test walks.
+SceneConfig long_scene() {
+  SceneConfig scene;
+  scene.seed = 7;
+  scene.start_z = -60.0f;
+  scene.end_z = 60.0f;
+  scene.lanes = 2;
+  scene.spacing = 5.0f;
+  return scene;
+}
+
+// Steps `sim` for `seconds` at 60 frames a second and measures, from the palettes, how far each
+// foot of each horse moves over the ground during each of its contacts (the phases the gait
+// found): the largest horizontal distance from where it touched down, over every contact seen
+// whole. Also returns the number of such contacts.
+std::pair<float, int> palette_sliding(Simulation& sim, herd::ecs::Registry& registry, float seconds) {
+  const anim::Gait& gait = sim.assets().gait;
+  const std::span<const glm::mat4> binds = sim.assets().skeleton.inverse_binds();
+  std::vector<glm::vec4> bind_positions;
+  for (const glm::mat4& ib : binds) bind_positions.push_back(glm::inverse(ib)[3]);
+  struct Run {
+    int contact = -1;    // index into the foot's contacts, -1 while in the air
+    bool whole = false;  // began within the test
+    glm::vec3 start{0.0f};
+    float spread = 0.0f;
+  };
+  std::vector<Run> runs(sim.horses() * gait.feet.size());
+  float worst = 0.0f;
+  int contacts = 0;
+  const int frames = static_cast<int>(std::lround(seconds * 60.0f));
+  for (int frame = 0; frame < frames; ++frame) {
+    EXPECT_TRUE(sim.step(registry, 1.0f / 60.0f));
+    registry.view<AnimationComponent>().each([&](auto, AnimationComponent& a) {
+      // The palette shows the baked frame nearest the phase.
+      const int baked = frame_of_phase(a.phase, sim.assets().baked.num_frames());
+      const float phase = static_cast<float>(baked) / static_cast<float>(sim.assets().baked.num_frames());
+      for (std::size_t f = 0; f < gait.feet.size(); ++f) {
+        const anim::Foot& foot = gait.feet[f];
+        int in = -1;
+        for (std::size_t c = 0; c < foot.contacts.size(); ++c) {
+          const anim::Contact& k = foot.contacts[c];
+          if (k.start <= k.end ? phase >= k.start && phase < k.end : phase >= k.start || phase < k.end) {
+            in = static_cast<int>(c);
+          }
+        }
+        Run& run = runs[a.slot * gait.feet.size() + f];
+        const auto j = static_cast<std::size_t>(foot.joint);
+        const glm::vec3 p(sim.palettes()[a.slot * sim.joints() + j] * bind_positions[j]);
+        if (in != run.contact) {
+          if (run.contact >= 0 && run.whole) {
+            worst = std::max(worst, run.spread);
+            ++contacts;
+          }
+          run = Run{in, frame > 0, p, 0.0f};
+        } else if (in >= 0) {
+          run.spread = std::max(run.spread, std::hypot(p.x - run.start.x, p.z - run.start.z));
+        }
+      }
+    });
+  }
+  return {worst, contacts};
+}
+
+RollFunction plain_roll() {
+  return [](std::uint64_t seed) {
+    HorseRoll roll;
+    roll.seed = seed;
+    return roll;
+  };
+}
+
+TEST(SimulationGait, TheHorsesHoovesStayPutInContact) {
+  Simulation sim = Simulation::create_builtin(long_scene()).value();
+  herd::ecs::Registry registry;
+  sim.spawn(registry, 4);
+  EXPECT_EQ(sim.assets().model_yaw, 0.0f);
+  const auto [worst, contacts] = palette_sliding(sim, registry, 3.0f);
+  EXPECT_GE(contacts, 16);
+  EXPECT_LT(worst, 0.02f);  // metres, each horse on its own legs and stride
+}
+
+TEST(SimulationGait, AnInPlaceWalkerFacingAnyAxisWalksWithoutSliding) {
+  for (const glm::vec3 forward :
+       {glm::vec3(0.0f, 0.0f, 1.0f), glm::vec3(1.0f, 0.0f, 0.0f), glm::vec3(0.0f, 0.0f, -1.0f)}) {
+    const herd::anim::Model model = herd::testing::walker_model({.forward = forward});
+    // The walker's legs swing by translation, so a longer leg would not stride further: its shape
+    // stays (the Fox below walks on rolled shapes).
+    Result<Simulation> sim = Simulation::create(model.skeleton, model.clips[0], long_scene(), plain_roll());
+    ASSERT_TRUE(sim) << sim.error().message;
+    EXPECT_NEAR(sim->assets().walk_speed, herd::testing::walker_speed, 0.01f);
+    EXPECT_EQ(sim->assets().root_velocity, glm::vec3(0.0f));
+    herd::ecs::Registry registry;
+    sim->spawn(registry, 4);
+    const auto [worst, contacts] = palette_sliding(*sim, registry, 3.0f);
+    SCOPED_TRACE(herd::anim::forward_name(forward));
+    EXPECT_GE(contacts, 32);
+    EXPECT_LT(worst, 0.02f);
+    // The walkers go along +Z, whichever way the model faces.
+    registry.view<Transform, Movement>().each([&](auto, Transform& t, Movement& m) {
+      EXPECT_GT(m.speed, 0.4f);
+      EXPECT_EQ(t.position.x, lane_x(sim->scene(), m.lane));
+    });
+  }
+}
+
+TEST(SimulationGait, ARecipesSpeedAndForwardWin) {
+  const herd::anim::Model model = herd::testing::walker_model();
+  Result<Simulation> fast =
+      Simulation::create(model.skeleton, model.clips[0], long_scene(), plain_roll(), 130, {.speed = 0.9f});
+  ASSERT_TRUE(fast) << fast.error().message;
+  EXPECT_EQ(fast->assets().walk_speed, 0.9f);
+  // Told the walker faces -x (its feet then move across it, not back), it needs a speed too.
+  Result<Simulation> turned =
+      Simulation::create(model.skeleton, model.clips[0], long_scene(), plain_roll(), 130,
+                         {.speed = 0.5f, .forward = glm::vec3(-1.0f, 0.0f, 0.0f)});
+  ASSERT_TRUE(turned) << turned.error().message;
+  EXPECT_NEAR(turned->assets().model_yaw, 1.5707964f, 1e-6f);
+  EXPECT_EQ(turned->assets().walk_speed, 0.5f);
+}
+
+TEST(SimulationGait, AClipThatDoesNotWalkIsAnError) {
+  herd::anim::Model model = herd::testing::walker_model();
+  model.clips[0].name = "Idle";
+  model.clips[0].channels.resize(1);
+  for (std::size_t v = 0; v < model.clips[0].channels[0].values.size(); v += 3) {
+    model.clips[0].channels[0].values[v + 2] = model.skeleton.joints[5].rest.translation.z;
+  }
+  const Result<Simulation> sim =
+      Simulation::create(model.skeleton, model.clips[0], long_scene(), plain_roll());
+  ASSERT_FALSE(sim);
+  EXPECT_EQ(
+      sim.error().message,
+      "clip 'Idle': does not walk (its feet stay where they are); choose a walking clip or give the recipe a "
+      "\"speed\"");
+  const Result<Simulation> horse_speed =
+      Simulation::create(herd::anim::build_horse_skeleton(),
+                         herd::anim::build_walk_clip(herd::anim::build_horse_skeleton()).value(),
+                         long_scene(), plain_roll(), 130, {.speed = 1.0f});
+  ASSERT_FALSE(horse_speed);
+  EXPECT_EQ(horse_speed.error().message,
+            "clip 'walk': speed: the horse's walk moves its root; a speed is for a clip in place");
+}
+
+#ifdef HERD_FOX_MODEL
+TEST(SimulationGait, TheFoxWalksAtTheSpeedOfItsPaws) {
+  herd::anim::Model fox = herd::anim::load_gltf(HERD_FOX_MODEL).value();
+  herd::anim::scale_model(fox, herd::anim::metres_per_unit(herd::anim::model_bounds(fox)));
+  const auto walk =
+      std::find_if(fox.clips.begin(), fox.clips.end(), [](const auto& c) { return c.name == "Walk"; });
+  ASSERT_NE(walk, fox.clips.end());
+  // The shipped fox recipe rolls each fox its own height, weight and tail.
+  Result<Recipe> recipe = load_recipe(HERD_RECIPES_DIR "/fox.json");
+  ASSERT_TRUE(recipe) << recipe.error().message;
+  Result<Simulation> sim =
+      Simulation::create(fox.skeleton, *walk, long_scene(), recipe_roller(std::move(*recipe)));
+  ASSERT_TRUE(sim) << sim.error().message;
+  EXPECT_GT(sim->assets().walk_speed, 1.0f);
+  EXPECT_LT(sim->assets().walk_speed, 1.35f);
+  herd::ecs::Registry registry;
+  sim->spawn(registry, 2);
+  const auto [worst, contacts] = palette_sliding(*sim, registry, 3.0f);
+  EXPECT_GE(contacts, 16);
+  // The Fox's own clip moves a planted paw unevenly (its keys stop and start), so no one speed
+  // keeps it within 2 cm: 5.6 cm at worst on the unmodified fox, as its clip alone gives
+  // (anim's GaitFox tests). The shapes and the parade add next to nothing to that.
+  EXPECT_LT(worst, 0.065f);
+}
+#endif
 
 }  // namespace

@@ -45,6 +45,10 @@ struct Bounds {
 /// Above this many units across, a model is taken to be in centimetres.
 inline constexpr float centimetre_span = 20.0f;
 
+/// Scales the model by `factor` (e.g. metres_per_unit(model_bounds(model)), to metres): its
+/// mesh positions, joint translations, inverse binds' translations and clips' translation keys.
+void scale_model(Model& model, float factor);
+
 /// The skin's root joint: the parentless joint with the most descendants (the first of equals).
 [[nodiscard]] int root_joint(const Skeleton& skeleton);
 

@@ -44,9 +44,10 @@ struct PhaseJob {
 /// The baked frame nearest to `phase` (in [0, 1)) for a clip of `num_frames` frames.
 [[nodiscard]] int frame_of_phase(float phase, int num_frames);
 
-/// The world matrix W above (the horse's placement with the clip's forward drift taken out).
+/// The world matrix W above (the horse's placement with the clip's forward drift taken out),
+/// turned by `model_yaw` more about +Y for a model whose forward axis is not +Z.
 [[nodiscard]] glm::mat4 palette_world(const Transform& transform, glm::vec3 root_velocity, float stride_scale,
-                                      float frame_time);
+                                      float frame_time, float model_yaw = 0.0f);
 
 /// One horse as HerdPaletteJob reads it.
 struct PaletteInstance {
@@ -68,6 +69,7 @@ struct HerdPaletteJob {
   std::span<const PaletteInstance> instances;
   std::span<glm::mat4> model;     ///< scratch, one per joint
   std::span<glm::mat4> palettes;  ///< out: num_joints matrices per slot
+  float model_yaw = 0.0f;         ///< radians about +Y that turn the model's forward axis onto +Z
 
   /// True when the clip is set, the joint spans match it and every instance's frame, rest pose,
   /// locomotion and slot are in range.
@@ -80,10 +82,12 @@ struct HerdPaletteJob {
 /// Transform).
 class AnimationSystem {
  public:
-  /// A system playing `clip` (baked from a clip whose mean root velocity is `root_velocity`)
-  /// on `skeleton`; both must outlive it.
-  AnimationSystem(const anim::Skeleton& skeleton, const anim::BakedClip& clip, glm::vec3 root_velocity)
-      : skeleton_(&skeleton), clip_(&clip), root_velocity_(root_velocity) {}
+  /// A system playing `clip` (baked from a clip whose mean root velocity is `root_velocity`, zero
+  /// for one that walks in place) on `skeleton`, both of which must outlive it, the model turned
+  /// by `model_yaw` about +Y (its forward axis onto +Z).
+  AnimationSystem(const anim::Skeleton& skeleton, const anim::BakedClip& clip, glm::vec3 root_velocity,
+                  float model_yaw = 0.0f)
+      : skeleton_(&skeleton), clip_(&clip), root_velocity_(root_velocity), model_yaw_(model_yaw) {}
 
   /// Matrices per palette slot.
   [[nodiscard]] std::size_t joints() const { return static_cast<std::size_t>(clip_->num_joints()); }
@@ -116,9 +120,14 @@ class AnimationSystem {
       instances_[i].frame = frame_of_phase(phases_[i], clip_->num_frames());
     }
     model_.resize(joints());
-    const HerdPaletteJob job{clip_,          skeleton_->parents(), skeleton_->inverse_binds(),
-                             root_velocity_, instances_,           model_,
-                             palettes};
+    const HerdPaletteJob job{clip_,
+                             skeleton_->parents(),
+                             skeleton_->inverse_binds(),
+                             root_velocity_,
+                             instances_,
+                             model_,
+                             palettes,
+                             model_yaw_};
     const bool ok = job.run();
     HERD_ECS_ASSERT(ok, "AnimationSystem: a palette slot beyond the buffer, or a shape of the wrong size");
     static_cast<void>(ok);
@@ -128,6 +137,7 @@ class AnimationSystem {
   const anim::Skeleton* skeleton_;
   const anim::BakedClip* clip_;
   glm::vec3 root_velocity_;
+  float model_yaw_;
   std::vector<AnimationComponent*> animations_;
   std::vector<float> rates_;
   std::vector<float> phases_;

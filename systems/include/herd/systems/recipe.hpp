@@ -118,6 +118,9 @@ struct Recipe {
   std::vector<SkeletonModifierSpec> skeleton_modifiers;  ///< shared by every subsystem
   std::vector<Subsystem> subsystems;                     ///< at least one
   std::vector<ImageMaskFile> image_masks;                ///< added to the model's masks
+  std::string clip;                  ///< the clip to walk ("clip"), empty: anim::walk_clip's choice
+  std::optional<float> speed;        ///< m/s an in-place clip walks at ("speed"), else found from its feet
+  std::optional<glm::vec3> forward;  ///< the model's forward axis ("forward": "+z"), else found
   ParameterSet parameters;
 };
 

@@ -16,6 +16,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <span>
 #include <utility>
 #include <vector>
@@ -24,6 +25,7 @@
 
 #include "herd/anim/baked_clip.hpp"
 #include "herd/anim/clip.hpp"
+#include "herd/anim/gait.hpp"
 #include "herd/anim/model.hpp"
 #include "herd/anim/result.hpp"
 #include "herd/anim/skeleton.hpp"
@@ -39,24 +41,38 @@
 
 namespace herd::systems {
 
+/// What the caller knows better than the clip about how the model walks (a recipe's "speed" and
+/// "forward", the ground found from its mesh).
+struct WalkOptions {
+  std::optional<float> speed;        ///< m/s for a clip that walks in place, else the one its feet give
+  std::optional<glm::vec3> forward;  ///< the model's forward axis (anim::parse_forward), else found
+  std::optional<float> ground;       ///< the model's ground height (anim::analyse_gait on the model)
+};
+
 /// The immutable assets every horse shares.
 struct SimulationAssets {
   anim::Skeleton skeleton;
   anim::Clip clip;
   anim::BakedClip baked;
-  glm::vec3 root_velocity{0.0f};  ///< the clip's mean root velocity (m/s)
+  glm::vec3 root_velocity{0.0f};  ///< the clip's mean root velocity (m/s); zero when it walks in place
+  float walk_speed = 0.0f;        ///< m/s along the forward axis at stride scale 1
+  float model_yaw = 0.0f;         ///< radians about +Y turning the model's forward axis onto +Z
+  anim::Gait gait;                ///< the clip's gait (anim::analyse_gait), options applied
 };
 
 /// Owns the assets, the scene, the horse roller and the systems; runs a frame.
 class Simulation {
  public:
   /// Builds the assets from a skeleton and its walk clip (baked at `baked_frames` frames a
-  /// cycle); horse n is roll(horse_seed(scene.seed, n)) (roller()). Error when the skeleton or clip is
-  /// invalid, the scene is (start_z >= end_z, no lanes, spacing <= 0) or the clip does not move its root
-  /// forward.
+  /// cycle); horse n is roll(horse_seed(scene.seed, n)) (roller()). A skeleton with the horse
+  /// contract's legs walks its root motion along +Z; any other walks as anim::analyse_gait finds
+  /// (root motion, or in place at the ground speed of its feet or `options.speed`), turned so its
+  /// forward axis is the scene's +Z. Error when the skeleton or clip is invalid, the scene is
+  /// (start_z >= end_z, no lanes, spacing <= 0), the horse's clip does not move its root forward
+  /// or another model's clip does not walk.
   [[nodiscard]] static Result<Simulation> create(const anim::RawSkeleton& skeleton, const anim::RawClip& walk,
                                                  const SceneConfig& scene, RollFunction roll,
-                                                 int baked_frames = 130);
+                                                 int baked_frames = 130, const WalkOptions& options = {});
 
   /// The built-in horse's skeleton and walk with the built-in recipe.
   [[nodiscard]] static Result<Simulation> create_builtin(const SceneConfig& scene);

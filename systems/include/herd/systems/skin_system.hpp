@@ -10,6 +10,7 @@
 
 #include <glm/glm.hpp>
 
+#include "herd/anim/gait.hpp"
 #include "herd/anim/locomotion.hpp"
 #include "herd/anim/model.hpp"
 #include "herd/anim/result.hpp"
@@ -29,6 +30,9 @@ struct ShapeJob {
   std::span<glm::vec3> rest_translations;  ///< out: one per joint
   std::span<glm::vec3> rest_scales;        ///< out: one per joint
   anim::Locomotion* locomotion = nullptr;  ///< out
+  /// The clip's gait, for a skeleton without the horse contract's legs (anim::compute_locomotion
+  /// with a gait); null: the horse contract's locomotion.
+  const anim::Gait* gait = nullptr;
 
   /// True when skeleton, modifier and locomotion are set and the spans have one entry a joint.
   [[nodiscard]] bool validate() const;
@@ -40,10 +44,11 @@ struct ShapeJob {
 /// Brings pending SkinComponents up to date and sets each such horse's Movement::speed.
 class SkinSystem {
  public:
-  /// A system for horses on `skeleton` (which must outlive it) walking a clip whose root moves
-  /// at `walk_speed` m/s (anim::root_velocity(clip, root).z).
-  SkinSystem(const anim::Skeleton& skeleton, float walk_speed)
-      : skeleton_(&skeleton), walk_speed_(walk_speed) {}
+  /// A system for horses on `skeleton` (which must outlive it) walking a clip at `walk_speed` m/s
+  /// (its root's forward speed, or the ground speed of an in-place clip), with `gait` (may be
+  /// null, must outlive it) for the locomotion of a skeleton other than the horse contract's.
+  SkinSystem(const anim::Skeleton& skeleton, float walk_speed, const anim::Gait* gait = nullptr)
+      : skeleton_(&skeleton), walk_speed_(walk_speed), gait_(gait) {}
 
   /// Updates every pending horse; returns the first error (the horses concerned keep the
   /// unmodified shape), Ok otherwise.
@@ -57,8 +62,8 @@ class SkinSystem {
           if (skin.state != ComponentState::pending) return;
           skin.rest_translations.resize(joints);
           skin.rest_scales.resize(joints);
-          const ShapeJob job{skeleton_,        &skin.modifier,  scratch_, skin.rest_translations,
-                             skin.rest_scales, &skin.locomotion};
+          const ShapeJob job{skeleton_,        &skin.modifier,   scratch_, skin.rest_translations,
+                             skin.rest_scales, &skin.locomotion, gait_};
           Status status = job.run();
           if (!status && result) result = std::move(status);
           skin.state = ComponentState::ready;
@@ -74,6 +79,7 @@ class SkinSystem {
  private:
   const anim::Skeleton* skeleton_;
   float walk_speed_;
+  const anim::Gait* gait_;
   std::size_t updated_ = 0;
   std::vector<anim::Transform> scratch_;
 };
