@@ -1,6 +1,7 @@
 #include "herd/anim/model_queries.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdint>
 #include <string>
@@ -128,10 +129,20 @@ bool on_base_coat(const Model& model, const Primitive& primitive) {
          static_cast<int>(*coat);
 }
 
-Result<std::size_t> walk_clip(const Model& model) {
+Result<std::size_t> walk_clip(const Model& model, std::string_view requested) {
   if (model.clips.empty()) return Error{"model: animations: no clip to walk"};
+  if (!requested.empty()) {
+    for (std::size_t i = 0; i < model.clips.size(); ++i) {
+      if (model.clips[i].name == requested) return i;
+    }
+    std::string clips;
+    for (const RawClip& clip : model.clips) clips += (clips.empty() ? "'" : ", '") + clip.name + "'";
+    return Error{"model: animations: no clip '" + std::string(requested) + "' (the clips: " + clips + ")"};
+  }
   for (std::size_t i = 0; i < model.clips.size(); ++i) {
-    if (model.clips[i].name == "walk") return i;
+    std::string lower = model.clips[i].name;
+    for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    if (lower.find("walk") != std::string::npos) return i;
   }
   return std::size_t{0};
 }

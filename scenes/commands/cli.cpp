@@ -61,6 +61,13 @@ std::int64_t ParsedArgs::integer(std::string_view name, std::int64_t fallback, s
   return parsed;
 }
 
+std::string clip_name(const ParsedArgs& args) {
+  const auto text = args.value(clip_option.name);
+  if (!text) return {};
+  if (text->empty()) throw UsageError(std::string(clip_option.name) + ": expected a clip name");
+  return std::string(*text);
+}
+
 int mask_scale(const ParsedArgs& args) {
   const auto text = args.value(mask_scale_option.name);
   if (!text) return 1;

@@ -57,6 +57,14 @@ inline constexpr OptionSpec mask_scale_option{
 /// --mask-scale: 1, 2 or 4 (1 when absent); UsageError otherwise.
 [[nodiscard]] int mask_scale(const ParsedArgs& args);
 
+/// --clip NAME, shared by the commands that walk a model.
+inline constexpr OptionSpec clip_option{
+    "--clip", "NAME",
+    "the clip to walk (default: the recipe's, else the first named *walk*, else the first)"};
+
+/// The --clip value; empty when not given. A usage error when given empty.
+[[nodiscard]] std::string clip_name(const ParsedArgs& args);
+
 /// Coat texture edges the commands take: powers of two, within what every GL 4.5 driver can
 /// make (its largest texture is at least 16384), so no command asks the GPU.
 inline constexpr int min_texture_size = 16;

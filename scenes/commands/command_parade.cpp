@@ -15,20 +15,19 @@
 #include <system_error>
 
 #include "commands.hpp"
-#include "stop_on_signal.hpp"
-#include "output_file.hpp"
 #include "herd/render/image_io.hpp"
 #include "herd/render/log.hpp"
 #include "output_file.hpp"
 #include "parade.hpp"
 #include "parade_report.hpp"
+#include "stop_on_signal.hpp"
 
 namespace herd::cli {
 namespace {
 
 using scenes::StopOnSignal;
 
-constexpr std::array<OptionSpec, 16> options = {{
+constexpr std::array<OptionSpec, 17> options = {{
     {"--headless", "", "render offscreen (EGL), even when a display exists"},
     {"--window", "", "open a window (fails without a display)"},
     {"--horses", "N", "horses in the parade (default 9)"},
@@ -37,6 +36,7 @@ constexpr std::array<OptionSpec, 16> options = {{
     {"--out", "DIR", "write frame_00000.png ... and stats.json to DIR (needs --frames)"},
     {"--model", "FILE.glb", "a skinned glTF with a walk clip (default: the built-in horse)"},
     {"--recipe", "FILE.json", "variation recipe (default: the built-in parade recipe)"},
+    clip_option,
     {"--size", "WxH", "frame size in pixels (default 1280x720)"},
     {"--texture-size", "PX", "coat texture edge, a power of two (default 1024, lower for big crowds)"},
     mask_scale_option,
@@ -98,11 +98,13 @@ int run_parade(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
   }
   if (auto model = args.value("--model")) o.model = *model;
   if (auto recipe = args.value("--recipe")) o.recipe = *recipe;
+  o.clip = clip_name(args);
   if (auto size = args.value("--size")) {
     Result<scenes::FrameSize> parsed = parse_frame_size(*size);
     if (!parsed) throw UsageError("--size: " + parsed.error().message);
     // Out of range is a bad command line too (exit 2), found before anything is allocated.
-    if (Status fits = scenes::check_frame_size(*parsed); !fits) throw UsageError("--size: " + fits.error().message);
+    if (Status fits = scenes::check_frame_size(*parsed); !fits)
+      throw UsageError("--size: " + fits.error().message);
     o.size = *parsed;
   }
   o.texture_size = texture_size(args, 0);
@@ -162,6 +164,8 @@ int run_parade(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
     out << "herd parade: " << resolved.horses << " horses, " << to_string(resolved.display) << ", "
         << resolved.size.width << "x" << resolved.size.height << ", textures " << resolved.texture_size
         << "px on " << parade.context_info().renderer << (o.frames == 0 ? " (endless: Ctrl-C to stop)" : "")
+        << std::endl;
+    out << "herd parade: " << parade.model_name() << " walks its clip '" << parade.clip_name() << "'"
         << std::endl;
   }
   StopOnSignal signals;

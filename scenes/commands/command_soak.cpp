@@ -27,9 +27,10 @@ namespace herd::cli {
 
 namespace {
 
-constexpr std::array<OptionSpec, 11> options = {{
+constexpr std::array<OptionSpec, 12> options = {{
     {"--seconds", "T", "wall time of both runs together, split evenly (required)"},
     {"--horses", "N", "horses in the parade (default 9)"},
+    clip_option,
     {"--recycle-rate", "R", "target recycles per second (default 4)"},
     {"--texture-size", "PX", "coat texture edge, a power of two (default 1024)"},
     {"--seed", "S", "run seed (default 1)"},
@@ -47,6 +48,7 @@ int run_soak_command(const ParsedArgs& args, std::ostream& out, std::ostream& er
   options.seconds = args.number("--seconds", 0.0, 0.0, 86400.0 * 7);
   if (!(options.seconds >= 1.0)) throw UsageError("--seconds: expected at least 1");
   options.horses = static_cast<int>(args.integer("--horses", 9, 1, 2047));
+  options.clip = clip_name(args);
   options.recycle_rate = args.number("--recycle-rate", 4.0, 0.01, 1000.0);
   options.texture_size = texture_size(args, 1024);
   options.seed =

@@ -56,6 +56,7 @@ constexpr OptionSpec options[] = {
     {"--seed", "S", "run seed; horse i is the parade's horse i of this seed (default 1)"},
     {"--model", "FILE.glb", "skinned, textured glTF model with a walk (default: the built-in horse)"},
     {"--recipe", "FILE.json", "variation recipe (default: the built-in parade recipe)"},
+    clip_option,
     {"--texture-size", "PX", "width and height of each coat texture (default 1024)"},
     mask_scale_option,
     {"--out", "DIR", "folder for the PNGs, GLBs and report.json (required; made if missing)"},
@@ -130,9 +131,10 @@ int run_vary(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
     if (!message.starts_with("model: ")) return fail(err, message);
     return fail(err, scenes::name_model(message, model_file ? *model_file : std::string(builtin_model_name)));
   }
-  Result<scenes::VaryModel> source =
-      scenes::prepare_vary_model(std::move(*loaded), model_file ? *model_file : builtin_model_name, *recipe);
+  Result<scenes::VaryModel> source = scenes::prepare_vary_model(
+      std::move(*loaded), model_file ? *model_file : builtin_model_name, *recipe, clip_name(args));
   if (!source) return fail(err, source.error().message);
+  out << "herd vary: " << source->name << " walks its clip '" << source->walk.name() << "'\n";
 
   // Horse i is serial i of the run, as the parade numbers its horses. Rolls are cheap and
   // deterministic: made once to check them (below, with the coat's GL limits), and again when
@@ -158,7 +160,8 @@ int run_vary(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
   if (!prepared) return fail(err, scenes::name_model(prepared.error().message, source->name));
   for (std::uint64_t serial = 0; serial < static_cast<std::uint64_t>(count); ++serial) {
     const systems::HorseRoll roll = roll_of(serial);
-    if (Result<scenes::HorseShape> shape = scenes::shape_horse(source->skeleton, roll.skeleton); !shape) {
+    if (Result<scenes::HorseShape> shape = scenes::shape_horse(source->skeleton, roll.skeleton, source->gait);
+        !shape) {
       return fail(err, horse_label(serial, roll) + shape.error().message);
     }
     if (Status valid = variator->validate(*prepared, roll.texture); !valid) {
@@ -218,7 +221,7 @@ int run_vary(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
       return fail_clean(written.error().message);
     }
 
-    Result<scenes::HorseShape> shape = scenes::shape_horse(source->skeleton, roll.skeleton);
+    Result<scenes::HorseShape> shape = scenes::shape_horse(source->skeleton, roll.skeleton, source->gait);
     if (!shape) return fail_clean(stem + ": " + shape.error().message);
     Result<anim::RawClip> walk = scenes::horse_walk_clip(source->skeleton, source->walk, *shape);
     if (!walk) return fail_clean(stem + ": " + walk.error().message);

@@ -8,6 +8,8 @@
 
 #include "coat_memory.hpp"
 #include "frame_image.hpp"
+#include "herd/anim/gait.hpp"
+#include "herd/anim/model_queries.hpp"
 #include "herd/ecs/registry.hpp"
 #include "herd/render/clock.hpp"
 #include "herd/render/crowd_renderer.hpp"
@@ -28,6 +30,28 @@ using Milliseconds = std::chrono::duration<double, std::milli>;
 // GL 4.5 guarantees at least 2048 array layers; one is the base coat.
 constexpr int max_texture_slots = 2047;
 
+// What a loaded model's walk needs from its own mesh: the ground under its feet and the stage's
+// scale.
+struct Walk {
+  float ground = 0.0f;           // model units
+  float stage_scale = 1.0f;      // model units per metre of the horse's stage
+  float metres_per_unit = 1.0f;  // anim::metres_per_unit
+};
+
+Result<Walk> find_walk(const anim::Model& model, const anim::RawClip& raw, std::optional<glm::vec3> forward) {
+  Result<anim::Skeleton> skeleton = anim::build_skeleton(model.skeleton);
+  if (!skeleton) return skeleton.error();
+  Result<anim::Clip> clip = anim::build_clip(raw, *skeleton);
+  if (!clip) return clip.error();
+  Result<anim::Gait> gait = anim::analyse_gait(model, *skeleton, *clip, {.forward = forward});
+  if (!gait) return gait.error();
+  const anim::Bounds bounds = anim::model_bounds(model);
+  const glm::vec3 size = bounds.max - bounds.min;
+  constexpr float horse_length = 2.5f;
+  return Walk{gait->ground, std::clamp(std::max({size.x, size.y, size.z}) / horse_length, 0.01f, 1000.0f),
+              anim::metres_per_unit(bounds)};
+}
+
 }  // namespace
 
 struct Parade::State {
@@ -35,6 +59,8 @@ struct Parade::State {
   ParadeOptions options;
   std::string model_name;
   std::string recipe_name;
+  std::string clip_name;
+  float stage_scale = 1.0f;  // the stage and the view in proportion to the model
   render::SteadyClock steady_clock;
   render::ManualClock manual_clock;
   render::Clock* clock = nullptr;
@@ -98,18 +124,32 @@ Result<std::unique_ptr<Parade>> Parade::create(const ParadeOptions& requested, r
       o.recipe.empty() ? systems::builtin_recipe() : systems::load_recipe(o.recipe);
   if (!recipe) return recipe.error();
   s.recipe_name = o.recipe.empty() ? std::string(systems::builtin_recipe_name) : o.recipe.string();
-  Result<ParadeModel> loaded = load_parade_model(o.model, *recipe, o.texture_size, logger);
+  Result<ParadeModel> loaded = load_parade_model(o.model, *recipe, o.clip, o.texture_size, logger);
   if (!loaded) return loaded.error();
   ParadeModel& m = *loaded;
   s.model_name = m.name;
+  const anim::RawClip& walk = m.model.clips[m.walk];
+  s.clip_name = walk.name;
 
+  // A model of any size and unit walks on a stage and under a view in proportion to it, in its
+  // own units (the built-in horse's, 2.5 m from nose to tail, is the measure; a recipe's bounds
+  // stay in the model's units), its ground the lowest point of its feet.
+  systems::WalkOptions walk_options{
+      .speed = recipe->speed, .forward = recipe->forward, .ground = std::nullopt};
+  if (!o.model.empty()) {
+    Result<Walk> found = find_walk(m.model, walk, recipe->forward);
+    if (!found) return m.error(found.error().message);
+    walk_options.ground = found->ground;
+    s.stage_scale = found->stage_scale;
+    if (walk_options.speed) *walk_options.speed /= found->metres_per_unit;
+  }
   // The simulation checks the skeleton, the clip and the scene.
-  const systems::SceneConfig scene = scene_for(o.horses, o.seed);
+  const systems::SceneConfig scene = scene_for(o.horses, o.seed, s.stage_scale);
   std::vector<std::string> mask_names;
   for (const anim::Image& mask : m.model.masks) mask_names.push_back(mask.name);
   systems::Recipe checked = *recipe;
   Result<systems::Simulation> simulation = systems::Simulation::create(
-      m.model.skeleton, m.model.clips[m.walk], scene, systems::recipe_roller(std::move(*recipe)));
+      m.model.skeleton, walk, scene, systems::recipe_roller(std::move(*recipe)), 130, walk_options);
   if (!simulation) return m.error(simulation.error().message);
   if (Status valid = systems::validate_recipe(checked, simulation->assets().skeleton, mask_names); !valid)
     return Error{valid.error().message + " (model " + s.model_name + ")"};
@@ -161,8 +201,12 @@ Result<std::unique_ptr<Parade>> Parade::create(const ParadeOptions& requested, r
   if (!prepared) return m.error(prepared.error().message);
   s.prepared.emplace(std::move(prepared).value());
   if (o.render) {
-    Result<render::CrowdRenderer> renderer = render::CrowdRenderer::create(
-        model, logger, {.texture_slots = slots, .texture_size = o.texture_size});
+    Result<render::CrowdRenderer> renderer =
+        render::CrowdRenderer::create(model, logger,
+                                      {.texture_slots = slots,
+                                       .texture_size = o.texture_size,
+                                       .ground_size = s.stage_scale * 400.0f,
+                                       .fade_distance = s.stage_scale * 120.0f});
     if (!renderer) return m.error(renderer.error().message);
     s.renderer.emplace(std::move(renderer).value());
     Result<render::OffscreenTarget> target = render::OffscreenTarget::create(o.size.width, o.size.height);
@@ -183,7 +227,7 @@ Result<std::unique_ptr<Parade>> Parade::create(const ParadeOptions& requested, r
       if (made.pending == 0) break;
     }
   }
-  s.camera = camera_for(scene, o.size.width, o.size.height);
+  s.camera = camera_for(scene, o.size.width, o.size.height, s.stage_scale);
   s.camera_width = o.size.width;
   s.camera_height = o.size.height;
   return std::unique_ptr<Parade>(new Parade(std::move(state)));
@@ -220,7 +264,7 @@ Result<FrameTimings> Parade::step() {
       const int height = s.window->framebuffer_height();
       if (width > 0 && height > 0) {
         if (width != s.camera_width || height != s.camera_height) {
-          s.camera = camera_for(s.simulation->scene(), width, height);
+          s.camera = camera_for(s.simulation->scene(), width, height, s.stage_scale);
           s.camera_width = width;
           s.camera_height = height;
         }
@@ -230,7 +274,7 @@ Result<FrameTimings> Parade::step() {
       if (frame && s.options.capture) {
         // The saved frame has the requested size, whatever the window's is.
         const render::Camera camera =
-            camera_for(s.simulation->scene(), s.target->width(), s.target->height());
+            camera_for(s.simulation->scene(), s.target->width(), s.target->height(), s.stage_scale);
         frame = s.render_system->draw(s.registry, s.simulation->palettes(), s.target->frame_target(), camera,
                                       s.light);
       }
@@ -275,6 +319,7 @@ Result<FrameTimings> Parade::step() {
 bool Parade::should_close() const { return state_->window != nullptr && state_->window->should_close(); }
 const ParadeOptions& Parade::options() const { return state_->options; }
 const std::string& Parade::model_name() const { return state_->model_name; }
+const std::string& Parade::clip_name() const { return state_->clip_name; }
 const std::string& Parade::recipe_name() const { return state_->recipe_name; }
 const render::ContextInfo& Parade::context_info() const { return state_->context->info(); }
 const render::ResourceStats& Parade::resource_stats() const { return state_->resources->stats(); }

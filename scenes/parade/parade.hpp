@@ -94,6 +94,8 @@ class Parade {
   [[nodiscard]] const ParadeOptions& options() const;
   /// The model's name in messages ("built-in horse" or the file).
   [[nodiscard]] const std::string& model_name() const;
+  /// The clip the horses walk.
+  [[nodiscard]] const std::string& clip_name() const;
   /// The recipe's name ("parade.json" for the built-in one).
   [[nodiscard]] const std::string& recipe_name() const;
   /// The driver.

@@ -21,7 +21,7 @@ Error ParadeModel::error(const std::string& message) const {
 }
 
 Result<ParadeModel> load_parade_model(const std::filesystem::path& file, const systems::Recipe& recipe,
-                                      int coat_size, render::Logger& logger) {
+                                      std::string_view clip, int coat_size, render::Logger& logger) {
   ParadeModel out;
   if (file.empty()) {
     out.model = anim::build_horse();
@@ -43,13 +43,12 @@ Result<ParadeModel> load_parade_model(const std::filesystem::path& file, const s
   Result<std::size_t> base = anim::base_coat_index(out.model);
   if (!base) return out.error(base.error().message);
   out.base_coat = *base;
-  Result<anim::Image> base_coat =
-      anim::base_coat_image(out.model, flat_size);
+  Result<anim::Image> base_coat = anim::base_coat_image(out.model, flat_size);
   if (!base_coat) return out.error(base_coat.error().message);
   if (base_coat->width <= 0 || base_coat->width != base_coat->height)
     return out.error("images: base colour texture " + std::to_string(base_coat->width) + "x" +
                      std::to_string(base_coat->height) + " is not square");
-  Result<std::size_t> walk = anim::walk_clip(out.model);
+  Result<std::size_t> walk = anim::walk_clip(out.model, !clip.empty() ? clip : std::string_view(recipe.clip));
   if (!walk) return out.error(walk.error().message);
   out.walk = *walk;
   return out;

@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <filesystem>
 #include <string>
+#include <string_view>
 
 #include "herd/anim/model.hpp"
 #include "herd/anim/result.hpp"
@@ -27,9 +28,11 @@ struct ParadeModel {
 
 /// Loads `file` (the built-in horse when empty; glTF warnings go to `logger`), readies it for
 /// `recipe` (systems::prepare_model_for_recipe: its mask files, a flat coat of `coat_size`, 0 for
-/// automatic, for a model with no texture) and checks it has a square base coat and a walk.
-/// Errors name the file (the recipe's own mask files are named by the recipe).
-[[nodiscard]] Result<ParadeModel> load_parade_model(const std::filesystem::path& file, const systems::Recipe& recipe,
+/// automatic, for a model with no texture) and checks it has a square base coat and a walk: the
+/// clip `clip` names, else the recipe's, else anim::walk_clip's choice. Errors name the file (the
+/// recipe's own mask files are named by the recipe).
+[[nodiscard]] Result<ParadeModel> load_parade_model(const std::filesystem::path& file,
+                                                    const systems::Recipe& recipe, std::string_view clip,
                                                     int coat_size, render::Logger& logger);
 
 }  // namespace herd::scenes

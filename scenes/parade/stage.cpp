@@ -5,33 +5,33 @@
 
 namespace herd::scenes {
 
-systems::SceneConfig scene_for(int horses, std::uint64_t seed) {
+systems::SceneConfig scene_for(int horses, std::uint64_t seed, float scale) {
   systems::SceneConfig scene;
   scene.seed = seed;
   const double lanes = std::max(3.0, std::round(std::sqrt(horses / 3.0)));
   scene.lanes = static_cast<std::uint32_t>(lanes);
   const double per_lane = std::ceil(horses / lanes);
-  const float half = static_cast<float>(std::max(12.0, per_lane * 4.0 * 0.5));
+  const float half = scale * static_cast<float>(std::max(12.0, per_lane * 4.0 * 0.5));
   scene.start_z = -half;
   scene.end_z = half;
-  scene.lane_width = 3.0f;
-  scene.spacing = 3.0f;
+  scene.lane_width = scale * 3.0f;
+  scene.spacing = scale * 3.0f;
   return scene;
 }
 
 // The side view: the middle lane centred, about two thirds of the lane length across the screen
 // (entering and leaving happen off screen), the eye raised so the far lanes show above the near
 // ones.
-render::Camera camera_for(const systems::SceneConfig& scene, int width, int height) {
+render::Camera camera_for(const systems::SceneConfig& scene, int width, int height, float scale) {
   render::SideCameraConfig config;
   const float length = scene.end_z - scene.start_z;
   const float depth = static_cast<float>(scene.lanes - 1) * scene.lane_width;
-  config.scene_width = std::max(8.0f, 0.62f * length);
+  config.scene_width = std::max(scale * 8.0f, 0.62f * length);
   config.lane_centre = {0.0f, 0.0f, 0.0f};
-  config.look_height = 0.8f + 0.05f * depth;
-  config.eye_height = 2.4f + 0.3f * depth;
+  config.look_height = scale * 0.8f + 0.05f * depth;
+  config.eye_height = scale * 2.4f + 0.3f * depth;
   config.aspect = static_cast<float>(width) / static_cast<float>(std::max(height, 1));
-  config.far_plane = std::max(400.0f, 4.0f * length);
+  config.far_plane = std::max(scale * 400.0f, 4.0f * length);
   return render::side_camera(config);
 }
 

@@ -34,6 +34,7 @@ ParadeOptions parade_options(const SoakOptions& options, bool variations, double
   ParadeOptions parade;
   parade.display = DisplayMode::headless;
   parade.horses = options.horses;
+  parade.clip = options.clip;
   parade.seed = options.seed;
   parade.size = options.frame;
   parade.texture_size = options.texture_size;

@@ -26,6 +26,7 @@ namespace herd::scenes {
 struct SoakOptions {
   double seconds = 60.0;  ///< both runs together: half with variations off, then half on
   int horses = 9;
+  std::string clip;           ///< the clip to walk (ParadeOptions::clip)
   double recycle_rate = 4.0;  ///< target recycles per second of wall time
   int texture_size = 1024;    ///< coat texture edge
   std::uint64_t seed = 1;

@@ -39,14 +39,15 @@ std::string name_model(const std::string& message, const std::string& name) {
   return name + ": " + message;
 }
 
-Result<VaryModel> prepare_vary_model(anim::Model model, std::string name, const systems::Recipe& recipe) {
+Result<VaryModel> prepare_vary_model(anim::Model model, std::string name, const systems::Recipe& recipe,
+                                     std::string_view clip_name) {
   VaryModel out;
   out.name = std::move(name);
   Result<anim::Skeleton> skeleton = anim::build_skeleton(model.skeleton);
   if (!skeleton) return Error{out.name + ": " + skeleton.error().message};
   out.skeleton = std::move(*skeleton);
 
-  Result<std::size_t> walk = anim::walk_clip(model);
+  Result<std::size_t> walk = anim::walk_clip(model, !clip_name.empty() ? clip_name : recipe.clip);
   if (!walk) return Error{name_model(walk.error().message, out.name)};
   out.walk_clip = *walk;
   Result<anim::Clip> clip = anim::build_clip(model.clips[out.walk_clip], out.skeleton);
@@ -57,7 +58,11 @@ Result<VaryModel> prepare_vary_model(anim::Model model, std::string name, const 
   if (!base) return Error{name_model(base.error().message, out.name)};
   out.base_image = *base;
 
-  if (Result<anim::Locomotion> plain = anim::compute_locomotion(out.skeleton, out.skeleton.rest_pose());
+  Result<anim::Gait> gait = anim::analyse_gait(model, out.skeleton, out.walk, {.forward = recipe.forward});
+  if (!gait) return Error{out.name + ": " + gait.error().message};
+  out.gait = std::move(*gait);
+  if (Result<anim::Locomotion> plain =
+          anim::compute_locomotion(out.skeleton, out.skeleton.rest_pose(), out.gait);
       !plain) {
     return Error{out.name + ": " + plain.error().message};
   }
@@ -70,10 +75,11 @@ Result<VaryModel> prepare_vary_model(anim::Model model, std::string name, const 
   return out;
 }
 
-Result<HorseShape> shape_horse(const anim::Skeleton& skeleton, const anim::SkeletonModifier& modifier) {
+Result<HorseShape> shape_horse(const anim::Skeleton& skeleton, const anim::SkeletonModifier& modifier,
+                               const anim::Gait& gait) {
   Result<std::vector<anim::Transform>> rest = modifier.apply(skeleton);
   if (!rest) return Error{rest.error().message};
-  Result<anim::Locomotion> locomotion = anim::compute_locomotion(skeleton, *rest);
+  Result<anim::Locomotion> locomotion = anim::compute_locomotion(skeleton, *rest, gait);
   if (!locomotion) return Error{locomotion.error().message};
   return HorseShape{std::move(*rest), *locomotion};
 }

@@ -147,13 +147,21 @@ TEST(ModelQueries, TheBaseCoatIndexIsWhereTheImageIsRead) {
   EXPECT_EQ(*index, 1u);
 }
 
-TEST(ModelQueries, TheWalkIsTheClipNamedWalkElseTheFirst) {
+TEST(ModelQueries, TheWalkIsTheRequestedClipElseOneNamedWalkElseTheFirst) {
   Model model;
   EXPECT_EQ(walk_clip(model).error().message, "model: animations: no clip to walk");
-  model.clips = {RawClip{"idle", 1.0f, {}}, RawClip{"Walk", 1.0f, {}}, RawClip{"walk", 1.0f, {}}};
+  EXPECT_EQ(walk_clip(model, "Run").error().message, "model: animations: no clip to walk");
+  model.clips = {RawClip{"idle", 1.0f, {}}, RawClip{"Slow_WALK_loop", 1.0f, {}}, RawClip{"walk", 1.0f, {}}};
   ASSERT_TRUE(walk_clip(model).has_value());
-  EXPECT_EQ(*walk_clip(model), 2u);
-  model.clips.pop_back();
+  EXPECT_EQ(*walk_clip(model), 1u);  // the first whose name contains "walk", in any case
+  EXPECT_EQ(*walk_clip(model, "walk"), 2u);
+  EXPECT_EQ(*walk_clip(model, "idle"), 0u);
+  EXPECT_EQ(walk_clip(model, "Run").error().message,
+            "model: animations: no clip 'Run' (the clips: 'idle', 'Slow_WALK_loop', 'walk')");
+  EXPECT_EQ(walk_clip(model, "IDLE").error().message,
+            "model: animations: no clip 'IDLE' (the clips: 'idle', 'Slow_WALK_loop', 'walk')");
+  model.clips.erase(model.clips.begin() + 1, model.clips.end());
+  model.clips.push_back(RawClip{"trot", 1.0f, {}});
   EXPECT_EQ(*walk_clip(model), 0u);
 }
 

@@ -5,6 +5,7 @@
 // same clip.
 
 #include <cstddef>
+#include <string_view>
 
 #include "herd/anim/model.hpp"
 #include "herd/anim/result.hpp"
@@ -35,8 +36,10 @@ namespace herd::anim {
 /// is left as it is; an Error as base_coat_image()'s, with `model` unchanged.
 [[nodiscard]] Status bake_flat_coat(Model& model, int flat_size);
 
-/// Index in model.clips of the clip herd walks: the one named "walk", else the first; the Error
-/// "model: animations: no clip to walk" when the model has none.
-[[nodiscard]] Result<std::size_t> walk_clip(const Model& model);
+/// Index in model.clips of the clip herd walks: the one named `requested` when it is not empty,
+/// else the first whose name contains "walk" in any case, else the first. The Error "model:
+/// animations: no clip to walk" when the model has none, and "model: animations: no clip
+/// 'NAME' (the clips: 'A', 'B')" when the requested one is not there.
+[[nodiscard]] Result<std::size_t> walk_clip(const Model& model, std::string_view requested = {});
 
 }  // namespace herd::anim
