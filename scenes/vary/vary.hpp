@@ -51,10 +51,12 @@ struct HorseShape {
 };
 
 /// Applies `modifier` to the skeleton's rest pose (anim::SkeletonModifier::apply) and computes
-/// its locomotion (anim::compute_locomotion), as the parade's SkinSystem does. An Error instead of
+/// its locomotion (anim::compute_locomotion with `gait`, which a skeleton with the horse
+/// contract's legs does without), as the parade's SkinSystem does. An Error instead of
 /// the parade's fallback to the unmodified horse: a file should not claim a shape it lacks.
 [[nodiscard]] Result<HorseShape> shape_horse(const anim::Skeleton& skeleton,
-                                             const anim::SkeletonModifier& modifier, const anim::Gait& gait);
+                                             const anim::SkeletonModifier& modifier,
+                                             const anim::Gait& gait = {});
 
 /// The walk as the horse of `shape` plays it, as an absolute glTF clip: sampled at each of its
 /// frames (round(duration · 30) frames, plus the closing key at the duration) on the horse's own

@@ -12,6 +12,10 @@ herd_test_executable(herd_scenes_tests
     vary_test.cpp
   LIBS herd_cli
 )
+target_compile_definitions(herd_scenes_tests PRIVATE HERD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+if(HERD_FOX_MODEL)
+  target_compile_definitions(herd_scenes_tests PRIVATE HERD_FOX_MODEL="${HERD_FOX_MODEL}")
+endif()
 
 # What the picture checks read of a PNG (check_png.cmake).
 add_executable(herd_png_probe png_probe.cpp)

@@ -6,15 +6,18 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "../anim/walker_model.hpp"
 #include "cli.hpp"
 #include "coat_memory.hpp"
 #include "frame_image.hpp"
+#include "herd/anim/gltf.hpp"
 #include "herd/systems/recipe.hpp"
 #include "parade_report.hpp"
 #include "run_herd.hpp"
@@ -54,7 +57,8 @@ class TempDir {
  public:
   explicit TempDir(const std::string& name)
       : path_(std::filesystem::temp_directory_path() /
-              ("herd_parade_test_" + name + "_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()))) {
+              ("herd_parade_test_" + name + "_" +
+               std::to_string(::testing::UnitTest::GetInstance()->random_seed()))) {
     std::filesystem::remove_all(path_);
     std::filesystem::create_directories(path_);
   }
@@ -362,8 +366,9 @@ using cli::test_support::run_herd;
 TEST(ParadeCommand, WritesFramesAndStats) {
   TempDir dir("command");
   const std::filesystem::path out = dir.path() / "run";
-  const Outcome result = run_herd({"parade", "--headless", "--frames", "3", "--out", out.string(), "--horses", "2",
-                                   "--size", "320x180", "--texture-size", "128", "--seed", "5", "--mask-scale", "2"});
+  const Outcome result =
+      run_herd({"parade", "--headless", "--frames", "3", "--out", out.string(), "--horses", "2", "--size",
+                "320x180", "--texture-size", "128", "--seed", "5", "--mask-scale", "2"});
   ASSERT_EQ(result.status, 0) << result.err;
   for (const char* name : {"frame_00000.png", "frame_00001.png", "frame_00002.png", "stats.json"}) {
     EXPECT_TRUE(std::filesystem::is_regular_file(out / name)) << name;
@@ -423,11 +428,99 @@ TEST(ParadeCommand, TheTextureSizeIsAPowerOfTwoFrom16To4096) {
   EXPECT_FALSE(std::filesystem::exists("unused"));
 }
 
+// A model herd did not make: four legs, its clip walking in place, centimetres, facing -x, two
+// meshes on one skin, and a recipe on its own bones.
+std::pair<std::string, std::string> walker_files(const TempDir& dir) {
+  const std::filesystem::path model = dir.path() / "walker.glb";
+  const Status saved = anim::save_glb(
+      herd::testing::walker_model({.unit = 100.0f, .forward = {-1.0f, 0.0f, 0.0f}, .two_meshes = true}),
+      model);
+  EXPECT_TRUE(saved.has_value()) << saved.error().message;
+  const std::filesystem::path recipe = dir.path() / "walker.json";
+  write_file(recipe, R"({
+  "version": 1,
+  "name": "walker",
+  "shape": {"height": {"normal": [0, 0.05]}},
+  "skeleton_modifiers": [
+    {"name": "legs", "input": "height",
+     "operations": [{"op": "scale", "bones": ["shin_a", "shin_b", "shin_c", "shin_d"], "gain": [1, 1, 1]}]}
+  ],
+  "subsystems": [
+    {"name": "patched",
+     "texture_modifiers": [
+       {"name": "patches", "lightness": {"uniform": [-0.6, 0.6]}, "saturation": -0.5,
+        "procedural": [{"frequency": [0.04, 0.04, 0.04], "displacement": {"uniform": [0, 100]},
+                        "threshold": 0.3, "sharpness": 4}]}
+     ]}
+  ]
+})");
+  return {model.string(), recipe.string()};
+}
+
+std::vector<std::uint8_t> file_bytes(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+TEST(ParadeCommand, AnInPlaceWalkerInCentimetresParades) {
+  TempDir dir("walker");
+  const auto [model, recipe] = walker_files(dir);
+  const std::filesystem::path out = dir.path() / "run";
+  const Outcome result =
+      run_herd({"parade", "--headless", "--frames", "8", "--out", out.string(), "--size", "160x90",
+                "--texture-size", "64", "--horses", "3", "--model", model, "--recipe", recipe});
+  ASSERT_EQ(result.status, 0) << result.err;
+  EXPECT_NE(result.out.find("walks its clip 'Trot cycle'"), std::string::npos) << result.out;
+  // They walk: the first and last frames differ.
+  EXPECT_NE(file_bytes(out / "frame_00000.png"), file_bytes(out / "frame_00007.png"));
+}
+
+TEST(ParadeCommand, AClipThatIsNotThereListsTheClips) {
+  TempDir dir("clip");
+  const auto [model, recipe] = walker_files(dir);
+  const std::filesystem::path out = dir.path() / "run";
+  const Outcome result = run_herd({"parade", "--headless", "--frames", "2", "--out", out.string(), "--model",
+                                   model, "--recipe", recipe, "--clip", "Gallop"});
+  EXPECT_EQ(result.status, 1);
+  EXPECT_EQ(result.err,
+            "herd parade: " + model + ": animations: no clip 'Gallop' (the clips: 'Trot cycle')\n");
+  EXPECT_FALSE(std::filesystem::exists(out));
+  EXPECT_EQ(run_herd({"parade", "--clip", ""}).status, 2);
+}
+
+#ifdef HERD_FOX_MODEL
+TEST(ParadeCommand, TheFoxParadesTheSameForTheSameSeed) {
+  TempDir dir("fox");
+  const auto frames = [&](const char* seed, const char* name) {
+    const std::filesystem::path out = dir.path() / name;
+    const Outcome result =
+        run_herd({"parade", "--headless", "--frames", "2", "--out", out.string(), "--size", "160x90",
+                  "--texture-size", "64", "--horses", "3", "--seed", seed, "--model", HERD_FOX_MODEL,
+                  "--recipe", HERD_SOURCE_DIR "/systems/recipes/fox.json"});
+    EXPECT_EQ(result.status, 0) << result.err;
+    EXPECT_NE(result.out.find("walks its clip 'Walk'"), std::string::npos) << result.out;
+    return file_bytes(out / "frame_00001.png");
+  };
+  const std::vector<std::uint8_t> a = frames("4", "a");
+  EXPECT_EQ(a, frames("4", "b"));
+  EXPECT_NE(a, frames("5", "c"));
+}
+
+TEST(ParadeCommand, TheHorsesRecipeOnTheFoxNamesTheFoxsNearestBones) {
+  const Outcome result = run_herd({"parade", "--headless", "--frames", "1", "--model", HERD_FOX_MODEL});
+  EXPECT_EQ(result.status, 1);
+  EXPECT_NE(result.err.find("unknown bone 'humerus_fl' (not in skeleton 'Fox'; nearest: b_"),
+            std::string::npos)
+      << result.err;
+  EXPECT_EQ(std::count(result.err.begin(), result.err.end(), '\n'), 1);
+}
+#endif
+
 TEST(ParadeCommand, HelpNamesTheContractFlags) {
   const Outcome result = run_herd({"parade", "--help"});
   EXPECT_EQ(result.status, 0);
-  for (const char* flag : {"--headless", "--window", "--horses", "--seed", "--frames", "--out", "--model", "--recipe",
-                           "--size", "--mask-scale"}) {
+  for (const char* flag : {"--headless", "--window", "--horses", "--seed", "--frames", "--out", "--model",
+                           "--recipe", "--size", "--mask-scale", "--clip"}) {
     EXPECT_NE(result.out.find(flag), std::string::npos) << flag;
   }
 }

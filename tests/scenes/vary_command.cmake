@@ -1,5 +1,6 @@
 # Runs `herd vary` for CTest.
-#   MODE=run:      `herd vary ARGS --out OUT` must exit 0, print "wrote N horses" and leave a PNG
+#   MODE=run:      `herd vary ARGS --out OUT` must exit 0, print the clip it walks and "wrote N
+#                  horses" and leave a PNG
 #                  and a GLB per horse and report.json in OUT, and no temporary file.
 #   MODE=validate: the Khronos glTF validator (NODE, VALIDATE) finds no error in FILE.
 #   MODE=fail:     `herd vary ARGS --out OUT` must exit STATUS with one line on stderr matching
@@ -12,7 +13,7 @@ if(MODE STREQUAL "run")
   if(NOT rc EQUAL 0)
     message(FATAL_ERROR "herd vary exited with ${rc}: ${err}")
   endif()
-  if(NOT out MATCHES "^herd vary: wrote ${COUNT} horses to ")
+  if(NOT out MATCHES "^herd vary: [^\n]+ walks its clip '[^']+'\nherd vary: wrote ${COUNT} horses to ")
     message(FATAL_ERROR "unexpected output: ${out}")
   endif()
   math(EXPR last "${COUNT} - 1")

@@ -15,8 +15,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "../anim/walker_model.hpp"
 #include "cli.hpp"
-#include "run_herd.hpp"
+#include "herd/anim/gait.hpp"
 #include "herd/anim/gltf.hpp"
 #include "herd/anim/horse.hpp"
 #include "herd/anim/horse_coat.hpp"
@@ -30,6 +31,7 @@
 #include "herd/systems/recipe.hpp"
 #include "herd/systems/simulation.hpp"
 #include "progress.hpp"
+#include "run_herd.hpp"
 #include "vary.hpp"
 
 namespace herd::scenes {
@@ -371,8 +373,8 @@ TEST_F(VaryCommand, TheSameSeedGivesTheSameBytesAndAnotherSeedOtherCoats) {
 TEST_F(VaryCommand, AMaskScaleMakesTheSameHorsesWithSofterMaskEdges) {
   const std::string model = model_file();
   auto vary = [&](const std::string& scale, const std::string& folder) {
-    const Outcome result = run_herd({"vary", "--count", "3", "--seed", "11", "--texture-size", "128", "--mask-scale",
-                                     scale, "--model", model, "--out", root_ / folder});
+    const Outcome result = run_herd({"vary", "--count", "3", "--seed", "11", "--texture-size", "128",
+                                     "--mask-scale", scale, "--model", model, "--out", root_ / folder});
     EXPECT_EQ(result.status, 0) << result.err;
   };
   vary("1", "full");
@@ -386,7 +388,8 @@ TEST_F(VaryCommand, AMaskScaleMakesTheSameHorsesWithSofterMaskEdges) {
     ASSERT_TRUE(full && half) << name;
     ASSERT_EQ(full->pixels.size(), half->pixels.size());
     std::size_t far = 0;
-    for (std::size_t i = 0; i < full->pixels.size(); ++i) far += std::abs(full->pixels[i] - half->pixels[i]) > 32 ? 1 : 0;
+    for (std::size_t i = 0; i < full->pixels.size(); ++i)
+      far += std::abs(full->pixels[i] - half->pixels[i]) > 32 ? 1 : 0;
     EXPECT_LT(far, full->pixels.size() / 20) << name;  // edges move, coats stay
     changed += full->pixels != half->pixels ? 1 : 0;
   }
@@ -589,6 +592,73 @@ TEST_F(VaryCommand, HelpNamesEveryFlag) {
 }
 
 // --- the progress bar -------------------------------------------------------------------------
+
+TEST_F(VaryCommand, AnInPlaceWalkerInCentimetresWithTwoMeshesVaries) {
+  const fs::path model = root_ / "walker.glb";
+  ASSERT_TRUE(
+      anim::save_glb(herd::testing::walker_model({.unit = 100.0f, .two_meshes = true}), model).has_value());
+  const fs::path recipe = root_ / "walker.json";
+  write_text(recipe, R"({
+  "version": 1,
+  "name": "walker",
+  "shape": {"height": {"normal": [0, 0.05]}},
+  "skeleton_modifiers": [
+    {"name": "legs", "input": "height",
+     "operations": [{"op": "scale", "bones": ["shin_a", "shin_b", "shin_c", "shin_d"], "gain": [1, 1, 1]}]}
+  ],
+  "subsystems": [
+    {"name": "patched",
+     "texture_modifiers": [
+       {"name": "patches", "lightness": {"uniform": [-0.6, 0.6]}, "saturation": -0.5,
+        "procedural": [{"frequency": [0.04, 0.04, 0.04], "displacement": {"uniform": [0, 100]},
+                        "threshold": 0.3, "sharpness": 4}]}
+     ]}
+  ]
+})");
+  const fs::path out = root_ / "out";
+  const Outcome result = run_herd({"vary", "--count", "2", "--texture-size", "64", "--model", model.string(),
+                                   "--recipe", recipe.string(), "--out", out.string()});
+  ASSERT_EQ(result.status, 0) << result.err;
+  EXPECT_NE(result.out.find("walks its clip 'Trot cycle'"), std::string::npos) << result.out;
+  for (const char* file : {"horse_0000.glb", "horse_0001.glb"}) {
+    Result<anim::Model> varied = anim::load_gltf(out / file);
+    ASSERT_TRUE(varied.has_value()) << varied.error().message;
+    EXPECT_EQ(varied->meshes.size(), 2u);
+    ASSERT_EQ(varied->clips.size(), 1u);
+    // Still a walk in place at the walker's pace (its legs swing by translation, so their length
+    // does not change its stride), its paws' boxes on the ground.
+    const anim::Skeleton skeleton = anim::build_skeleton(varied->skeleton).value();
+    const anim::Clip clip = anim::build_clip(varied->clips[0], skeleton).value();
+    const anim::Gait gait = anim::analyse_gait(*varied, skeleton, clip).value();
+    EXPECT_FALSE(gait.root_motion) << file;
+    EXPECT_NEAR(gait.speed, 100.0f * herd::testing::walker_speed, 2.0f) << file;
+    EXPECT_NEAR(gait.ground, 0.0f, 0.5f) << file;
+  }
+}
+
+TEST_F(VaryCommand, AClipThatIsNotThereListsTheClipsAndWritesNothing) {
+  const fs::path out = root_ / "out";
+  const Outcome result =
+      run_herd({"vary", "--count", "1", "--model", model_file(), "--clip", "trot", "--out", out.string()});
+  EXPECT_EQ(result.status, 1);
+  EXPECT_EQ(result.err, "herd vary: " + model_file() + ": animations: no clip 'trot' (the clips: 'walk')\n");
+  EXPECT_FALSE(fs::exists(out));
+}
+
+#ifdef HERD_FOX_MODEL
+TEST_F(VaryCommand, TheFoxVariesItsChosenClip) {
+  const fs::path out = root_ / "out";
+  const Outcome result =
+      run_herd({"vary", "--count", "1", "--texture-size", "64", "--model", HERD_FOX_MODEL, "--recipe",
+                HERD_SOURCE_DIR "/systems/recipes/fox.json", "--clip", "Run", "--out", out.string()});
+  ASSERT_EQ(result.status, 0) << result.err;
+  EXPECT_NE(result.out.find("walks its clip 'Run'"), std::string::npos) << result.out;
+  Result<anim::Model> varied = anim::load_gltf(out / "horse_0000.glb");
+  ASSERT_TRUE(varied.has_value()) << varied.error().message;
+  ASSERT_EQ(varied->clips.size(), 1u);
+  EXPECT_EQ(varied->clips[0].name, "Run");
+}
+#endif
 
 TEST(ProgressLine, ShowsBarCountsAndTimeLeft) {
   const std::string line = progress_line("herd vary", 3, 10, 4.2, 80);
