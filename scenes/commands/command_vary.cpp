@@ -134,7 +134,6 @@ int run_vary(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
   Result<scenes::VaryModel> source = scenes::prepare_vary_model(
       std::move(*loaded), model_file ? *model_file : builtin_model_name, *recipe, clip_name(args));
   if (!source) return fail(err, source.error().message);
-  out << "herd vary: " << source->name << " walks its clip '" << source->walk.name() << "'\n";
 
   // Horse i is serial i of the run, as the parade numbers its horses. Rolls are cheap and
   // deterministic: made once to check them (below, with the coat's GL limits), and again when
@@ -273,6 +272,7 @@ int run_vary(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
   char figures[128];
   std::snprintf(figures, sizeof figures, "%.1f ms per variation (median %.1f ms)", report.mean_ms(),
                 report.median_ms());
+  out << "herd vary: " << source->name << " walks its clip '" << source->walk.name() << "'\n";
   out << "herd vary: wrote " << count << (count == 1 ? " horse" : " horses") << " to " << out_dir.string()
       << ", " << figures << '\n';
   return 0;
