@@ -48,21 +48,6 @@ constexpr std::array<OptionSpec, 17> options = {{
     {"--quiet", "", "no status lines"},
 }};
 
-// "WxH" (e.g. "1280x720"); an Error naming the text otherwise. Sizes are checked by the parade.
-Result<scenes::FrameSize> parse_frame_size(std::string_view text) {
-  const auto bad = [&] { return Error{"size '" + std::string(text) + "': expected WxH, e.g. 1280x720"}; };
-  const std::size_t x = text.find_first_of("xX");
-  if (x == std::string_view::npos || x == 0 || x + 1 == text.size()) return bad();
-  scenes::FrameSize size;
-  const char* begin = text.data();
-  const char* mid = begin + x;
-  const char* end = begin + text.size();
-  auto [w_end, w_error] = std::from_chars(begin, mid, size.width);
-  auto [h_end, h_error] = std::from_chars(mid + 1, end, size.height);
-  if (w_error != std::errc{} || w_end != mid || h_error != std::errc{} || h_end != end) return bad();
-  return size;
-}
-
 std::string frame_name(std::uint64_t frame) {
   char name[32];
   std::snprintf(name, sizeof name, "frame_%05llu.png", static_cast<unsigned long long>(frame));
@@ -100,7 +85,7 @@ int run_parade(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
   if (auto recipe = args.value("--recipe")) o.recipe = *recipe;
   o.clip = clip_name(args);
   if (auto size = args.value("--size")) {
-    Result<scenes::FrameSize> parsed = parse_frame_size(*size);
+    Result<scenes::FrameSize> parsed = scenes::parse_frame_size(*size);
     if (!parsed) throw UsageError("--size: " + parsed.error().message);
     // Out of range is a bad command line too (exit 2), found before anything is allocated.
     if (Status fits = scenes::check_frame_size(*parsed); !fits)

@@ -1,8 +1,11 @@
 #include "parade_options.hpp"
 
 #include <cassert>
+#include <charconv>
 #include <cmath>
 #include <string>
+#include <string_view>
+#include <system_error>
 
 namespace herd::scenes {
 namespace {
@@ -25,13 +28,28 @@ std::string_view to_string(DisplayMode mode) {
   return "auto";
 }
 
+Result<FrameSize> parse_frame_size(std::string_view text) {
+  const auto bad = [&] { return Error{"size '" + std::string(text) + "': expected WxH, e.g. 1280x720"}; };
+  const std::size_t x = text.find_first_of("xX");
+  if (x == std::string_view::npos || x == 0 || x + 1 == text.size()) return bad();
+  FrameSize size;
+  const char* begin = text.data();
+  const char* mid = begin + x;
+  const char* end = begin + text.size();
+  auto [w_end, w_error] = std::from_chars(begin, mid, size.width);
+  auto [h_end, h_error] = std::from_chars(mid + 1, end, size.height);
+  if (w_error != std::errc{} || w_end != mid || h_error != std::errc{} || h_end != end) return bad();
+  return size;
+}
+
 Status check_frame_size(FrameSize size) {
   const std::string what = "size " + std::to_string(size.width) + "x" + std::to_string(size.height);
   if (size.width < 1 || size.height < 1 || size.width > max_frame_edge || size.height > max_frame_edge) {
     return Error{what + ": each side must be 1 to " + std::to_string(max_frame_edge)};
   }
   if (std::int64_t{size.width} * size.height > max_frame_pixels) {
-    return Error{what + ": more than the limit of " + std::to_string(max_frame_pixels) + " pixels (8192x8192)"};
+    return Error{what + ": more than the limit of " + std::to_string(max_frame_pixels) +
+                 " pixels (8192x8192)"};
   }
   return Ok{};
 }

@@ -36,6 +36,10 @@ inline constexpr std::int64_t max_frame_pixels = std::int64_t{8192} * 8192;
 /// Most horses in a parade (100,000 took 3.8 GB; 10,000 stay well under 2 GB).
 inline constexpr int max_parade_horses = 10000;
 
+/// "WxH" (e.g. "1280x720") as a frame size; an Error naming the text otherwise (the limits are
+/// check_frame_size()'s). The command line's --size and the CLI fuzz target read it so.
+[[nodiscard]] Result<FrameSize> parse_frame_size(std::string_view text);
+
 /// Checks a frame size against the limits above; an Error "size WxH: reason" otherwise.
 [[nodiscard]] Status check_frame_size(FrameSize size);
 
