@@ -7,6 +7,27 @@
 #include "version.hpp"
 
 namespace herd::cli {
+
+std::string UsageError::one_line(const std::string& text) {
+  std::string line;
+  for (const char c : text) {
+    const auto byte = static_cast<unsigned char>(c);
+    if (c == '\n') {
+      line += "\\n";
+    } else if (c == '\t') {
+      line += "\\t";
+    } else if (byte < 0x20 || byte == 0x7f) {
+      static constexpr char hex[] = "0123456789abcdef";
+      line += "\\x";
+      line += hex[byte >> 4];
+      line += hex[byte & 15];
+    } else {
+      line += c;
+    }
+  }
+  return line;
+}
+
 namespace {
 
 const OptionSpec* find_spec(std::span<const OptionSpec> specs, std::string_view name) {

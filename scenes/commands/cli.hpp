@@ -16,7 +16,13 @@ namespace herd::cli {
 /// A bad command line; main() prints it as one line and exits with status 2.
 class UsageError : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  /// `message` as one line: control characters (what the user typed may be echoed in it) are
+  /// written as escapes, \n, \t or \xNN.
+  explicit UsageError(const std::string& message) : std::runtime_error(one_line(message)) {}
+  explicit UsageError(const char* message) : UsageError(std::string(message)) {}
+
+ private:
+  static std::string one_line(const std::string& text);
 };
 
 /// One `--name [VALUE]` option. An empty value_name makes it a flag that takes no value.

@@ -3,7 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <sstream>
+#include <string>
 
 namespace herd::cli {
 namespace {
@@ -64,12 +66,32 @@ TEST(ParseArgs, ValuesFlagsAndPositionals) {
   EXPECT_EQ(args.positional[0], "model.glb");
 }
 
+// Found by the CLI fuzz target: an argument with a newline, echoed in the error, made it two
+// lines. Control characters are written as escapes.
+TEST(ParseArgs, AnErrorEchoingControlCharactersStaysOneLine) {
+  try {
+    (void)parse({"----frames\n--horses", "6"});
+    FAIL() << "an unknown option must be refused";
+  } catch (const UsageError& error) {
+    const std::string message = error.what();
+    EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+    EXPECT_NE(message.find("----frames\\n--horses"), std::string::npos) << message;
+  }
+  EXPECT_EQ(std::string(UsageError("a\tb\x01"
+                                   "c")
+                            .what()),
+            "a\\tb\\x01c");
+  Outcome result = run_herd({"parade", "--size", "12\nx4"});
+  EXPECT_EQ(result.status, 2);
+  EXPECT_EQ(std::count(result.err.begin(), result.err.end(), '\n'), 1) << result.err;
+}
+
 TEST(ParseArgs, RejectsBadCommandLines) {
-  EXPECT_THROW(parse({"--speed", "3"}), UsageError);             // unknown option
-  EXPECT_THROW(parse({"--count"}), UsageError);                  // missing value
+  EXPECT_THROW(parse({"--speed", "3"}), UsageError);                  // unknown option
+  EXPECT_THROW(parse({"--count"}), UsageError);                       // missing value
   EXPECT_THROW(parse({"--count", "1", "--count", "2"}), UsageError);  // given twice
-  EXPECT_THROW(parse({"--headless=yes"}), UsageError);           // flag with a value
-  EXPECT_THROW(parse({"extra"}), UsageError);                    // no positionals allowed
+  EXPECT_THROW(parse({"--headless=yes"}), UsageError);                // flag with a value
+  EXPECT_THROW(parse({"extra"}), UsageError);                         // no positionals allowed
   EXPECT_THROW((void)parse({}).required("--out"), UsageError);
 }
 
