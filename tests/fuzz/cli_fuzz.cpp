@@ -57,8 +57,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       }
       if (option.name == "--size") {
         if (auto value = parsed.value(option.name)) {
+          // As the parade command reports it: a UsageError of the parse's message.
           auto frame = herd::scenes::parse_frame_size(*value);
-          if (!frame) expect_one_line(frame.error().message);
+          if (!frame) expect_one_line(UsageError("--size: " + frame.error().message).what());
         }
       }
     }
