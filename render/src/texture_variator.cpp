@@ -44,13 +44,6 @@ class HeldTargets {
   HeldTargets& operator=(const HeldTargets&) = delete;
   ~HeldTargets() { release_all(); }
   void add(TargetHandle handle) { held_.push_back(handle); }
-  /// Releases one held target now (it was consumed).
-  void release(TargetHandle handle) {
-    const auto it = std::find(held_.begin(), held_.end(), handle);
-    if (it == held_.end()) return;
-    resources_.release(handle);
-    held_.erase(it);
-  }
   /// Stops holding everything: the caller keeps the targets.
   void dismiss() { held_.clear(); }
   void release_all() {
