@@ -167,4 +167,23 @@ inline anim::Model walker_model(const WalkerOptions& options = {}) {
   return model;
 }
 
+/// A recipe for walker_model(): its shins lengthened by height, patches of procedural colour.
+inline constexpr const char* walker_recipe_json = R"({
+  "version": 1,
+  "name": "walker",
+  "shape": {"height": {"normal": [0, 0.05]}},
+  "skeleton_modifiers": [
+    {"name": "legs", "input": "height",
+     "operations": [{"op": "scale", "bones": ["shin_a", "shin_b", "shin_c", "shin_d"], "gain": [1, 1, 1]}]}
+  ],
+  "subsystems": [
+    {"name": "patched",
+     "texture_modifiers": [
+       {"name": "patches", "lightness": {"uniform": [-0.6, 0.6]}, "saturation": -0.5,
+        "procedural": [{"frequency": [0.04, 0.04, 0.04], "displacement": {"uniform": [0, 100]},
+                        "threshold": 0.3, "sharpness": 4}]}
+     ]}
+  ]
+})";
+
 }  // namespace herd::testing

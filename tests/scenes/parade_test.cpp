@@ -437,23 +437,7 @@ std::pair<std::string, std::string> walker_files(const TempDir& dir) {
       model);
   EXPECT_TRUE(saved.has_value()) << saved.error().message;
   const std::filesystem::path recipe = dir.path() / "walker.json";
-  write_file(recipe, R"({
-  "version": 1,
-  "name": "walker",
-  "shape": {"height": {"normal": [0, 0.05]}},
-  "skeleton_modifiers": [
-    {"name": "legs", "input": "height",
-     "operations": [{"op": "scale", "bones": ["shin_a", "shin_b", "shin_c", "shin_d"], "gain": [1, 1, 1]}]}
-  ],
-  "subsystems": [
-    {"name": "patched",
-     "texture_modifiers": [
-       {"name": "patches", "lightness": {"uniform": [-0.6, 0.6]}, "saturation": -0.5,
-        "procedural": [{"frequency": [0.04, 0.04, 0.04], "displacement": {"uniform": [0, 100]},
-                        "threshold": 0.3, "sharpness": 4}]}
-     ]}
-  ]
-})");
+  write_file(recipe, herd::testing::walker_recipe_json);
   return {model.string(), recipe.string()};
 }
 

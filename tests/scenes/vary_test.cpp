@@ -598,23 +598,7 @@ TEST_F(VaryCommand, AnInPlaceWalkerInCentimetresWithTwoMeshesVaries) {
   ASSERT_TRUE(
       anim::save_glb(herd::testing::walker_model({.unit = 100.0f, .two_meshes = true}), model).has_value());
   const fs::path recipe = root_ / "walker.json";
-  write_text(recipe, R"({
-  "version": 1,
-  "name": "walker",
-  "shape": {"height": {"normal": [0, 0.05]}},
-  "skeleton_modifiers": [
-    {"name": "legs", "input": "height",
-     "operations": [{"op": "scale", "bones": ["shin_a", "shin_b", "shin_c", "shin_d"], "gain": [1, 1, 1]}]}
-  ],
-  "subsystems": [
-    {"name": "patched",
-     "texture_modifiers": [
-       {"name": "patches", "lightness": {"uniform": [-0.6, 0.6]}, "saturation": -0.5,
-        "procedural": [{"frequency": [0.04, 0.04, 0.04], "displacement": {"uniform": [0, 100]},
-                        "threshold": 0.3, "sharpness": 4}]}
-     ]}
-  ]
-})");
+  write_text(recipe, herd::testing::walker_recipe_json);
   const fs::path out = root_ / "out";
   const Outcome result = run_herd({"vary", "--count", "2", "--texture-size", "64", "--model", model.string(),
                                    "--recipe", recipe.string(), "--out", out.string()});
