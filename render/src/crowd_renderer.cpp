@@ -114,6 +114,22 @@ int mip_count(int size) {
   return levels;
 }
 
+// An image of 1 to 4 channels (checked by the caller) as RGBA8 texels: grey spread over RGB,
+// a second channel or 255 as alpha.
+std::vector<std::uint8_t> expand_to_rgba(const anim::Image& image) {
+  const std::size_t count = static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height);
+  const auto c = static_cast<std::size_t>(image.channels);
+  std::vector<std::uint8_t> out(count * 4);
+  for (std::size_t i = 0; i < count; ++i) {
+    const std::uint8_t* p = &image.pixels[i * c];
+    out[i * 4 + 0] = p[0];
+    out[i * 4 + 1] = c >= 3 ? p[1] : p[0];
+    out[i * 4 + 2] = c >= 3 ? p[2] : p[0];
+    out[i * 4 + 3] = c == 4 ? p[3] : (c == 2 ? p[1] : 255);
+  }
+  return out;
+}
+
 // The base colour image as square RGBA8 texels, or an Error naming what is wrong.
 Result<std::vector<std::uint8_t>> rgba_texels(const anim::Image& image) {
   if (image.width <= 0 || image.width != image.height) {
@@ -127,16 +143,7 @@ Result<std::vector<std::uint8_t>> rgba_texels(const anim::Image& image) {
                  std::to_string(image.width) + "x" + std::to_string(image.height) + "x" +
                  std::to_string(image.channels)};
   }
-  std::vector<std::uint8_t> out(count * 4);
-  const auto c = static_cast<std::size_t>(image.channels);
-  for (std::size_t i = 0; i < count; ++i) {
-    const std::uint8_t* p = &image.pixels[i * c];
-    out[i * 4 + 0] = p[0];
-    out[i * 4 + 1] = c >= 3 ? p[1] : p[0];
-    out[i * 4 + 2] = c >= 3 ? p[2] : p[0];
-    out[i * 4 + 3] = c == 4 ? p[3] : (c == 2 ? p[1] : 255);
-  }
-  return out;
+  return expand_to_rgba(image);
 }
 
 void upload_storage(gl::Buffer& buffer, const void* data, std::size_t bytes) {
@@ -165,14 +172,7 @@ Result<gl::Texture> upload_srgb(const anim::Image& image) {
     return Error{"image '" + image.name + "': pixels: size does not match " + std::to_string(image.width) +
                  "x" + std::to_string(image.height) + "x" + std::to_string(image.channels)};
   }
-  std::vector<std::uint8_t> rgba(count * 4);
-  for (std::size_t i = 0; i < count; ++i) {
-    const std::uint8_t* p = &image.pixels[i * c];
-    rgba[i * 4 + 0] = p[0];
-    rgba[i * 4 + 1] = c >= 3 ? p[1] : p[0];
-    rgba[i * 4 + 2] = c >= 3 ? p[2] : p[0];
-    rgba[i * 4 + 3] = c == 4 ? p[3] : (c == 2 ? p[1] : 255);
-  }
+  const std::vector<std::uint8_t> rgba = expand_to_rgba(image);
   gl::Texture texture = gl::create_texture(GL_TEXTURE_2D);
   glTextureStorage2D(texture.id(), mip_count(std::max(image.width, image.height)), GL_SRGB8_ALPHA8,
                      image.width, image.height);
