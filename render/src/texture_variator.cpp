@@ -234,7 +234,7 @@ Result<const PreparedModel::SizeCache*> TextureVariator::size_cache(const Prepar
       if (landed == 1) std::swap(positions, *spare);
       resources_->release(*spare);
     }
-    it = sizes.emplace(key, PreparedModel::SizeCache{positions, SizeLayout{size, {}, {}, {}}}).first;
+    it = sizes.emplace(key, PreparedModel::SizeCache{positions, SizeLayout{}}).first;
   }
   PreparedModel::SizeCache& cache = it->second;
   SizeLayout& layout = cache.layout;
@@ -428,7 +428,7 @@ Result<VariationJob> TextureVariator::start(const PreparedModel& model, const Te
   input.mask_layout = j.mask_cache != nullptr ? &j.mask_cache->layout : nullptr;
   input.layout = &j.cache->layout;
   input.filter_slices = filter_.can_slice(dilate ? &*j.cache->layout.dilation : nullptr) ? slices : 1;
-  input.limits = {filter_.layers_per_pass(), filter_.mask_units(), blender_.units()};
+  input.limits = {filter_.layers_per_pass(), filter_.mask_units()};
   auto plan = plan_coat(input);
   if (!plan) return plan.error();
   j.plan = std::move(plan).value();

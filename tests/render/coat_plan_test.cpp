@@ -42,7 +42,6 @@ anim::Image band(int size, int y0, int y1) {
 // asked), and `masks` image masks (bands of 16 rows from the top, one after the other, wrapping).
 SizeLayout layout_of(int size, int masks, bool dilation = true) {
   SizeLayout layout;
-  layout.size = size;
   const FloatImage positions = square_positions(size);
   layout.mask_tiles = PositionTiles::create(positions, 8).value();
   if (dilation)

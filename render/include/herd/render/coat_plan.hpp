@@ -48,7 +48,6 @@ struct ImageMaskTiles {
 /// What the plans of one coat size need of the model, computed once per size from its position
 /// map (and kept by the PreparedModel).
 struct SizeLayout {
-  int size = 0;
   /// For the masks made at this size: per tile, the box of its bind-pose positions.
   std::optional<PositionTiles> mask_tiles;
   /// For coats of this size: the seam dilation (CPU side; the variator uploads it).
@@ -67,7 +66,6 @@ struct SizeLayout {
 struct CoatLimits {
   int layers_per_draw = 8;  ///< ColourFilterPass::layers_per_pass()
   int mask_units = 8;       ///< ColourFilterPass::mask_units()
-  int blend_units = 16;     ///< TextureBlender::units() (for folding image masks)
 };
 
 /// An image mask as a plan names it: a mask of the model (index into its masks), or, at
