@@ -222,13 +222,14 @@ TEST(SimulationGait, AnInPlaceWalkerFacingAnyAxisWalksWithoutSliding) {
 TEST(SimulationGait, ARecipesSpeedAndForwardWin) {
   const herd::anim::Model model = herd::testing::walker_model();
   Result<Simulation> fast =
-      Simulation::create(model.skeleton, model.clips[0], long_scene(), plain_roll(), 130, {.speed = 0.9f});
+      Simulation::create(model.skeleton, model.clips[0], long_scene(), plain_roll(), 130,
+                         {.speed = 0.9f, .forward = std::nullopt, .ground = std::nullopt});
   ASSERT_TRUE(fast) << fast.error().message;
   EXPECT_EQ(fast->assets().walk_speed, 0.9f);
   // Told the walker faces -x (its feet then move across it, not back), it needs a speed too.
   Result<Simulation> turned =
       Simulation::create(model.skeleton, model.clips[0], long_scene(), plain_roll(), 130,
-                         {.speed = 0.5f, .forward = glm::vec3(-1.0f, 0.0f, 0.0f)});
+                         {.speed = 0.5f, .forward = glm::vec3(-1.0f, 0.0f, 0.0f), .ground = std::nullopt});
   ASSERT_TRUE(turned) << turned.error().message;
   EXPECT_NEAR(turned->assets().model_yaw, 1.5707964f, 1e-6f);
   EXPECT_EQ(turned->assets().walk_speed, 0.5f);
@@ -248,10 +249,10 @@ TEST(SimulationGait, AClipThatDoesNotWalkIsAnError) {
       sim.error().message,
       "clip 'Idle': does not walk (its feet stay where they are); choose a walking clip or give the recipe a "
       "\"speed\"");
-  const Result<Simulation> horse_speed =
-      Simulation::create(herd::anim::build_horse_skeleton(),
-                         herd::anim::build_walk_clip(herd::anim::build_horse_skeleton()).value(),
-                         long_scene(), plain_roll(), 130, {.speed = 1.0f});
+  const Result<Simulation> horse_speed = Simulation::create(
+      herd::anim::build_horse_skeleton(),
+      herd::anim::build_walk_clip(herd::anim::build_horse_skeleton()).value(), long_scene(), plain_roll(),
+      130, {.speed = 1.0f, .forward = std::nullopt, .ground = std::nullopt});
   ASSERT_FALSE(horse_speed);
   EXPECT_EQ(horse_speed.error().message,
             "clip 'walk': speed: the horse's walk moves its root; a speed is for a clip in place");
