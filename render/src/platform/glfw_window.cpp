@@ -7,12 +7,38 @@
 #include <GLFW/glfw3.h>
 
 #include <string>
+#include <string_view>
+#include <vector>
+
+#if defined(__SANITIZE_ADDRESS__)
+#include <dlfcn.h>
+#include <link.h>
+#endif
 
 #include "herd/render/window.hpp"
 #include "platform/gl_setup.hpp"
 
 namespace herd::render {
 namespace {
+
+// Under AddressSanitizer only: marks the loaded Mesa drivers (".../dri/NAME_dri.so") as never
+// unloaded. glfwTerminate unloads libGL and with it the driver, whose caches of the window's
+// readback buffers then point nowhere LeakSanitizer can see, so at exit it reports them as leaks
+// from an "<unknown module>", which no suppression can name. Loaded, they are reachable, as they
+// are in a normal build until the process ends.
+void keep_gl_drivers_loaded() {
+#if defined(__SANITIZE_ADDRESS__)
+  std::vector<std::string> drivers;
+  dl_iterate_phdr(
+      [](dl_phdr_info* info, std::size_t, void* found) {
+        const std::string_view name = info->dlpi_name != nullptr ? info->dlpi_name : "";
+        if (name.find("/dri/") != std::string_view::npos) static_cast<std::vector<std::string>*>(found)->emplace_back(name);
+        return 0;
+      },
+      &drivers);
+  for (const std::string& driver : drivers) dlopen(driver.c_str(), RTLD_NOW | RTLD_NOLOAD | RTLD_NODELETE);
+#endif
+}
 
 std::string glfw_error() {
   const char* description = nullptr;
@@ -27,6 +53,7 @@ class GlfwWindow final : public Window {
   ~GlfwWindow() override {
     if (glfwGetCurrentContext() == window_ && info_.debug) platform::remove_debug_output();
     glfwDestroyWindow(window_);
+    keep_gl_drivers_loaded();
     glfwTerminate();
   }
 
