@@ -225,11 +225,10 @@ foreach(bad recipe model count)
                    "-DMESSAGE=${reason}" -DOUT=${herd_vary_dir}/bad_${bad} -P ${herd_vary_script})
   set_tests_properties(herd.vary.bad_${bad} PROPERTIES TIMEOUT 60)
 endforeach()
-# The windowed parade under a virtual X server: asked for, and found by the automatic mode. In
-# the sanitizer build LeakSanitizer sees a small allocation libopenvdb (pulled in by OpenImageIO)
-# never frees when the GLX path runs; it is not ours, so it is suppressed for these two runs.
+# The windowed parade under a virtual X server: asked for, and found by the automatic mode. Both
+# run under LeakSanitizer in the sanitizer build, with no suppressions (the window keeps Mesa's
+# driver loaded there; render/src/platform/glfw_window.cpp says why).
 find_program(HERD_XVFB_RUN xvfb-run)
-file(WRITE ${herd_parade_dir}/lsan.supp "leak:libopenvdb.so\n")
 if(HERD_XVFB_RUN)
   # Each must end well: exit 0 after the line printed when the frames are done.
   add_test(NAME herd.parade.window_under_xvfb
@@ -238,15 +237,13 @@ if(HERD_XVFB_RUN)
                    -DSTATUS=0
                    "-DSTDOUT=^herd parade: 3 horses, window, 320x180[^\n]*\n.*herd parade: done, frame 5: [^\n]*\nherd parade: wrote 5 frames and stats.json to [^\n]*window\n$"
                    -P ${herd_expect_run})
-  set_tests_properties(herd.parade.window_under_xvfb PROPERTIES TIMEOUT 120
-    ENVIRONMENT "LSAN_OPTIONS=suppressions=${herd_parade_dir}/lsan.supp")
+  set_tests_properties(herd.parade.window_under_xvfb PROPERTIES TIMEOUT 120)
   add_test(NAME herd.parade.auto_under_xvfb
            COMMAND ${CMAKE_COMMAND}
                    "-DCMD=${HERD_XVFB_RUN};-a;$<TARGET_FILE:herd>;parade;--frames;3;--size;320x180;--texture-size;128;--horses;3"
                    -DSTATUS=0 "-DSTDOUT=^herd parade: 3 horses, window, 320x180[^\n]*\n.*herd parade: done, frame 3: [^\n]*\n$"
                    -P ${herd_expect_run})
-  set_tests_properties(herd.parade.auto_under_xvfb PROPERTIES TIMEOUT 120
-    ENVIRONMENT "LSAN_OPTIONS=suppressions=${herd_parade_dir}/lsan.supp")
+  set_tests_properties(herd.parade.auto_under_xvfb PROPERTIES TIMEOUT 120)
 endif()
 
 # `herd vary` stopped half-way (SIGTERM, a full disk as RLIMIT_FSIZE) leaves no DIR and no DIR.partial.
