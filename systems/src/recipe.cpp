@@ -22,6 +22,14 @@
 
 namespace herd::systems {
 
+std::size_t coat_passes(const Subsystem& subsystem) {
+  std::size_t passes = 0;
+  for (const TextureModifierSpec& modifier : subsystem.texture_modifiers) {
+    passes += modifier.procedural.size() + modifier.image_masks.size() + static_cast<std::size_t>(modifier.repeat);
+  }
+  return passes;
+}
+
 namespace {
 
 using nlohmann::json;
@@ -490,6 +498,12 @@ class Parser {
       expect_type(*mods, mp, mods->is_array(), "an array of texture modifiers");
       for (std::size_t i = 0; i < mods->size(); ++i) {
         s.texture_modifiers.push_back(texture_modifier((*mods)[i], mp + "/" + std::to_string(i)));
+      }
+      // Refused before any horse is rolled: a coat within every field's domain could still ask
+      // for thousands of full-coat passes (50 modifiers of 50 masks repeated 8 times).
+      if (const std::size_t passes = coat_passes(s); passes > max_coat_passes) {
+        fail(mp, "a coat of this subsystem takes " + std::to_string(passes) + " passes (one per mask, one per repeat " +
+                     "of each filter), more than " + std::to_string(max_coat_passes));
       }
     }
     s.skeleton_modifiers = skeleton_modifiers(j, path);

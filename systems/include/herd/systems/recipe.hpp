@@ -6,6 +6,7 @@
 // documented in systems/recipes/README.md.
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <filesystem>
 #include <optional>
@@ -100,6 +101,15 @@ struct Subsystem {
   std::vector<SkeletonModifierSpec> skeleton_modifiers;
   std::string path;  ///< JSON pointer, for messages
 };
+
+/// Most passes over the coat one subsystem's texture modifiers may take together (coat_passes):
+/// a bound on the work and the render targets of one coat, checked when the recipe is parsed.
+/// The parade recipe's largest subsystem (bay) takes 39.
+inline constexpr std::size_t max_coat_passes = 256;
+
+/// The passes over the coat `subsystem`'s texture modifiers take: one per mask (procedural or
+/// image) and one per repeat of each filter, whether or not a modifier is enabled on a roll.
+[[nodiscard]] std::size_t coat_passes(const Subsystem& subsystem);
 
 /// An image mask the recipe names by file (`"image_masks": {"belly": "fox_belly.png"}`).
 struct ImageMaskFile {
