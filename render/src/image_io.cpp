@@ -2,14 +2,24 @@
 
 #include <epoxy/gl.h>
 
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
 #include <algorithm>
 #include <bit>
 #include <cctype>
+#include <cerrno>
 #include <cmath>
+#include <cstdint>
+#include <fstream>
+#include <iterator>
+#include <span>
 #include <string>
 #include <system_error>
+#include <vector>
+
+#include "herd/anim/image_io.hpp"
+#include "herd/anim/limits.hpp"
 
 namespace herd::render {
 namespace {
@@ -88,7 +98,9 @@ Result<int> resolve_channels(const TextureLevelInfo& info, int wanted, bool allo
 }
 
 // Writes `data` (rows top to bottom) through OpenImageIO into a temporary file beside `file`,
-// then renames it into place, so a failed write never leaves a half-written `file`.
+// then renames it into place, so a failed write never leaves a half-written `file`. Formats that
+// can (PNG, EXR, ...: supports("ioproxy")) are encoded in memory and written here, where every
+// write is checked: OIIO's own file writers ignore a full disk and report success.
 Status write_pixels(const std::filesystem::path& file, int width, int height, int channels,
                     OIIO::TypeDesc data_type, OIIO::TypeDesc file_type, const void* data) {
   const std::string name = file.string();
@@ -100,30 +112,86 @@ Status write_pixels(const std::filesystem::path& file, int width, int height, in
   partial_name += ".partial";
   partial_name += file.extension().string();
   const std::filesystem::path partial = file.parent_path() / partial_name;
+  const auto fail = [&](const std::string& reason) -> Status {
+    std::error_code ignored;
+    std::filesystem::remove(partial, ignored);
+    return Error{name + ": cannot write: " + reason};
+  };
   OIIO::ImageSpec spec(width, height, channels, file_type);
   // Our pixels carry straight (unassociated) alpha, as glTF and PNG mean it; without this hint
   // OIIO takes them as premultiplied and divides colour by alpha on the way out.
   spec.attribute("oiio:UnassociatedAlpha", 1);
-  if (!output->open(partial.string(), spec)) {
-    return Error{name + ": cannot write: " + first_line(output->geterror())};
-  }
+  std::vector<unsigned char> encoded;
+  OIIO::Filesystem::IOVecOutput memory(encoded);
+  const bool in_memory = output->supports("ioproxy") != 0 && output->set_ioproxy(&memory);
+  if (!output->open(partial.string(), spec)) return fail(first_line(output->geterror()));
   const bool written = output->write_image(data_type, data);
   const bool closed = output->close();
-  if (!written || !closed) {
-    std::string reason = first_line(output->geterror());
-    std::error_code ignored;
-    std::filesystem::remove(partial, ignored);
-    return Error{name + ": cannot write: " + reason};
+  if (!written || !closed) return fail(first_line(output->geterror()));
+  if (in_memory) {
+    errno = 0;
+    std::ofstream stream(partial, std::ios::binary | std::ios::trunc);
+    if (stream) stream.write(reinterpret_cast<const char*>(encoded.data()), static_cast<std::streamsize>(encoded.size()));
+    if (stream) stream.close();
+    if (!stream) return fail(errno != 0 ? std::generic_category().message(errno) : "the write failed");
   }
   std::error_code error;
   std::filesystem::rename(partial, file, error);
-  if (error) {
-    std::error_code ignored;
-    std::filesystem::remove(partial, ignored);
-    return Error{name + ": cannot write: rename failed: " + error.message()};
-  }
+  if (error) return fail("rename failed: " + error.message());
   return Ok{};
 }
+
+// PNG and JPEG start with these bytes; anim::decode_image reads them without printing anything.
+bool decoded_by_herd(std::span<const std::uint8_t> head) {
+  constexpr std::uint8_t png[] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  constexpr std::uint8_t jpeg[] = {0xff, 0xd8, 0xff};
+  return (head.size() >= sizeof png && std::equal(std::begin(png), std::end(png), head.begin())) ||
+         (head.size() >= sizeof jpeg && std::equal(std::begin(jpeg), std::end(jpeg), head.begin()));
+}
+
+// The file's bytes, at most anim::limits::max_file_bytes of them.
+Result<std::vector<std::uint8_t>> read_bytes(const std::filesystem::path& file) {
+  const std::string name = file.string();
+  std::error_code error;
+  const std::uintmax_t size = std::filesystem::file_size(file, error);
+  if (error) return Error{name + ": cannot read: " + error.message()};
+  if (size > anim::limits::max_file_bytes) {
+    return Error{name + ": " + std::to_string(size) + " bytes, more than the limit of " +
+                 std::to_string(anim::limits::max_file_bytes)};
+  }
+  std::vector<std::uint8_t> bytes(static_cast<std::size_t>(size));
+  std::ifstream in(file, std::ios::binary);
+  if (!in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(bytes.size())))
+    return Error{name + ": cannot read"};
+  return bytes;
+}
+
+// Any other format OpenImageIO reads (TIFF, EXR, ...), as 8-bit with its own channel count (≤ 4).
+Result<anim::Image> load_with_openimageio(const std::string& name) {
+  // Keep alpha straight: by default OIIO premultiplies colour by alpha when reading.
+  OIIO::ImageSpec hints;
+  hints.attribute("oiio:UnassociatedAlpha", 1);
+  auto input = OIIO::ImageInput::open(name, &hints);
+  if (!input) return Error{name + ": cannot read image: " + first_line(OIIO::geterror())};
+  const OIIO::ImageSpec& spec = input->spec();
+  // A forged header must not ask for gigabytes.
+  if (spec.width <= 0 || spec.height <= 0 || spec.width > anim::limits::max_image_side ||
+      spec.height > anim::limits::max_image_side || spec.depth > 1 || spec.nchannels < 1) {
+    return Error{name + ": unsupported image size " + std::to_string(spec.width) + "x" +
+                 std::to_string(spec.height) + " with " + std::to_string(spec.nchannels) + " channels"};
+  }
+  anim::Image image;
+  image.width = spec.width;
+  image.height = spec.height;
+  image.channels = std::min(spec.nchannels, 4);
+  image.pixels.resize(std::size_t(spec.width) * std::size_t(spec.height) * std::size_t(image.channels));
+  if (!input->read_image(0, 0, 0, image.channels, OIIO::TypeDesc::UINT8, image.pixels.data())) {
+    return Error{name + ": cannot read image: " + first_line(input->geterror())};
+  }
+  input->close();
+  return image;
+}
+
 
 }  // namespace
 
@@ -261,51 +329,33 @@ Result<anim::Image> load_image(const std::filesystem::path& file, int channels) 
   std::error_code error;
   if (!std::filesystem::exists(file, error)) return Error{name + ": no such file"};
   if (!std::filesystem::is_regular_file(file, error)) return Error{name + ": not a regular file"};
-  // Keep alpha straight: by default OIIO premultiplies colour by alpha when reading.
-  OIIO::ImageSpec hints;
-  hints.attribute("oiio:UnassociatedAlpha", 1);
-  auto input = OIIO::ImageInput::open(name, &hints);
-  if (!input) return Error{name + ": cannot read image: " + first_line(OIIO::geterror())};
-  const OIIO::ImageSpec& spec = input->spec();
-  constexpr int max_side = 16384;  // a forged header must not ask for gigabytes
-  if (spec.width <= 0 || spec.height <= 0 || spec.width > max_side || spec.height > max_side ||
-      spec.depth > 1 || spec.nchannels < 1) {
-    return Error{name + ": unsupported image size " + std::to_string(spec.width) + "x" +
-                 std::to_string(spec.height) + " with " + std::to_string(spec.nchannels) + " channels"};
-  }
-  const int source = std::min(spec.nchannels, 4);
-  const std::size_t texels = std::size_t(spec.width) * std::size_t(spec.height);
-  std::vector<std::uint8_t> decoded(texels * std::size_t(source));
-  if (!input->read_image(0, 0, 0, source, OIIO::TypeDesc::UINT8, decoded.data())) {
-    return Error{name + ": cannot read image: " + first_line(input->geterror())};
-  }
-  input->close();
-
+  Result<std::vector<std::uint8_t>> bytes = read_bytes(file);
+  if (!bytes) return bytes.error();
+  // Grey + alpha comes back as RGBA from anim::decode_image, and as 2 channels from OIIO.
+  Result<anim::Image> decoded = decoded_by_herd(*bytes) ? anim::decode_image(*bytes, name) : load_with_openimageio(name);
+  if (!decoded) return decoded.error();
+  decoded->name = file.stem().string();
+  const int source = decoded->channels;
   int wanted = channels;
   if (wanted == 0) wanted = source == 2 ? 4 : source;  // Image has no grey + alpha layout
+  if (wanted == source) return decoded;
+  const std::size_t texels = std::size_t(decoded->width) * std::size_t(decoded->height);
   anim::Image image;
-  image.name = file.stem().string();
-  image.width = spec.width;
-  image.height = spec.height;
+  image.name = decoded->name;
+  image.width = decoded->width;
+  image.height = decoded->height;
   image.channels = wanted;
-  if (wanted == source) {
-    image.pixels = std::move(decoded);
-    return image;
-  }
   image.pixels.resize(texels * std::size_t(wanted));
   for (std::size_t i = 0; i < texels; ++i) {
-    const std::uint8_t* in = &decoded[i * std::size_t(source)];
+    const std::uint8_t* in = &decoded->pixels[i * std::size_t(source)];
     std::uint8_t* out = &image.pixels[i * std::size_t(wanted)];
     const bool grey = source <= 2;
     const std::uint8_t alpha = source == 2 ? in[1] : source == 4 ? in[3] : 255;
-    if (wanted == 1) {
-      out[0] = in[0];
-    } else {
-      out[0] = in[0];
-      out[1] = grey ? in[0] : in[1];
-      out[2] = grey ? in[0] : in[2];
-      if (wanted == 4) out[3] = alpha;
-    }
+    out[0] = in[0];
+    if (wanted == 1) continue;
+    out[1] = grey ? in[0] : in[1];
+    out[2] = grey ? in[0] : in[2];
+    if (wanted == 4) out[3] = alpha;
   }
   return image;
 }

@@ -49,7 +49,9 @@ struct TextureLevelInfo {
 [[nodiscard]] Status write_image(const FloatImage& image, const std::filesystem::path& file);
 
 /// Loads an image file as 8-bit; `channels` 0 keeps the file's count, else 1 (the first channel),
-/// 3 or 4 (alpha 255 when missing). Errors name the file.
+/// 3 or 4 (alpha 255 when missing). PNG and JPEG are decoded by anim::decode_image (what libpng
+/// says ends up in the Error, never on stderr), other formats by OpenImageIO; files and images
+/// are bounded by anim::limits (max_file_bytes, max_image_side). Errors name the file.
 [[nodiscard]] Result<anim::Image> load_image(const std::filesystem::path& file, int channels = 0);
 /// Loads a variation mask: a single-channel 8-bit image (the first channel of the file).
 [[nodiscard]] Result<anim::Image> load_mask(const std::filesystem::path& file);
