@@ -1,10 +1,12 @@
 # The `herd` executable and the scenes it runs. Each folder is a small library, apart from the
 # command line that drives it:
-#   output/   files that appear only once complete, the progress bar       herd_scene_output
+#   output/   files and folders that appear only once complete, stopping
+#             on SIGINT/SIGTERM, the progress bar                           herd_scene_output
 #   plot/     herd's bitmap font and its line charts                        herd_plot
 #   parade/   the parade: options, model, stage, coat memory, frame times,
 #             images, the report (stats.json) and the loop                  herd_parade
-#   vary/     herd vary's horses (shape, walk clip, GLB model), its report  herd_vary
+#   vary/     herd vary's loop, one horse's files (shape, walk clip, GLB
+#             model), its report                                            herd_vary
 #   soak/     the memory soak: the runs, summary and verdict, its report
 #             (samples.csv, summary.json), its plot (soak.png)              herd_soak
 #   commands/ the command line: parsing, the table of commands, one

@@ -4,20 +4,20 @@
 #include <array>
 #include <charconv>
 #include <chrono>
-#include <csignal>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <limits>
+#include <optional>
 #include <ostream>
 #include <string>
 #include <string_view>
-#include <system_error>
+#include <utility>
 
 #include "commands.hpp"
 #include "herd/render/image_io.hpp"
 #include "herd/render/log.hpp"
 #include "output_file.hpp"
+#include "output_folder.hpp"
 #include "parade.hpp"
 #include "parade_report.hpp"
 #include "stop_on_signal.hpp"
@@ -112,37 +112,19 @@ int run_parade(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
   scenes::Parade& parade = **created;
   const scenes::ParadeOptions& resolved = parade.options();
 
-  // The output folder appears only now that everything checked out. A new folder is filled
-  // under a temporary name and renamed when complete.
-  std::filesystem::path frames_dir;
-  std::filesystem::path partial_dir;
+  // The output folder appears only now that everything checked out, and only complete.
+  std::optional<scenes::OutputFolder> frames;
   if (!o.out.empty()) {
-    std::error_code error;
-    if (std::filesystem::exists(o.out, error) && !std::filesystem::is_directory(o.out, error)) {
-      err << "herd parade: " << o.out.string() << ": not a directory\n";
+    Result<scenes::OutputFolder> opened = scenes::OutputFolder::open(o.out);
+    if (!opened) {
+      err << "herd parade: " << opened.error().message << '\n';
       return 1;
     }
-    if (std::filesystem::is_directory(o.out, error)) {
-      frames_dir = o.out;
-    } else {
-      partial_dir = o.out;
-      partial_dir += ".partial";
-      std::filesystem::remove_all(partial_dir, error);
-      std::filesystem::create_directories(partial_dir, error);
-      if (error) {
-        err << "herd parade: " << o.out.string() << ": cannot create: " << error.message() << '\n';
-        return 1;
-      }
-      frames_dir = partial_dir;
-    }
+    frames.emplace(std::move(*opened));
   }
   const auto fail = [&](const std::string& message) {
     err << "herd parade: " << message << '\n';
-    if (!partial_dir.empty()) {
-      std::error_code ignored;
-      std::filesystem::remove_all(partial_dir, ignored);
-    }
-    return 1;
+    return 1;  // `frames`, if any, removes its partial folder
   };
 
   if (!quiet) {
@@ -159,8 +141,8 @@ int run_parade(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
   while ((o.frames == 0 || frame < o.frames) && !signals.stopped() && !parade.should_close()) {
     Result<scenes::FrameTimings> step = parade.step();
     if (!step) return fail(step.error().message);
-    if (!frames_dir.empty()) {
-      const std::filesystem::path file = frames_dir / frame_name(frame);
+    if (frames) {
+      const std::filesystem::path file = frames->path() / frame_name(frame);
       if (Status written = render::write_image(parade.last_frame(), file); !written) {
         return fail(written.error().message);
       }
@@ -172,16 +154,12 @@ int run_parade(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
       last_status = now;
     }
   }
-  if (!frames_dir.empty()) {
+  if (frames) {
     if (Status written =
-            scenes::write_text_file(frames_dir / "stats.json", scenes::parade_report_json(parade) + "\n");
+            scenes::write_text_file(frames->path() / "stats.json", scenes::parade_report_json(parade) + "\n");
         !written)
       return fail(written.error().message);
-    if (!partial_dir.empty()) {
-      std::error_code error;
-      std::filesystem::rename(partial_dir, o.out, error);
-      if (error) return fail(o.out.string() + ": cannot write: " + error.message());
-    }
+    if (Status committed = frames->commit(); !committed) return fail(committed.error().message);
   }
   if (!quiet) {
     print_status(out, parade, signals.stopped() ? "herd parade: stopped by signal, " : "herd parade: done, ");
@@ -204,8 +182,9 @@ const Command& parade_command() {
       "the window stops it), headless otherwise (SIGINT/SIGTERM stops it; a status line every 2 s).\n"
       "--frames N stops after N frames; with --out DIR it writes every frame as frame_00000.png ...\n"
       "and stats.json (frame time median and p99, variations generated, recycles, texture memory,\n"
-      "the options and the renderer). The same --seed gives the same frames. A bad recipe, model or\n"
-      "size is one error line and exit status 1, with nothing written.",
+      "the options and the renderer). DIR's files appear once the run ends (stopped by a signal\n"
+      "too); a run that fails leaves DIR as it was. The same --seed gives the same frames. A bad\n"
+      "recipe, model or size is one error line and exit status 1, with nothing written.",
       options,
       0,
       &run_parade,

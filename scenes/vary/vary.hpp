@@ -2,8 +2,7 @@
 // The pieces of `herd vary` that make one horse's files: its shape (the rolled skeleton modifier
 // on the model's rest pose, and the locomotion of that pose), the walk clip as that horse plays
 // it, and the model written as its GLB (modified rest pose, that clip, its own coat texture).
-// Its report is vary_report.hpp; the loop over the horses is the command's
-// (scenes/commands/command_vary.cpp).
+// Its report is vary_report.hpp; the loop over the horses is vary_runner.hpp.
 
 #include <cstddef>
 #include <string>

@@ -246,10 +246,12 @@ if(HERD_XVFB_RUN)
   set_tests_properties(herd.parade.auto_under_xvfb PROPERTIES TIMEOUT 120)
 endif()
 
-# `herd vary` stopped half-way (SIGTERM, a full disk as RLIMIT_FSIZE) leaves no DIR and no DIR.partial.
-foreach(mode signal full)
-  add_test(NAME herd.vary.interrupted_${mode}
-           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/vary_interrupted.sh ${mode} $<TARGET_FILE:herd>
-                   ${CMAKE_CURRENT_BINARY_DIR}/vary_interrupted_${mode})
-  set_tests_properties(herd.vary.interrupted_${mode} PROPERTIES TIMEOUT 180 PASS_REGULAR_EXPRESSION "nothing left behind")
+# A run stopped half-way (SIGTERM, a full disk as RLIMIT_FSIZE) leaves no DIR.partial and DIR as it was.
+foreach(run vary_signal vary_full parade_full)
+  string(REPLACE "_" ";" name "${run}")
+  list(JOIN name ".interrupted_" name)
+  add_test(NAME herd.${name}
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/interrupted_run.sh ${run} $<TARGET_FILE:herd>
+                   ${CMAKE_CURRENT_BINARY_DIR}/interrupted_${run})
+  set_tests_properties(herd.${name} PROPERTIES TIMEOUT 180 PASS_REGULAR_EXPRESSION "nothing left behind")
 endforeach()

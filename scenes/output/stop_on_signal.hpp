@@ -1,5 +1,5 @@
 #pragma once
-// SIGINT and SIGTERM as a request to stop, for the commands that run long (parade, vary).
+// SIGINT and SIGTERM as a request to stop, for the scenes that run long (the parade, vary).
 
 #include <csignal>
 
