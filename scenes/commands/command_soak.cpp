@@ -9,13 +9,13 @@
 #include <limits>
 #include <ostream>
 #include <string>
-#include <system_error>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
 #include "output_file.hpp"
+#include "output_folder.hpp"
 #include "plot.hpp"
 #include "process_memory.hpp"
 #include "soak.hpp"
@@ -27,7 +27,7 @@ namespace herd::cli {
 
 namespace {
 
-constexpr std::array<OptionSpec, 12> options = {{
+constexpr std::array<OptionSpec, 13> options = {{
     {"--seconds", "T", "wall time of both runs together, split evenly (required)"},
     {"--horses", "N", "horses in the parade (default 9)"},
     clip_option,
@@ -37,6 +37,7 @@ constexpr std::array<OptionSpec, 12> options = {{
     {"--interval", "S", "seconds between samples (default 0.1)"},
     {"--fps", "F", "frames per second the runs are paced to (default 30)"},
     {"--prime", "S", "seconds each run steps unsampled before its clock starts (default 2)"},
+    {"--status-every", "S", "seconds between the status lines printed during each run (default 60)"},
     {"--out", "DIR", "where samples.csv, soak.png and summary.json go (default herd-soak)"},
     {"--default-malloc", "", "keep the C library's allocator defaults (no fixed mmap threshold)"},
     {"--lp-threads", "N", "llvmpipe rasterizer threads (default 0: the rendering thread; -1: its default)"},
@@ -60,14 +61,16 @@ int run_soak_command(const ParsedArgs& args, std::ostream& out, std::ostream& er
   options.frame_rate = args.number("--fps", 30.0, 1.0, 1000.0);
   options.prime_seconds = args.number("--prime", 2.0, 0.0, 3600.0);
   const std::int64_t threads = args.integer("--lp-threads", 0, -1, 64);
-  const std::filesystem::path folder = args.value("--out").value_or("herd-soak");
-  if (folder.empty()) throw UsageError("--out: expected a folder name");
+  const std::filesystem::path out_dir = args.value("--out").value_or("herd-soak");
+  if (out_dir.empty()) throw UsageError("--out: expected a folder name");
 
-  std::error_code made;
-  std::filesystem::create_directories(folder, made);
-  if (made || !std::filesystem::is_directory(folder)) {
-    err << "herd soak: " << folder.string() << ": cannot create folder"
-        << (made ? ": " + made.message() : std::string()) << '\n';
+  options.progress_interval = args.number("--status-every", 60.0, 1.0, 86400.0);
+
+  // The files appear together once the soak is done; a run that fails or is killed leaves the
+  // folder as it was.
+  Result<scenes::OutputFolder> folder = scenes::OutputFolder::open(out_dir);
+  if (!folder) {
+    err << "herd soak: " << folder.error().message << '\n';
     return 1;
   }
 
@@ -114,6 +117,8 @@ int run_soak_command(const ParsedArgs& args, std::ostream& out, std::ostream& er
       {"seconds", options.seconds},
       {"seconds_per_run", options.seconds / 2.0},
       {"horses", options.horses},
+      {"model", outcome->model},
+      {"clip", outcome->clip},
       {"recycle_rate_target", options.recycle_rate},
       {"texture_size", options.texture_size},
       {"seed", options.seed},
@@ -132,26 +137,24 @@ int run_soak_command(const ParsedArgs& args, std::ostream& out, std::ostream& er
                                                      {"trim_threshold", allocator.trim_threshold}}
                                     : nlohmann::json{{"tuned", false}}},
   };
-  const std::filesystem::path csv = folder / "samples.csv";
-  const std::filesystem::path png = folder / "soak.png";
-  const std::filesystem::path json = folder / "summary.json";
-  if (Status written = scenes::write_text_file(csv, scenes::soak_csv(outcome->runs)); !written) {
-    err << "herd soak: " << written.error().message << '\n';
-    return 1;
-  }
-  if (Status written = scenes::write_png(scenes::soak_plot(options, summary, outcome->runs), png); !written) {
-    err << "herd soak: " << written.error().message << '\n';
-    return 1;
-  }
+  const auto fail = [&](const std::string& message) {
+    err << "herd soak: " << message << '\n';
+    return 1;  // `folder` removes its partial files
+  };
+  if (Status written = scenes::write_text_file(folder->path() / "samples.csv", scenes::soak_csv(outcome->runs));
+      !written)
+    return fail(written.error().message);
+  if (Status written = scenes::write_png(scenes::soak_plot(options, summary, outcome->runs), folder->path() / "soak.png");
+      !written)
+    return fail(written.error().message);
   // Names that are not UTF-8 come out as U+FFFD instead of failing the dump.
   const std::string text =
       scenes::soak_json(summary, settings).dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
-  if (Status written = scenes::write_text_file(json, text + "\n");
-      !written) {
-    err << "herd soak: " << written.error().message << '\n';
-    return 1;
-  }
-  out << "herd soak: wrote " << csv.string() << ", " << png.string() << ", " << json.string() << '\n';
+  if (Status written = scenes::write_text_file(folder->path() / "summary.json", text + "\n"); !written)
+    return fail(written.error().message);
+  if (Status committed = folder->commit(); !committed) return fail(committed.error().message);
+  out << "herd soak: wrote " << (out_dir / "samples.csv").string() << ", " << (out_dir / "soak.png").string() << ", "
+      << (out_dir / "summary.json").string() << '\n';
   out << summary.verdict_line() << '\n';
   return summary.pass() ? 0 : 1;
 }

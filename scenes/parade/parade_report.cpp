@@ -54,6 +54,7 @@ std::string parade_report_json(const Parade& parade, int indent) {
                        {"frames", o.frames},
                        {"out", o.out.string()},
                        {"model", parade.model_name()},
+                       {"clip", parade.clip_name()},
                        {"recipe", parade.recipe_name()},
                        {"size", std::to_string(o.size.width) + "x" + std::to_string(o.size.height)},
                        {"texture_size", o.texture_size},

@@ -152,9 +152,20 @@ SoakSample sample_of(const Parade& parade, const Baseline& base, double seconds,
   return s;
 }
 
-// One run: `seconds` of wall time, frames paced at options.frame_rate, a sample every interval.
+// "herd soak: variations_on: 60 s of 1800 s, 2210 frames, 240 recycles, rss 412.3 MB"
+std::string describe_progress(const std::string& run, const SoakSample& sample, double seconds) {
+  char line[192];
+  std::snprintf(line, sizeof line, "herd soak: %s: %.0f s of %.0f s, %llu frames, %llu recycles, rss %.1f MB",
+                run.c_str(), sample.seconds, seconds, static_cast<unsigned long long>(sample.frame),
+                static_cast<unsigned long long>(sample.recycles), static_cast<double>(sample.rss_bytes) / 1e6);
+  return line;
+}
+
+// One run: `seconds` of wall time, frames paced at options.frame_rate, a sample every interval,
+// a line to `report` every options.progress_interval (a long soak is never silent for minutes).
 Result<SoakRun> run_once(const SoakOptions& options, bool variations, double time_scale, double seconds,
-                         render::Logger& logger, SoakOutcome& outcome) {
+                         render::Logger& logger, SoakOutcome& outcome,
+                         const std::function<void(const std::string&)>& report) {
   Result<std::unique_ptr<Parade>> created =
       Parade::create(parade_options(options, variations, time_scale), logger);
   if (!created) return created.error();
@@ -162,6 +173,9 @@ Result<SoakRun> run_once(const SoakOptions& options, bool variations, double tim
   const std::uint64_t fixed_bytes = parade.texture_array_bytes();
   outcome.texture_array_bytes = fixed_bytes;
   outcome.driver = parade.context_info().renderer;
+  if (outcome.clip.empty()) report("herd soak: " + parade.model_name() + " walks its clip '" + parade.clip_name() + "'");
+  outcome.model = parade.model_name();
+  outcome.clip = parade.clip_name();
   const bool nvx = render::has_gl_extension("GL_NVX_gpu_memory_info");
   const bool ati = render::has_gl_extension("GL_ATI_meminfo");
   outcome.driver_memory = nvx ? "GL_NVX_gpu_memory_info" : ati ? "GL_ATI_meminfo" : "none";
@@ -189,10 +203,15 @@ Result<SoakRun> run_once(const SoakOptions& options, bool variations, double tim
   const auto end = start + std::chrono::duration_cast<SteadyClock::duration>(Seconds(seconds));
   auto next_frame = start;
   auto next_sample = start;
+  double next_progress = options.progress_interval;
   for (;;) {
     auto now = SteadyClock::now();
     if (now >= next_sample) {
       run.samples.push_back(sample_of(parade, base, Seconds(now - start).count(), fixed_bytes, nvx || ati));
+      if (run.samples.back().seconds >= next_progress && now < end) {
+        report(describe_progress(run.name, run.samples.back(), seconds));
+        next_progress += options.progress_interval;
+      }
       next_sample += sample_period;
       // A frame longer than the interval: the next sample comes a whole interval later, not at once.
       if (next_sample <= now) next_sample = now + sample_period;
@@ -244,7 +263,7 @@ std::string describe_run(const SoakRun& run) {
 
 Result<SoakOutcome> run_soak(const SoakOptions& options, render::Logger& logger,
                              const std::function<void(const std::string&)>& progress) {
-  auto report = [&](const std::string& line) {
+  const std::function<void(const std::string&)> report = [&](const std::string& line) {
     if (progress) progress(line);
   };
   if (!(options.seconds > 0.0) || !std::isfinite(options.seconds))
@@ -272,7 +291,7 @@ Result<SoakOutcome> run_soak(const SoakOptions& options, render::Logger& logger,
 
   const double half = options.seconds / 2.0;
   for (bool variations : {false, true}) {
-    Result<SoakRun> run = run_once(options, variations, outcome.time_scale, half, logger, outcome);
+    Result<SoakRun> run = run_once(options, variations, outcome.time_scale, half, logger, outcome, report);
     if (!run) return run.error();
     report(describe_run(*run));
     outcome.runs.push_back(std::move(run).value());

@@ -35,6 +35,7 @@ struct SoakOptions {
   double prime_seconds =
       2.0;  ///< each run first steps this long unsampled (shader compilation, first targets)
   FrameSize frame{320, 180};  ///< the (small) offscreen frame each step draws
+  double progress_interval = 60.0;  ///< seconds between the status lines of a run
 };
 
 /// What the soak measured.
@@ -44,12 +45,15 @@ struct SoakOutcome {
   double calibrated_rate = 0.0;  ///< recycles per simulated second (calibration)
   double layer_bytes = 0.0;      ///< one coat layer with its mips
   std::uint64_t texture_array_bytes = 0;
+  std::string model;              ///< the model's name (Parade::model_name)
+  std::string clip;               ///< the clip its horses walk
   std::string driver;             ///< GL_RENDERER
   std::string driver_memory;      ///< the extension the driver figure came from, or "none"
   std::uint64_t object_band = 0;  ///< the pool's bound on GL object counts (its free stack)
 };
 
-/// Runs the calibration and both runs. `progress` (may be empty) gets one line per phase. An
+/// Runs the calibration and both runs. `progress` (may be empty) gets one line per phase and,
+/// during each run, one every progress_interval (seconds, frames, recycles, RSS so far). An
 /// Error for bad options, a parade that cannot be created, or a frame that fails.
 [[nodiscard]] Result<SoakOutcome> run_soak(const SoakOptions& options, render::Logger& logger,
                                            const std::function<void(const std::string&)>& progress = {});

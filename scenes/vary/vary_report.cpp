@@ -61,6 +61,7 @@ nlohmann::ordered_json VaryReport::json(const VaryRun& run) const {
   report["texture_size"] = run.texture_size;
   report["mask_scale"] = run.mask_scale;
   report["model"] = run.model;
+  report["clip"] = run.clip;
   report["recipe"] = run.recipe;
   report["renderer"] = run.renderer;
   nlohmann::ordered_json per_variation = summary(total_ms_);

@@ -20,6 +20,7 @@ struct VaryRun {
   int texture_size = 0;
   int mask_scale = 1;
   std::string model;     ///< the model's name
+  std::string clip;      ///< the clip its horses walk
   std::string recipe;    ///< the recipe's file, or "parade.json (built-in)"
   std::string renderer;  ///< the GL renderer string
 };

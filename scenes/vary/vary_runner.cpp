@@ -171,6 +171,7 @@ Result<VaryOutcome> run_vary(const VaryOptions& options, render::Logger& logger,
                     options.texture_size,
                     options.mask_scale,
                     source->name,
+                    source->walk.name(),
                     options.recipe.empty() ? std::string(systems::builtin_recipe_name) + " (built-in)" : options.recipe,
                     info.renderer};
   // Names that are not UTF-8 come out as U+FFFD instead of failing the dump.

@@ -92,9 +92,10 @@ endforeach()
 # fails, see the soak's report), the files it writes, and its usage and I/O errors.
 set(herd_soak_dir ${CMAKE_CURRENT_BINARY_DIR}/soak)
 add_test(NAME herd.soak.short
-         COMMAND herd soak --seconds 10 --horses 9 --recycle-rate 6 --texture-size 128 --out ${herd_soak_dir})
+         COMMAND herd soak --seconds 10 --horses 9 --recycle-rate 6 --texture-size 128 --status-every 2
+                 --out ${herd_soak_dir})
 set_tests_properties(herd.soak.short PROPERTIES FIXTURES_SETUP herd_soak_output TIMEOUT 600
-  PASS_REGULAR_EXPRESSION "herd soak: wrote [^\n]*summary.json\nherd soak: (PASS|FAIL) off: rss [^\n]* \\| on: rss [^\n]* \\| per horse: [^\n]*\n$")
+  PASS_REGULAR_EXPRESSION "herd soak: built-in horse walks its clip 'walk'\n.*herd soak: variations_on: [2-4] s of 5 s, [0-9]+ frames, [0-9]+ recycles, rss [0-9.]+ MB\n.*herd soak: wrote [^\n]*summary.json\nherd soak: (PASS|FAIL) off: rss [^\n]* \\| on: rss [^\n]* \\| per horse: [^\n]*\n$")
 add_test(NAME herd.soak.csv COMMAND ${CMAKE_COMMAND} -E cat ${herd_soak_dir}/samples.csv)
 set_tests_properties(herd.soak.csv PROPERTIES FIXTURES_REQUIRED herd_soak_output TIMEOUT 30
   PASS_REGULAR_EXPRESSION "^run,seconds,frame,gl_textures,[^\n]*,variations,filter_programs\nvariations_off,0[.][0-9]+,.*\nvariations_on,")
@@ -114,7 +115,7 @@ set_tests_properties(herd.soak.no_seconds PROPERTIES TIMEOUT 30)
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/soak_not_a_folder "a file where the output folder should be")
 add_test(NAME herd.soak.bad_out
          COMMAND ${CMAKE_COMMAND} "-DCMD=$<TARGET_FILE:herd>;soak;--seconds;2;--out;${CMAKE_CURRENT_BINARY_DIR}/soak_not_a_folder"
-                 -DSTATUS=1 "-DSTDERR=^herd soak: [^\n]*soak_not_a_folder: cannot create folder[^\n]*\n$"
+                 -DSTATUS=1 "-DSTDERR=^herd soak: [^\n]*soak_not_a_folder: exists and is not a folder\n$"
                  -P ${herd_expect_run})
 set_tests_properties(herd.soak.bad_out PROPERTIES TIMEOUT 30)
 # A bad --lp-threads: one line, exit 2, and no output folder made.

@@ -238,6 +238,7 @@ TEST(Parade, RecyclingHappensAndTheStatsAddUp) {
   EXPECT_EQ(report["variations_generated"], c.variations_generated);
   EXPECT_EQ(report["texture_memory"]["total_bytes"], stats.texture_bytes);
   EXPECT_EQ(report["options"]["horses"], 3);
+  EXPECT_EQ(report["options"]["clip"], "walk");
   EXPECT_FALSE(report["renderer"]["renderer"].get<std::string>().empty());
 }
 

@@ -427,6 +427,7 @@ TEST_F(VaryCommand, DefaultsAreTheParadesSeedAndTheBuiltInHorse) {
   const nlohmann::json report = nlohmann::json::parse(file);
   EXPECT_EQ(report["seed"], systems::SceneConfig{}.seed);
   EXPECT_EQ(report["model"], "built-in horse");
+  EXPECT_EQ(report["clip"], "walk");
   EXPECT_EQ(report["texture_size"], 32);
   Result<anim::Model> model = anim::load_gltf(root_ / "out" / "horse_0000.glb");
   ASSERT_TRUE(model.has_value()) << model.error().message;
