@@ -539,12 +539,12 @@ TEST_F(GltfLoad, ImagesOverTheLimitsAreErrors) {
   const auto wide = test::png_claiming(*png, 9000, 4);
   expect_error(write(embed(parts_, {wide}), "wide.glb"),
                "images[0]: 9000x4 pixels exceeds the limit of 8192 a side");
-  // Nine grey 8192² images are 576 MiB, over the 512 MiB all of a model's images may take; the
+  // Five grey 8192² images are 320 MiB, over the 256 MiB all of a model's images may take; the
   // headers are forged, so each decodes to nothing but is charged all the same.
   const auto big = test::png_claiming(*png, 8192, 8192);
   const std::string message =
-      expect_error(write(embed(parts_, std::vector(9, big)), "many.glb"), "images[8]:");
-  EXPECT_TRUE(contains(message, "past the limit of 512 MiB for all of a model's images")) << message;
+      expect_error(write(embed(parts_, std::vector(5, big)), "many.glb"), "images[4]:");
+  EXPECT_TRUE(contains(message, "past the limit of 256 MiB for all of a model's images")) << message;
 }
 
 TEST_F(GltfLoad, ExternalUrisStayInsideTheModelsFolder) {

@@ -28,14 +28,17 @@ inline constexpr std::size_t max_joints = 1024;
 
 /// What the accessors may decode to, all together: `decode_factor` times the bytes the file and
 /// its buffers hold, plus `decode_allowance` (an accessor without a bufferView decodes to zeros
-/// from no bytes at all), never more than `max_decoded_bytes`.
+/// from no bytes at all), never more than `max_decoded_bytes`. A model's geometry is held several
+/// times over by the commands (decoded, uploaded, copied into each horse `herd vary` writes): at
+/// 1 GiB `herd vary` took 6.7 GB; at 256 MiB, about 4.8 million vertices, it stays under 2 GB.
 inline constexpr std::size_t decode_factor = 8;
 inline constexpr std::size_t decode_allowance = 64 * mib;
-inline constexpr std::size_t max_decoded_bytes = 1024 * mib;
+inline constexpr std::size_t max_decoded_bytes = 256 * mib;
 
-/// Largest width or height of an image, and most bytes all of a model's images may decode to.
+/// Largest width or height of an image, and most bytes all of a model's images may decode to
+/// (one 8192² RGBA image).
 inline constexpr int max_image_side = 8192;
-inline constexpr std::size_t max_image_bytes = 512 * mib;
+inline constexpr std::size_t max_image_bytes = 256 * mib;
 
 /// Longest clip, in seconds (its last key or its recorded duration), and most keys a channel has.
 /// A clip is resampled per frame by the scenes, so its length is what it costs.
