@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
@@ -14,6 +15,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/type_ptr.hpp>
 
+#include "herd/anim/levels.hpp"
 #include "herd/anim/model_queries.hpp"
 #include "herd/render/shader.hpp"
 
@@ -92,10 +94,16 @@ enum class Shading : int {
   own = 2,     // a texture of its own that is not the coat, as it is
 };
 
+// A level's triangles within its primitive's element buffer.
+struct IndexRange {
+  GLsizei count = 0;
+  std::size_t offset = 0;  // bytes
+};
+
 struct GpuPrimitive {
   gl::VertexArray vao;
-  std::array<gl::Buffer, 6> buffers;  // position, normal, uv, joints, weights, indices
-  GLsizei index_count = 0;
+  std::array<gl::Buffer, 6> buffers;  // position, normal, uv, joints, weights, indices of every level
+  std::vector<IndexRange> levels;     // one per model level (anim::level_indices), finest first
   glm::vec4 base_colour{1.0f};
   Shading shading = Shading::factor;
   std::size_t own_texture = 0;  // index into State::own_textures when shading is own
@@ -153,6 +161,25 @@ void upload_storage(gl::Buffer& buffer, const void* data, std::size_t bytes) {
   if (bytes > 0) glNamedBufferSubData(buffer.id(), 0, static_cast<GLsizeiptr>(bytes), data);
 }
 
+// The instances 0..count-1 ordered by level (by index within a level) into `order`, and where
+// each level's run ends into `ends`: a counting sort, with no allocation once the vectors grew.
+// No levels given: every instance draws level 0.
+void sort_by_level(std::span<const std::uint8_t> levels, std::size_t count, int level_count,
+                   std::vector<std::uint32_t>& order, std::vector<std::uint32_t>& ends) {
+  order.resize(count);
+  ends.assign(static_cast<std::size_t>(level_count), static_cast<std::uint32_t>(count));
+  if (levels.empty()) {
+    for (std::size_t i = 0; i < count; ++i) order[i] = static_cast<std::uint32_t>(i);
+    return;
+  }
+  std::fill(ends.begin(), ends.end(), 0u);
+  for (std::uint8_t level : levels) ++ends[level];
+  std::uint32_t start = 0;
+  for (std::uint32_t& end : ends) start += std::exchange(end, start);  // each run's start
+  // Placing an instance moves its run's start on; once all are placed, it is the run's end.
+  for (std::size_t i = 0; i < count; ++i) order[ends[levels[i]]++] = static_cast<std::uint32_t>(i);
+}
+
 // Every level of layer `from` of a coat array into layer `to`, texel for texel (block for block
 // when compressed: whole levels, so the small levels' partial blocks copy too).
 void copy_layer(GLuint coats, int levels, int size, int from, int to) {
@@ -198,7 +225,10 @@ struct CrowdRenderer::State {
   glm::vec2 shadow_radii{0.5f};
   gl::Program skin, sky, ground, shadow;
   gl::VertexArray empty_vao;
-  gl::Buffer palettes, transforms, layer_ids;
+  gl::Buffer palettes, transforms, layer_ids, draw_order;
+  int detail_levels = 1;                 // anim::level_errors(model).size()
+  std::vector<std::uint32_t> order;      // this frame's instances sorted by level
+  std::vector<std::uint32_t> level_ends; // per level: end of its run in `order`
   gl::Texture coats;
   gl::Sampler sampler;
   std::optional<CoatEncoder> encoder;  // with compressed coats
@@ -215,6 +245,7 @@ CrowdRenderer& CrowdRenderer::operator=(CrowdRenderer&&) noexcept = default;
 CrowdRenderer::~CrowdRenderer() = default;
 
 int CrowdRenderer::joint_count() const { return state_->joints; }
+int CrowdRenderer::level_count() const { return state_->detail_levels; }
 int CrowdRenderer::layer_count() const { return state_->layers; }
 int CrowdRenderer::texture_size() const { return state_->size; }
 std::uint32_t CrowdRenderer::texture_array() const { return state_->coats.id(); }
@@ -260,7 +291,9 @@ Result<CrowdRenderer> CrowdRenderer::create(const anim::Model& model, Logger& lo
                  std::to_string(max_layers - 1)};
   }
 
-  // Primitives.
+  // Primitives, each with every level of detail the model has (anim::build_levels; a model
+  // without levels has one, its full mesh).
+  state->detail_levels = static_cast<int>(anim::level_errors(model).size());
   const Result<std::size_t> coat_index = anim::base_coat_index(model);
   std::vector<std::size_t> own_images;  // model.images index of each of state->own_textures
   glm::vec3 lo(std::numeric_limits<float>::max());
@@ -287,8 +320,17 @@ Result<CrowdRenderer> CrowdRenderer::create(const anim::Model& model, Logger& lo
           }
         }
       }
-      for (std::uint32_t index : prim.indices) {
-        if (index >= n) return Error{where + ": indices: " + std::to_string(index) + " out of range"};
+      for (std::size_t level = 0; level <= prim.levels.size(); ++level) {
+        const std::vector<std::uint32_t>& indices = anim::level_indices(prim, level);
+        if (indices.empty() || indices.size() % 3 != 0) {
+          return Error{where + ": level " + std::to_string(level) + ": indices: empty or not triangles"};
+        }
+        for (std::uint32_t index : indices) {
+          if (index >= n) {
+            return Error{where + ": level " + std::to_string(level) + ": indices: " + std::to_string(index) +
+                         " out of range"};
+          }
+        }
       }
       for (const glm::vec3& v : prim.positions) {
         lo = glm::min(lo, v);
@@ -300,8 +342,14 @@ Result<CrowdRenderer> CrowdRenderer::create(const anim::Model& model, Logger& lo
       gpu.buffers[2] = make_buffer(prim.uvs);
       gpu.buffers[3] = make_buffer(prim.joints);
       gpu.buffers[4] = make_buffer(prim.weights);
-      gpu.buffers[5] = make_buffer(prim.indices);
-      gpu.index_count = static_cast<GLsizei>(prim.indices.size());
+      // Every model level's triangles, one after the other in one element buffer.
+      std::vector<std::uint32_t> all_levels;
+      for (int level = 0; level < state->detail_levels; ++level) {
+        const std::vector<std::uint32_t>& indices = anim::level_indices(prim, static_cast<std::size_t>(level));
+        gpu.levels.push_back({static_cast<GLsizei>(indices.size()), all_levels.size() * sizeof(std::uint32_t)});
+        all_levels.insert(all_levels.end(), indices.begin(), indices.end());
+      }
+      gpu.buffers[5] = make_buffer(all_levels);
       gpu.vao = gl::create_vertex_array();
       const GLuint vao = gpu.vao.id();
       const std::array<GLsizei, 5> strides = {sizeof(glm::vec3), sizeof(glm::vec3), sizeof(glm::vec2),
@@ -365,6 +413,7 @@ Result<CrowdRenderer> CrowdRenderer::create(const anim::Model& model, Logger& lo
   state->palettes = gl::create_buffer();
   state->transforms = gl::create_buffer();
   state->layer_ids = gl::create_buffer();
+  state->draw_order = gl::create_buffer();
 
   // The coat array: sRGB so that sampling and mip filtering happen in linear space. Every layer
   // starts as the base coat, so a slot whose variation is pending already shows a plausible horse.
@@ -491,6 +540,17 @@ Status CrowdRenderer::draw(const FrameTarget& target, const Camera& camera, cons
                     std::to_string(s.layers - 1) + "; frame skipped");
     }
   }
+  if (!instances.levels.empty() && instances.levels.size() != count) {
+    return s.fail("crowd renderer: draw: levels: " + std::to_string(instances.levels.size()) + " for " +
+                  std::to_string(count) + " instances; frame skipped");
+  }
+  for (std::size_t i = 0; i < instances.levels.size(); ++i) {
+    if (instances.levels[i] >= s.detail_levels) {
+      return s.fail("crowd renderer: draw: levels[" + std::to_string(i) + "] = " +
+                    std::to_string(instances.levels[i]) + " outside 0.." + std::to_string(s.detail_levels - 1) +
+                    "; frame skipped");
+    }
+  }
   if (target.framebuffer != 0 && glIsFramebuffer(target.framebuffer) != GL_TRUE) {
     return s.fail("crowd renderer: draw: framebuffer " + std::to_string(target.framebuffer) +
                   " does not exist; frame skipped");
@@ -499,6 +559,8 @@ Status CrowdRenderer::draw(const FrameTarget& target, const Camera& camera, cons
   upload_storage(s.palettes, instances.palettes.data(), instances.palettes.size_bytes());
   upload_storage(s.transforms, instances.transforms.data(), instances.transforms.size_bytes());
   upload_storage(s.layer_ids, instances.layers.data(), instances.layers.size_bytes());
+  sort_by_level(instances.levels, count, s.detail_levels, s.order, s.level_ends);
+  upload_storage(s.draw_order, s.order.data(), s.order.size() * sizeof(std::uint32_t));
 
   const glm::mat4 view_projection = camera.projection * camera.view;
   const glm::vec3 light_direction = glm::normalize(light.direction);
@@ -544,6 +606,7 @@ Status CrowdRenderer::draw(const FrameTarget& target, const Camera& camera, cons
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, s.palettes.id());
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, s.transforms.id());
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 2, s.layer_ids.id());
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 3, s.draw_order.id());
     const auto instance_count = static_cast<GLsizei>(count);
 
     // Blob shadows: blended over the ground, not written to depth.
@@ -560,7 +623,7 @@ Status CrowdRenderer::draw(const FrameTarget& target, const Camera& camera, cons
     glDisable(GL_BLEND);
     glDepthMask(GL_TRUE);
 
-    // The crowd: one instanced draw per primitive.
+    // The crowd: one instanced draw per level and primitive, over that level's run of `order`.
     glUseProgram(s.skin.id());
     glUniformMatrix4fv(0, 1, GL_FALSE, glm::value_ptr(view_projection));
     glUniform1i(1, s.joints);
@@ -578,13 +641,23 @@ Status CrowdRenderer::draw(const FrameTarget& target, const Camera& camera, cons
       glUniform1i(7, static_cast<int>(prim.shading));
       if (prim.shading == Shading::own) glBindTextureUnit(1, s.own_textures[prim.own_texture].id());
       glBindVertexArray(prim.vao.id());
-      glDrawElementsInstanced(GL_TRIANGLES, prim.index_count, GL_UNSIGNED_INT, nullptr, instance_count);
+      std::uint32_t first = 0;
+      for (int level = 0; level < s.detail_levels; ++level) {
+        const std::uint32_t end = s.level_ends[static_cast<std::size_t>(level)];
+        if (end > first) {
+          const IndexRange& range = prim.levels[static_cast<std::size_t>(level)];
+          glUniform1ui(10, first);
+          glDrawElementsInstanced(GL_TRIANGLES, range.count, GL_UNSIGNED_INT,
+                                  reinterpret_cast<const void*>(range.offset), static_cast<GLsizei>(end - first));
+        }
+        first = end;
+      }
     }
     glBindSampler(0, 0);
     glBindTextureUnit(0, 0);
     glBindSampler(1, 0);
     glBindTextureUnit(1, 0);
-    for (GLuint binding = 0; binding < 3; ++binding) glBindBufferBase(GL_SHADER_STORAGE_BUFFER, binding, 0);
+    for (GLuint binding = 0; binding < 4; ++binding) glBindBufferBase(GL_SHADER_STORAGE_BUFFER, binding, 0);
   }
 
   // Leave the defaults the other passes expect.

@@ -13,6 +13,7 @@
 #include "gl_test_context.hpp"
 #include "herd/anim/clip.hpp"
 #include "herd/anim/horse.hpp"
+#include "herd/anim/levels.hpp"
 #include "herd/anim/local_to_model_job.hpp"
 #include "herd/anim/model_queries.hpp"
 #include "herd/anim/sampling_job.hpp"
@@ -99,7 +100,8 @@ struct Frame {
   std::vector<glm::mat4> palettes;
   std::vector<glm::mat4> transforms;
   std::vector<std::uint32_t> layers;
-  [[nodiscard]] CrowdInstances instances() const { return {palettes, transforms, layers}; }
+  std::vector<std::uint8_t> levels;  ///< empty: every instance draws level 0
+  [[nodiscard]] CrowdInstances instances() const { return {palettes, transforms, layers, levels}; }
 };
 
 // `zs.size()` boxes in bind pose on the lane (x = 0) at the given z.
@@ -505,6 +507,61 @@ TEST_F(CrowdRendererHorseTest, CompressedLayersDrawHorsesLikeTheRgba8Ones) {
   }
   EXPECT_LT(coat_bytes(1024, CoatFormat::bc1), 750000u);
   EXPECT_EQ(warnings(), 0u);
+}
+
+// Levels of detail (issue 17): each instance draws the level it names, placed and coated as its
+// own; level 0 is the frame without levels, bit for bit; a coarse level still looks like the
+// horse; a level the model lacks is refused.
+TEST_F(CrowdRendererHorseTest, EachInstanceDrawsTheLevelItNames) {
+  anim::Model model = *horse;
+  anim::build_levels(model);
+  auto renderer = CrowdRenderer::create(model, log, {.texture_slots = 1});
+  ASSERT_TRUE(renderer.has_value()) << renderer.error().message;
+  const int levels = renderer->level_count();
+  ASSERT_EQ(levels, static_cast<int>(anim::level_errors(model).size()));
+  ASSERT_GE(levels, 4);
+  const auto coarsest = static_cast<std::uint8_t>(levels - 1);
+  Frame frame = walking_horses(model, 3, 3.5f);
+  const anim::Image background = render(*renderer, lane_frame({}, 48));
+  const anim::Image full = render(*renderer, frame);
+  frame.levels = {0, 0, 0};
+  EXPECT_EQ(render(*renderer, frame).pixels, full.pixels) << "level 0 is the full mesh";
+  int pixels = 0;
+  for (std::uint8_t level = 1; level <= coarsest; ++level) {
+    frame.levels.assign(3, level);
+    const anim::Image coarse = render(*renderer, frame);
+    EXPECT_NE(coarse.pixels, full.pixels) << "level " << int(level) << " draws other triangles";
+    EXPECT_GE(horse_psnr(full, coarse, background, &pixels), 20.0) << "level " << int(level);
+    EXPECT_GT(pixels, 2000);
+  }
+  // Mixed in one frame: the middle horse on level 0 is pixel for pixel the full frame's middle
+  // horse (so the sorted draws kept each instance's own palette and transform); the outer ones
+  // on the coarsest level are not.
+  frame.levels = {coarsest, 0, coarsest};
+  const anim::Image mixed = render(*renderer, frame);
+  const Camera camera = side_camera(camera_config(frame_width, frame_height));
+  const auto region_differs = [&](float z) {
+    const glm::ivec2 lo = project(camera, {0.0f, 2.2f, z + 1.3f}, frame_width, frame_height);
+    const glm::ivec2 hi = project(camera, {0.0f, 0.0f, z - 1.3f}, frame_width, frame_height);
+    int changed = 0;
+    for (int y = std::max(0, lo.y); y < std::min(frame_height, hi.y); ++y) {
+      for (int x = std::max(0, lo.x); x < std::min(frame_width, hi.x); ++x)
+        changed += pixel(mixed, {x, y}) != pixel(full, {x, y}) ? 1 : 0;
+    }
+    return changed;
+  };
+  EXPECT_EQ(region_differs(0.0f), 0);
+  EXPECT_GT(region_differs(-3.5f), 0);
+  EXPECT_GT(region_differs(3.5f), 0);
+
+  frame.levels = {0, static_cast<std::uint8_t>(levels), 0};
+  const Status past = renderer->draw(OffscreenTarget::create(8, 8)->frame_target(), camera, Light{}, frame.instances());
+  ASSERT_FALSE(past);
+  EXPECT_NE(past.error().message.find("levels[1] = " + std::to_string(levels) + " outside 0.."), std::string::npos)
+      << past.error().message;
+  frame.levels = {0, 0};
+  EXPECT_FALSE(renderer->draw(OffscreenTarget::create(8, 8)->frame_target(), camera, Light{}, frame.instances()));
+  EXPECT_EQ(warnings(), 2u);
 }
 
 }  // namespace

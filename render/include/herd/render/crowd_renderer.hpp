@@ -1,6 +1,7 @@
 #pragma once
 // The crowd renderer: every instance of one skinned model drawn with one instanced draw per
-// primitive. Per-instance joint palettes and world transforms go to shader storage buffers
+// level of detail and primitive (the levels anim::build_levels gave the model: each instance
+// names its level, the renderer sorts the frame's instances by level). Per-instance joint palettes and world transforms go to shader storage buffers
 // (std430, uploaded once per frame); per-instance coats come from a 2D texture array with one
 // layer per texture slot. Layer 0 always holds the model's own base texture: the fallback for
 // instances whose variation is still pending. A frame is sky (gradient) + ground plane +
@@ -101,11 +102,13 @@ struct CrowdRendererConfig {
 };
 
 /// What one frame draws: instance i uses palettes[i·J .. i·J+J) (J = joint count), transforms[i]
-/// (model → world, applied after skinning) and texture layer layers[i] (0 = base texture).
+/// (model → world, applied after skinning), texture layer layers[i] (0 = base texture) and
+/// level of detail levels[i] (0 = the full mesh; empty: level 0 for every instance).
 struct CrowdInstances {
   std::span<const glm::mat4> palettes;
   std::span<const glm::mat4> transforms;
   std::span<const std::uint32_t> layers;
+  std::span<const std::uint8_t> levels;
 };
 
 /// Draws a crowd of one model. Not copyable; movable.
@@ -125,6 +128,8 @@ class CrowdRenderer {
 
   /// Joints per palette (the model's skeleton).
   [[nodiscard]] int joint_count() const;
+  /// Levels of detail an instance may draw (anim::level_errors(model).size(); 1 without levels).
+  [[nodiscard]] int level_count() const;
   /// Layers in the texture array, base layer included (texture_slots + 1).
   [[nodiscard]] int layer_count() const;
   /// Edge of every layer in texels.
@@ -139,8 +144,8 @@ class CrowdRenderer {
   Status clear_layer(std::uint32_t layer);
 
   /// Draws sky, ground, shadows and the instances into `target`. With zero instances it draws
-  /// the background only. Invalid input (spans of the wrong length, a layer out of range, an
-  /// empty target) draws nothing, is logged as a warning and comes back as an Error.
+  /// the background only. Invalid input (spans of the wrong length, a layer or level out of
+  /// range, an empty target) draws nothing, is logged as a warning and comes back as an Error.
   Status draw(const FrameTarget& target, const Camera& camera, const Light& light,
               const CrowdInstances& instances);
 
