@@ -2,8 +2,13 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <limits>
 
 #include <meshoptimizer.h>
+
+#include "herd/anim/local_to_model_job.hpp"
+#include "herd/anim/sampling_job.hpp"
+#include "herd/anim/skinning_palette_job.hpp"
 
 namespace herd::anim {
 namespace {
@@ -113,6 +118,54 @@ std::size_t referenced_vertices(const std::vector<std::uint32_t>& indices, std::
     }
   }
   return count;
+}
+
+RootBound clip_bound(const Model& model, const Skeleton& skeleton, const Clip& clip, int frames) {
+  const auto joints = static_cast<std::size_t>(skeleton.num_joints());
+  std::vector<Transform> locals(joints);
+  std::vector<glm::mat4> models(joints);
+  std::vector<glm::mat4> palette(joints);
+  frames = std::max(frames, 1);
+  // Visits every vertex at every sampled time, in the root palette's space (twice: once for the
+  // box, once for the radius, rather than holding millions of points).
+  const auto each_point = [&](auto&& visit) {
+    for (int f = 0; f < frames && joints > 0; ++f) {
+      SamplingJob sampling;
+      sampling.clip = &clip;
+      sampling.time = clip.duration() * static_cast<float>(f) / static_cast<float>(frames);
+      sampling.rest = skeleton.rest_pose();
+      sampling.output = locals;
+      LocalToModelJob to_model{skeleton.parents(), locals, glm::mat4(1.0f), models};
+      SkinningPaletteJob skinning{models, skeleton.inverse_binds(), palette};
+      if (!sampling.run() || !to_model.run() || !skinning.run()) return;
+      const glm::mat4 to_root = glm::inverse(palette[0]);
+      for (const Mesh& mesh : model.meshes) {
+        for (const Primitive& primitive : mesh.primitives) {
+          const bool skinned = primitive.joints.size() == primitive.positions.size() &&
+                               primitive.weights.size() == primitive.positions.size();
+          for (std::size_t v = 0; v < primitive.positions.size(); ++v) {
+            glm::mat4 skin = skinned ? glm::mat4(0.0f) : palette[0];
+            for (int k = 0; k < 4 && skinned; ++k) {
+              const std::size_t joint = primitive.joints[v][k];
+              if (primitive.weights[v][k] != 0.0f && joint < joints) skin += primitive.weights[v][k] * palette[joint];
+            }
+            visit(glm::vec3(to_root * skin * glm::vec4(primitive.positions[v], 1.0f)));
+          }
+        }
+      }
+    }
+  };
+  glm::vec3 lo(std::numeric_limits<float>::max());
+  glm::vec3 hi(std::numeric_limits<float>::lowest());
+  each_point([&](glm::vec3 p) {
+    lo = glm::min(lo, p);
+    hi = glm::max(hi, p);
+  });
+  RootBound bound;
+  if (lo.x > hi.x) return bound;  // no vertices
+  bound.centre = 0.5f * (lo + hi);  // the box's centre: a sphere a little larger than the least
+  each_point([&](glm::vec3 p) { bound.radius = std::max(bound.radius, glm::length(p - bound.centre)); });
+  return bound;
 }
 
 }  // namespace herd::anim

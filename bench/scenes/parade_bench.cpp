@@ -31,7 +31,7 @@ using herd::scenes::ParadeOptions;
 
 herd::render::StderrLogger logger(herd::render::LogLevel::warning);
 
-ParadeOptions bench_options(int horses, double time_scale, int steps_per_frame) {
+ParadeOptions bench_options(int horses, double time_scale, int steps_per_frame, bool lod) {
   ParadeOptions options;
   options.display = herd::scenes::DisplayMode::headless;
   options.horses = horses;
@@ -39,15 +39,17 @@ ParadeOptions bench_options(int horses, double time_scale, int steps_per_frame) 
   options.size = {1280, 720};
   options.time_scale = time_scale;
   if (steps_per_frame >= 0) options.budget.steps_per_frame = steps_per_frame;
+  options.lod = lod;
   return options;
 }
 
-// One parade per (horses, time scale, steps a frame; -1 = the default), kept for the whole program.
-Parade* parade_for(int horses, double time_scale, int steps_per_frame = -1) {
-  static std::map<std::tuple<int, double, int>, std::unique_ptr<Parade>> parades;
-  auto& slot = parades[{horses, time_scale, steps_per_frame}];
+// One parade per (horses, time scale, steps a frame (-1 = the default), levels of detail), kept
+// for the whole program.
+Parade* parade_for(int horses, double time_scale, int steps_per_frame = -1, bool lod = true) {
+  static std::map<std::tuple<int, double, int, bool>, std::unique_ptr<Parade>> parades;
+  auto& slot = parades[{horses, time_scale, steps_per_frame, lod}];
   if (!slot) {
-    auto created = Parade::create(bench_options(horses, time_scale, steps_per_frame), logger);
+    auto created = Parade::create(bench_options(horses, time_scale, steps_per_frame, lod), logger);
     if (!created) {
       std::fprintf(stderr, "parade_bench: %s\n", created.error().message.c_str());
       return nullptr;
@@ -81,6 +83,15 @@ void run_frames(benchmark::State& state, Parade& parade) {
   state.counters["lookahead_hits"] = static_cast<double>(after.lookahead_hits - before.lookahead_hits);
   state.counters["steps_per_frame"] = parade.options().budget.steps_per_frame;
   state.counters["variations"] = static_cast<double>(after.variations_generated - before.variations_generated);
+  const herd::scenes::ParadeStats stats = parade.stats();
+  state.counters["culled"] = static_cast<double>(stats.culled);
+  double level_sum = 0.0;
+  std::size_t drawn = 0;
+  for (std::size_t level = 0; level < stats.drawn_per_level.size(); ++level) {
+    level_sum += static_cast<double>(level * stats.drawn_per_level[level]);
+    drawn += stats.drawn_per_level[level];
+  }
+  state.counters["mean_level"] = drawn > 0 ? level_sum / static_cast<double>(drawn) : 0.0;
 }
 
 void BM_ParadeFrame(benchmark::State& state) {
@@ -94,6 +105,19 @@ void BM_ParadeFrame(benchmark::State& state) {
 BENCHMARK(BM_ParadeFrame)->Arg(9)->Iterations(100)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ParadeFrame)->Arg(100)->Iterations(20)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ParadeFrame)->Arg(1000)->Iterations(5)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The same parades drawing the full mesh for every horse (--no-lod), to compare in one run.
+void BM_ParadeFrameNoLod(benchmark::State& state) {
+  Parade* parade = parade_for(static_cast<int>(state.range(0)), 1.0, -1, false);
+  if (parade == nullptr) {
+    state.SkipWithError("the parade could not be created");
+    return;
+  }
+  run_frames(state, *parade);
+}
+BENCHMARK(BM_ParadeFrameNoLod)->Arg(9)->Iterations(100)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ParadeFrameNoLod)->Arg(100)->Iterations(20)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ParadeFrameNoLod)->Arg(1000)->Iterations(5)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // The walk at 20x (0.67 simulated seconds a frame): a horse crosses the 24 m scene in ~180
 // frames, so with nine one is recycled about every 20 frames.

@@ -27,7 +27,7 @@ namespace {
 
 using scenes::StopOnSignal;
 
-constexpr std::array<OptionSpec, 17> options = {{
+constexpr std::array<OptionSpec, 20> options = {{
     {"--headless", "", "render offscreen (EGL), even when a display exists"},
     {"--window", "", "open a window (fails without a display)"},
     {"--horses", "N", "horses in the parade (default 9)"},
@@ -45,6 +45,9 @@ constexpr std::array<OptionSpec, 17> options = {{
     {"--variation-steps", "N",
      "coat passes a frame may run (default 2): a coat is spread over frames; 0 = whole coats"},
     {"--no-variations", "", "every horse keeps the base coat"},
+    {"--lod-error", "PX", "the most pixels a level of detail's error may cover on screen (default 1)"},
+    {"--no-lod", "", "every horse draws the full mesh"},
+    {"--no-cull", "", "horses outside the view are drawn too"},
     {"--quiet", "", "no status lines"},
 }};
 
@@ -99,6 +102,9 @@ int run_parade(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
   o.budget.steps_per_frame =
       static_cast<int>(args.integer("--variation-steps", o.budget.steps_per_frame, 0, 1024));
   o.variations = !args.has("--no-variations");
+  o.lod_error = static_cast<float>(args.number("--lod-error", 1.0, 0.001, 1000.0));
+  o.lod = !args.has("--no-lod");
+  o.cull = !args.has("--no-cull");
   const bool quiet = args.has("--quiet");
   // A window shows the frames; reading them back is only needed to save them.
   o.capture = o.display == scenes::DisplayMode::headless || !o.out.empty();

@@ -16,6 +16,7 @@
 #include "herd/render/texture_variator.hpp"
 #include "herd/render/window.hpp"
 #include "herd/systems/recipe.hpp"
+#include "herd/anim/levels.hpp"
 #include "herd/systems/render_system.hpp"
 #include "herd/systems/scene_config.hpp"
 #include "herd/systems/simulation.hpp"
@@ -161,6 +162,8 @@ Result<std::unique_ptr<Parade>> Parade::create(const ParadeOptions& requested, r
   if (!coat_size) return coat_size.error();
   o.texture_size = *coat_size;
   if (base_image.width != o.texture_size) base_image = resize_square(base_image, o.texture_size);
+  // Levels of detail, which only the renderer draws (the coats are made on the full mesh).
+  if (o.render && o.lod) anim::build_levels(m.model);
   const anim::Model& model = m.model;
 
   // The context: a window when asked or when a display exists, headless otherwise.
@@ -213,6 +216,17 @@ Result<std::unique_ptr<Parade>> Parade::create(const ParadeOptions& requested, r
     if (!target) return target.error();
     s.target.emplace(std::move(target).value());
     s.render_system = std::make_unique<systems::RenderSystem>(*s.renderer, *s.resources);
+    // The bound over the walk, with a quarter more for what the rolled shapes and the stride's
+    // locomotion move the bones off the sampled clip (longer legs, a lowered neck).
+    const anim::RootBound bound =
+        anim::clip_bound(model, simulation->assets().skeleton, simulation->assets().clip);
+    systems::LevelOfDetail detail{.level_errors = anim::level_errors(model),
+                                  .bound_centre = bound.centre,
+                                  .bound_radius = std::max(bound.radius, 1e-3f) * 1.25f,
+                                  .error_px = o.lod_error,
+                                  .select = o.lod,
+                                  .cull = o.cull};
+    if (Status set = s.render_system->set_level_of_detail(std::move(detail)); !set) return set.error();
   }
 
   s.simulation.emplace(std::move(simulation).value());
@@ -369,6 +383,10 @@ ParadeStats Parade::stats() const {
   stats.resource_bytes = stats.resources.live_bytes;
   stats.texture_bytes = stats.texture_array_bytes + stats.resource_bytes;
   stats.resource_bytes_peak = std::max(s.resource_bytes_peak, stats.resource_bytes);
+  if (s.render_system) {
+    stats.culled = s.render_system->stats().culled;
+    stats.drawn_per_level = s.render_system->stats().drawn_per_level;
+  }
   return stats;
 }
 

@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "frame_stats.hpp"
 #include "herd/anim/model.hpp"
@@ -67,6 +68,8 @@ struct ParadeStats {
   std::uint64_t texture_bytes = 0;        ///< both
   std::uint64_t resource_bytes_peak = 0;  ///< highest resource_bytes seen after a frame
   render::ResourceStats resources;
+  std::size_t culled = 0;                    ///< horses of the last frame outside the view
+  std::vector<std::size_t> drawn_per_level;  ///< horses of the last frame drawn at each level
 };
 
 /// The running parade. Not copyable or movable (the systems point into it). Needs its own thread

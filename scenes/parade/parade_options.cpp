@@ -69,6 +69,8 @@ Status check_parade_options(const ParadeOptions& options) {
     return Error{"time scale: expected a number above 0, at most 1000"};
   if (!std::isfinite(options.frame_rate) || !(options.frame_rate >= 1.0) || options.frame_rate > 1000.0)
     return Error{"frame rate: expected 1 to 1000"};
+  if (!std::isfinite(options.lod_error) || !(options.lod_error > 0.0f) || options.lod_error > 1000.0f)
+    return Error{"lod error: expected pixels above 0, at most 1000"};
   if (options.budget.max_per_frame < 0 || options.budget.lookahead < 0 ||
       options.budget.steps_per_frame < 0 || !(options.budget.milliseconds >= 0.0))
     return Error{

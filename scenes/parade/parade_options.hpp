@@ -62,6 +62,11 @@ struct ParadeOptions {
   /// edges (render::VariatorConfig::mask_downscale).
   int mask_scale = 1;
   bool variations = true;  ///< false: every horse shows the base coat (nothing generated)
+  /// Levels of detail (issue 17): the model gets anim::build_levels' chain and each horse draws
+  /// the coarsest level whose error covers at most lod_error pixels; false: the full mesh always.
+  bool lod = true;
+  float lod_error = 1.0f;  ///< pixels, > 0
+  bool cull = true;        ///< false: horses outside the view are drawn too
   /// Simulated seconds per frame = time_scale / frame_rate: > 1 walks faster, so horses recycle
   /// sooner (the soak's speed-up).
   double time_scale = 1.0;

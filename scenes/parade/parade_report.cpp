@@ -31,6 +31,7 @@ std::string parade_report_json(const Parade& parade, int indent) {
   report["lookahead_hits"] = stats.counters.lookahead_hits;
   report["variations_failed"] = stats.counters.failed;
   report["recycles"] = stats.counters.recycles;
+  report["last_frame"] = {{"culled", stats.culled}, {"drawn_per_level", stats.drawn_per_level}};
   report["layer_copies"] = stats.counters.layer_copies;
   report["texture_memory"] = {{"texture_size", o.texture_size},
                               {"layers", parade.texture_layers()},
@@ -60,6 +61,9 @@ std::string parade_report_json(const Parade& parade, int indent) {
                        {"texture_size", o.texture_size},
                        {"mask_scale", o.mask_scale},
                        {"variations", o.variations},
+                       {"lod", o.lod},
+                       {"lod_error", o.lod_error},
+                       {"cull", o.cull},
                        {"time_scale", o.time_scale},
                        {"frame_rate", o.frame_rate},
                        {"simulated_clock", o.simulated_clock},

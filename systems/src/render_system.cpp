@@ -1,7 +1,9 @@
 #include "herd/systems/render_system.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <string>
+#include <utility>
 
 namespace herd::systems {
 
@@ -14,6 +16,19 @@ std::uint32_t RenderSystem::layer_of_slot(std::uint32_t slot) const {
   const std::uint64_t layer = std::uint64_t{slot} + 1;
   return layer < layer_serials_.size() ? static_cast<std::uint32_t>(layer)
                                        : render::CrowdRenderer::base_layer;
+}
+
+Status RenderSystem::set_level_of_detail(LevelOfDetail settings) {
+  if (settings.level_errors.size() != static_cast<std::size_t>(renderer_->level_count())) {
+    return Error{"RenderSystem: level of detail: " + std::to_string(settings.level_errors.size()) +
+                 " level errors for a renderer of " + std::to_string(renderer_->level_count()) + " levels"};
+  }
+  if (!(settings.bound_radius > 0.0f) || !std::isfinite(settings.bound_radius))
+    return Error{"RenderSystem: level of detail: the bound's radius must be positive"};
+  if (!(settings.error_px > 0.0f) || !std::isfinite(settings.error_px))
+    return Error{"RenderSystem: level of detail: error_px must be positive"};
+  detail_ = std::move(settings);
+  return Ok{};
 }
 
 std::optional<std::uint64_t> RenderSystem::layer_serial(std::uint32_t layer) const {
@@ -80,22 +95,80 @@ Status RenderSystem::draw_instances(std::span<const RenderInstance> instances,
     layers_.push_back(shown);
   }
 
-  std::span<const glm::mat4> instance_palettes = palettes.first(sorted_.size() * joints);
-  if (!dense) {
+  // Which horses are drawn, at which level: all at level 0 without level-of-detail settings.
+  const std::size_t count = sorted_.size();
+  visible_.assign(count, 1);
+  levels_.assign(count, 0);
+  if (detail_) {
+    spheres_.resize(count);
+    scales_.resize(count);
+    previous_.resize(count);
+    for (std::size_t i = 0; i < count; ++i) {
+      const std::uint32_t slot = sorted_[i].slot;
+      // The root palette places the bound: its translation where the horse stands, its scale the
+      // horse's (palettes are world space: the instance transforms are identity).
+      const glm::mat4& root = palettes[std::size_t{slot} * joints];
+      const float scale = std::max(glm::length(glm::vec3(root[0])), 1e-6f);
+      spheres_[i] = {glm::vec3(root * glm::vec4(detail_->bound_centre, 1.0f)), detail_->bound_radius * scale};
+      scales_[i] = scale;
+      if (slot >= slot_levels_.size()) {
+        slot_levels_.resize(std::size_t{slot} + 1, no_previous_level);
+        slot_serials_.resize(std::size_t{slot} + 1, 0);
+      }
+      // A recycled horse is a new horse: no hysteresis from the one before it.
+      if (slot_serials_[slot] != sorted_[i].variation->serial) slot_levels_[slot] = no_previous_level;
+      slot_serials_[slot] = sorted_[i].variation->serial;
+      previous_[i] = slot_levels_[slot];
+    }
+    LodJob job;
+    job.camera = {camera.projection * camera.view, camera.position, static_cast<float>(target.height),
+                  2.0f * std::atan(1.0f / camera.projection[1][1])};
+    job.level_errors = detail_->level_errors;
+    job.error_px = detail_->error_px;
+    job.cull = detail_->cull;
+    job.select = detail_->select;
+    job.spheres = spheres_;
+    job.scales = scales_;
+    job.previous = previous_;
+    job.levels = levels_;
+    job.visible = visible_;
+    if (!job.run()) return Error{"RenderSystem: the level-of-detail job refused the frame (camera or bounds)"};
+    for (std::size_t i = 0; i < count; ++i) {
+      if (visible_[i] != 0) slot_levels_[sorted_[i].slot] = levels_[i];
+    }
+  }
+
+  // The drawn horses' palettes, layers and levels, in slot order: the palette buffer as it is when
+  // every slot 0..n-1 is drawn, gathered otherwise.
+  const bool all_visible = std::find(visible_.begin(), visible_.end(), 0) == visible_.end();
+  std::span<const glm::mat4> instance_palettes = palettes.first(count * joints);
+  std::span<const std::uint32_t> instance_layers = layers_;
+  std::span<const std::uint8_t> instance_levels = levels_;
+  if (!dense || !all_visible) {
     palettes_.clear();
-    for (const RenderInstance& instance : sorted_) {
-      const auto first = palettes.begin() + static_cast<std::ptrdiff_t>(std::size_t{instance.slot} * joints);
+    drawn_layers_.clear();
+    drawn_levels_.clear();
+    for (std::size_t i = 0; i < count; ++i) {
+      if (visible_[i] == 0) continue;
+      const auto first = palettes.begin() + static_cast<std::ptrdiff_t>(std::size_t{sorted_[i].slot} * joints);
       palettes_.insert(palettes_.end(), first, first + static_cast<std::ptrdiff_t>(joints));
+      drawn_layers_.push_back(layers_[i]);
+      drawn_levels_.push_back(levels_[i]);
     }
     instance_palettes = palettes_;
+    instance_layers = drawn_layers_;
+    instance_levels = drawn_levels_;
   }
-  transforms_.assign(sorted_.size(), glm::mat4(1.0f));
+  transforms_.assign(instance_layers.size(), glm::mat4(1.0f));
 
-  const Status drawn =
-      renderer_->draw(target, camera, light, render::CrowdInstances{instance_palettes, transforms_, layers_});
+  const Status drawn = renderer_->draw(
+      target, camera, light, render::CrowdInstances{instance_palettes, transforms_, instance_layers, instance_levels});
   ++stats_.frames;
-  stats_.instances = sorted_.size();
+  stats_.instances = count;
   stats_.layers_in_use = in_use;
+  stats_.culled = count - instance_layers.size();
+  stats_.drawn_per_level.assign(static_cast<std::size_t>(renderer_->level_count()), 0);
+  for (std::uint8_t level : instance_levels) ++stats_.drawn_per_level[level];
   if (!drawn) return drawn;
   return status;
 }

@@ -385,6 +385,14 @@ TEST(ParadeCommand, WritesFramesAndStats) {
   EXPECT_EQ(stats["options"]["size"], "320x180");
   EXPECT_EQ(stats["options"]["seed"], 5);
   EXPECT_EQ(stats["options"]["mask_scale"], 2);
+  EXPECT_EQ(stats["options"]["lod"], true);
+  EXPECT_EQ(stats["options"]["cull"], true);
+  // Both horses are drawn or culled, each at one of the built-in horse's five levels.
+  const nlohmann::json& last = stats["last_frame"];
+  ASSERT_EQ(last["drawn_per_level"].size(), 5u);
+  std::size_t drawn = 0;
+  for (const auto& n : last["drawn_per_level"]) drawn += n.get<std::size_t>();
+  EXPECT_EQ(drawn + last["culled"].get<std::size_t>(), 2u);
   EXPECT_FALSE(std::filesystem::exists(dir.path() / "run.partial"));
 }
 
@@ -406,6 +414,11 @@ TEST(ParadeCommand, BadInputWritesNothing) {
   EXPECT_EQ(run_herd({"parade", "--out", out.string()}).status, 2);
   EXPECT_EQ(run_herd({"parade", "--horses", "0"}).status, 2);
   EXPECT_EQ(run_herd({"parade", "--mask-scale", "8"}).status, 2);
+  for (const char* error : {"0", "-1", "abc", "1e9"}) {
+    const Outcome bad = run_herd({"parade", "--lod-error", error});
+    EXPECT_EQ(bad.status, 2) << error;
+    EXPECT_NE(bad.err.find("--lod-error"), std::string::npos) << bad.err;
+  }
   EXPECT_FALSE(std::filesystem::exists(out));
 }
 

@@ -8,7 +8,11 @@
 #include <cstdint>
 #include <vector>
 
+#include <glm/glm.hpp>
+
+#include "herd/anim/clip.hpp"
 #include "herd/anim/model.hpp"
+#include "herd/anim/skeleton.hpp"
 
 namespace herd::anim {
 
@@ -42,6 +46,19 @@ void build_levels(Model& model, const LevelOptions& options = {});
 /// The triangles a primitive draws at model level `level`: its indices at 0, else
 /// levels[level - 1], its coarsest where its chain is shorter.
 [[nodiscard]] const std::vector<std::uint32_t>& level_indices(const Primitive& primitive, std::size_t level);
+
+/// A sphere in the space of the root joint's skinning matrix (joint 0's palette entry): a horse
+/// whose root palette is P covers P·centre ± radius·(P's scale) wherever it stands.
+struct RootBound {
+  glm::vec3 centre{0.0f};
+  float radius = 0.0f;
+};
+
+/// The bound of every vertex of `model` (skinned by `skeleton`) over `clip`, sampled at `frames`
+/// evenly spaced times, relative to the root joint's skinning matrix at each: so it holds over
+/// the whole cycle, root motion or in place, for culling and level choice. A model without
+/// vertices gets radius 0.
+[[nodiscard]] RootBound clip_bound(const Model& model, const Skeleton& skeleton, const Clip& clip, int frames = 16);
 
 /// The number of distinct vertices the given triangles reference.
 [[nodiscard]] std::size_t referenced_vertices(const std::vector<std::uint32_t>& indices,

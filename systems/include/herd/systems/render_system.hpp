@@ -16,6 +16,12 @@
 //   pending (its new coat is not made yet) → what its layer holds (off screen anyway: recycled
 //                                            horses restart behind the scene edge), 0 if nothing
 // Horses beyond the capacity have their ready textures released too (they show layer 0).
+//
+// Levels of detail and culling (issue 17 §2), once set_level_of_detail() is given the model's
+// levels and bound: each frame a LodJob takes every horse's bounding sphere (the model's bound
+// over the walk, anim::clip_bound, placed by its root joint's palette) and the camera; a horse
+// outside the view is not drawn (no palette upload, no vertex work), the others draw the level
+// the job chose, with its hysteresis kept per slot (a recycled horse starts afresh).
 
 #include <cstddef>
 #include <cstdint>
@@ -30,6 +36,7 @@
 #include "herd/render/crowd_renderer.hpp"
 #include "herd/render/resource_manager.hpp"
 #include "herd/systems/components.hpp"
+#include "herd/systems/lod_job.hpp"
 
 namespace herd::systems {
 
@@ -46,6 +53,18 @@ struct RenderStats {
   std::uint64_t copy_failures = 0;  ///< textures that could not be copied (released; base coat)
   std::size_t instances = 0;        ///< horses in the last frame
   std::size_t layers_in_use = 0;    ///< horses of the last frame shown on a layer other than 0
+  std::size_t culled = 0;           ///< horses of the last frame outside the view, not drawn
+  std::vector<std::size_t> drawn_per_level;  ///< horses of the last frame drawn at each level
+};
+
+/// What RenderSystem needs to choose levels and cull (set_level_of_detail()).
+struct LevelOfDetail {
+  std::vector<float> level_errors;  ///< anim::level_errors(model): metres, finest first
+  glm::vec3 bound_centre{0.0f};     ///< anim::clip_bound(...): in the root palette's space
+  float bound_radius = 0.0f;
+  float error_px = 1.0f;  ///< the most pixels a level's error may cover (--lod-error)
+  bool select = true;     ///< false: every horse draws level 0 (--no-lod)
+  bool cull = true;       ///< false: every horse is drawn (--no-cull)
 };
 
 /// Draws every horse with one instanced draw (VariationComponent, AnimationComponent).
@@ -77,6 +96,11 @@ class RenderSystem {
                         const render::FrameTarget& target, const render::Camera& camera,
                         const render::Light& light);
 
+  /// Chooses levels and culls from now on (see above). An Error, and nothing changed, for
+  /// errors that do not match the renderer's level_count(), a bound radius that is not positive,
+  /// or an error_px that is not.
+  Status set_level_of_detail(LevelOfDetail settings);
+
   /// The layer slot `slot` uses when its layer shows a coat (0 beyond the capacity).
   [[nodiscard]] std::uint32_t layer_of_slot(std::uint32_t slot) const;
   /// The serial whose coat `layer` shows (none for the base layer, an unused or failed one).
@@ -95,6 +119,14 @@ class RenderSystem {
   std::vector<glm::mat4> palettes_;                          // gathered when slots are not 0..n-1
   std::vector<glm::mat4> transforms_;                        // identity, one per instance
   std::vector<std::uint32_t> layers_;
+  std::optional<LevelOfDetail> detail_;
+  std::vector<std::uint8_t> slot_levels_;     // per slot: last frame's level, or no_previous_level
+  std::vector<std::uint64_t> slot_serials_;   // per slot: the horse that level belongs to
+  std::vector<BoundingSphere> spheres_;       // per instance, slot order
+  std::vector<float> scales_;
+  std::vector<std::uint8_t> previous_, levels_, visible_;
+  std::vector<std::uint8_t> drawn_levels_;    // per drawn instance
+  std::vector<std::uint32_t> drawn_layers_;
   RenderStats stats_;
 };
 
