@@ -3,10 +3,14 @@
 #include <gtest/gtest.h>
 
 #include <cstdint>
+#include <glm/glm.hpp>
 #include <string>
 #include <vector>
 
 #include "herd/anim/horse.hpp"
+#include "herd/anim/local_to_model_job.hpp"
+#include "herd/anim/sampling_job.hpp"
+#include "herd/anim/skinning_palette_job.hpp"
 #if defined(HERD_FOX_MODEL)
 #include "herd/anim/gltf.hpp"
 #endif
@@ -47,6 +51,45 @@ const Model& horse_with_levels() {
     return horse;
   }();
   return model;
+}
+
+// The walk's bound holds between its sampled times too: every vertex of the horse at the
+// midpoints between the 16 samples, in the root palette's space, lies inside (2 cm to spare for
+// what a hoof moves between two samples).
+TEST(Levels, TheWalksBoundHoldsTheHorseAtEveryTime) {
+  const Model horse = build_horse(16);
+  Result<Skeleton> skeleton = build_skeleton(horse.skeleton);
+  ASSERT_TRUE(skeleton.has_value());
+  Result<Clip> walk = build_clip(horse.clips.at(0), *skeleton);
+  ASSERT_TRUE(walk.has_value());
+  const RootBound bound = clip_bound(horse, *skeleton, *walk);
+  EXPECT_GT(bound.radius, 1.0f);  // the horse is 2.5 m from nose to tail
+  EXPECT_LT(bound.radius, 2.5f);
+  const auto joints = static_cast<std::size_t>(skeleton->num_joints());
+  std::vector<Transform> locals(joints);
+  std::vector<glm::mat4> models(joints), palette(joints);
+  float farthest = 0.0f;
+  for (int k = 0; k < 16; ++k) {
+    SamplingJob sampling;
+    sampling.clip = &*walk;
+    sampling.time = walk->duration() * (static_cast<float>(k) + 0.5f) / 16.0f;
+    sampling.rest = skeleton->rest_pose();
+    sampling.output = locals;
+    ASSERT_TRUE(sampling.run());
+    ASSERT_TRUE((LocalToModelJob{skeleton->parents(), locals, glm::mat4(1.0f), models}.run()));
+    ASSERT_TRUE((SkinningPaletteJob{models, skeleton->inverse_binds(), palette}.run()));
+    const glm::mat4 to_root = glm::inverse(palette[0]);
+    for (const Primitive& p : horse.meshes.at(0).primitives) {
+      for (std::size_t v = 0; v < p.positions.size(); ++v) {
+        glm::mat4 skin(0.0f);
+        for (int j = 0; j < 4; ++j) skin += p.weights[v][j] * palette[p.joints[v][j]];
+        const glm::vec3 at(to_root * skin * glm::vec4(p.positions[v], 1.0f));
+        farthest = std::max(farthest, glm::length(at - bound.centre));
+      }
+    }
+  }
+  EXPECT_LE(farthest, bound.radius + 0.02f);
+  EXPECT_EQ(clip_bound(Model{}, *skeleton, *walk).radius, 0.0f) << "no vertices, no bound";
 }
 
 TEST(Levels, TheHorseGetsAChainOverItsOwnVertices) {
