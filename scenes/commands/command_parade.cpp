@@ -27,10 +27,11 @@ namespace {
 
 using scenes::StopOnSignal;
 
-constexpr std::array<OptionSpec, 20> options = {{
+constexpr std::array<OptionSpec, 21> options = {{
     {"--headless", "", "render offscreen (EGL), even when a display exists"},
     {"--window", "", "open a window (fails without a display)"},
-    {"--horses", "N", "horses in the parade (default 9)"},
+    {"--view", "side|field", "the side view of a few lanes (default), or a wide field from high up"},
+    {"--horses", "N", "horses in the parade (default 9; 1000 in the field view)"},
     {"--seed", "S", "run seed: the same seed gives the same parade (default 1)"},
     {"--frames", "N", "stop after N frames (default: endless)"},
     {"--out", "DIR", "write frame_00000.png ... and stats.json to DIR (needs --frames)"},
@@ -76,7 +77,15 @@ int run_parade(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
     throw UsageError("--headless and --window exclude each other");
   if (args.has("--headless")) o.display = scenes::DisplayMode::headless;
   if (args.has("--window")) o.display = scenes::DisplayMode::window;
-  o.horses = static_cast<int>(args.integer("--horses", 9, 1, scenes::max_parade_horses));
+  if (auto view = args.value("--view")) {
+    if (*view == "field") {
+      o.view = scenes::View::field;
+    } else if (*view != "side") {
+      throw UsageError("--view: expected side or field, got '" + *view + "'");
+    }
+  }
+  o.horses = static_cast<int>(
+      args.integer("--horses", o.view == scenes::View::field ? 1000 : 9, 1, scenes::max_parade_horses));
   o.seed = static_cast<std::uint64_t>(args.integer("--seed", 1, 0, std::numeric_limits<std::int64_t>::max()));
   o.frames = static_cast<std::uint64_t>(args.integer("--frames", 0, 1, 100000000));
   if (auto dir = args.value("--out")) {

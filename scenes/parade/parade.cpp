@@ -31,6 +31,10 @@ using Milliseconds = std::chrono::duration<double, std::milli>;
 // GL 4.5 guarantees at least 2048 array layers; one is the base coat.
 constexpr int max_texture_slots = 2047;
 
+render::Camera view_camera(View view, const systems::SceneConfig& scene, int width, int height, float scale) {
+  return view == View::field ? field_camera_for(scene, width, height, scale) : camera_for(scene, width, height, scale);
+}
+
 // What a loaded model's walk needs from its own mesh: the ground under its feet and the stage's
 // scale.
 struct Walk {
@@ -145,7 +149,8 @@ Result<std::unique_ptr<Parade>> Parade::create(const ParadeOptions& requested, r
     if (walk_options.speed) *walk_options.speed /= found->metres_per_unit;
   }
   // The simulation checks the skeleton, the clip and the scene.
-  const systems::SceneConfig scene = scene_for(o.horses, o.seed, s.stage_scale);
+  const systems::SceneConfig scene = o.view == View::field ? field_scene_for(o.horses, o.seed, s.stage_scale)
+                                                           : scene_for(o.horses, o.seed, s.stage_scale);
   std::vector<std::string> mask_names;
   for (const anim::Image& mask : m.model.masks) mask_names.push_back(mask.name);
   systems::Recipe checked = *recipe;
@@ -204,12 +209,16 @@ Result<std::unique_ptr<Parade>> Parade::create(const ParadeOptions& requested, r
   if (!prepared) return m.error(prepared.error().message);
   s.prepared.emplace(std::move(prepared).value());
   if (o.render) {
+    // The field view looks over the whole plain: its ground and haze reach as far as the plain's
+    // size asks (the side view's 120 m of haze would grey the field out).
+    const float plain = std::max(scene.end_z - scene.start_z, static_cast<float>(scene.lanes) * scene.lane_width);
+    const float view_reach = o.view == View::field ? std::max(1.0f, 3.0f * plain / (s.stage_scale * 120.0f)) : 1.0f;
     Result<render::CrowdRenderer> renderer =
         render::CrowdRenderer::create(model, logger,
                                       {.texture_slots = slots,
                                        .texture_size = o.texture_size,
-                                       .ground_size = s.stage_scale * 400.0f,
-                                       .fade_distance = s.stage_scale * 120.0f});
+                                       .ground_size = s.stage_scale * 400.0f * view_reach,
+                                       .fade_distance = s.stage_scale * 120.0f * view_reach});
     if (!renderer) return m.error(renderer.error().message);
     s.renderer.emplace(std::move(renderer).value());
     Result<render::OffscreenTarget> target = render::OffscreenTarget::create(o.size.width, o.size.height);
@@ -241,7 +250,7 @@ Result<std::unique_ptr<Parade>> Parade::create(const ParadeOptions& requested, r
       if (made.pending == 0) break;
     }
   }
-  s.camera = camera_for(scene, o.size.width, o.size.height, s.stage_scale);
+  s.camera = view_camera(o.view, scene, o.size.width, o.size.height, s.stage_scale);
   s.camera_width = o.size.width;
   s.camera_height = o.size.height;
   return std::unique_ptr<Parade>(new Parade(std::move(state)));
@@ -278,7 +287,7 @@ Result<FrameTimings> Parade::step() {
       const int height = s.window->framebuffer_height();
       if (width > 0 && height > 0) {
         if (width != s.camera_width || height != s.camera_height) {
-          s.camera = camera_for(s.simulation->scene(), width, height, s.stage_scale);
+          s.camera = view_camera(s.options.view, s.simulation->scene(), width, height, s.stage_scale);
           s.camera_width = width;
           s.camera_height = height;
         }
@@ -288,7 +297,7 @@ Result<FrameTimings> Parade::step() {
       if (frame && s.options.capture) {
         // The saved frame has the requested size, whatever the window's is.
         const render::Camera camera =
-            camera_for(s.simulation->scene(), s.target->width(), s.target->height(), s.stage_scale);
+            view_camera(s.options.view, s.simulation->scene(), s.target->width(), s.target->height(), s.stage_scale);
         frame = s.render_system->draw(s.registry, s.simulation->palettes(), s.target->frame_target(), camera,
                                       s.light);
       }

@@ -28,6 +28,8 @@ std::string_view to_string(DisplayMode mode) {
   return "auto";
 }
 
+std::string_view to_string(View view) { return view == View::field ? "field" : "side"; }
+
 Result<FrameSize> parse_frame_size(std::string_view text) {
   const auto bad = [&] { return Error{"size '" + std::string(text) + "': expected WxH, e.g. 1280x720"}; };
   const std::size_t x = text.find_first_of("xX");

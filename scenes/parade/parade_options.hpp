@@ -23,6 +23,15 @@ enum class DisplayMode : std::uint8_t {
 /// "auto", "headless" or "window".
 [[nodiscard]] std::string_view to_string(DisplayMode mode);
 
+/// What the camera shows (issue 17 §3).
+enum class View : std::uint8_t {
+  side,   ///< a few lanes from the side, the horses life-size across the frame
+  field,  ///< a wide plain of many lanes from high up at three-quarter view, near to far
+};
+
+/// "side" or "field".
+[[nodiscard]] std::string_view to_string(View view);
+
 /// A frame size in pixels.
 struct FrameSize {
   int width = 1280;
@@ -46,6 +55,7 @@ inline constexpr int max_parade_horses = 10000;
 /// How a parade runs. Zero means "the default" where noted.
 struct ParadeOptions {
   DisplayMode display = DisplayMode::automatic;
+  View view = View::side;
   int horses = 9;                ///< 1 .. 100000
   std::uint64_t seed = 1;        ///< run seed: horse n is rolled from horse_seed(seed, n)
   std::uint64_t frames = 0;      ///< frames the caller means to run (0 = endless); reported only

@@ -50,6 +50,7 @@ std::string parade_report_json(const Parade& parade, int indent) {
                          {"expired", r.expired},
                          {"deleted", r.deleted}};
   report["options"] = {{"display", std::string(to_string(o.display))},
+                       {"view", std::string(to_string(o.view))},
                        {"horses", o.horses},
                        {"seed", o.seed},
                        {"frames", o.frames},

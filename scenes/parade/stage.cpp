@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <glm/gtc/matrix_transform.hpp>
+
 namespace herd::scenes {
 
 systems::SceneConfig scene_for(int horses, std::uint64_t seed, float scale) {
@@ -33,6 +35,37 @@ render::Camera camera_for(const systems::SceneConfig& scene, int width, int heig
   config.aspect = static_cast<float>(width) / static_cast<float>(std::max(height, 1));
   config.far_plane = std::max(scale * 400.0f, 4.0f * length);
   return render::side_camera(config);
+}
+
+systems::SceneConfig field_scene_for(int horses, std::uint64_t seed, float scale) {
+  systems::SceneConfig scene;
+  scene.seed = seed;
+  const double lanes = std::max(3.0, std::round(std::sqrt(static_cast<double>(horses))));
+  scene.lanes = static_cast<std::uint32_t>(lanes);
+  const double per_lane = std::ceil(horses / lanes);
+  const float half = scale * static_cast<float>(std::max(12.0, per_lane * 4.0 * 0.5));
+  scene.start_z = -half;
+  scene.end_z = half;
+  scene.lane_width = scale * 3.0f;
+  scene.spacing = scale * 3.0f;
+  return scene;
+}
+
+render::Camera field_camera_for(const systems::SceneConfig& scene, int width, int height, float scale) {
+  const float length = scene.end_z - scene.start_z;
+  const float breadth = static_cast<float>(scene.lanes) * scene.lane_width;
+  const float extent = 0.5f * std::max(length, breadth);
+  const glm::vec3 centre(0.0f, 0.0f, 0.5f * (scene.start_z + scene.end_z));
+  // From the side the horses walk past and a little ahead of them (+X, +Z), 30° down.
+  const glm::vec3 toward_eye = glm::normalize(glm::vec3(0.8f, 0.62f, 0.55f));
+  constexpr float fov_y_degrees = 40.0f;
+  render::Camera camera;
+  camera.position = centre + toward_eye * (std::max(extent, scale * 6.0f) * 1.7f);
+  camera.view = glm::lookAt(camera.position, centre, glm::vec3(0.0f, 1.0f, 0.0f));
+  const float aspect = static_cast<float>(width) / static_cast<float>(std::max(height, 1));
+  camera.projection = glm::perspective(glm::radians(fov_y_degrees), aspect, scale * 0.5f,
+                                       std::max(scale * 400.0f, 6.0f * extent));
+  return camera;
 }
 
 }  // namespace herd::scenes

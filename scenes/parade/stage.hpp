@@ -1,6 +1,7 @@
 #pragma once
-// Where the parade happens: the lanes for a crowd of a given size and the side view that shows
-// them. Pure layout; the Parade uses it at creation and when a window is resized.
+// Where the parade happens: the lanes for a crowd of a given size and the view that shows them
+// (the side view, or the field view over a wide plain). Pure layout; the Parade uses it at
+// creation and when a window is resized.
 
 #include <cstdint>
 
@@ -14,8 +15,18 @@ namespace herd::scenes {
 /// `scale` (model units per metre of the built-in horse's stage).
 [[nodiscard]] systems::SceneConfig scene_for(int horses, std::uint64_t seed, float scale = 1.0f);
 
+/// The field's stage for `horses`: about as many lanes as horses in a lane, 3 m apart, each
+/// lane keeping about 4 m between horses, so the herd fills a square plain (1,000 horses: 32
+/// lanes of 32 over 96 × 128 m); lengths times `scale`.
+[[nodiscard]] systems::SceneConfig field_scene_for(int horses, std::uint64_t seed, float scale = 1.0f);
+
 /// The side view of `scene` for a width × height frame, its heights and distances times `scale`.
 [[nodiscard]] render::Camera camera_for(const systems::SceneConfig& scene, int width, int height,
                                         float scale = 1.0f);
+
+/// The field view of `scene`: the eye high over the plain's near corner at three-quarter view
+/// (about 30° down), looking at its middle, the whole plain from near to far in the frame.
+[[nodiscard]] render::Camera field_camera_for(const systems::SceneConfig& scene, int width, int height,
+                                              float scale = 1.0f);
 
 }  // namespace herd::scenes

@@ -166,6 +166,29 @@ add_test(NAME herd.parade.other_seed_other_frame
                  ${herd_parade_dir}/seed_c/frame_00007.png)
 set_tests_properties(herd.parade.other_seed_other_frame PROPERTIES FIXTURES_REQUIRED herd_parade_seeds
   WILL_FAIL TRUE TIMEOUT 30)
+# The field view (issue 17): its 1,000 horses by default for five frames, every one drawn or
+# culled at some level; the same seed twice gives the same frame.
+add_test(NAME herd.parade.field_1000
+         COMMAND ${CMAKE_COMMAND}
+                 "-DCMD=$<TARGET_FILE:herd>;parade;--headless;--view;field;--frames;5;--out;${herd_parade_dir}/field"
+                 -DSTATUS=0
+                 "-DSTDOUT=^herd parade: 1000 horses, headless, 1280x720[^\n]*\n.*herd parade: done, frame 5: [^\n]*\nherd parade: wrote 5 frames and stats.json to [^\n]*field\n$"
+                 -P ${herd_expect_run})
+set_tests_properties(herd.parade.field_1000 PROPERTIES FIXTURES_SETUP herd_parade_field TIMEOUT 600)
+add_test(NAME herd.parade.field_stats COMMAND ${CMAKE_COMMAND} -E cat ${herd_parade_dir}/field/stats.json)
+set_tests_properties(herd.parade.field_stats PROPERTIES FIXTURES_REQUIRED herd_parade_field TIMEOUT 30
+  PASS_REGULAR_EXPRESSION "\"last_frame\": {[ \n]*\"culled\": [0-9]+,[ \n]*\"drawn_per_level\": \[[ \n0-9,]*[1-9].*\"view\": \"field\"")
+foreach(run a b)
+  add_test(NAME herd.parade.field_seed_${run}
+           COMMAND herd parade --headless --quiet --view field --horses 60 --frames 2 --size 320x180
+                   --texture-size 64 --seed 9 --out ${herd_parade_dir}/field_seed_${run})
+  set_tests_properties(herd.parade.field_seed_${run} PROPERTIES FIXTURES_SETUP herd_parade_field_seeds TIMEOUT 120)
+endforeach()
+add_test(NAME herd.parade.field_same_seed_same_frame
+         COMMAND ${CMAKE_COMMAND} -E compare_files ${herd_parade_dir}/field_seed_a/frame_00001.png
+                 ${herd_parade_dir}/field_seed_b/frame_00001.png)
+set_tests_properties(herd.parade.field_same_seed_same_frame PROPERTIES FIXTURES_REQUIRED herd_parade_field_seeds
+  TIMEOUT 30)
 foreach(bad recipe model)
   if(bad STREQUAL "recipe")
     set(args --recipe ${herd_parade_dir}/bad_recipe.json)

@@ -414,6 +414,9 @@ TEST(ParadeCommand, BadInputWritesNothing) {
   EXPECT_EQ(run_herd({"parade", "--out", out.string()}).status, 2);
   EXPECT_EQ(run_herd({"parade", "--horses", "0"}).status, 2);
   EXPECT_EQ(run_herd({"parade", "--mask-scale", "8"}).status, 2);
+  const Outcome no_view = run_herd({"parade", "--view", "top"});
+  EXPECT_EQ(no_view.status, 2);
+  EXPECT_NE(no_view.err.find("--view: expected side or field, got 'top'"), std::string::npos) << no_view.err;
   for (const char* error : {"0", "-1", "abc", "1e9"}) {
     const Outcome bad = run_herd({"parade", "--lod-error", error});
     EXPECT_EQ(bad.status, 2) << error;
