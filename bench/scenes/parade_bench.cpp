@@ -31,7 +31,8 @@ using herd::scenes::ParadeOptions;
 
 herd::render::StderrLogger logger(herd::render::LogLevel::warning);
 
-ParadeOptions bench_options(int horses, double time_scale, int steps_per_frame, bool lod) {
+ParadeOptions bench_options(int horses, double time_scale, int steps_per_frame, bool lod,
+                            herd::scenes::View view) {
   ParadeOptions options;
   options.display = herd::scenes::DisplayMode::headless;
   options.horses = horses;
@@ -40,16 +41,18 @@ ParadeOptions bench_options(int horses, double time_scale, int steps_per_frame, 
   options.time_scale = time_scale;
   if (steps_per_frame >= 0) options.budget.steps_per_frame = steps_per_frame;
   options.lod = lod;
+  options.view = view;
   return options;
 }
 
-// One parade per (horses, time scale, steps a frame (-1 = the default), levels of detail), kept
-// for the whole program.
-Parade* parade_for(int horses, double time_scale, int steps_per_frame = -1, bool lod = true) {
-  static std::map<std::tuple<int, double, int, bool>, std::unique_ptr<Parade>> parades;
-  auto& slot = parades[{horses, time_scale, steps_per_frame, lod}];
+// One parade per (horses, time scale, steps a frame (-1 = the default), levels of detail, view),
+// kept for the whole program.
+Parade* parade_for(int horses, double time_scale, int steps_per_frame = -1, bool lod = true,
+                   herd::scenes::View view = herd::scenes::View::side) {
+  static std::map<std::tuple<int, double, int, bool, herd::scenes::View>, std::unique_ptr<Parade>> parades;
+  auto& slot = parades[{horses, time_scale, steps_per_frame, lod, view}];
   if (!slot) {
-    auto created = Parade::create(bench_options(horses, time_scale, steps_per_frame, lod), logger);
+    auto created = Parade::create(bench_options(horses, time_scale, steps_per_frame, lod, view), logger);
     if (!created) {
       std::fprintf(stderr, "parade_bench: %s\n", created.error().message.c_str());
       return nullptr;
@@ -63,6 +66,7 @@ Parade* parade_for(int horses, double time_scale, int steps_per_frame = -1, bool
 
 void run_frames(benchmark::State& state, Parade& parade) {
   FrameTimeHistogram frames;
+  FrameTimeHistogram simulation, variation, render;
   const herd::scenes::ParadeCounters before = parade.counters();
   for (auto _ : state) {
     herd::Result<herd::scenes::FrameTimings> step = parade.step();
@@ -71,7 +75,15 @@ void run_frames(benchmark::State& state, Parade& parade) {
       return;
     }
     frames.add(step->total_ms);
+    simulation.add(step->simulation_ms);
+    variation.add(step->variation_ms);
+    render.add(step->render_ms);
   }
+  // The split: the simulation (walk, palettes), the coats, and the drawing (level choice and
+  // culling, the draws, the GPU's work and the readback of the 1280x720 frame).
+  state.counters["simulation_ms"] = simulation.quantile(0.5);
+  state.counters["variation_ms"] = variation.quantile(0.5);
+  state.counters["render_ms"] = render.quantile(0.5);
   const herd::scenes::ParadeCounters after = parade.counters();
   state.counters["horses"] = parade.options().horses;
   state.counters["texture_size"] = parade.options().texture_size;
@@ -118,6 +130,26 @@ void BM_ParadeFrameNoLod(benchmark::State& state) {
 BENCHMARK(BM_ParadeFrameNoLod)->Arg(9)->Iterations(100)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ParadeFrameNoLod)->Arg(100)->Iterations(20)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ParadeFrameNoLod)->Arg(1000)->Iterations(5)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The field view (issue 17 §5): N horses over the plain, with levels of detail and without.
+void BM_FieldFrame(benchmark::State& state) {
+  Parade* parade = parade_for(static_cast<int>(state.range(0)), 1.0, -1, true, herd::scenes::View::field);
+  if (parade == nullptr) {
+    state.SkipWithError("the parade could not be created");
+    return;
+  }
+  run_frames(state, *parade);
+}
+void BM_FieldFrameNoLod(benchmark::State& state) {
+  Parade* parade = parade_for(static_cast<int>(state.range(0)), 1.0, -1, false, herd::scenes::View::field);
+  if (parade == nullptr) {
+    state.SkipWithError("the parade could not be created");
+    return;
+  }
+  run_frames(state, *parade);
+}
+BENCHMARK(BM_FieldFrame)->Arg(300)->Arg(1000)->Arg(3000)->Arg(10000)->Iterations(5)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_FieldFrameNoLod)->Arg(300)->Arg(1000)->Arg(3000)->Iterations(3)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // The walk at 20x (0.67 simulated seconds a frame): a horse crosses the 24 m scene in ~180
 // frames, so with nine one is recycled about every 20 frames.
