@@ -36,6 +36,49 @@ std::optional<std::uint64_t> RenderSystem::layer_serial(std::uint32_t layer) con
   return layer_serials_[layer];
 }
 
+Status RenderSystem::choose_levels(std::span<const glm::mat4> palettes, const render::Camera& camera,
+                                   int target_height) {
+  const std::size_t count = sorted_.size();
+  const auto joints = static_cast<std::size_t>(renderer_->joint_count());
+  spheres_.resize(count);
+  scales_.resize(count);
+  previous_.resize(count);
+  for (std::size_t i = 0; i < count; ++i) {
+    const std::uint32_t slot = sorted_[i].slot;
+    // The root palette places the bound: its translation where the horse stands, its scale the
+    // horse's (palettes are world space: the instance transforms are identity).
+    const glm::mat4& root = palettes[std::size_t{slot} * joints];
+    const float scale = std::max(glm::length(glm::vec3(root[0])), 1e-6f);
+    spheres_[i] = {glm::vec3(root * glm::vec4(detail_->bound_centre, 1.0f)), detail_->bound_radius * scale};
+    scales_[i] = scale;
+    if (slot >= slot_levels_.size()) {
+      slot_levels_.resize(std::size_t{slot} + 1, no_previous_level);
+      slot_serials_.resize(std::size_t{slot} + 1, 0);
+    }
+    // A recycled horse is a new horse: no hysteresis from the one before it.
+    if (slot_serials_[slot] != sorted_[i].variation->serial) slot_levels_[slot] = no_previous_level;
+    slot_serials_[slot] = sorted_[i].variation->serial;
+    previous_[i] = slot_levels_[slot];
+  }
+  LodJob job;
+  job.camera = {camera.projection * camera.view, camera.position, static_cast<float>(target_height),
+                2.0f * std::atan(1.0f / camera.projection[1][1])};
+  job.level_errors = detail_->level_errors;
+  job.error_px = detail_->error_px;
+  job.cull = detail_->cull;
+  job.select = detail_->select;
+  job.spheres = spheres_;
+  job.scales = scales_;
+  job.previous = previous_;
+  job.levels = levels_;
+  job.visible = visible_;
+  if (!job.run()) return Error{"RenderSystem: the level-of-detail job refused the frame (camera or bounds)"};
+  for (std::size_t i = 0; i < count; ++i) {
+    if (visible_[i] != 0) slot_levels_[sorted_[i].slot] = levels_[i];
+  }
+  return Ok{};
+}
+
 Status RenderSystem::draw_instances(std::span<const RenderInstance> instances,
                                     std::span<const glm::mat4> palettes, const render::FrameTarget& target,
                                     const render::Camera& camera, const render::Light& light) {
@@ -100,42 +143,7 @@ Status RenderSystem::draw_instances(std::span<const RenderInstance> instances,
   visible_.assign(count, 1);
   levels_.assign(count, 0);
   if (detail_) {
-    spheres_.resize(count);
-    scales_.resize(count);
-    previous_.resize(count);
-    for (std::size_t i = 0; i < count; ++i) {
-      const std::uint32_t slot = sorted_[i].slot;
-      // The root palette places the bound: its translation where the horse stands, its scale the
-      // horse's (palettes are world space: the instance transforms are identity).
-      const glm::mat4& root = palettes[std::size_t{slot} * joints];
-      const float scale = std::max(glm::length(glm::vec3(root[0])), 1e-6f);
-      spheres_[i] = {glm::vec3(root * glm::vec4(detail_->bound_centre, 1.0f)), detail_->bound_radius * scale};
-      scales_[i] = scale;
-      if (slot >= slot_levels_.size()) {
-        slot_levels_.resize(std::size_t{slot} + 1, no_previous_level);
-        slot_serials_.resize(std::size_t{slot} + 1, 0);
-      }
-      // A recycled horse is a new horse: no hysteresis from the one before it.
-      if (slot_serials_[slot] != sorted_[i].variation->serial) slot_levels_[slot] = no_previous_level;
-      slot_serials_[slot] = sorted_[i].variation->serial;
-      previous_[i] = slot_levels_[slot];
-    }
-    LodJob job;
-    job.camera = {camera.projection * camera.view, camera.position, static_cast<float>(target.height),
-                  2.0f * std::atan(1.0f / camera.projection[1][1])};
-    job.level_errors = detail_->level_errors;
-    job.error_px = detail_->error_px;
-    job.cull = detail_->cull;
-    job.select = detail_->select;
-    job.spheres = spheres_;
-    job.scales = scales_;
-    job.previous = previous_;
-    job.levels = levels_;
-    job.visible = visible_;
-    if (!job.run()) return Error{"RenderSystem: the level-of-detail job refused the frame (camera or bounds)"};
-    for (std::size_t i = 0; i < count; ++i) {
-      if (visible_[i] != 0) slot_levels_[sorted_[i].slot] = levels_[i];
-    }
+    if (Status chosen = choose_levels(palettes, camera, target.height); !chosen) return chosen;
   }
 
   // The drawn horses' palettes, layers and levels, in slot order: the palette buffer as it is when

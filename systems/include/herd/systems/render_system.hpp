@@ -119,6 +119,9 @@ class RenderSystem {
   std::vector<glm::mat4> palettes_;                          // gathered when slots are not 0..n-1
   std::vector<glm::mat4> transforms_;                        // identity, one per instance
   std::vector<std::uint32_t> layers_;
+  // LodJob over sorted_ (their spheres from their root palettes): visible_ and levels_.
+  Status choose_levels(std::span<const glm::mat4> palettes, const render::Camera& camera, int target_height);
+
   std::optional<LevelOfDetail> detail_;
   std::vector<std::uint8_t> slot_levels_;     // per slot: last frame's level, or no_previous_level
   std::vector<std::uint64_t> slot_serials_;   // per slot: the horse that level belongs to
