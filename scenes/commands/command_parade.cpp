@@ -198,8 +198,10 @@ const Command& parade_command() {
       "--frames N stops after N frames; with --out DIR it writes every frame as frame_00000.png ...\n"
       "and stats.json (frame time median and p99, variations generated, recycles, texture memory,\n"
       "the options and the renderer). DIR's files appear once the run ends (stopped by a signal\n"
-      "too); a run that fails leaves DIR as it was. The same --seed gives the same frames. A bad\n"
-      "recipe, model or size is one error line and exit status 1, with nothing written.",
+      "too); a run that fails leaves DIR as it was. The same --seed gives the same frames.\n"
+      "--view field shows a plain of 1,000 horses from high up. Each horse draws the coarsest level\n"
+      "of detail whose error covers at most --lod-error pixels, and none when it is out of view. A\n"
+      "bad recipe, model or size is one error line and exit status 1, with nothing written.",
       options,
       0,
       &run_parade,
