@@ -147,7 +147,8 @@ RootBound clip_bound(const Model& model, const Skeleton& skeleton, const Clip& c
             glm::mat4 skin = skinned ? glm::mat4(0.0f) : palette[0];
             for (int k = 0; k < 4 && skinned; ++k) {
               const std::size_t joint = primitive.joints[v][k];
-              if (primitive.weights[v][k] != 0.0f && joint < joints) skin += primitive.weights[v][k] * palette[joint];
+              if (primitive.weights[v][k] != 0.0f && joint < joints)
+                skin += primitive.weights[v][k] * palette[joint];
             }
             visit(glm::vec3(to_root * skin * glm::vec4(primitive.positions[v], 1.0f)));
           }
@@ -162,7 +163,7 @@ RootBound clip_bound(const Model& model, const Skeleton& skeleton, const Clip& c
     hi = glm::max(hi, p);
   });
   RootBound bound;
-  if (lo.x > hi.x) return bound;  // no vertices
+  if (lo.x > hi.x) return bound;    // no vertices
   bound.centre = 0.5f * (lo + hi);  // the box's centre: a sphere a little larger than the least
   each_point([&](glm::vec3 p) { bound.radius = std::max(bound.radius, glm::length(p - bound.centre)); });
   return bound;

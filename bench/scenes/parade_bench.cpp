@@ -94,7 +94,8 @@ void run_frames(benchmark::State& state, Parade& parade) {
   state.counters["recycles"] = static_cast<double>(after.recycles - before.recycles);
   state.counters["lookahead_hits"] = static_cast<double>(after.lookahead_hits - before.lookahead_hits);
   state.counters["steps_per_frame"] = parade.options().budget.steps_per_frame;
-  state.counters["variations"] = static_cast<double>(after.variations_generated - before.variations_generated);
+  state.counters["variations"] =
+      static_cast<double>(after.variations_generated - before.variations_generated);
   const herd::scenes::ParadeStats stats = parade.stats();
   state.counters["culled"] = static_cast<double>(stats.culled);
   double level_sum = 0.0;
@@ -148,8 +149,21 @@ void BM_FieldFrameNoLod(benchmark::State& state) {
   }
   run_frames(state, *parade);
 }
-BENCHMARK(BM_FieldFrame)->Arg(300)->Arg(1000)->Arg(3000)->Arg(10000)->Iterations(5)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_FieldFrameNoLod)->Arg(300)->Arg(1000)->Arg(3000)->Iterations(3)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_FieldFrame)
+    ->Arg(300)
+    ->Arg(1000)
+    ->Arg(3000)
+    ->Arg(10000)
+    ->Iterations(5)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(BM_FieldFrameNoLod)
+    ->Arg(300)
+    ->Arg(1000)
+    ->Arg(3000)
+    ->Iterations(3)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 // The walk at 20x (0.67 simulated seconds a frame): a horse crosses the 24 m scene in ~180
 // frames, so with nine one is recycled about every 20 frames.
@@ -161,7 +175,14 @@ void BM_ParadeRecycling(benchmark::State& state) {
   }
   run_frames(state, *parade);
 }
-BENCHMARK(BM_ParadeRecycling)->Args({9, 0})->Args({9, 1})->Args({9, 2})->Args({9, 3})->Iterations(300)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ParadeRecycling)
+    ->Args({9, 0})
+    ->Args({9, 1})
+    ->Args({9, 2})
+    ->Args({9, 3})
+    ->Iterations(300)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace
 

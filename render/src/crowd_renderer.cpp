@@ -226,9 +226,9 @@ struct CrowdRenderer::State {
   gl::Program skin, sky, ground, shadow;
   gl::VertexArray empty_vao;
   gl::Buffer palettes, transforms, layer_ids, draw_order;
-  int detail_levels = 1;                 // anim::level_errors(model).size()
-  std::vector<std::uint32_t> order;      // this frame's instances sorted by level
-  std::vector<std::uint32_t> level_ends; // per level: end of its run in `order`
+  int detail_levels = 1;                  // anim::level_errors(model).size()
+  std::vector<std::uint32_t> order;       // this frame's instances sorted by level
+  std::vector<std::uint32_t> level_ends;  // per level: end of its run in `order`
   gl::Texture coats;
   gl::Sampler sampler;
   std::optional<CoatEncoder> encoder;  // with compressed coats
@@ -345,8 +345,10 @@ Result<CrowdRenderer> CrowdRenderer::create(const anim::Model& model, Logger& lo
       // Every model level's triangles, one after the other in one element buffer.
       std::vector<std::uint32_t> all_levels;
       for (int level = 0; level < state->detail_levels; ++level) {
-        const std::vector<std::uint32_t>& indices = anim::level_indices(prim, static_cast<std::size_t>(level));
-        gpu.levels.push_back({static_cast<GLsizei>(indices.size()), all_levels.size() * sizeof(std::uint32_t)});
+        const std::vector<std::uint32_t>& indices =
+            anim::level_indices(prim, static_cast<std::size_t>(level));
+        gpu.levels.push_back(
+            {static_cast<GLsizei>(indices.size()), all_levels.size() * sizeof(std::uint32_t)});
         all_levels.insert(all_levels.end(), indices.begin(), indices.end());
       }
       gpu.buffers[5] = make_buffer(all_levels);
@@ -546,9 +548,9 @@ Status CrowdRenderer::draw(const FrameTarget& target, const Camera& camera, cons
   }
   for (std::size_t i = 0; i < instances.levels.size(); ++i) {
     if (instances.levels[i] >= s.detail_levels) {
-      return s.fail("crowd renderer: draw: levels[" + std::to_string(i) + "] = " +
-                    std::to_string(instances.levels[i]) + " outside 0.." + std::to_string(s.detail_levels - 1) +
-                    "; frame skipped");
+      return s.fail("crowd renderer: draw: levels[" + std::to_string(i) +
+                    "] = " + std::to_string(instances.levels[i]) + " outside 0.." +
+                    std::to_string(s.detail_levels - 1) + "; frame skipped");
     }
   }
   if (target.framebuffer != 0 && glIsFramebuffer(target.framebuffer) != GL_TRUE) {
@@ -648,7 +650,8 @@ Status CrowdRenderer::draw(const FrameTarget& target, const Camera& camera, cons
           const IndexRange& range = prim.levels[static_cast<std::size_t>(level)];
           glUniform1ui(10, first);
           glDrawElementsInstanced(GL_TRIANGLES, range.count, GL_UNSIGNED_INT,
-                                  reinterpret_cast<const void*>(range.offset), static_cast<GLsizei>(end - first));
+                                  reinterpret_cast<const void*>(range.offset),
+                                  static_cast<GLsizei>(end - first));
         }
         first = end;
       }

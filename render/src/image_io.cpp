@@ -131,7 +131,9 @@ Status write_pixels(const std::filesystem::path& file, int width, int height, in
   if (in_memory) {
     errno = 0;
     std::ofstream stream(partial, std::ios::binary | std::ios::trunc);
-    if (stream) stream.write(reinterpret_cast<const char*>(encoded.data()), static_cast<std::streamsize>(encoded.size()));
+    if (stream)
+      stream.write(reinterpret_cast<const char*>(encoded.data()),
+                   static_cast<std::streamsize>(encoded.size()));
     if (stream) stream.close();
     if (!stream) return fail(errno != 0 ? std::generic_category().message(errno) : "the write failed");
   }
@@ -191,7 +193,6 @@ Result<anim::Image> load_with_openimageio(const std::string& name) {
   input->close();
   return image;
 }
-
 
 }  // namespace
 
@@ -332,7 +333,8 @@ Result<anim::Image> load_image(const std::filesystem::path& file, int channels) 
   Result<std::vector<std::uint8_t>> bytes = read_bytes(file);
   if (!bytes) return bytes.error();
   // Grey + alpha comes back as RGBA from anim::decode_image, and as 2 channels from OIIO.
-  Result<anim::Image> decoded = decoded_by_herd(*bytes) ? anim::decode_image(*bytes, name) : load_with_openimageio(name);
+  Result<anim::Image> decoded =
+      decoded_by_herd(*bytes) ? anim::decode_image(*bytes, name) : load_with_openimageio(name);
   if (!decoded) return decoded.error();
   decoded->name = file.stem().string();
   const int source = decoded->channels;

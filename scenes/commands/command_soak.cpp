@@ -141,10 +141,12 @@ int run_soak_command(const ParsedArgs& args, std::ostream& out, std::ostream& er
     err << "herd soak: " << message << '\n';
     return 1;  // `folder` removes its partial files
   };
-  if (Status written = scenes::write_text_file(folder->path() / "samples.csv", scenes::soak_csv(outcome->runs));
+  if (Status written =
+          scenes::write_text_file(folder->path() / "samples.csv", scenes::soak_csv(outcome->runs));
       !written)
     return fail(written.error().message);
-  if (Status written = scenes::write_png(scenes::soak_plot(options, summary, outcome->runs), folder->path() / "soak.png");
+  if (Status written =
+          scenes::write_png(scenes::soak_plot(options, summary, outcome->runs), folder->path() / "soak.png");
       !written)
     return fail(written.error().message);
   // Names that are not UTF-8 come out as U+FFFD instead of failing the dump.
@@ -153,8 +155,8 @@ int run_soak_command(const ParsedArgs& args, std::ostream& out, std::ostream& er
   if (Status written = scenes::write_text_file(folder->path() / "summary.json", text + "\n"); !written)
     return fail(written.error().message);
   if (Status committed = folder->commit(); !committed) return fail(committed.error().message);
-  out << "herd soak: wrote " << (out_dir / "samples.csv").string() << ", " << (out_dir / "soak.png").string() << ", "
-      << (out_dir / "summary.json").string() << '\n';
+  out << "herd soak: wrote " << (out_dir / "samples.csv").string() << ", " << (out_dir / "soak.png").string()
+      << ", " << (out_dir / "summary.json").string() << '\n';
   out << summary.verdict_line() << '\n';
   return summary.pass() ? 0 : 1;
 }

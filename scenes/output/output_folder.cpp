@@ -34,7 +34,8 @@ Result<OutputFolder> OutputFolder::open(const fs::path& dir) {
     if (error) return Error{partial.string() + ": cannot remove what an earlier run left" + reason(error)};
   }
   fs::create_directories(partial, error);
-  if (error || !fs::is_directory(partial)) return Error{dir.string() + ": cannot make the folder" + reason(error)};
+  if (error || !fs::is_directory(partial))
+    return Error{dir.string() + ": cannot make the folder" + reason(error)};
   return OutputFolder(dir, std::move(partial));
 }
 
@@ -77,7 +78,8 @@ Status OutputFolder::commit() {
   }
   // Every name is checked before the first moves, so a clash leaves DIR untouched.
   for (const fs::directory_entry& entry : fs::directory_iterator(partial_, error)) {
-    if (Status ok = check_output_file(destination_ / entry.path().filename()); !ok) return fail(ok.error().message);
+    if (Status ok = check_output_file(destination_ / entry.path().filename()); !ok)
+      return fail(ok.error().message);
   }
   if (error) return fail(partial_.string() + ": cannot read: " + error.message());
   for (const fs::directory_entry& entry : fs::directory_iterator(partial_, error)) {

@@ -9,6 +9,7 @@
 #include "coat_memory.hpp"
 #include "frame_image.hpp"
 #include "herd/anim/gait.hpp"
+#include "herd/anim/levels.hpp"
 #include "herd/anim/model_queries.hpp"
 #include "herd/ecs/registry.hpp"
 #include "herd/render/clock.hpp"
@@ -16,7 +17,6 @@
 #include "herd/render/texture_variator.hpp"
 #include "herd/render/window.hpp"
 #include "herd/systems/recipe.hpp"
-#include "herd/anim/levels.hpp"
 #include "herd/systems/render_system.hpp"
 #include "herd/systems/scene_config.hpp"
 #include "herd/systems/simulation.hpp"
@@ -32,7 +32,8 @@ using Milliseconds = std::chrono::duration<double, std::milli>;
 constexpr int max_texture_slots = 2047;
 
 render::Camera view_camera(View view, const systems::SceneConfig& scene, int width, int height, float scale) {
-  return view == View::field ? field_camera_for(scene, width, height, scale) : camera_for(scene, width, height, scale);
+  return view == View::field ? field_camera_for(scene, width, height, scale)
+                             : camera_for(scene, width, height, scale);
 }
 
 // What a loaded model's walk needs from its own mesh: the ground under its feet and the stage's
@@ -211,8 +212,10 @@ Result<std::unique_ptr<Parade>> Parade::create(const ParadeOptions& requested, r
   if (o.render) {
     // The field view looks over the whole plain: its ground and haze reach as far as the plain's
     // size asks (the side view's 120 m of haze would grey the field out).
-    const float plain = std::max(scene.end_z - scene.start_z, static_cast<float>(scene.lanes) * scene.lane_width);
-    const float view_reach = o.view == View::field ? std::max(1.0f, 3.0f * plain / (s.stage_scale * 120.0f)) : 1.0f;
+    const float plain =
+        std::max(scene.end_z - scene.start_z, static_cast<float>(scene.lanes) * scene.lane_width);
+    const float view_reach =
+        o.view == View::field ? std::max(1.0f, 3.0f * plain / (s.stage_scale * 120.0f)) : 1.0f;
     Result<render::CrowdRenderer> renderer =
         render::CrowdRenderer::create(model, logger,
                                       {.texture_slots = slots,
@@ -296,8 +299,8 @@ Result<FrameTimings> Parade::step() {
       }
       if (frame && s.options.capture) {
         // The saved frame has the requested size, whatever the window's is.
-        const render::Camera camera =
-            view_camera(s.options.view, s.simulation->scene(), s.target->width(), s.target->height(), s.stage_scale);
+        const render::Camera camera = view_camera(s.options.view, s.simulation->scene(), s.target->width(),
+                                                  s.target->height(), s.stage_scale);
         frame = s.render_system->draw(s.registry, s.simulation->palettes(), s.target->frame_target(), camera,
                                       s.light);
       }

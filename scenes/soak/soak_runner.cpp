@@ -157,7 +157,8 @@ std::string describe_progress(const std::string& run, const SoakSample& sample, 
   char line[192];
   std::snprintf(line, sizeof line, "herd soak: %s: %.0f s of %.0f s, %llu frames, %llu recycles, rss %.1f MB",
                 run.c_str(), sample.seconds, seconds, static_cast<unsigned long long>(sample.frame),
-                static_cast<unsigned long long>(sample.recycles), static_cast<double>(sample.rss_bytes) / 1e6);
+                static_cast<unsigned long long>(sample.recycles),
+                static_cast<double>(sample.rss_bytes) / 1e6);
   return line;
 }
 
@@ -173,7 +174,8 @@ Result<SoakRun> run_once(const SoakOptions& options, bool variations, double tim
   const std::uint64_t fixed_bytes = parade.texture_array_bytes();
   outcome.texture_array_bytes = fixed_bytes;
   outcome.driver = parade.context_info().renderer;
-  if (outcome.clip.empty()) report("herd soak: " + parade.model_name() + " walks its clip '" + parade.clip_name() + "'");
+  if (outcome.clip.empty())
+    report("herd soak: " + parade.model_name() + " walks its clip '" + parade.clip_name() + "'");
   outcome.model = parade.model_name();
   outcome.clip = parade.clip_name();
   const bool nvx = render::has_gl_extension("GL_NVX_gpu_memory_info");

@@ -34,7 +34,7 @@ struct SoakOptions {
   double frame_rate = 30.0;      ///< frames per second of wall time the runner paces to
   double prime_seconds =
       2.0;  ///< each run first steps this long unsampled (shader compilation, first targets)
-  FrameSize frame{320, 180};  ///< the (small) offscreen frame each step draws
+  FrameSize frame{320, 180};        ///< the (small) offscreen frame each step draws
   double progress_interval = 60.0;  ///< seconds between the status lines of a run
 };
 

@@ -56,7 +56,8 @@ std::string horse_label(std::uint64_t serial, const systems::HorseRoll& roll) {
 Result<VaryModel> load_source(const VaryOptions& options, const systems::Recipe& recipe, std::ostream& err) {
   const std::string name = options.model.empty() ? std::string(builtin_model_name) : options.model;
   std::vector<std::string> warnings;
-  Result<anim::Model> loaded = options.model.empty() ? anim::build_horse() : anim::load_gltf(options.model, &warnings);
+  Result<anim::Model> loaded =
+      options.model.empty() ? anim::build_horse() : anim::load_gltf(options.model, &warnings);
   if (!loaded) return loaded.error();
   for (const std::string& warning : warnings) err << "herd vary: warning: " << warning << '\n';
   if (Status ready = systems::prepare_model_for_recipe(recipe, *loaded, options.texture_size); !ready) {
@@ -83,7 +84,8 @@ Result<WrittenHorse> write_horse(const VaryModel& source, render::TextureVariato
   Result<render::TargetHandle> target =
       variator.generate(prepared, roll.texture, coat_size, static_cast<render::OwnerId>(serial) + 1);
   if (!target) return Error{stem + ": coat: " + target.error().message};
-  Result<anim::Image> texture = render::read_texture(resources.get(*target)->texture, base.channels == 4 ? 4 : 3);
+  Result<anim::Image> texture =
+      render::read_texture(resources.get(*target)->texture, base.channels == 4 ? 4 : 3);
   resources.release(*target);
   if (!texture) return Error{stem + ": coat: " + texture.error().message};
   texture->name = stem;
@@ -148,7 +150,8 @@ Result<VaryOutcome> run_vary(const VaryOptions& options, render::Logger& logger,
   if (!folder) return folder.error();
   StopOnSignal signals;
   const auto stopped = [&] { return Error{"stopped by signal; " + options.out.string() + " not written"}; };
-  Progress progress(err, "herd vary", static_cast<std::size_t>(count), options.progress, options.progress_columns);
+  Progress progress(err, "herd vary", static_cast<std::size_t>(count), options.progress,
+                    options.progress_columns);
   VaryReport report;
   for (std::uint64_t serial = 0; serial < count; ++serial) {
     if (signals.stopped()) return stopped();
@@ -166,17 +169,19 @@ Result<VaryOutcome> run_vary(const VaryOptions& options, render::Logger& logger,
   }
   progress.finish();
 
-  const VaryRun run{options.seed,
-                    options.count,
-                    options.texture_size,
-                    options.mask_scale,
-                    source->name,
-                    source->walk.name(),
-                    options.recipe.empty() ? std::string(systems::builtin_recipe_name) + " (built-in)" : options.recipe,
-                    info.renderer};
+  const VaryRun run{
+      options.seed,
+      options.count,
+      options.texture_size,
+      options.mask_scale,
+      source->name,
+      source->walk.name(),
+      options.recipe.empty() ? std::string(systems::builtin_recipe_name) + " (built-in)" : options.recipe,
+      info.renderer};
   // Names that are not UTF-8 come out as U+FFFD instead of failing the dump.
   const std::string text = report.json(run).dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
-  if (Status written = write_text_file(folder->path() / "report.json", text + "\n"); !written) return written.error();
+  if (Status written = write_text_file(folder->path() / "report.json", text + "\n"); !written)
+    return written.error();
   if (signals.stopped()) return stopped();
   if (Status committed = folder->commit(); !committed) return committed.error();
   return VaryOutcome{source->name, source->walk.name(), report.mean_ms(), report.median_ms()};

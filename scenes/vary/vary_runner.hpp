@@ -17,16 +17,16 @@ namespace herd::scenes {
 
 /// What `herd vary` writes.
 struct VaryOptions {
-  std::int64_t count = 1;           ///< horses 0..count-1
-  std::uint64_t seed = 1;           ///< the run seed (the parade's)
-  int texture_size = 1024;          ///< coat edge in texels, already checked (cli::texture_size)
-  int mask_scale = 1;               ///< masks drawn at 1/mask_scale of the coat size
-  std::filesystem::path out;        ///< the folder
-  std::string model;                ///< glTF file; empty: the built-in horse
-  std::string recipe;               ///< recipe file; empty: the built-in parade recipe
-  std::string clip;                 ///< the clip to walk; empty: the recipe's, else the rule
+  std::int64_t count = 1;     ///< horses 0..count-1
+  std::uint64_t seed = 1;     ///< the run seed (the parade's)
+  int texture_size = 1024;    ///< coat edge in texels, already checked (cli::texture_size)
+  int mask_scale = 1;         ///< masks drawn at 1/mask_scale of the coat size
+  std::filesystem::path out;  ///< the folder
+  std::string model;          ///< glTF file; empty: the built-in horse
+  std::string recipe;         ///< recipe file; empty: the built-in parade recipe
+  std::string clip;           ///< the clip to walk; empty: the recipe's, else the rule
   ProgressStyle progress = ProgressStyle::none;
-  int progress_columns = 80;        ///< width of the terminal bar
+  int progress_columns = 80;  ///< width of the terminal bar
 };
 
 /// What a run wrote.
@@ -41,6 +41,7 @@ struct VaryOutcome {
 /// coat against the GL limits, the folder), then writes the horses. `err` gets the model's load
 /// warnings and the progress. An Error (one line naming the file or horse, the field and the
 /// reason) leaves `options.out` as it was; so does SIGINT or SIGTERM during the run.
-[[nodiscard]] Result<VaryOutcome> run_vary(const VaryOptions& options, render::Logger& logger, std::ostream& err);
+[[nodiscard]] Result<VaryOutcome> run_vary(const VaryOptions& options, render::Logger& logger,
+                                           std::ostream& err);
 
 }  // namespace herd::scenes

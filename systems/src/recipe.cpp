@@ -15,8 +15,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "herd/anim/model_queries.hpp"
 #include "herd/anim/gait.hpp"
+#include "herd/anim/model_queries.hpp"
 #include "herd/render/image_io.hpp"
 #include "herd/render/variation.hpp"
 
@@ -25,7 +25,8 @@ namespace herd::systems {
 std::size_t coat_passes(const Subsystem& subsystem) {
   std::size_t passes = 0;
   for (const TextureModifierSpec& modifier : subsystem.texture_modifiers) {
-    passes += modifier.procedural.size() + modifier.image_masks.size() + static_cast<std::size_t>(modifier.repeat);
+    passes +=
+        modifier.procedural.size() + modifier.image_masks.size() + static_cast<std::size_t>(modifier.repeat);
   }
   return passes;
 }
@@ -502,8 +503,9 @@ class Parser {
       // Refused before any horse is rolled: a coat within every field's domain could still ask
       // for thousands of full-coat passes (50 modifiers of 50 masks repeated 8 times).
       if (const std::size_t passes = coat_passes(s); passes > max_coat_passes) {
-        fail(mp, "a coat of this subsystem takes " + std::to_string(passes) + " passes (one per mask, one per repeat " +
-                     "of each filter), more than " + std::to_string(max_coat_passes));
+        fail(mp, "a coat of this subsystem takes " + std::to_string(passes) +
+                     " passes (one per mask, one per repeat " + "of each filter), more than " +
+                     std::to_string(max_coat_passes));
       }
     }
     s.skeleton_modifiers = skeleton_modifiers(j, path);

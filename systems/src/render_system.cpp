@@ -158,7 +158,8 @@ Status RenderSystem::draw_instances(std::span<const RenderInstance> instances,
     drawn_levels_.clear();
     for (std::size_t i = 0; i < count; ++i) {
       if (visible_[i] == 0) continue;
-      const auto first = palettes.begin() + static_cast<std::ptrdiff_t>(std::size_t{sorted_[i].slot} * joints);
+      const auto first =
+          palettes.begin() + static_cast<std::ptrdiff_t>(std::size_t{sorted_[i].slot} * joints);
       palettes_.insert(palettes_.end(), first, first + static_cast<std::ptrdiff_t>(joints));
       drawn_layers_.push_back(layers_[i]);
       drawn_levels_.push_back(levels_[i]);
@@ -170,7 +171,8 @@ Status RenderSystem::draw_instances(std::span<const RenderInstance> instances,
   transforms_.assign(instance_layers.size(), glm::mat4(1.0f));
 
   const Status drawn = renderer_->draw(
-      target, camera, light, render::CrowdInstances{instance_palettes, transforms_, instance_layers, instance_levels});
+      target, camera, light,
+      render::CrowdInstances{instance_palettes, transforms_, instance_layers, instance_levels});
   ++stats_.frames;
   stats_.instances = count;
   stats_.layers_in_use = in_use;

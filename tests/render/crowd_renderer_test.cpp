@@ -555,12 +555,15 @@ TEST_F(CrowdRendererHorseTest, EachInstanceDrawsTheLevelItNames) {
   EXPECT_GT(region_differs(3.5f), 0);
 
   frame.levels = {0, static_cast<std::uint8_t>(levels), 0};
-  const Status past = renderer->draw(OffscreenTarget::create(8, 8)->frame_target(), camera, Light{}, frame.instances());
+  const Status past =
+      renderer->draw(OffscreenTarget::create(8, 8)->frame_target(), camera, Light{}, frame.instances());
   ASSERT_FALSE(past);
-  EXPECT_NE(past.error().message.find("levels[1] = " + std::to_string(levels) + " outside 0.."), std::string::npos)
+  EXPECT_NE(past.error().message.find("levels[1] = " + std::to_string(levels) + " outside 0.."),
+            std::string::npos)
       << past.error().message;
   frame.levels = {0, 0};
-  EXPECT_FALSE(renderer->draw(OffscreenTarget::create(8, 8)->frame_target(), camera, Light{}, frame.instances()));
+  EXPECT_FALSE(
+      renderer->draw(OffscreenTarget::create(8, 8)->frame_target(), camera, Light{}, frame.instances()));
   EXPECT_EQ(warnings(), 2u);
 }
 

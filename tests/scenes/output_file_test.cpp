@@ -110,7 +110,8 @@ TEST(OutputFolder, AClashMovesNothing) {
   ASSERT_TRUE(write_text_file(folder->path() / "b.txt", "b\n"));
   const Status committed = folder->commit();
   ASSERT_FALSE(committed);
-  EXPECT_EQ(committed.error().message, (dir / "b.txt").string() + ": exists and is not a regular file; not replaced");
+  EXPECT_EQ(committed.error().message,
+            (dir / "b.txt").string() + ": exists and is not a regular file; not replaced");
   EXPECT_FALSE(std::filesystem::exists(dir / "a.txt"));
   EXPECT_TRUE(std::filesystem::is_directory(dir / "b.txt"));
   EXPECT_FALSE(std::filesystem::exists(root / "run.partial"));

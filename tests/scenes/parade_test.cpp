@@ -520,9 +520,9 @@ TEST(ParadeCommand, TheHorsesRecipeOnTheFoxNamesTheFoxsNearestBones) {
 TEST(ParadeCommand, HelpNamesTheContractFlags) {
   const Outcome result = run_herd({"parade", "--help"});
   EXPECT_EQ(result.status, 0);
-  for (const char* flag : {"--headless", "--window", "--horses", "--seed", "--frames", "--out", "--model",
-                           "--recipe", "--size", "--mask-scale", "--clip", "--view", "--lod-error", "--no-lod",
-                           "--no-cull"}) {
+  for (const char* flag :
+       {"--headless", "--window", "--horses", "--seed", "--frames", "--out", "--model", "--recipe", "--size",
+        "--mask-scale", "--clip", "--view", "--lod-error", "--no-lod", "--no-cull"}) {
     EXPECT_NE(result.out.find(flag), std::string::npos) << flag;
   }
 }

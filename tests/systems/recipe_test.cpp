@@ -107,17 +107,19 @@ std::string recipe_of_work(int modifiers, int masks, int repeat) {
   for (int m = 0; m < modifiers; ++m) {
     std::string procedural;
     for (int k = 0; k < masks; ++k) procedural += std::string(k ? "," : "") + R"({"threshold": 0.5})";
-    list += std::string(m ? "," : "") + R"({"name": "m)" + std::to_string(m) + R"(", "lightness": 0.2, "repeat": )" +
-            std::to_string(repeat) + R"(, "procedural": [)" + procedural + "]}";
+    list += std::string(m ? "," : "") + R"({"name": "m)" + std::to_string(m) +
+            R"(", "lightness": 0.2, "repeat": )" + std::to_string(repeat) + R"(, "procedural": [)" +
+            procedural + "]}";
   }
   return R"({"name": "work", "subsystems": [{"name": "heavy", "texture_modifiers": [)" + list + "]}]}";
 }
 
 TEST(Recipe, ACoatsPassesAreBounded) {
   // 50 modifiers of 50 masks repeated 8 times: every field within its domain, 2,900 passes.
-  EXPECT_EQ(parse_error(recipe_of_work(50, 50, 8)),
-            "r.json: /subsystems/0/texture_modifiers: a coat of this subsystem takes 2900 passes (one per mask, "
-            "one per repeat of each filter), more than 256");
+  EXPECT_EQ(
+      parse_error(recipe_of_work(50, 50, 8)),
+      "r.json: /subsystems/0/texture_modifiers: a coat of this subsystem takes 2900 passes (one per mask, "
+      "one per repeat of each filter), more than 256");
   // Exactly the bound parses: 32 modifiers of 7 masks repeated once.
   Result<Recipe> at_bound = parse_recipe(recipe_of_work(32, 7, 1), "r.json");
   ASSERT_TRUE(at_bound) << at_bound.error().message;
@@ -126,7 +128,8 @@ TEST(Recipe, ACoatsPassesAreBounded) {
   // The built-in recipe is far inside it.
   Result<Recipe> builtin = builtin_recipe();
   ASSERT_TRUE(builtin) << builtin.error().message;
-  for (const Subsystem& subsystem : builtin->subsystems) EXPECT_LE(coat_passes(subsystem), 39u) << subsystem.name;
+  for (const Subsystem& subsystem : builtin->subsystems)
+    EXPECT_LE(coat_passes(subsystem), 39u) << subsystem.name;
 }
 
 TEST(Recipe, BuiltinLoadsAndValidatesAgainstTheHorse) {

@@ -259,15 +259,17 @@ TEST_F(RenderSystemTest, FarHorsesDrawCoarserLevelsAndUnseenOnesAreCulled) {
   EXPECT_FALSE(render.set_level_of_detail({.level_errors = errors, .bound_radius = 0.0f}));
   EXPECT_FALSE(render.set_level_of_detail({.level_errors = errors, .bound_radius = 1.0f, .error_px = -1.0f}));
   // A small error bound: in this 108-pixel frame a whole horse is about 30 pixels long.
-  ASSERT_TRUE(render.set_level_of_detail({.level_errors = errors, .bound_centre = {0.0f, 1.0f, 0.0f},
-                                          .bound_radius = 1.6f, .error_px = 0.05f}));
+  ASSERT_TRUE(render.set_level_of_detail(
+      {.level_errors = errors, .bound_centre = {0.0f, 1.0f, 0.0f}, .bound_radius = 1.6f, .error_px = 0.05f}));
 
   // The side camera looks from +X at the lane x = 0: one horse on the lane, one 60 m behind it,
   // one 50 m behind the eye.
   const auto joints = static_cast<std::size_t>(renderer->joint_count());
-  const std::vector<glm::vec3> places = {{0.0f, 0.0f, 0.0f}, {-60.0f, 0.0f, 0.0f}, {camera_.position.x + 50.0f, 0.0f, 0.0f}};
+  const std::vector<glm::vec3> places = {
+      {0.0f, 0.0f, 0.0f}, {-60.0f, 0.0f, 0.0f}, {camera_.position.x + 50.0f, 0.0f, 0.0f}};
   std::vector<glm::mat4> palettes;
-  for (const glm::vec3& at : places) palettes.insert(palettes.end(), joints, glm::translate(glm::mat4(1.0f), at));
+  for (const glm::vec3& at : places)
+    palettes.insert(palettes.end(), joints, glm::translate(glm::mat4(1.0f), at));
   std::vector<VariationComponent> coats(places.size());
   std::vector<RenderInstance> instances;
   for (std::size_t i = 0; i < places.size(); ++i) {
@@ -286,7 +288,8 @@ TEST_F(RenderSystemTest, FarHorsesDrawCoarserLevelsAndUnseenOnesAreCulled) {
   EXPECT_LT(drawn_at[0], drawn_at[1]) << "the far horse draws a coarser level than the near one";
 
   // --no-lod and --no-cull: everything, at level 0.
-  ASSERT_TRUE(render.set_level_of_detail({.level_errors = errors, .bound_radius = 1.6f, .select = false, .cull = false}));
+  ASSERT_TRUE(render.set_level_of_detail(
+      {.level_errors = errors, .bound_radius = 1.6f, .select = false, .cull = false}));
   ASSERT_TRUE(render.draw_instances(instances, palettes, target_->frame_target(), camera_, light_));
   EXPECT_EQ(render.stats().culled, 0u);
   EXPECT_EQ(render.stats().drawn_per_level.at(0), 3u);
@@ -312,8 +315,11 @@ TEST_F(RenderSystemTest, LevelsAtOnePixelLookLikeTheFullMesh) {
   const anim::RootBound bound = anim::clip_bound(model, sim.assets().skeleton, sim.assets().clip);
   const auto frame_with = [&](bool select, std::size_t horses) {
     RenderSystem render(*renderer, *resources);
-    EXPECT_TRUE(render.set_level_of_detail({.level_errors = anim::level_errors(model), .bound_centre = bound.centre,
-                                            .bound_radius = bound.radius, .error_px = 1.0f, .select = select}));
+    EXPECT_TRUE(render.set_level_of_detail({.level_errors = anim::level_errors(model),
+                                            .bound_centre = bound.centre,
+                                            .bound_radius = bound.radius,
+                                            .error_px = 1.0f,
+                                            .select = select}));
     std::vector<VariationComponent> coats(horses);
     std::vector<RenderInstance> instances;
     for (std::size_t i = 0; i < horses; ++i) instances.push_back({static_cast<std::uint32_t>(i), &coats[i]});
@@ -332,7 +338,8 @@ TEST_F(RenderSystemTest, LevelsAtOnePixelLookLikeTheFullMesh) {
   for (std::size_t i = 0; i + 3 < full.pixels.size(); i += 4) {
     bool horse = false;
     for (std::size_t c = 0; c < 3; ++c)
-      horse = horse || full.pixels[i + c] != background.pixels[i + c] || levels.pixels[i + c] != background.pixels[i + c];
+      horse = horse || full.pixels[i + c] != background.pixels[i + c] ||
+              levels.pixels[i + c] != background.pixels[i + c];
     if (!horse) continue;
     ++pixels;
     for (std::size_t c = 0; c < 3; ++c) {
@@ -341,7 +348,8 @@ TEST_F(RenderSystemTest, LevelsAtOnePixelLookLikeTheFullMesh) {
     }
   }
   ASSERT_GT(pixels, 1000u);
-  const double psnr = squared == 0.0 ? 99.0 : 10.0 * std::log10(255.0 * 255.0 * 3.0 * double(pixels) / squared);
+  const double psnr =
+      squared == 0.0 ? 99.0 : 10.0 * std::log10(255.0 * 255.0 * 3.0 * double(pixels) / squared);
   // Measured 23.5 dB here (27.1 at 0.5 px, 29.4 at 0.25 px): short of issue 17's 30 dB, since
   // meshoptimizer 0.18's error is the surface's distance alone, not the shading normals' or UVs'
   // change over larger triangles. A hole, a horse on another's palette or a missing one falls

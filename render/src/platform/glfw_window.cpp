@@ -32,7 +32,8 @@ void keep_gl_drivers_loaded() {
   dl_iterate_phdr(
       [](dl_phdr_info* info, std::size_t, void* found) {
         const std::string_view name = info->dlpi_name != nullptr ? info->dlpi_name : "";
-        if (name.find("/dri/") != std::string_view::npos) static_cast<std::vector<std::string>*>(found)->emplace_back(name);
+        if (name.find("/dri/") != std::string_view::npos)
+          static_cast<std::vector<std::string>*>(found)->emplace_back(name);
         return 0;
       },
       &drivers);

@@ -58,7 +58,8 @@ struct RootBound {
 /// evenly spaced times, relative to the root joint's skinning matrix at each: so it holds over
 /// the whole cycle, root motion or in place, for culling and level choice. A model without
 /// vertices gets radius 0.
-[[nodiscard]] RootBound clip_bound(const Model& model, const Skeleton& skeleton, const Clip& clip, int frames = 16);
+[[nodiscard]] RootBound clip_bound(const Model& model, const Skeleton& skeleton, const Clip& clip,
+                                   int frames = 16);
 
 /// The number of distinct vertices the given triangles reference.
 [[nodiscard]] std::size_t referenced_vertices(const std::vector<std::uint32_t>& indices,

@@ -1,13 +1,13 @@
 #pragma once
 // The crowd renderer: every instance of one skinned model drawn with one instanced draw per
 // level of detail and primitive (the levels anim::build_levels gave the model: each instance
-// names its level, the renderer sorts the frame's instances by level). Per-instance joint palettes and world transforms go to shader storage buffers
-// (std430, uploaded once per frame); per-instance coats come from a 2D texture array with one
-// layer per texture slot. Layer 0 always holds the model's own base texture: the fallback for
-// instances whose variation is still pending. A frame is sky (gradient) + ground plane +
-// blob shadows + the crowd, lit by one directional light (Lambert + ambient), written to an
-// 8-bit target with sRGB encoding done in the shaders (so a window's default framebuffer and an
-// offscreen target show the same colours). Needs a current GL 4.5 context for its whole life.
+// names its level, the renderer sorts the frame's instances by level). Per-instance joint palettes and world
+// transforms go to shader storage buffers (std430, uploaded once per frame); per-instance coats come from a
+// 2D texture array with one layer per texture slot. Layer 0 always holds the model's own base texture: the
+// fallback for instances whose variation is still pending. A frame is sky (gradient) + ground plane + blob
+// shadows + the crowd, lit by one directional light (Lambert + ambient), written to an 8-bit target with sRGB
+// encoding done in the shaders (so a window's default framebuffer and an offscreen target show the same
+// colours). Needs a current GL 4.5 context for its whole life.
 //
 // Texture capacity: `texture_slots` layers besides layer 0 (default 32; at 1024² with mips a layer
 // is about 5.6 MB). Past it there is no layer to copy into: set_layer() refuses an index out of

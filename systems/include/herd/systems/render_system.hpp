@@ -48,12 +48,12 @@ struct RenderInstance {
 
 /// Counters: the last frame's and over the system's life.
 struct RenderStats {
-  std::uint64_t frames = 0;         ///< draw() calls
-  std::uint64_t copies = 0;         ///< textures copied into layers (and adopted), all frames
-  std::uint64_t copy_failures = 0;  ///< textures that could not be copied (released; base coat)
-  std::size_t instances = 0;        ///< horses in the last frame
-  std::size_t layers_in_use = 0;    ///< horses of the last frame shown on a layer other than 0
-  std::size_t culled = 0;           ///< horses of the last frame outside the view, not drawn
+  std::uint64_t frames = 0;                  ///< draw() calls
+  std::uint64_t copies = 0;                  ///< textures copied into layers (and adopted), all frames
+  std::uint64_t copy_failures = 0;           ///< textures that could not be copied (released; base coat)
+  std::size_t instances = 0;                 ///< horses in the last frame
+  std::size_t layers_in_use = 0;             ///< horses of the last frame shown on a layer other than 0
+  std::size_t culled = 0;                    ///< horses of the last frame outside the view, not drawn
   std::vector<std::size_t> drawn_per_level;  ///< horses of the last frame drawn at each level
 };
 
@@ -123,12 +123,12 @@ class RenderSystem {
   Status choose_levels(std::span<const glm::mat4> palettes, const render::Camera& camera, int target_height);
 
   std::optional<LevelOfDetail> detail_;
-  std::vector<std::uint8_t> slot_levels_;     // per slot: last frame's level, or no_previous_level
-  std::vector<std::uint64_t> slot_serials_;   // per slot: the horse that level belongs to
-  std::vector<BoundingSphere> spheres_;       // per instance, slot order
+  std::vector<std::uint8_t> slot_levels_;    // per slot: last frame's level, or no_previous_level
+  std::vector<std::uint64_t> slot_serials_;  // per slot: the horse that level belongs to
+  std::vector<BoundingSphere> spheres_;      // per instance, slot order
   std::vector<float> scales_;
   std::vector<std::uint8_t> previous_, levels_, visible_;
-  std::vector<std::uint8_t> drawn_levels_;    // per drawn instance
+  std::vector<std::uint8_t> drawn_levels_;  // per drawn instance
   std::vector<std::uint32_t> drawn_layers_;
   RenderStats stats_;
 };
