@@ -16,7 +16,10 @@ std::string reason(const std::error_code& error) { return error ? " (" + error.m
 
 }  // namespace
 
-Result<OutputFolder> OutputFolder::open(const fs::path& dir) {
+Result<OutputFolder> OutputFolder::open(const fs::path& given) {
+  // "out/" names the folder "out": its partial twin is "out.partial", not "out/.partial".
+  fs::path dir = given;
+  while (dir.has_parent_path() && !dir.has_filename() && dir != dir.root_path()) dir = dir.parent_path();
   std::error_code error;
   // symlink_status: a link named DIR counts as what it is, a link, not as what it points to.
   const fs::file_status status = fs::symlink_status(dir, error);

@@ -14,7 +14,8 @@ namespace herd::scenes {
 class OutputFolder {
  public:
   /// Checks `dir` (absent, or a folder: a file, device or FIFO there is an Error "DIR: exists and
-  /// is not a folder") and makes DIR.partial empty. Errors name the folder and the reason.
+  /// is not a folder") and makes DIR.partial empty (beside DIR, also when `dir` ends in a
+  /// separator). Errors name the folder and the reason.
   [[nodiscard]] static Result<OutputFolder> open(const std::filesystem::path& dir);
 
   OutputFolder(OutputFolder&& other) noexcept;

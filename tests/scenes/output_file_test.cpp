@@ -79,6 +79,11 @@ TEST(OutputFolder, ANewFolderAppearsOnlyOnCommit) {
   EXPECT_EQ(read_text(dir / "a.txt"), "a\n");
   EXPECT_FALSE(std::filesystem::exists(root / "run.partial"));
   EXPECT_FALSE(folder->commit());  // once only
+  // A trailing separator names the same folder: its partial twin is beside it, not inside.
+  Result<OutputFolder> slashed = OutputFolder::open(root.string() + "/other/");
+  ASSERT_TRUE(slashed) << slashed.error().message;
+  EXPECT_EQ(slashed->path(), root / "other.partial");
+  EXPECT_FALSE(std::filesystem::exists(root / "other"));
   std::filesystem::remove_all(root);
 }
 
