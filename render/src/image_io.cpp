@@ -6,6 +6,7 @@
 #include <OpenImageIO/imageio.h>
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cctype>
 #include <cerrno>
@@ -330,11 +331,21 @@ Result<anim::Image> load_image(const std::filesystem::path& file, int channels) 
   std::error_code error;
   if (!std::filesystem::exists(file, error)) return Error{name + ": no such file"};
   if (!std::filesystem::is_regular_file(file, error)) return Error{name + ": not a regular file"};
-  Result<std::vector<std::uint8_t>> bytes = read_bytes(file);
-  if (!bytes) return bytes.error();
-  // Grey + alpha comes back as RGBA from anim::decode_image, and as 2 channels from OIIO.
-  Result<anim::Image> decoded =
-      decoded_by_herd(*bytes) ? anim::decode_image(*bytes, name) : load_with_openimageio(name);
+  // The first bytes tell the format; only PNG and JPEG are read whole here.
+  std::array<std::uint8_t, 8> head{};
+  std::ifstream probe(file, std::ios::binary);
+  probe.read(reinterpret_cast<char*>(head.data()), static_cast<std::streamsize>(head.size()));
+  const std::span<const std::uint8_t> read_head(
+      head.data(), static_cast<std::size_t>(std::max<std::streamsize>(probe.gcount(), 0)));
+  Result<anim::Image> decoded = Error{name + ": cannot read"};
+  if (decoded_by_herd(read_head)) {
+    Result<std::vector<std::uint8_t>> bytes = read_bytes(file);
+    if (!bytes) return bytes.error();
+    decoded = anim::decode_image(*bytes, name);
+  } else {
+    // Grey + alpha comes back as 2 channels from OIIO (as RGBA from anim::decode_image).
+    decoded = load_with_openimageio(name);
+  }
   if (!decoded) return decoded.error();
   decoded->name = file.stem().string();
   const int source = decoded->channels;
