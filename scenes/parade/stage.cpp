@@ -7,18 +7,28 @@
 
 namespace herd::scenes {
 
-systems::SceneConfig scene_for(int horses, std::uint64_t seed, float scale) {
+namespace {
+
+// `horses` over max(3, round(lanes)) lanes 3 m apart, each lane long enough for about 4 m a horse
+// (24 m at least), in model units (`scale`).
+systems::SceneConfig lane_stage(int horses, std::uint64_t seed, float scale, double lanes) {
   systems::SceneConfig scene;
   scene.seed = seed;
-  const double lanes = std::max(3.0, std::round(std::sqrt(horses / 3.0)));
-  scene.lanes = static_cast<std::uint32_t>(lanes);
-  const double per_lane = std::ceil(horses / lanes);
+  const double count = std::max(3.0, std::round(lanes));
+  scene.lanes = static_cast<std::uint32_t>(count);
+  const double per_lane = std::ceil(horses / count);
   const float half = scale * static_cast<float>(std::max(12.0, per_lane * 4.0 * 0.5));
   scene.start_z = -half;
   scene.end_z = half;
   scene.lane_width = scale * 3.0f;
   scene.spacing = scale * 3.0f;
   return scene;
+}
+
+}  // namespace
+
+systems::SceneConfig scene_for(int horses, std::uint64_t seed, float scale) {
+  return lane_stage(horses, seed, scale, std::sqrt(horses / 3.0));
 }
 
 // The side view: the middle lane centred, about two thirds of the lane length across the screen
@@ -38,17 +48,7 @@ render::Camera camera_for(const systems::SceneConfig& scene, int width, int heig
 }
 
 systems::SceneConfig field_scene_for(int horses, std::uint64_t seed, float scale) {
-  systems::SceneConfig scene;
-  scene.seed = seed;
-  const double lanes = std::max(3.0, std::round(std::sqrt(static_cast<double>(horses))));
-  scene.lanes = static_cast<std::uint32_t>(lanes);
-  const double per_lane = std::ceil(horses / lanes);
-  const float half = scale * static_cast<float>(std::max(12.0, per_lane * 4.0 * 0.5));
-  scene.start_z = -half;
-  scene.end_z = half;
-  scene.lane_width = scale * 3.0f;
-  scene.spacing = scale * 3.0f;
-  return scene;
+  return lane_stage(horses, seed, scale, std::sqrt(static_cast<double>(horses)));
 }
 
 render::Camera field_camera_for(const systems::SceneConfig& scene, int width, int height, float scale) {
