@@ -64,7 +64,14 @@ Parade* parade_for(int horses, double time_scale, int steps_per_frame = -1, bool
   return slot.get();
 }
 
-void run_frames(benchmark::State& state, Parade& parade) {
+// Steps `parade` once per iteration and reports the frame times, their split and the counters;
+// a parade that could not be created skips the benchmark.
+void run_frames(benchmark::State& state, Parade* created) {
+  if (created == nullptr) {
+    state.SkipWithError("the parade could not be created");
+    return;
+  }
+  Parade& parade = *created;
   FrameTimeHistogram frames;
   FrameTimeHistogram simulation, variation, render;
   const herd::scenes::ParadeCounters before = parade.counters();
@@ -108,12 +115,7 @@ void run_frames(benchmark::State& state, Parade& parade) {
 }
 
 void BM_ParadeFrame(benchmark::State& state) {
-  Parade* parade = parade_for(static_cast<int>(state.range(0)), 1.0);
-  if (parade == nullptr) {
-    state.SkipWithError("the parade could not be created");
-    return;
-  }
-  run_frames(state, *parade);
+  run_frames(state, parade_for(static_cast<int>(state.range(0)), 1.0));
 }
 BENCHMARK(BM_ParadeFrame)->Arg(9)->Iterations(100)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ParadeFrame)->Arg(100)->Iterations(20)->Unit(benchmark::kMillisecond)->UseRealTime();
@@ -121,12 +123,7 @@ BENCHMARK(BM_ParadeFrame)->Arg(1000)->Iterations(5)->Unit(benchmark::kMillisecon
 
 // The same parades drawing the full mesh for every horse (--no-lod), to compare in one run.
 void BM_ParadeFrameNoLod(benchmark::State& state) {
-  Parade* parade = parade_for(static_cast<int>(state.range(0)), 1.0, -1, false);
-  if (parade == nullptr) {
-    state.SkipWithError("the parade could not be created");
-    return;
-  }
-  run_frames(state, *parade);
+  run_frames(state, parade_for(static_cast<int>(state.range(0)), 1.0, -1, false));
 }
 BENCHMARK(BM_ParadeFrameNoLod)->Arg(9)->Iterations(100)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ParadeFrameNoLod)->Arg(100)->Iterations(20)->Unit(benchmark::kMillisecond)->UseRealTime();
@@ -134,20 +131,10 @@ BENCHMARK(BM_ParadeFrameNoLod)->Arg(1000)->Iterations(5)->Unit(benchmark::kMilli
 
 // The field view (issue 17 §5): N horses over the plain, with levels of detail and without.
 void BM_FieldFrame(benchmark::State& state) {
-  Parade* parade = parade_for(static_cast<int>(state.range(0)), 1.0, -1, true, herd::scenes::View::field);
-  if (parade == nullptr) {
-    state.SkipWithError("the parade could not be created");
-    return;
-  }
-  run_frames(state, *parade);
+  run_frames(state, parade_for(static_cast<int>(state.range(0)), 1.0, -1, true, herd::scenes::View::field));
 }
 void BM_FieldFrameNoLod(benchmark::State& state) {
-  Parade* parade = parade_for(static_cast<int>(state.range(0)), 1.0, -1, false, herd::scenes::View::field);
-  if (parade == nullptr) {
-    state.SkipWithError("the parade could not be created");
-    return;
-  }
-  run_frames(state, *parade);
+  run_frames(state, parade_for(static_cast<int>(state.range(0)), 1.0, -1, false, herd::scenes::View::field));
 }
 BENCHMARK(BM_FieldFrame)
     ->Arg(300)
@@ -168,12 +155,7 @@ BENCHMARK(BM_FieldFrameNoLod)
 // The walk at 20x (0.67 simulated seconds a frame): a horse crosses the 24 m scene in ~180
 // frames, so with nine one is recycled about every 20 frames.
 void BM_ParadeRecycling(benchmark::State& state) {
-  Parade* parade = parade_for(static_cast<int>(state.range(0)), 20.0, static_cast<int>(state.range(1)));
-  if (parade == nullptr) {
-    state.SkipWithError("the parade could not be created");
-    return;
-  }
-  run_frames(state, *parade);
+  run_frames(state, parade_for(static_cast<int>(state.range(0)), 20.0, static_cast<int>(state.range(1))));
 }
 BENCHMARK(BM_ParadeRecycling)
     ->Args({9, 0})
