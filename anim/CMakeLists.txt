@@ -26,6 +26,7 @@ target_sources(herd_anim PRIVATE
   src/uv_raster.cpp
   src/horse_coat.cpp
   src/image_io.cpp
+  src/file_bytes.cpp
   src/gltf_load.cpp
   src/gltf_save.cpp
   src/model_queries.cpp

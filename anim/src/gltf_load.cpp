@@ -20,6 +20,7 @@
 #include <glm/gtc/type_ptr.hpp>
 
 #include "gltf_common.hpp"
+#include "herd/anim/file_bytes.hpp"
 #include "herd/anim/gltf.hpp"
 #include "herd/anim/image_io.hpp"
 #include "herd/anim/limits.hpp"
@@ -1464,21 +1465,10 @@ Result<Model> load_bytes(std::span<const unsigned char> bytes, const std::string
 }
 
 Result<Model> load(const fs::path& path, std::vector<std::string>& warnings) {
-  const std::string file = path.string();
-  std::error_code error;
-  const auto size = fs::file_size(path, error);
-  if (error) return Error{file + ": cannot open (" + error.message() + ")"};
-  if (size > limits::max_file_bytes) {
-    return Error{file + ": " + std::to_string(size) + " bytes exceeds the limit of " +
-                 mib_text(limits::max_file_bytes)};
-  }
-  std::vector<unsigned char> bytes(static_cast<std::size_t>(size));
-  std::ifstream in(path, std::ios::binary);
-  if (!in || !in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(size))) {
-    return Error{file + ": cannot read"};
-  }
+  Result<std::vector<std::uint8_t>> bytes = read_file_bytes(path);
+  if (!bytes) return bytes.error();
   const fs::path folder = path.parent_path().empty() ? fs::path(".") : path.parent_path();
-  return load_bytes(bytes, file, folder, path.stem().string(), warnings);
+  return load_bytes(*bytes, path.string(), folder, path.stem().string(), warnings);
 }
 
 }  // namespace

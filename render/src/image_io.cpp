@@ -19,6 +19,7 @@
 #include <system_error>
 #include <vector>
 
+#include "herd/anim/file_bytes.hpp"
 #include "herd/anim/image_io.hpp"
 #include "herd/anim/limits.hpp"
 
@@ -150,23 +151,6 @@ bool decoded_by_herd(std::span<const std::uint8_t> head) {
   constexpr std::uint8_t jpeg[] = {0xff, 0xd8, 0xff};
   return (head.size() >= sizeof png && std::equal(std::begin(png), std::end(png), head.begin())) ||
          (head.size() >= sizeof jpeg && std::equal(std::begin(jpeg), std::end(jpeg), head.begin()));
-}
-
-// The file's bytes, at most anim::limits::max_file_bytes of them.
-Result<std::vector<std::uint8_t>> read_bytes(const std::filesystem::path& file) {
-  const std::string name = file.string();
-  std::error_code error;
-  const std::uintmax_t size = std::filesystem::file_size(file, error);
-  if (error) return Error{name + ": cannot read: " + error.message()};
-  if (size > anim::limits::max_file_bytes) {
-    return Error{name + ": " + std::to_string(size) + " bytes, more than the limit of " +
-                 std::to_string(anim::limits::max_file_bytes)};
-  }
-  std::vector<std::uint8_t> bytes(static_cast<std::size_t>(size));
-  std::ifstream in(file, std::ios::binary);
-  if (!in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(bytes.size())))
-    return Error{name + ": cannot read"};
-  return bytes;
 }
 
 // Any other format OpenImageIO reads (TIFF, EXR, ...), as 8-bit with its own channel count (≤ 4).
@@ -339,7 +323,7 @@ Result<anim::Image> load_image(const std::filesystem::path& file, int channels) 
       head.data(), static_cast<std::size_t>(std::max<std::streamsize>(probe.gcount(), 0)));
   Result<anim::Image> decoded = Error{name + ": cannot read"};
   if (decoded_by_herd(read_head)) {
-    Result<std::vector<std::uint8_t>> bytes = read_bytes(file);
+    Result<std::vector<std::uint8_t>> bytes = anim::read_file_bytes(file);
     if (!bytes) return bytes.error();
     decoded = anim::decode_image(*bytes, name);
   } else {
