@@ -20,6 +20,7 @@ target_sources(herd_anim PRIVATE
   src/skeleton_modifier.cpp
   src/locomotion.cpp
   src/gait.cpp
+  src/foot_lock.cpp
   src/horse_walk.cpp
   src/baked_clip.cpp
   src/crowd_palette_job.cpp
@@ -30,6 +31,7 @@ target_sources(herd_anim PRIVATE
   src/gltf_load.cpp
   src/gltf_save.cpp
   src/model_queries.cpp
+  src/coat_atlas.cpp
   src/levels.cpp
 )
 target_link_libraries(herd_anim PUBLIC glm::glm)

@@ -1,7 +1,8 @@
 # The `herd` executable and the scenes it runs. Each folder is a small library, apart from the
 # command line that drives it:
 #   output/   files and folders that appear only once complete, stopping
-#             on SIGINT/SIGTERM, the progress bar                           herd_scene_output
+#             on SIGINT/SIGTERM, the progress bar, the report pieces the
+#             scenes share                                                  herd_scene_output
 #   plot/     herd's bitmap font and its line charts                        herd_plot
 #   parade/   the parade: options, model, stage, coat memory, frame times,
 #             images, the report (stats.json) and the loop                  herd_parade

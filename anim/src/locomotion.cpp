@@ -41,6 +41,48 @@ std::vector<glm::mat4> model_matrices(const Skeleton& skeleton, std::span<const 
   return model;
 }
 
+// The body speed at which the feet of `clip`, played on `rest` (retargeted from the skeleton's own
+// rest pose, as the herd plays it), stand still over the gait's contacts: the least-squares fit
+// of displacement + speed · duration = 0 along the forward axis. Zero without contacts.
+float contact_speed(const Skeleton& skeleton, const Clip& clip, std::span<const Transform> rest,
+                    const Gait& gait) {
+  const int count = std::clamp(static_cast<int>(std::lround(clip.duration() * 120.0f)), 64, 2048);
+  std::vector<std::vector<glm::vec3>> feet(gait.feet.size(),
+                                           std::vector<glm::vec3>(static_cast<std::size_t>(count)));
+  std::vector<Transform> pose(rest.size());
+  std::vector<glm::mat4> model(rest.size());
+  SamplingJob job;
+  job.clip = &clip;
+  job.rest = rest;
+  job.reference = skeleton.rest_pose();
+  job.output = pose;
+  for (int i = 0; i < count; ++i) {
+    job.time = static_cast<float>(static_cast<double>(i) * clip.duration() / count);
+    job.run();
+    LocalToModelJob{skeleton.parents(), pose, glm::mat4(1.0f), model}.run();
+    for (std::size_t f = 0; f < gait.feet.size(); ++f)
+      feet[f][static_cast<std::size_t>(i)] =
+          glm::vec3(model[static_cast<std::size_t>(gait.feet[f].joint)][3]);
+  }
+  const float dt = clip.duration() / static_cast<float>(count);
+  float moved = 0.0f;
+  float squares = 0.0f;
+  for (std::size_t f = 0; f < gait.feet.size(); ++f) {
+    for (const Contact& contact : gait.feet[f].contacts) {
+      const int first = static_cast<int>(std::ceil(contact.start * static_cast<float>(count)));
+      int last = static_cast<int>(std::ceil(contact.end * static_cast<float>(count)));
+      if (contact.end <= contact.start) last += count;
+      if (last <= first) continue;
+      const float seconds = static_cast<float>(last - first) * dt;
+      const glm::vec3 d =
+          feet[f][static_cast<std::size_t>(last % count)] - feet[f][static_cast<std::size_t>(first % count)];
+      moved += glm::dot(d, gait.forward) * seconds;
+      squares += seconds * seconds;
+    }
+  }
+  return squares > 0.0f ? -moved / squares : 0.0f;
+}
+
 }  // namespace
 
 Result<Locomotion> compute_locomotion(const Skeleton& skeleton, std::span<const Transform> modified_rest) {
@@ -137,7 +179,7 @@ bool has_horse_legs(const Skeleton& skeleton) {
 }
 
 Result<Locomotion> compute_locomotion(const Skeleton& skeleton, std::span<const Transform> modified_rest,
-                                      const Gait& gait) {
+                                      const Gait& gait, const Clip* clip) {
   if (has_horse_legs(skeleton)) return compute_locomotion(skeleton, modified_rest);
   const std::string where = "skeleton '" + skeleton.name() + "': locomotion";
   const auto joints = static_cast<std::size_t>(skeleton.num_joints());
@@ -189,6 +231,13 @@ Result<Locomotion> compute_locomotion(const Skeleton& skeleton, std::span<const 
   result.hind_ratio = hinds > 0 ? hind_sum / static_cast<float>(hinds) : result.stride_scale;
   result.ground_offset = raise_sum / feet;
   if (gait.root_motion && !gait.root_translates) result.stride_scale = 1.0f;
+  if (clip != nullptr && !gait.root_motion && gait.moves && clip->num_joints() == skeleton.num_joints()) {
+    // A limb's length is not all of its stride: a bone lengthened along one axis swings its foot
+    // through another arc. Measured, the shape's feet give the stride scale that holds them still.
+    const float own = contact_speed(skeleton, *clip, skeleton.rest_pose(), gait);
+    const float shaped = contact_speed(skeleton, *clip, modified_rest, gait);
+    if (own > 0.0f && shaped > 0.0f) result.stride_scale = shaped / own;
+  }
   return result;
 }
 

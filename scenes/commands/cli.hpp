@@ -71,6 +71,10 @@ inline constexpr OptionSpec clip_option{
 /// The --clip value; empty when not given. A usage error when given empty.
 [[nodiscard]] std::string clip_name(const ParsedArgs& args);
 
+/// --no-foot-lock, shared by the commands that walk a model (anim::lock_walk).
+inline constexpr OptionSpec no_foot_lock_option{
+    "--no-foot-lock", "", "walk an in-place clip as authored, without holding its feet on the ground"};
+
 /// Coat texture edges the commands take: powers of two, within what every GL 4.5 driver can
 /// make (its largest texture is at least 16384), so no command asks the GPU.
 inline constexpr int min_texture_size = 16;

@@ -10,6 +10,7 @@
 
 #include "commands.hpp"
 #include "herd/anim/clip.hpp"
+#include "herd/anim/foot_lock.hpp"
 #include "herd/anim/gait.hpp"
 #include "herd/anim/gltf.hpp"
 #include "herd/anim/levels.hpp"
@@ -35,10 +36,12 @@ std::size_t key_count(const anim::RawClip& clip) {
 // Rounded for reading: millimetres and thousandths, as the text output prints them.
 double rounded(double value, double per_unit) { return std::round(value * per_unit) / per_unit; }
 
-// The locomotion herd derives from `clip` (anim::analyse_gait), in metres; an "error" member
-// when the clip cannot be analysed.
-nlohmann::json describe_gait(const anim::Model& model, const Result<anim::Skeleton>& skeleton,
-                             const anim::RawClip& raw, float metres) {
+// The locomotion herd derives from clip `index` (anim::analyse_gait), in metres, and how far its
+// feet slide, as authored and as herd walks it (anim::lock_walk on `walks`, a copy of the model
+// without its images); an "error" member when the clip cannot be analysed.
+nlohmann::json describe_gait(const anim::Model& model, anim::Model& walks, std::size_t index,
+                             const Result<anim::Skeleton>& skeleton, float metres) {
+  const anim::RawClip& raw = model.clips[index];
   if (!skeleton) return {{"error", skeleton.error().message}};
   Result<anim::Clip> clip = anim::build_clip(raw, *skeleton);
   if (!clip) return {{"error", clip.error().message}};
@@ -48,6 +51,8 @@ nlohmann::json describe_gait(const anim::Model& model, const Result<anim::Skelet
   for (const anim::Foot& foot : gait->feet) {
     duty[skeleton->joint_names()[static_cast<std::size_t>(foot.joint)]] = rounded(foot.duty_factor, 1000.0);
   }
+  Result<anim::WalkLock> lock = anim::lock_walk(walks, index);
+  if (!lock) return {{"error", lock.error().message}};
   return {{"root_motion", gait->root_motion},
           {"moves", gait->moves},
           {"forward", anim::forward_name(gait->forward)},
@@ -55,7 +60,10 @@ nlohmann::json describe_gait(const anim::Model& model, const Result<anim::Skelet
           {"stride_m", rounded(gait->stride * metres, 1000.0)},
           {"strides_per_cycle", gait->strides_per_cycle},
           {"ground_m", rounded(gait->ground * metres, 1000.0)},
-          {"duty_factors", duty}};
+          {"duty_factors", duty},
+          {"sliding_m", rounded(lock->sliding_before * metres, 10000.0)},
+          {"locked_sliding_m",
+           lock->locked ? nlohmann::json(rounded(lock->sliding_after * metres, 10000.0)) : nlohmann::json()}};
 }
 
 nlohmann::json describe(const std::string& file, const anim::Model& model,
@@ -64,6 +72,7 @@ nlohmann::json describe(const std::string& file, const anim::Model& model,
   out["file"] = file;
   std::size_t vertices = 0;
   std::size_t triangles = 0;
+  const float metres = anim::metres_per_unit(anim::model_bounds(model));
   out["meshes"] = nlohmann::json::array();
   for (const anim::Mesh& mesh : model.meshes) {
     std::size_t mesh_vertices = 0;
@@ -78,7 +87,7 @@ nlohmann::json describe(const std::string& file, const anim::Model& model,
         const std::vector<std::uint32_t>& indices = anim::level_indices(primitive, level);
         levels.push_back({{"triangles", indices.size() / 3},
                           {"vertices", anim::referenced_vertices(indices, primitive.positions.size())},
-                          {"error_m", level == 0 ? 0.0f : primitive.levels[level - 1].error}});
+                          {"error_m", level == 0 ? 0.0f : primitive.levels[level - 1].error * metres}});
       }
       primitives.push_back({{"vertices", primitive.positions.size()}, {"levels", levels}});
     }
@@ -98,17 +107,20 @@ nlohmann::json describe(const std::string& file, const anim::Model& model,
   const Result<anim::Skeleton> skeleton = anim::build_skeleton(model.skeleton);
   if (skeleton)
     out["joints"]["root"] = skeleton->joint_names()[static_cast<std::size_t>(anim::root_joint(*skeleton))];
-  const float metres = anim::metres_per_unit(anim::model_bounds(model));
   out["metres_per_unit"] = metres;
   out["clips"] = nlohmann::json::array();
-  for (const anim::RawClip& clip : model.clips) {
+  anim::Model walks = model;
+  walks.images.clear();
+  walks.masks.clear();
+  for (std::size_t index = 0; index < model.clips.size(); ++index) {
+    const anim::RawClip& clip = model.clips[index];
     out["clips"].push_back({{"name", clip.name},
                             {"duration", clip.duration},
                             {"frames", frame_count(clip)},
                             {"fps", clip.duration > 0.0f ? double(frame_count(clip)) / clip.duration : 0.0},
                             {"channels", clip.channels.size()},
                             {"keys", key_count(clip)},
-                            {"locomotion", describe_gait(model, skeleton, clip, metres)}});
+                            {"locomotion", describe_gait(model, walks, index, skeleton, metres)}});
   }
   auto images = [](const std::vector<anim::Image>& list) {
     nlohmann::json array = nlohmann::json::array();
@@ -187,6 +199,17 @@ void print_text(const nlohmann::json& info, std::ostream& out) {
       out << ' ' << foot << ' ' << value;
     }
     out << '\n';
+    if (!gait["moves"].get<bool>()) continue;
+    char sliding[160];
+    std::snprintf(sliding, sizeof sliding, "    foot sliding per contact: %.1f cm as authored",
+                  100.0 * gait["sliding_m"].get<double>());
+    out << sliding;
+    if (!gait["locked_sliding_m"].is_null()) {
+      std::snprintf(sliding, sizeof sliding, ", %.1f cm as herd walks it (feet held on the ground)",
+                    100.0 * gait["locked_sliding_m"].get<double>());
+      out << sliding;
+    }
+    out << '\n';
   }
   for (const char* kind : {"textures", "masks"}) {
     out << kind << ": " << info[kind].size() << '\n';
@@ -233,7 +256,8 @@ const Command& info_command() {
       "builds them: triangles, vertices referenced, error in metres), joints (count, names and the\n"
       "skin's root), the units herd takes it to be in, clips (duration, frames and frame rate, keys,\n"
       "and the locomotion herd derives: root motion or in place, forward axis, speed, stride, ground\n"
-      "height and each foot's duty factor), textures and masks (size, channels). Problems that leave a usable\n"
+      "height, each foot's duty factor, and how far the feet slide in contact, as authored and with\n"
+      "herd's foot locking), textures and masks (size, channels). Problems that leave a usable\n"
       "model are printed as warnings; an unusable file is one error line and exit status 1.",
       info_options,
       1,

@@ -21,13 +21,14 @@
 #include "parade.hpp"
 #include "parade_report.hpp"
 #include "stop_on_signal.hpp"
+#include "walk_report.hpp"
 
 namespace herd::cli {
 namespace {
 
 using scenes::StopOnSignal;
 
-constexpr std::array<OptionSpec, 21> options = {{
+constexpr std::array<OptionSpec, 22> options = {{
     {"--headless", "", "render offscreen (EGL), even when a display exists"},
     {"--window", "", "open a window (fails without a display)"},
     {"--view", "side|field", "the side view of a few lanes (default), or a wide field from high up"},
@@ -38,6 +39,7 @@ constexpr std::array<OptionSpec, 21> options = {{
     {"--model", "FILE.glb", "a skinned glTF with a walk clip (default: the built-in horse)"},
     {"--recipe", "FILE.json", "variation recipe (default: the built-in parade recipe)"},
     clip_option,
+    no_foot_lock_option,
     {"--size", "WxH", "frame size in pixels (default 1280x720)"},
     {"--texture-size", "PX", "coat texture edge, a power of two (default 1024, lower for big crowds)"},
     mask_scale_option,
@@ -96,6 +98,7 @@ int run_parade(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
   if (auto model = args.value("--model")) o.model = *model;
   if (auto recipe = args.value("--recipe")) o.recipe = *recipe;
   o.clip = clip_name(args);
+  o.foot_lock = !args.has(no_foot_lock_option.name);
   if (auto size = args.value("--size")) {
     Result<scenes::FrameSize> parsed = scenes::parse_frame_size(*size);
     if (!parsed) throw UsageError("--size: " + parsed.error().message);
@@ -147,8 +150,8 @@ int run_parade(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
         << resolved.size.width << "x" << resolved.size.height << ", textures " << resolved.texture_size
         << "px on " << parade.context_info().renderer << (o.frames == 0 ? " (endless: Ctrl-C to stop)" : "")
         << std::endl;
-    out << "herd parade: " << parade.model_name() << " walks its clip '" << parade.clip_name() << "'"
-        << std::endl;
+    out << "herd parade: " << parade.model_name() << " "
+        << scenes::walk_note(parade.clip_name(), parade.foot_lock()) << std::endl;
   }
   StopOnSignal signals;
   auto last_status = std::chrono::steady_clock::now();

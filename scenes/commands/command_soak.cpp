@@ -22,15 +22,17 @@
 #include "soak_plot.hpp"
 #include "soak_report.hpp"
 #include "soak_runner.hpp"
+#include "walk_report.hpp"
 
 namespace herd::cli {
 
 namespace {
 
-constexpr std::array<OptionSpec, 13> options = {{
+constexpr std::array<OptionSpec, 14> options = {{
     {"--seconds", "T", "wall time of both runs together, split evenly (required)"},
     {"--horses", "N", "horses in the parade (default 9)"},
     clip_option,
+    no_foot_lock_option,
     {"--recycle-rate", "R", "target recycles per second (default 4)"},
     {"--texture-size", "PX", "coat texture edge, a power of two (default 1024)"},
     {"--seed", "S", "run seed (default 1)"},
@@ -50,6 +52,7 @@ int run_soak_command(const ParsedArgs& args, std::ostream& out, std::ostream& er
   if (!(options.seconds >= 1.0)) throw UsageError("--seconds: expected at least 1");
   options.horses = static_cast<int>(args.integer("--horses", 9, 1, 2047));
   options.clip = clip_name(args);
+  options.foot_lock = !args.has(no_foot_lock_option.name);
   options.recycle_rate = args.number("--recycle-rate", 4.0, 0.01, 1000.0);
   options.texture_size = texture_size(args, 1024);
   options.seed =
@@ -119,6 +122,7 @@ int run_soak_command(const ParsedArgs& args, std::ostream& out, std::ostream& er
       {"horses", options.horses},
       {"model", outcome->model},
       {"clip", outcome->clip},
+      {"walk", scenes::foot_lock_json(outcome->foot_lock)},
       {"recycle_rate_target", options.recycle_rate},
       {"texture_size", options.texture_size},
       {"seed", options.seed},

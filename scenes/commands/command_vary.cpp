@@ -17,6 +17,7 @@
 #include "herd/systems/scene_config.hpp"
 #include "progress.hpp"
 #include "vary_runner.hpp"
+#include "walk_report.hpp"
 
 namespace herd::cli {
 namespace {
@@ -30,6 +31,7 @@ constexpr OptionSpec options[] = {
     {"--model", "FILE.glb", "skinned, textured glTF model with a walk (default: the built-in horse)"},
     {"--recipe", "FILE.json", "variation recipe (default: the built-in parade recipe)"},
     clip_option,
+    no_foot_lock_option,
     {"--texture-size", "PX", "width and height of each coat texture (default 1024)"},
     mask_scale_option,
     {"--out", "DIR", "folder for the PNGs, GLBs and report.json (required; made if missing)"},
@@ -74,6 +76,7 @@ int run_vary_command(const ParsedArgs& args, std::ostream& out, std::ostream& er
   options.recipe = args.value("--recipe").value_or("");
   if (args.has("--recipe") && options.recipe.empty()) throw UsageError("--recipe: expected a file name");
   options.clip = clip_name(args);
+  options.foot_lock = !args.has(no_foot_lock_option.name);
   const bool terminal = &err == &std::cerr && scenes::stderr_is_terminal();
   options.progress = terminal ? scenes::ProgressStyle::terminal : scenes::ProgressStyle::plain;
   options.progress_columns = terminal ? scenes::stderr_columns() : 80;
@@ -87,7 +90,8 @@ int run_vary_command(const ParsedArgs& args, std::ostream& out, std::ostream& er
   char figures[128];
   std::snprintf(figures, sizeof figures, "%.1f ms per variation (median %.1f ms)", outcome->mean_ms,
                 outcome->median_ms);
-  out << "herd vary: " << outcome->model << " walks its clip '" << outcome->clip << "'\n";
+  out << "herd vary: " << outcome->model << " " << scenes::walk_note(outcome->clip, outcome->foot_lock)
+      << '\n';
   out << "herd vary: wrote " << options.count << (options.count == 1 ? " horse" : " horses") << " to "
       << options.out.string() << ", " << figures << '\n';
   return 0;

@@ -8,4 +8,4 @@ herd_scene_library(herd_parade
   parade.cpp
   parade_report.cpp
 )
-target_link_libraries(herd_parade PUBLIC herd::anim herd::render herd::systems PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(herd_parade PUBLIC herd::anim herd::render herd::systems herd_scene_output PRIVATE nlohmann_json::nlohmann_json)

@@ -11,7 +11,4 @@ namespace herd::scenes {
 /// FNV-1a (64-bit) over an image's size, channel count and pixels: equal frames, equal hashes.
 [[nodiscard]] std::uint64_t frame_hash(const anim::Image& image);
 
-/// Resamples an 8-bit image to size × size (box filter when shrinking, bilinear when growing).
-[[nodiscard]] anim::Image resize_square(const anim::Image& image, int size);
-
 }  // namespace herd::scenes

@@ -8,6 +8,7 @@
 
 #include "coat_memory.hpp"
 #include "frame_image.hpp"
+#include "herd/anim/coat_atlas.hpp"
 #include "herd/anim/gait.hpp"
 #include "herd/anim/levels.hpp"
 #include "herd/anim/model_queries.hpp"
@@ -66,6 +67,7 @@ struct Parade::State {
   std::string model_name;
   std::string recipe_name;
   std::string clip_name;
+  anim::WalkLock foot_lock;
   float stage_scale = 1.0f;  // the stage and the view in proportion to the model
   render::SteadyClock steady_clock;
   render::ManualClock manual_clock;
@@ -130,12 +132,14 @@ Result<std::unique_ptr<Parade>> Parade::create(const ParadeOptions& requested, r
       o.recipe.empty() ? systems::builtin_recipe() : systems::load_recipe(o.recipe);
   if (!recipe) return recipe.error();
   s.recipe_name = o.recipe.empty() ? std::string(systems::builtin_recipe_name) : o.recipe.string();
-  Result<ParadeModel> loaded = load_parade_model(o.model, *recipe, o.clip, o.texture_size, logger);
+  Result<ParadeModel> loaded =
+      load_parade_model(o.model, *recipe, o.clip, o.texture_size, o.foot_lock, logger);
   if (!loaded) return loaded.error();
   ParadeModel& m = *loaded;
   s.model_name = m.name;
   const anim::RawClip& walk = m.model.clips[m.walk];
   s.clip_name = walk.name;
+  s.foot_lock = m.foot_lock;
 
   // A model of any size and unit walks on a stage and under a view in proportion to it, in its
   // own units (the built-in horse's, 2.5 m from nose to tail, is the measure; a recipe's bounds
@@ -148,6 +152,8 @@ Result<std::unique_ptr<Parade>> Parade::create(const ParadeOptions& requested, r
     walk_options.ground = found->ground;
     s.stage_scale = found->stage_scale;
     if (walk_options.speed) *walk_options.speed /= found->metres_per_unit;
+    // A locked walk's feet are held to one speed: the herd walks at it.
+    if (m.foot_lock.locked) walk_options.speed = m.foot_lock.speed;
   }
   // The simulation checks the skeleton, the clip and the scene.
   const systems::SceneConfig scene = o.view == View::field ? field_scene_for(o.horses, o.seed, s.stage_scale)
@@ -167,7 +173,8 @@ Result<std::unique_ptr<Parade>> Parade::create(const ParadeOptions& requested, r
   Result<int> coat_size = coat_texture_size(o.texture_size, base_image.width, slots + 1, o.texture_memory);
   if (!coat_size) return coat_size.error();
   o.texture_size = *coat_size;
-  if (base_image.width != o.texture_size) base_image = resize_square(base_image, o.texture_size);
+  if (base_image.width != o.texture_size)
+    base_image = anim::resize_image(base_image, o.texture_size, o.texture_size);
   // Levels of detail, which only the renderer draws (the coats are made on the full mesh).
   if (o.render && o.lod) anim::build_levels(m.model);
   const anim::Model& model = m.model;
@@ -346,6 +353,7 @@ bool Parade::should_close() const { return state_->window != nullptr && state_->
 const ParadeOptions& Parade::options() const { return state_->options; }
 const std::string& Parade::model_name() const { return state_->model_name; }
 const std::string& Parade::clip_name() const { return state_->clip_name; }
+const anim::WalkLock& Parade::foot_lock() const { return state_->foot_lock; }
 const std::string& Parade::recipe_name() const { return state_->recipe_name; }
 const render::ContextInfo& Parade::context_info() const { return state_->context->info(); }
 const render::ResourceStats& Parade::resource_stats() const { return state_->resources->stats(); }

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "frame_stats.hpp"
+#include "herd/anim/foot_lock.hpp"
 #include "herd/anim/model.hpp"
 #include "herd/anim/result.hpp"
 #include "herd/render/context.hpp"
@@ -99,6 +100,8 @@ class Parade {
   [[nodiscard]] const std::string& model_name() const;
   /// The clip the horses walk.
   [[nodiscard]] const std::string& clip_name() const;
+  /// What foot locking did to it (ParadeOptions::foot_lock).
+  [[nodiscard]] const anim::WalkLock& foot_lock() const;
   /// The recipe's name ("parade.json" for the built-in one).
   [[nodiscard]] const std::string& recipe_name() const;
   /// The driver.

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "coat_memory.hpp"
+#include "herd/anim/gait.hpp"
 #include "herd/anim/gltf.hpp"
 #include "herd/anim/horse.hpp"
 #include "herd/anim/model_queries.hpp"
@@ -21,7 +22,8 @@ Error ParadeModel::error(const std::string& message) const {
 }
 
 Result<ParadeModel> load_parade_model(const std::filesystem::path& file, const systems::Recipe& recipe,
-                                      std::string_view clip, int coat_size, render::Logger& logger) {
+                                      std::string_view clip, int coat_size, bool foot_lock,
+                                      render::Logger& logger) {
   ParadeModel out;
   if (file.empty()) {
     out.model = anim::build_horse();
@@ -35,7 +37,10 @@ Result<ParadeModel> load_parade_model(const std::filesystem::path& file, const s
     for (const std::string& warning : warnings) logger.log(render::LogLevel::warning, warning);
   }
   const int flat_size = coat_size > 0 ? coat_size : auto_texture_size;
-  if (Status ready = systems::prepare_model_for_recipe(recipe, out.model, flat_size); !ready) {
+  std::vector<std::string> packing;
+  const Status ready = systems::prepare_model_for_recipe(recipe, out.model, flat_size, &packing);
+  for (const std::string& warning : packing) logger.log(render::LogLevel::warning, out.name + ": " + warning);
+  if (!ready) {
     // The recipe's mask files are named by the recipe; the model's own faults by the model.
     if (!ready.error().message.starts_with("model: ")) return ready.error();
     return out.error(ready.error().message);
@@ -51,6 +56,12 @@ Result<ParadeModel> load_parade_model(const std::filesystem::path& file, const s
   Result<std::size_t> walk = anim::walk_clip(out.model, !clip.empty() ? clip : std::string_view(recipe.clip));
   if (!walk) return out.error(walk.error().message);
   out.walk = *walk;
+  std::optional<float> speed = recipe.speed;
+  if (speed) *speed /= anim::metres_per_unit(anim::model_bounds(out.model));
+  Result<anim::WalkLock> locked =
+      anim::lock_walk(out.model, out.walk, {.forward = recipe.forward}, speed, !foot_lock);
+  if (!locked) return out.error(locked.error().message);
+  out.foot_lock = *locked;
   return out;
 }
 

@@ -8,6 +8,7 @@
 #include <string>
 #include <string_view>
 
+#include "herd/anim/foot_lock.hpp"
 #include "herd/anim/model.hpp"
 #include "herd/anim/result.hpp"
 #include "herd/render/log.hpp"
@@ -21,6 +22,7 @@ struct ParadeModel {
   std::string name;           ///< "built-in horse" or the file, for messages
   std::size_t base_coat = 0;  ///< index in model.images of the coat
   std::size_t walk = 0;       ///< index in model.clips of the walk
+  anim::WalkLock foot_lock;   ///< what anim::lock_walk did to the walk
 
   /// `message` (from a part that may not know the file) as one line naming the model.
   [[nodiscard]] Error error(const std::string& message) const;
@@ -29,10 +31,11 @@ struct ParadeModel {
 /// Loads `file` (the built-in horse when empty; glTF warnings go to `logger`), readies it for
 /// `recipe` (systems::prepare_model_for_recipe: its mask files, a flat coat of `coat_size`, 0 for
 /// automatic, for a model with no texture) and checks it has a square base coat and a walk: the
-/// clip `clip` names, else the recipe's, else anim::walk_clip's choice. Errors name the file (the
-/// recipe's own mask files are named by the recipe).
+/// clip `clip` names, else the recipe's, else anim::walk_clip's choice; with `foot_lock`, an
+/// in-place walk gets its feet held on the ground at the recipe's speed or its own
+/// (anim::lock_walk). Errors name the file (the recipe's own mask files are named by the recipe).
 [[nodiscard]] Result<ParadeModel> load_parade_model(const std::filesystem::path& file,
                                                     const systems::Recipe& recipe, std::string_view clip,
-                                                    int coat_size, render::Logger& logger);
+                                                    int coat_size, bool foot_lock, render::Logger& logger);
 
 }  // namespace herd::scenes

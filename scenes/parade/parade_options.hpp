@@ -63,6 +63,7 @@ struct ParadeOptions {
   std::filesystem::path model;   ///< skinned glTF with a walk clip; empty = the built-in horse
   std::filesystem::path recipe;  ///< recipe JSON; empty = the built-in parade recipe
   std::string clip;              ///< the clip to walk; empty = the recipe's, else anim::walk_clip's choice
+  bool foot_lock = true;         ///< hold an in-place clip's feet on the ground (anim::lock_walk)
   FrameSize size;                ///< frame size (1 .. 16384 each way, within the GPU's limit)
   /// Coat texture edge (power of two, 16 .. 4096); 0 = automatic: 1024, halved until the texture
   /// array (one layer per horse, full mips) fits texture_memory (at least 64).

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "frame_image.hpp"
+#include "walk_report.hpp"
 
 namespace herd::scenes {
 
@@ -31,6 +32,7 @@ std::string parade_report_json(const Parade& parade, int indent) {
   report["lookahead_hits"] = stats.counters.lookahead_hits;
   report["variations_failed"] = stats.counters.failed;
   report["recycles"] = stats.counters.recycles;
+  report["walk"] = foot_lock_json(parade.foot_lock());
   report["last_frame"] = {{"culled", stats.culled}, {"drawn_per_level", stats.drawn_per_level}};
   report["layer_copies"] = stats.counters.layer_copies;
   report["texture_memory"] = {{"texture_size", o.texture_size},
@@ -57,6 +59,7 @@ std::string parade_report_json(const Parade& parade, int indent) {
                        {"out", o.out.string()},
                        {"model", parade.model_name()},
                        {"clip", parade.clip_name()},
+                       {"foot_lock", o.foot_lock},
                        {"recipe", parade.recipe_name()},
                        {"size", std::to_string(o.size.width) + "x" + std::to_string(o.size.height)},
                        {"texture_size", o.texture_size},

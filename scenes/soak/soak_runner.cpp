@@ -13,6 +13,7 @@
 #include "herd/render/driver_memory.hpp"
 #include "herd/render/resource_manager.hpp"
 #include "process_memory.hpp"
+#include "walk_report.hpp"
 
 namespace herd::scenes {
 
@@ -35,6 +36,7 @@ ParadeOptions parade_options(const SoakOptions& options, bool variations, double
   parade.display = DisplayMode::headless;
   parade.horses = options.horses;
   parade.clip = options.clip;
+  parade.foot_lock = options.foot_lock;
   parade.seed = options.seed;
   parade.size = options.frame;
   parade.texture_size = options.texture_size;
@@ -175,9 +177,10 @@ Result<SoakRun> run_once(const SoakOptions& options, bool variations, double tim
   outcome.texture_array_bytes = fixed_bytes;
   outcome.driver = parade.context_info().renderer;
   if (outcome.clip.empty())
-    report("herd soak: " + parade.model_name() + " walks its clip '" + parade.clip_name() + "'");
+    report("herd soak: " + parade.model_name() + " " + walk_note(parade.clip_name(), parade.foot_lock()));
   outcome.model = parade.model_name();
   outcome.clip = parade.clip_name();
+  outcome.foot_lock = parade.foot_lock();
   const bool nvx = render::has_gl_extension("GL_NVX_gpu_memory_info");
   const bool ati = render::has_gl_extension("GL_ATI_meminfo");
   outcome.driver_memory = nvx ? "GL_NVX_gpu_memory_info" : ati ? "GL_ATI_meminfo" : "none";

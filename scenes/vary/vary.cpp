@@ -40,7 +40,7 @@ std::string name_model(const std::string& message, const std::string& name) {
 }
 
 Result<VaryModel> prepare_vary_model(anim::Model model, std::string name, const systems::Recipe& recipe,
-                                     std::string_view clip_name) {
+                                     std::string_view clip_name, bool foot_lock) {
   VaryModel out;
   out.name = std::move(name);
   Result<anim::Skeleton> skeleton = anim::build_skeleton(model.skeleton);
@@ -50,6 +50,12 @@ Result<VaryModel> prepare_vary_model(anim::Model model, std::string name, const 
   Result<std::size_t> walk = anim::walk_clip(model, !clip_name.empty() ? clip_name : recipe.clip);
   if (!walk) return Error{name_model(walk.error().message, out.name)};
   out.walk_clip = *walk;
+  std::optional<float> speed = recipe.speed;
+  if (speed) *speed /= anim::metres_per_unit(anim::model_bounds(model));
+  Result<anim::WalkLock> locked =
+      anim::lock_walk(model, out.walk_clip, {.forward = recipe.forward}, speed, !foot_lock);
+  if (!locked) return Error{out.name + ": " + locked.error().message};
+  out.foot_lock = *locked;
   Result<anim::Clip> clip = anim::build_clip(model.clips[out.walk_clip], out.skeleton);
   if (!clip) return Error{out.name + ": " + clip.error().message};
   out.walk = std::move(*clip);
@@ -76,10 +82,10 @@ Result<VaryModel> prepare_vary_model(anim::Model model, std::string name, const 
 }
 
 Result<HorseShape> shape_horse(const anim::Skeleton& skeleton, const anim::SkeletonModifier& modifier,
-                               const anim::Gait& gait) {
+                               const anim::Gait& gait, const anim::Clip* clip) {
   Result<std::vector<anim::Transform>> rest = modifier.apply(skeleton);
   if (!rest) return Error{rest.error().message};
-  Result<anim::Locomotion> locomotion = anim::compute_locomotion(skeleton, *rest, gait);
+  Result<anim::Locomotion> locomotion = anim::compute_locomotion(skeleton, *rest, gait, clip);
   if (!locomotion) return Error{locomotion.error().message};
   return HorseShape{std::move(*rest), *locomotion};
 }

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "herd/anim/clip.hpp"
+#include "herd/anim/foot_lock.hpp"
 #include "herd/anim/gait.hpp"
 #include "herd/anim/locomotion.hpp"
 #include "herd/anim/model.hpp"
@@ -28,17 +29,19 @@ struct VaryModel {
   std::size_t walk_clip = 0;   ///< index of the walk in model.clips
   std::size_t base_image = 0;  ///< index in model.images of the coat (anim::base_coat_index)
   anim::Gait gait;             ///< the walk's gait (anim::analyse_gait on the model)
+  anim::WalkLock foot_lock;    ///< what foot locking did to the walk (anim::lock_walk)
 };
 
 /// Checks `model` for `herd vary` and builds its runtime parts: a skeleton that builds and has the
 /// gait herd finds in its walk (anim::analyse_gait; anim::compute_locomotion works on its rest
-/// pose), a walk (anim::walk_clip: `clip_name`, else the recipe's "clip", else the rule), a base
-/// coat (anim::base_coat_index), and the bones and masks `recipe` uses.
+/// pose), a walk (anim::walk_clip: `clip_name`, else the recipe's "clip", else the rule; with
+/// `foot_lock`, an in-place walk's feet held on the ground, anim::lock_walk, at the recipe's
+/// speed or its own), a base coat (anim::base_coat_index), and the bones and masks `recipe` uses.
 /// Errors are one line "NAME: field: reason" (the recipe's own file name for what the recipe
 /// asks of the model).
 [[nodiscard]] Result<VaryModel> prepare_vary_model(anim::Model model, std::string name,
                                                    const systems::Recipe& recipe,
-                                                   std::string_view clip_name = {});
+                                                   std::string_view clip_name = {}, bool foot_lock = true);
 
 /// `message` about a model (render/ calls it "model: ...") as "NAME: ...".
 [[nodiscard]] std::string name_model(const std::string& message, const std::string& name);
@@ -50,12 +53,12 @@ struct HorseShape {
 };
 
 /// Applies `modifier` to the skeleton's rest pose (anim::SkeletonModifier::apply) and computes
-/// its locomotion (anim::compute_locomotion with `gait`, which a skeleton with the horse
-/// contract's legs does without), as the parade's SkinSystem does. An Error instead of
+/// its locomotion (anim::compute_locomotion with `gait` and its `clip`, which a skeleton with
+/// the horse contract's legs does without), as the parade's SkinSystem does. An Error instead of
 /// the parade's fallback to the unmodified horse: a file should not claim a shape it lacks.
 [[nodiscard]] Result<HorseShape> shape_horse(const anim::Skeleton& skeleton,
                                              const anim::SkeletonModifier& modifier,
-                                             const anim::Gait& gait = {});
+                                             const anim::Gait& gait = {}, const anim::Clip* clip = nullptr);
 
 /// The walk as the horse of `shape` plays it, as an absolute glTF clip: sampled at each of its
 /// frames (round(duration · 30) frames, plus the closing key at the duration) on the horse's own

@@ -5,6 +5,8 @@
 #include <numeric>
 #include <utility>
 
+#include "walk_report.hpp"
+
 namespace herd::scenes {
 namespace {
 
@@ -62,6 +64,7 @@ nlohmann::ordered_json VaryReport::json(const VaryRun& run) const {
   report["mask_scale"] = run.mask_scale;
   report["model"] = run.model;
   report["clip"] = run.clip;
+  report["walk"] = foot_lock_json(run.foot_lock);
   report["recipe"] = run.recipe;
   report["renderer"] = run.renderer;
   nlohmann::ordered_json per_variation = summary(total_ms_);

@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "herd/anim/foot_lock.hpp"
 #include "herd/anim/locomotion.hpp"
 #include "herd/systems/horse_roll.hpp"
 
@@ -19,10 +20,11 @@ struct VaryRun {
   std::int64_t count = 0;
   int texture_size = 0;
   int mask_scale = 1;
-  std::string model;     ///< the model's name
-  std::string clip;      ///< the clip its horses walk
-  std::string recipe;    ///< the recipe's file, or "parade.json (built-in)"
-  std::string renderer;  ///< the GL renderer string
+  std::string model;         ///< the model's name
+  std::string clip;          ///< the clip its horses walk
+  anim::WalkLock foot_lock;  ///< what foot locking did to it
+  std::string recipe;        ///< the recipe's file, or "parade.json (built-in)"
+  std::string renderer;      ///< the GL renderer string
 };
 
 /// The horses written so far and their times.

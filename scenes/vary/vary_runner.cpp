@@ -60,13 +60,16 @@ Result<VaryModel> load_source(const VaryOptions& options, const systems::Recipe&
       options.model.empty() ? anim::build_horse() : anim::load_gltf(options.model, &warnings);
   if (!loaded) return loaded.error();
   for (const std::string& warning : warnings) err << "herd vary: warning: " << warning << '\n';
-  if (Status ready = systems::prepare_model_for_recipe(recipe, *loaded, options.texture_size); !ready) {
+  std::vector<std::string> packing;
+  const Status ready = systems::prepare_model_for_recipe(recipe, *loaded, options.texture_size, &packing);
+  for (const std::string& warning : packing) err << "herd vary: warning: " << name << ": " << warning << '\n';
+  if (!ready) {
     // The recipe's mask files are named by the recipe; the model's own faults by the model.
     const std::string& message = ready.error().message;
     if (!message.starts_with("model: ")) return ready.error();
     return Error{name_model(message, name)};
   }
-  return prepare_vary_model(std::move(*loaded), name, recipe, options.clip);
+  return prepare_vary_model(std::move(*loaded), name, recipe, options.clip, options.foot_lock);
 }
 
 // One horse's coat (read back), shape and walk, written as STEM.png and STEM.glb into `folder`.
@@ -96,7 +99,7 @@ Result<WrittenHorse> write_horse(const VaryModel& source, render::TextureVariato
   if (!png) return Error{stem + ": " + png.error().message};
   if (Status saved = write_file(folder / (stem + ".png"), *png); !saved) return saved.error();
 
-  Result<HorseShape> shape = shape_horse(source.skeleton, roll.skeleton, source.gait);
+  Result<HorseShape> shape = shape_horse(source.skeleton, roll.skeleton, source.gait, &source.walk);
   if (!shape) return Error{stem + ": " + shape.error().message};
   Result<anim::RawClip> walk = horse_walk_clip(source.skeleton, source.walk, *shape);
   if (!walk) return Error{stem + ": " + walk.error().message};
@@ -140,7 +143,8 @@ Result<VaryOutcome> run_vary(const VaryOptions& options, render::Logger& logger,
   const auto count = static_cast<std::uint64_t>(options.count);
   for (std::uint64_t serial = 0; serial < count; ++serial) {
     const systems::HorseRoll roll = roller.roll(serial);
-    if (Result<HorseShape> shape = shape_horse(source->skeleton, roll.skeleton, source->gait); !shape)
+    if (Result<HorseShape> shape = shape_horse(source->skeleton, roll.skeleton, source->gait, &source->walk);
+        !shape)
       return Error{horse_label(serial, roll) + shape.error().message};
     if (Status valid = variator->validate(*prepared, roll.texture); !valid)
       return Error{horse_label(serial, roll) + "coat: " + valid.error().message};
@@ -176,6 +180,7 @@ Result<VaryOutcome> run_vary(const VaryOptions& options, render::Logger& logger,
       options.mask_scale,
       source->name,
       source->walk.name(),
+      source->foot_lock,
       options.recipe.empty() ? std::string(systems::builtin_recipe_name) + " (built-in)" : options.recipe,
       info.renderer};
   // Names that are not UTF-8 come out as U+FFFD instead of failing the dump.
@@ -184,7 +189,8 @@ Result<VaryOutcome> run_vary(const VaryOptions& options, render::Logger& logger,
     return written.error();
   if (signals.stopped()) return stopped();
   if (Status committed = folder->commit(); !committed) return committed.error();
-  return VaryOutcome{source->name, source->walk.name(), report.mean_ms(), report.median_ms()};
+  return VaryOutcome{source->name, source->walk.name(), source->foot_lock, report.mean_ms(),
+                     report.median_ms()};
 }
 
 }  // namespace herd::scenes

@@ -9,6 +9,7 @@
 #include <iosfwd>
 #include <string>
 
+#include "herd/anim/foot_lock.hpp"
 #include "herd/anim/result.hpp"
 #include "herd/render/log.hpp"
 #include "progress.hpp"
@@ -25,14 +26,16 @@ struct VaryOptions {
   std::string model;          ///< glTF file; empty: the built-in horse
   std::string recipe;         ///< recipe file; empty: the built-in parade recipe
   std::string clip;           ///< the clip to walk; empty: the recipe's, else the rule
+  bool foot_lock = true;      ///< hold an in-place walk's feet on the ground (anim::lock_walk)
   ProgressStyle progress = ProgressStyle::none;
   int progress_columns = 80;  ///< width of the terminal bar
 };
 
 /// What a run wrote.
 struct VaryOutcome {
-  std::string model;  ///< the model's name (its file, or "built-in horse")
-  std::string clip;   ///< the clip its horses walk
+  std::string model;         ///< the model's name (its file, or "built-in horse")
+  std::string clip;          ///< the clip its horses walk
+  anim::WalkLock foot_lock;  ///< what foot locking did to it
   double mean_ms = 0.0;
   double median_ms = 0.0;
 };

@@ -15,6 +15,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "herd/anim/coat_atlas.hpp"
 #include "herd/anim/gait.hpp"
 #include "herd/anim/model_queries.hpp"
 #include "herd/render/image_io.hpp"
@@ -778,7 +779,8 @@ Status add_image_masks(const Recipe& recipe, anim::Model& model, int coat_width,
   return Ok{};
 }
 
-Status prepare_model_for_recipe(const Recipe& recipe, anim::Model& model, int flat_size) {
+Status prepare_model_for_recipe(const Recipe& recipe, anim::Model& model, int flat_size,
+                                std::vector<std::string>* warnings) {
   anim::Model ready = model;
   int width = 0, height = 0;  // a flat coat has no texels a mask must line up with
   if (Result<std::size_t> coat = anim::base_coat_index(model)) {
@@ -787,6 +789,8 @@ Status prepare_model_for_recipe(const Recipe& recipe, anim::Model& model, int fl
   }
   if (Status added = add_image_masks(recipe, ready, width, height); !added) return added;
   if (Status baked = anim::bake_flat_coat(ready, flat_size); !baked) return baked;
+  Result<anim::CoatAtlas> packed = anim::pack_coat_atlas(ready, anim::max_atlas_size, warnings);
+  if (!packed) return Error{"model: " + packed.error().message};
   model = std::move(ready);
   return Ok{};
 }

@@ -15,7 +15,7 @@ Simulation::Simulation(std::unique_ptr<const SimulationAssets> assets, const Sce
       scene_(scene),
       roller_(std::move(roll), scene.seed),
       recycle_(scene, roller_, 0),
-      skin_(assets_->skeleton, assets_->walk_speed, &assets_->gait),
+      skin_(assets_->skeleton, assets_->walk_speed, &assets_->gait, &assets_->clip),
       movement_(scene),
       animation_(assets_->skeleton, assets_->baked, assets_->root_velocity, assets_->model_yaw) {}
 

@@ -16,7 +16,7 @@ Status ShapeJob::run() const {
   std::copy(rest.begin(), rest.end(), scratch.begin());
   Status status = modifier->apply(*skeleton, scratch);
   const auto locomotion_of = [&] {
-    return gait != nullptr ? anim::compute_locomotion(*skeleton, scratch, *gait)
+    return gait != nullptr ? anim::compute_locomotion(*skeleton, scratch, *gait, clip)
                            : anim::compute_locomotion(*skeleton, scratch);
   };
   Result<anim::Locomotion> computed =

@@ -9,6 +9,8 @@ herd_test_executable(herd_anim_tests
     skeleton_modifier_test.cpp
     locomotion_test.cpp
     gait_test.cpp
+    foot_lock_test.cpp
+    coat_atlas_test.cpp
     horse_walk_test.cpp
     baked_clip_test.cpp
     crowd_palette_job_test.cpp

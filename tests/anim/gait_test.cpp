@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include "herd/anim/foot_lock.hpp"
 #include "herd/anim/gltf.hpp"
 #include "herd/anim/horse.hpp"
 #include "herd/anim/local_to_model_job.hpp"
@@ -42,47 +43,6 @@ std::vector<std::string> foot_names(const Skeleton& skeleton, const Gait& gait) 
   for (const Foot& foot : gait.feet)
     names.push_back(skeleton.joint_names()[static_cast<std::size_t>(foot.joint)]);
   return names;
-}
-
-// How far each foot moves over the ground during each of its contacts: the spread (largest
-// horizontal distance from where it touched down) of its model-space position at 240 samples a
-// second, plus the ground's travel under an in-place body. The worst contact.
-float worst_sliding(const Skeleton& skeleton, const Clip& clip, const Gait& gait) {
-  const int n = static_cast<int>(std::lround(clip.duration() * 240.0f));
-  std::vector<Transform> pose(static_cast<std::size_t>(skeleton.num_joints()));
-  std::vector<glm::mat4> model(pose.size());
-  // Two cycles, so a contact that wraps reads on.
-  std::vector<std::vector<glm::vec3>> path(gait.feet.size());
-  for (int i = 0; i < 2 * n; ++i) {
-    const float t = clip.duration() * static_cast<float>(i) / static_cast<float>(n);
-    SamplingJob job;
-    job.clip = &clip;
-    job.looping = false;
-    job.rest = skeleton.rest_pose();
-    job.output = pose;
-    job.time = i < n ? t : t - clip.duration();
-    job.run();
-    LocalToModelJob{skeleton.parents(), pose, glm::mat4(1.0f), model}.run();
-    for (std::size_t f = 0; f < gait.feet.size(); ++f) {
-      glm::vec3 p(model[static_cast<std::size_t>(gait.feet[f].joint)][3]);
-      if (i >= n) p += gait.root_velocity * clip.duration();  // the second cycle, a cycle on
-      if (!gait.root_motion) p += gait.forward * (gait.speed * t);
-      path[f].push_back(p);
-    }
-  }
-  float worst = 0.0f;
-  for (std::size_t f = 0; f < gait.feet.size(); ++f) {
-    for (const Contact& contact : gait.feet[f].contacts) {
-      const int first = static_cast<int>(std::ceil(contact.start * static_cast<float>(n)));
-      int last = static_cast<int>(std::floor(contact.end * static_cast<float>(n)));
-      if (last <= first) last += n;
-      for (int i = first; i <= last; ++i) {
-        const glm::vec3 d = path[f][static_cast<std::size_t>(i)] - path[f][static_cast<std::size_t>(first)];
-        worst = std::max(worst, std::hypot(d.x, d.z));
-      }
-    }
-  }
-  return worst;
 }
 
 TEST(Gait, RootJointIsTheParentlessJointWithTheMostDescendants) {
@@ -145,7 +105,7 @@ TEST(Gait, TheBuiltInHorsesWalk) {
   }
   // Hooves' soles touch y = 0, as the horse is modelled.
   EXPECT_NEAR(gait->ground, 0.0f, 0.01f);
-  EXPECT_LT(worst_sliding(h.skeleton, h.clips[0], *gait), 0.02f);
+  EXPECT_LT(contact_sliding(h.skeleton, h.clips[0], *gait), 0.02f);
 }
 
 TEST(Gait, AnInPlaceWalkGetsTheSpeedThatKeepsItsFeetStill) {
@@ -169,7 +129,7 @@ TEST(Gait, AnInPlaceWalkGetsTheSpeedThatKeepsItsFeetStill) {
       }
       // The boxes around the paws reach 5 cm below the paw joints.
       EXPECT_NEAR(gait->ground / unit, -0.05f, 1e-4f);
-      EXPECT_LT(worst_sliding(w.skeleton, w.clips[0], *gait) / unit, 0.02f);
+      EXPECT_LT(contact_sliding(w.skeleton, w.clips[0], *gait) / unit, 0.02f);
     }
   }
 }
@@ -186,7 +146,7 @@ TEST(Gait, ARootMotionWalkMovesAtItsRootsSpeed) {
   for (const Foot& foot : gait->feet) EXPECT_NEAR(foot.duty_factor, testing::walker_duty, 0.04f);
   // Joints only: the paw joints' own lowest point.
   EXPECT_NEAR(gait->ground, 0.0f, 1e-4f);
-  EXPECT_LT(worst_sliding(w.skeleton, w.clips[0], *gait), 0.02f);
+  EXPECT_LT(contact_sliding(w.skeleton, w.clips[0], *gait), 0.02f);
 }
 
 TEST(Gait, AGivenForwardAxisWins) {
@@ -309,11 +269,11 @@ TEST(GaitFox, TheWalksSpeedIsTheLeastSliding) {
   // keeps it still; the speed found slides less than any other.
   const Loaded& f = fox();
   const Gait walk = analyse_gait(f.model, f.skeleton, f.clips[1]).value();
-  const float found = worst_sliding(f.skeleton, f.clips[1], walk);
+  const float found = contact_sliding(f.skeleton, f.clips[1], walk);
   for (const float factor : {0.8f, 0.9f, 1.1f, 1.2f}) {
     Gait other = walk;
     other.speed *= factor;
-    EXPECT_GT(worst_sliding(f.skeleton, f.clips[1], other), found) << factor;
+    EXPECT_GT(contact_sliding(f.skeleton, f.clips[1], other), found) << factor;
   }
 }
 #endif

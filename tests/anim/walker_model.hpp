@@ -2,7 +2,8 @@
 // A small four-legged model made in the tests, not by herd's horse builder: joints named
 // nothing like the horse contract's, a walk whose feet stand exactly still on the ground while in
 // contact (duty factor 0.6, lateral sequence), in place or with root motion, in metres or
-// centimetres, facing any horizontal axis, as one mesh or two meshes on its one skin.
+// centimetres, facing any horizontal axis, as one mesh or two meshes on its one skin (with one
+// texture, or a texture each).
 
 #include <array>
 #include <cmath>
@@ -21,6 +22,7 @@ struct WalkerOptions {
   glm::vec3 forward{0.0f, 0.0f, 1.0f};  ///< ±X or ±Z
   bool root_motion = false;             ///< the root travels (else the clip walks in place)
   bool two_meshes = false;              ///< body and legs as two meshes on the one skin
+  bool two_textures = false;            ///< with two_meshes: the legs drawn with a texture of their own
   std::string clip_name = "Trot cycle";
 };
 
@@ -127,6 +129,17 @@ inline anim::Model walker_model(const WalkerOptions& options = {}) {
   }
   model.materials.push_back({"walker_fur", glm::vec4(1.0f), 0});
   model.materials.push_back({"walker_legs", glm::vec4(1.0f), 0});
+  if (options.two_meshes && options.two_textures) {
+    // Blue-grey stockings, 32² and RGB, unlike the body's coat.
+    model.images.push_back({"walker_stockings", 32, 32, 3, std::vector<std::uint8_t>(32 * 32 * 3, 0)});
+    for (std::size_t i = 0; i < model.images[1].pixels.size(); i += 3) {
+      const std::size_t texel = i / 3;
+      model.images[1].pixels[i] = 40;
+      model.images[1].pixels[i + 1] = static_cast<std::uint8_t>(70 + (texel % 32));
+      model.images[1].pixels[i + 2] = static_cast<std::uint8_t>(150 + (texel / 32));
+    }
+    model.materials[1].base_color_texture = 1;
+  }
   model.meshes.push_back({"walker_body", {anim::Primitive{}}});
   if (options.two_meshes) model.meshes.push_back({"walker_legs", {anim::Primitive{}}});
   model.meshes[0].primitives[0].material = 0;
@@ -135,8 +148,13 @@ inline anim::Model walker_model(const WalkerOptions& options = {}) {
   for (std::size_t j = 1; j < spec.size(); ++j) {
     const bool leg = spec[j].first.find('_') != std::string::npos && spec[j].first.rfind("tail", 0) != 0;
     anim::Primitive& p = model.meshes[options.two_meshes && leg ? 1 : 0].primitives[0];
-    const glm::vec2 chart(static_cast<float>(j % 4) * 0.25f + 0.03f,
-                          static_cast<float>(j / 4) * 0.25f + 0.03f);
+    // Four charts a row; the last paw's wraps round to the free first square. With two
+    // textures, five a row, so that every chart stays inside 0..1 (textures that share a coat
+    // atlas cannot tile).
+    const int row = options.two_textures ? 5 : 4;
+    const float pitch = 1.0f / static_cast<float>(row);
+    const glm::vec2 chart(static_cast<float>(static_cast<int>(j) % row) * pitch + 0.03f,
+                          static_cast<float>(static_cast<int>(j) / row) * pitch + 0.03f);
     for (int axis = 0; axis < 3; ++axis) {
       for (const float sign : {-1.0f, 1.0f}) {
         glm::vec3 n(0.0f);
@@ -151,7 +169,8 @@ inline anim::Model walker_model(const WalkerOptions& options = {}) {
           const float s2 = (c & 2) != 0 ? 1.0f : -1.0f;
           p.positions.push_back(at[j] + h * (n + s1 * t1 + s2 * t2));
           p.normals.push_back(n);
-          p.uvs.push_back(chart + 0.18f * glm::vec2((c & 1) != 0 ? 1.0f : 0.0f, (c & 2) != 0 ? 1.0f : 0.0f));
+          p.uvs.push_back(chart + (pitch - 0.07f) *
+                                      glm::vec2((c & 1) != 0 ? 1.0f : 0.0f, (c & 2) != 0 ? 1.0f : 0.0f));
           p.joints.push_back({static_cast<std::uint16_t>(j), 0, 0, 0});
           p.weights.emplace_back(1.0f, 0.0f, 0.0f, 0.0f);
         }

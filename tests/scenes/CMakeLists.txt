@@ -50,7 +50,7 @@ set_tests_properties(herd.info.text PROPERTIES FIXTURES_REQUIRED herd_info_model
   PASS_REGULAR_EXPRESSION "joints: 48 \\(root root\\)\n  root pelvis spine_1.*units: metres.*clips: 1\n  [^:]+: 1.300 s, 130 frames at 100 fps[^\n]*\n    locomotion: root motion, forward \\+z, [0-9.]+ m/s, stride [0-9.]+ m, ground [-0-9.]+ m\n    duty factors: hoof_fl [0-9.]+ hoof_fr [0-9.]+ hoof_hl [0-9.]+ hoof_hr [0-9.]+\n")
 add_test(NAME herd.info.json COMMAND herd info --json ${herd_info_dir}/horse.glb)
 set_tests_properties(herd.info.json PROPERTIES FIXTURES_REQUIRED herd_info_model TIMEOUT 60
-  PASS_REGULAR_EXPRESSION "\"frames\": 130,.*\"locomotion\": {\n *\"duty_factors\": {\n *\"hoof_fl\": [0-9.]+,\n *\"hoof_fr\": [0-9.]+,\n *\"hoof_hl\": [0-9.]+,\n *\"hoof_hr\": [0-9.]+\n *},\n *\"forward\": \"\\+z\",.*\"root_motion\": true,\n *\"speed_mps\": [0-9.]+,\n *\"stride_m\": [0-9.]+,.*\"joints\": {\n *\"count\": 48,")
+  PASS_REGULAR_EXPRESSION "\"frames\": 130,.*\"locomotion\": {\n *\"duty_factors\": {\n *\"hoof_fl\": [0-9.]+,\n *\"hoof_fr\": [0-9.]+,\n *\"hoof_hl\": [0-9.]+,\n *\"hoof_hr\": [0-9.]+\n *},\n *\"forward\": \"\\+z\",.*\"root_motion\": true,\n *\"sliding_m\": [0-9.]+,\n *\"speed_mps\": [0-9.]+,\n *\"stride_m\": [0-9.]+,.*\"joints\": {\n *\"count\": 48,")
 # Each primitive's levels of detail: level 0 (the full mesh, no error) and the four simplified
 # levels, in text and in JSON.
 add_test(NAME herd.info.levels COMMAND herd info ${herd_info_dir}/horse.glb)
@@ -60,10 +60,11 @@ add_test(NAME herd.info.levels_json COMMAND herd info --json ${herd_info_dir}/ho
 set_tests_properties(herd.info.levels_json PROPERTIES FIXTURES_REQUIRED herd_info_model TIMEOUT 60
   PASS_REGULAR_EXPRESSION "\"levels\": \\[\n *{\n *\"levels\": \\[\n *{\n *\"error_m\": 0.0,\n *\"triangles\": [0-9]+,")
 if(HERD_FOX_MODEL)
-  # The Fox's clips walk in place; herd finds its units, its root and each clip's locomotion.
+  # The Fox's clips walk in place; herd finds its units, its root and each clip's locomotion, and
+  # its Walk's paws, which slide several centimetres as authored, held within one with foot locking.
   add_test(NAME herd.info.fox COMMAND herd info ${HERD_FOX_MODEL})
   set_tests_properties(herd.info.fox PROPERTIES TIMEOUT 60
-    PASS_REGULAR_EXPRESSION "joints: 24 \\(root _rootJoint\\).*units: centimetres.*Survey: [^\n]*\n    locomotion: in place, stands,.*Walk: [^\n]*\n    locomotion: in place, forward \\+z, 1\\.[0-9]+ m/s, stride 0\\.[0-9]+ m[^\n]*\n    duty factors: b_LeftFoot02_018 0\\.[0-9]+ b_LeftHand_011 0\\.[0-9]+ b_RightFoot02_022 0\\.[0-9]+ b_RightHand_08 0\\.[0-9]+\n")
+    PASS_REGULAR_EXPRESSION "joints: 24 \\(root _rootJoint\\).*units: centimetres.*Survey: [^\n]*\n    locomotion: in place, stands,.*Walk: [^\n]*\n    locomotion: in place, forward \\+z, 1\\.[0-9]+ m/s, stride 0\\.[0-9]+ m[^\n]*\n    duty factors: b_LeftFoot02_018 0\\.[0-9]+ b_LeftHand_011 0\\.[0-9]+ b_RightFoot02_022 0\\.[0-9]+ b_RightHand_08 0\\.[0-9]+\n    foot sliding per contact: [4-7]\\.[0-9] cm as authored, 0\\.[0-9] cm as herd walks it \\(feet held on the ground\\)\n")
 endif()
 add_test(NAME herd.info.ok_exit COMMAND herd info ${herd_info_dir}/horse.glb)
 set_tests_properties(herd.info.ok_exit PROPERTIES FIXTURES_REQUIRED herd_info_model TIMEOUT 60)
@@ -229,6 +230,20 @@ if(HERD_NODE AND EXISTS ${herd_gltf_validator}/node_modules/gltf-validator/packa
            COMMAND ${CMAKE_COMMAND} -DMODE=validate -DNODE=${HERD_NODE} -DVALIDATE=${herd_gltf_validator}/validate.js
                    -DFILE=${herd_vary_dir}/two/horse_0001.glb -P ${herd_vary_script})
   set_tests_properties(herd.vary.gltf_validator PROPERTIES FIXTURES_REQUIRED herd_vary_files TIMEOUT 120)
+endif()
+if(HERD_FOX_MODEL)
+  # A fox of the shipped recipe, its walk with the paws held on the ground, also passes.
+  add_test(NAME herd.vary.fox
+           COMMAND ${CMAKE_COMMAND} -DMODE=run -DHERD=$<TARGET_FILE:herd>
+                   "-DARGS=--count;1;--texture-size;64;--model;${HERD_FOX_MODEL};--recipe;${PROJECT_SOURCE_DIR}/systems/recipes/fox.json"
+                   -DCOUNT=1 -DOUT=${herd_vary_dir}/fox -P ${herd_vary_script})
+  set_tests_properties(herd.vary.fox PROPERTIES FIXTURES_SETUP herd_vary_fox TIMEOUT 120)
+  if(HERD_NODE AND EXISTS ${herd_gltf_validator}/node_modules/gltf-validator/package.json)
+    add_test(NAME herd.vary.fox_gltf_validator
+             COMMAND ${CMAKE_COMMAND} -DMODE=validate -DNODE=${HERD_NODE} -DVALIDATE=${herd_gltf_validator}/validate.js
+                     -DFILE=${herd_vary_dir}/fox/horse_0000.glb -P ${herd_vary_script})
+    set_tests_properties(herd.vary.fox_gltf_validator PROPERTIES FIXTURES_REQUIRED herd_vary_fox TIMEOUT 120)
+  endif()
 endif()
 foreach(bad recipe model count)
   if(bad STREQUAL "recipe")

@@ -18,6 +18,7 @@
 #include "coat_memory.hpp"
 #include "frame_image.hpp"
 #include "herd/anim/gltf.hpp"
+#include "herd/anim/image_io.hpp"
 #include "herd/systems/recipe.hpp"
 #include "parade_report.hpp"
 #include "run_herd.hpp"
@@ -109,25 +110,6 @@ TEST(FrameTimeHistogram, QuantilesWithinHalfAPercentOfTheExactOnes) {
   EXPECT_DOUBLE_EQ(histogram.max(), values.back());
   EXPECT_DOUBLE_EQ(histogram.quantile(1.0), values.back());
   EXPECT_EQ(FrameTimeHistogram{}.quantile(0.5), 0.0);
-}
-
-TEST(ResizeSquare, KeepsTheMeanAndTheSize) {
-  anim::Image image{"coat", 8, 8, 3, {}};
-  for (int i = 0; i < 8 * 8 * 3; ++i) image.pixels.push_back(static_cast<std::uint8_t>((i * 37) % 256));
-  const auto mean = [](const anim::Image& im) {
-    double sum = 0;
-    for (std::uint8_t p : im.pixels) sum += p;
-    return sum / static_cast<double>(im.pixels.size());
-  };
-  const anim::Image half = resize_square(image, 4);
-  EXPECT_EQ(half.width, 4);
-  EXPECT_EQ(half.height, 4);
-  EXPECT_EQ(half.channels, 3);
-  EXPECT_EQ(half.pixels.size(), 4u * 4u * 3u);
-  EXPECT_NEAR(mean(half), mean(image), 1.0);
-  const anim::Image twice = resize_square(image, 16);
-  EXPECT_EQ(twice.pixels.size(), 16u * 16u * 3u);
-  EXPECT_NEAR(mean(twice), mean(image), 6.0);
 }
 
 TEST(FrameHash, OnePixelChangesIt) {
@@ -447,10 +429,11 @@ TEST(ParadeCommand, TheTextureSizeIsAPowerOfTwoFrom16To4096) {
 
 // A model herd did not make: four legs, its clip walking in place, centimetres, facing -x, two
 // meshes on one skin, and a recipe on its own bones.
-std::pair<std::string, std::string> walker_files(const TempDir& dir) {
+std::pair<std::string, std::string> walker_files(const TempDir& dir, bool two_textures = false) {
   const std::filesystem::path model = dir.path() / "walker.glb";
   const Status saved = anim::save_glb(
-      herd::testing::walker_model({.unit = 100.0f, .forward = {-1.0f, 0.0f, 0.0f}, .two_meshes = true}),
+      herd::testing::walker_model(
+          {.unit = 100.0f, .forward = {-1.0f, 0.0f, 0.0f}, .two_meshes = true, .two_textures = two_textures}),
       model);
   EXPECT_TRUE(saved.has_value()) << saved.error().message;
   const std::filesystem::path recipe = dir.path() / "walker.json";
@@ -474,6 +457,37 @@ TEST(ParadeCommand, AnInPlaceWalkerInCentimetresParades) {
   EXPECT_NE(result.out.find("walks its clip 'Trot cycle'"), std::string::npos) << result.out;
   // They walk: the first and last frames differ.
   EXPECT_NE(file_bytes(out / "frame_00000.png"), file_bytes(out / "frame_00007.png"));
+}
+
+TEST(ParadeCommand, AWalkerWithATextureAMeshVariesBoth) {
+  // The legs' own texture shares the coat (pack_coat_atlas): with variations their pixels change
+  // from the base coat's, as the body's do.
+  TempDir dir("walker_textures");
+  const auto [model, recipe] = walker_files(dir, true);
+  const auto frame = [&](bool variations) {
+    const std::filesystem::path out = dir.path() / (variations ? "varied" : "plain");
+    std::vector<std::string> args = {
+        "parade",         "--headless", "--frames", "1", "--out",   out.string(), "--size",   "320x180",
+        "--texture-size", "64",         "--horses", "3", "--model", model,        "--recipe", recipe};
+    if (!variations) args.push_back("--no-variations");
+    const Outcome result = run_herd(args);
+    EXPECT_EQ(result.status, 0) << result.err;
+    EXPECT_EQ(result.err.find("warning"), std::string::npos) << result.err;
+    return anim::decode_image(file_bytes(out / "frame_00000.png"), "frame").value();
+  };
+  const anim::Image plain = frame(false);
+  const anim::Image varied = frame(true);
+  // Count the pixels that are blue-grey stockings in the plain frame and changed when varied.
+  int legs = 0;
+  int changed = 0;
+  for (std::size_t i = 0; i + 2 < plain.pixels.size(); i += static_cast<std::size_t>(plain.channels)) {
+    if (!(plain.pixels[i + 2] > 120 && plain.pixels[i] < 90)) continue;
+    ++legs;
+    if (std::abs(static_cast<int>(plain.pixels[i + 2]) - static_cast<int>(varied.pixels[i + 2])) > 20)
+      ++changed;
+  }
+  EXPECT_GT(legs, 50);
+  EXPECT_GT(changed, legs / 20) << legs;  // none without the atlas: the legs kept their texture
 }
 
 TEST(ParadeCommand, AClipThatIsNotThereListsTheClips) {
@@ -507,6 +521,42 @@ TEST(ParadeCommand, TheFoxParadesTheSameForTheSameSeed) {
   EXPECT_NE(a, frames("5", "c"));
 }
 
+TEST(ParadeCommand, TheFoxsPawsAreHeldOnTheGroundUnlessAskedNot) {
+  TempDir dir("fox_lock");
+  const auto walk = [&](bool lock) {
+    const std::filesystem::path out = dir.path() / (lock ? "locked" : "as_authored");
+    std::vector<std::string> args = {
+        "parade",         "--headless",   "--frames", "1",
+        "--out",          out.string(),   "--size",   "160x90",
+        "--texture-size", "64",           "--horses", "2",
+        "--model",        HERD_FOX_MODEL, "--recipe", HERD_SOURCE_DIR "/systems/recipes/fox.json"};
+    if (!lock) args.push_back("--no-foot-lock");
+    const Outcome result = run_herd(args);
+    EXPECT_EQ(result.status, 0) << result.err;
+    std::ifstream in(out / "stats.json");
+    nlohmann::json stats = nlohmann::json::parse(in);
+    stats["printed"] = result.out;
+    return stats;
+  };
+  const nlohmann::json locked = walk(true);
+  EXPECT_NE(
+      locked["printed"].get<std::string>().find(
+          "walks its clip 'Walk', its feet held on the ground: 5.8 cm of sliding as authored, 0.6 cm now\n"),
+      std::string::npos)
+      << locked["printed"];
+  EXPECT_EQ(locked["options"]["foot_lock"], true);
+  EXPECT_EQ(locked["walk"]["locked"], true);
+  EXPECT_GT(locked["walk"]["sliding_as_authored_m"].get<double>(), 0.04);
+  EXPECT_LT(locked["walk"]["sliding_m"].get<double>(), 0.01);
+  const nlohmann::json authored = walk(false);
+  EXPECT_NE(authored["printed"].get<std::string>().find("walks its clip 'Walk'\n"), std::string::npos)
+      << authored["printed"];
+  EXPECT_EQ(authored["options"]["foot_lock"], false);
+  EXPECT_EQ(authored["walk"]["locked"], false);
+  EXPECT_EQ(authored["walk"]["sliding_m"], authored["walk"]["sliding_as_authored_m"]);
+  EXPECT_EQ(authored["walk"]["sliding_as_authored_m"], locked["walk"]["sliding_as_authored_m"]);
+}
+
 TEST(ParadeCommand, TheHorsesRecipeOnTheFoxNamesTheFoxsNearestBones) {
   const Outcome result = run_herd({"parade", "--headless", "--frames", "1", "--model", HERD_FOX_MODEL});
   EXPECT_EQ(result.status, 1);
@@ -522,7 +572,7 @@ TEST(ParadeCommand, HelpNamesTheContractFlags) {
   EXPECT_EQ(result.status, 0);
   for (const char* flag :
        {"--headless", "--window", "--horses", "--seed", "--frames", "--out", "--model", "--recipe", "--size",
-        "--mask-scale", "--clip", "--view", "--lod-error", "--no-lod", "--no-cull"}) {
+        "--mask-scale", "--clip", "--no-foot-lock", "--view", "--lod-error", "--no-lod", "--no-cull"}) {
     EXPECT_NE(result.out.find(flag), std::string::npos) << flag;
   }
 }

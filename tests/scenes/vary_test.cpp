@@ -17,6 +17,7 @@
 
 #include "../anim/walker_model.hpp"
 #include "cli.hpp"
+#include "herd/anim/foot_lock.hpp"
 #include "herd/anim/gait.hpp"
 #include "herd/anim/gltf.hpp"
 #include "herd/anim/horse.hpp"
@@ -621,6 +622,57 @@ TEST_F(VaryCommand, AnInPlaceWalkerInCentimetresWithTwoMeshesVaries) {
   }
 }
 
+// Two meshes with a texture each: both textures share one coat (an atlas of two cells a row),
+// and both are varied.
+TEST_F(VaryCommand, TwoTexturesOnOneSkinAreBothVaried) {
+  const fs::path model = root_ / "walker.glb";
+  ASSERT_TRUE(
+      anim::save_glb(herd::testing::walker_model({.unit = 100.0f, .two_meshes = true, .two_textures = true}),
+                     model)
+          .has_value());
+  const fs::path recipe = root_ / "walker.json";
+  write_text(recipe, herd::testing::walker_recipe_json);
+  const fs::path out = root_ / "out";
+  const Outcome result = run_herd({"vary", "--count", "3", "--texture-size", "64", "--model", model.string(),
+                                   "--recipe", recipe.string(), "--out", out.string()});
+  ASSERT_EQ(result.status, 0) << result.err;
+  std::vector<anim::Image> coats;
+  for (const char* stem : {"horse_0000", "horse_0001", "horse_0002"}) {
+    Result<anim::Model> varied = anim::load_gltf(out / (std::string(stem) + ".glb"));
+    ASSERT_TRUE(varied.has_value()) << varied.error().message;
+    EXPECT_EQ(varied->meshes.size(), 2u);
+    ASSERT_EQ(varied->images.size(), 1u) << stem;  // one coat for both meshes
+    for (const anim::Material& material : varied->materials)
+      EXPECT_EQ(material.base_color_texture, 0) << stem;
+    for (const glm::vec2& uv : varied->meshes[1].primitives[0].uvs)
+      EXPECT_GE(uv.x, 0.5f) << stem;  // legs: right
+    Result<anim::Image> png = anim::decode_image(read_bytes(out / (std::string(stem) + ".png")), stem);
+    ASSERT_TRUE(png.has_value()) << png.error().message;
+    coats.push_back(std::move(*png));
+  }
+  // Horses differ in the body's cell (top left) and in the legs' (top right).
+  const auto cell_difference = [&](const anim::Image& a, const anim::Image& b, int x0) {
+    long sum = 0;
+    for (int y = 0; y < a.height / 2; ++y) {
+      for (int x = x0; x < x0 + a.width / 2; ++x) {
+        for (int c = 0; c < 3; ++c) {
+          const std::size_t i = (static_cast<std::size_t>(y) * static_cast<std::size_t>(a.width) +
+                                 static_cast<std::size_t>(x)) *
+                                    static_cast<std::size_t>(a.channels) +
+                                static_cast<std::size_t>(c);
+          sum += std::abs(static_cast<int>(a.pixels[i]) - static_cast<int>(b.pixels[i]));
+        }
+      }
+    }
+    return sum;
+  };
+  for (const int x0 : {0, 32}) {
+    EXPECT_GT(std::max(cell_difference(coats[0], coats[1], x0), cell_difference(coats[0], coats[2], x0)),
+              1000)
+        << x0;
+  }
+}
+
 TEST_F(VaryCommand, AClipThatIsNotThereListsTheClipsAndWritesNothing) {
   const fs::path out = root_ / "out";
   const Outcome result =
@@ -642,6 +694,35 @@ TEST_F(VaryCommand, TheFoxVariesItsChosenClip) {
   ASSERT_TRUE(varied.has_value()) << varied.error().message;
   ASSERT_EQ(varied->clips.size(), 1u);
   EXPECT_EQ(varied->clips[0].name, "Run");
+}
+
+// The fox's GLBs carry the walk herd walks: its paws held on the ground, against the clip as
+// authored, which --no-foot-lock keeps.
+TEST_F(VaryCommand, TheFoxsGlbsWalkWithTheirPawsHeld) {
+  const auto vary = [&](bool lock) {
+    const fs::path out = root_ / (lock ? "locked" : "as_authored");
+    std::vector<std::string> args = {
+        "vary",           "--count",   "1",
+        "--texture-size", "64",        "--model",
+        HERD_FOX_MODEL,   "--recipe",  HERD_SOURCE_DIR "/systems/recipes/fox.json",
+        "--out",          out.string()};
+    if (!lock) args.push_back("--no-foot-lock");
+    const Outcome result = run_herd(args);
+    EXPECT_EQ(result.status, 0) << result.err;
+    std::ifstream in(out / "report.json");
+    const nlohmann::json report = nlohmann::json::parse(in);
+    EXPECT_EQ(report["walk"]["locked"], lock);
+    Result<anim::Model> varied = anim::load_gltf(out / "horse_0000.glb");
+    EXPECT_TRUE(varied.has_value()) << varied.error().message;
+    const anim::Skeleton skeleton = anim::build_skeleton(varied->skeleton).value();
+    const anim::Clip clip = anim::build_clip(varied->clips[0], skeleton).value();
+    const anim::Gait gait = anim::analyse_gait(*varied, skeleton, clip).value();
+    return anim::contact_sliding(skeleton, clip, gait);  // centimetres, the fox's units
+  };
+  const float locked = vary(true);
+  const float authored = vary(false);
+  EXPECT_LT(locked, 2.0f);
+  EXPECT_GT(authored, 4.0f);
 }
 #endif
 

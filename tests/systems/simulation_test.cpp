@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "../anim/walker_model.hpp"
+#include "herd/anim/foot_lock.hpp"
 #include "herd/anim/gltf.hpp"
 #include "herd/anim/horse.hpp"
 #include "herd/anim/horse_walk.hpp"
@@ -259,17 +260,23 @@ TEST(SimulationGait, AClipThatDoesNotWalkIsAnError) {
 }
 
 #ifdef HERD_FOX_MODEL
-TEST(SimulationGait, TheFoxWalksAtTheSpeedOfItsPaws) {
+TEST(SimulationGait, TheFoxWalksAtTheSpeedOfItsPawsWithoutSliding) {
   herd::anim::Model fox = herd::anim::load_gltf(HERD_FOX_MODEL).value();
   herd::anim::scale_model(fox, herd::anim::metres_per_unit(herd::anim::model_bounds(fox)));
   const auto walk =
       std::find_if(fox.clips.begin(), fox.clips.end(), [](const auto& c) { return c.name == "Walk"; });
   ASSERT_NE(walk, fox.clips.end());
+  // The scenes hold the feet of an in-place walk on the ground before the herd walks it.
+  const Result<herd::anim::WalkLock> lock =
+      herd::anim::lock_walk(fox, static_cast<std::size_t>(walk - fox.clips.begin()));
+  ASSERT_TRUE(lock) << lock.error().message;
+  EXPECT_TRUE(lock->locked);
   // The shipped fox recipe rolls each fox its own height, weight and tail.
   Result<Recipe> recipe = load_recipe(HERD_RECIPES_DIR "/fox.json");
   ASSERT_TRUE(recipe) << recipe.error().message;
   Result<Simulation> sim =
-      Simulation::create(fox.skeleton, *walk, long_scene(), recipe_roller(std::move(*recipe)));
+      Simulation::create(fox.skeleton, *walk, long_scene(), recipe_roller(std::move(*recipe)), 130,
+                         {.speed = lock->speed, .forward = std::nullopt, .ground = std::nullopt});
   ASSERT_TRUE(sim) << sim.error().message;
   EXPECT_GT(sim->assets().walk_speed, 1.0f);
   EXPECT_LT(sim->assets().walk_speed, 1.35f);
@@ -277,10 +284,10 @@ TEST(SimulationGait, TheFoxWalksAtTheSpeedOfItsPaws) {
   sim->spawn(registry, 2);
   const auto [worst, contacts] = palette_sliding(*sim, registry, 3.0f);
   EXPECT_GE(contacts, 16);
-  // The Fox's own clip moves a planted paw unevenly (its keys stop and start), so no one speed
-  // keeps it within 2 cm: 5.6 cm at worst on the unmodified fox, as its clip alone gives
-  // (anim's GaitFox tests). The shapes and the parade add next to nothing to that.
-  EXPECT_LT(worst, 0.065f);
+  // The Fox's own clip moves a planted paw unevenly (its keys stop and start): 5.8 cm at worst
+  // as authored. Locked, each fox on its own rolled legs keeps its paws within 2 cm.
+  EXPECT_LT(lock->sliding_after, 0.01f);
+  EXPECT_LT(worst, 0.02f);
 }
 #endif
 

@@ -45,9 +45,11 @@ Result<Locomotion> compute_locomotion(const Skeleton& skeleton, std::span<const 
 /// sole, the point at the gait's ground height below the foot at rest; the ground offset that
 /// puts the soles at y = 0 (the mean of the feet's), the stride scale their mean length ratio
 /// (1 when the clip's root motion is carried below the root, which apply_locomotion does not
-/// scale), no pitch. Error when the pose has the wrong size or a limb has zero length.
+/// scale), no pitch. With the gait's in-place `clip`, the stride scale is measured instead: the
+/// speed at which the shape's feet stand still over the contacts, over the original's. Error
+/// when the pose has the wrong size or a limb has zero length.
 Result<Locomotion> compute_locomotion(const Skeleton& skeleton, std::span<const Transform> modified_rest,
-                                      const Gait& gait);
+                                      const Gait& gait, const Clip* clip = nullptr);
 
 /// Adjusts a sampled pose for the horse: root translation ← root_rest + stride_scale ·
 /// (translation − root_rest) + (0, ground_offset, 0); root rotation ← Rx(pitch) · rotation and

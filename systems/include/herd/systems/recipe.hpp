@@ -155,11 +155,13 @@ struct Recipe {
                                      int coat_height);
 
 /// Readies a loaded model for a recipe's coats, as every scene does before preparing it: the
-/// recipe's mask files added (add_image_masks, of the base coat's size, any size for a flat coat)
-/// and, for a model with no base-colour texture, its flat coat of `flat_size`² baked in
-/// (anim::bake_flat_coat). An Error from either ("model: ..." for the model's own faults);
-/// `model` is unchanged then.
-[[nodiscard]] Status prepare_model_for_recipe(const Recipe& recipe, anim::Model& model, int flat_size);
+/// recipe's mask files added (add_image_masks, of the base coat's size, any size for a flat coat),
+/// for a model with no base-colour texture its flat coat of `flat_size`² baked in
+/// (anim::bake_flat_coat), and for one with several textures, all packed into one coat
+/// (anim::pack_coat_atlas; what it cannot pack goes to `warnings`). An Error from any ("model:
+/// ..." for the model's own faults); `model` is unchanged then.
+[[nodiscard]] Status prepare_model_for_recipe(const Recipe& recipe, anim::Model& model, int flat_size,
+                                              std::vector<std::string>* warnings = nullptr);
 
 /// Checks the names a recipe uses against a model: every bone among `joint_names`, every image
 /// mask among `mask_names` or the recipe's own `image_masks`.

@@ -33,6 +33,8 @@ struct ShapeJob {
   /// The clip's gait, for a skeleton without the horse contract's legs (anim::compute_locomotion
   /// with a gait); null: the horse contract's locomotion.
   const anim::Gait* gait = nullptr;
+  /// The clip of `gait`, for a measured stride scale (anim::compute_locomotion); may be null.
+  const anim::Clip* clip = nullptr;
 
   /// True when skeleton, modifier and locomotion are set and the spans have one entry a joint.
   [[nodiscard]] bool validate() const;
@@ -47,8 +49,9 @@ class SkinSystem {
   /// A system for horses on `skeleton` (which must outlive it) walking a clip at `walk_speed` m/s
   /// (its root's forward speed, or the ground speed of an in-place clip), with `gait` (may be
   /// null, must outlive it) for the locomotion of a skeleton other than the horse contract's.
-  SkinSystem(const anim::Skeleton& skeleton, float walk_speed, const anim::Gait* gait = nullptr)
-      : skeleton_(&skeleton), walk_speed_(walk_speed), gait_(gait) {}
+  SkinSystem(const anim::Skeleton& skeleton, float walk_speed, const anim::Gait* gait = nullptr,
+             const anim::Clip* clip = nullptr)
+      : skeleton_(&skeleton), walk_speed_(walk_speed), gait_(gait), clip_(clip) {}
 
   /// Updates every pending horse; returns the first error (the horses concerned keep the
   /// unmodified shape), Ok otherwise.
@@ -63,7 +66,7 @@ class SkinSystem {
           skin.rest_translations.resize(joints);
           skin.rest_scales.resize(joints);
           const ShapeJob job{skeleton_,        &skin.modifier,   scratch_, skin.rest_translations,
-                             skin.rest_scales, &skin.locomotion, gait_};
+                             skin.rest_scales, &skin.locomotion, gait_,    clip_};
           Status status = job.run();
           if (!status && result) result = std::move(status);
           skin.state = ComponentState::ready;
@@ -80,6 +83,7 @@ class SkinSystem {
   const anim::Skeleton* skeleton_;
   float walk_speed_;
   const anim::Gait* gait_;
+  const anim::Clip* clip_;
   std::size_t updated_ = 0;
   std::vector<anim::Transform> scratch_;
 };
