@@ -15,6 +15,7 @@ target_sources(herd_render PRIVATE
   src/shader.cpp
   src/resource_manager.cpp
   src/image_io.cpp
+  src/view_input.cpp
   src/platform/gl_setup.cpp
   src/platform/egl_context.cpp
   src/platform/glfw_window.cpp

@@ -2,6 +2,7 @@ herd_scene_library(herd_parade
   parade_options.cpp
   parade_model.cpp
   stage.cpp
+  orbit.cpp
   coat_memory.cpp
   frame_stats.cpp
   frame_image.cpp

@@ -21,6 +21,7 @@
 #include "herd/systems/render_system.hpp"
 #include "herd/systems/scene_config.hpp"
 #include "herd/systems/simulation.hpp"
+#include "orbit.hpp"
 #include "parade_model.hpp"
 #include "stage.hpp"
 
@@ -91,6 +92,7 @@ struct Parade::State {
 
   render::Camera camera;
   render::Light light;
+  Orbit orbit;  // the window's mouse camera on top of `camera`
   int camera_width = 0;
   int camera_height = 0;
   anim::Image last_frame;
@@ -295,6 +297,11 @@ Result<FrameTimings> Parade::step() {
       s.window->poll_events();
       const int width = s.window->framebuffer_width();
       const int height = s.window->framebuffer_height();
+      s.orbit = steer(s.orbit, s.window->take_view_input(), height);
+      const glm::vec3 centre = stage_centre(s.simulation->scene());
+      const auto steered = [&](const render::Camera& base) {
+        return orbit_camera(base, orbit_pivot(base, centre), s.orbit);
+      };
       if (width > 0 && height > 0) {
         if (width != s.camera_width || height != s.camera_height) {
           s.camera = view_camera(s.options.view, s.simulation->scene(), width, height, s.stage_scale);
@@ -302,14 +309,14 @@ Result<FrameTimings> Parade::step() {
           s.camera_height = height;
         }
         frame = s.render_system->draw(s.registry, s.simulation->palettes(),
-                                      render::FrameTarget{0, width, height}, s.camera, s.light);
+                                      render::FrameTarget{0, width, height}, steered(s.camera), s.light);
       }
       if (frame && s.options.capture) {
         // The saved frame has the requested size, whatever the window's is.
         const render::Camera camera = view_camera(s.options.view, s.simulation->scene(), s.target->width(),
                                                   s.target->height(), s.stage_scale);
-        frame = s.render_system->draw(s.registry, s.simulation->palettes(), s.target->frame_target(), camera,
-                                      s.light);
+        frame = s.render_system->draw(s.registry, s.simulation->palettes(), s.target->frame_target(),
+                                      steered(camera), s.light);
       }
     } else {
       frame = s.render_system->draw(s.registry, s.simulation->palettes(), s.target->frame_target(), s.camera,

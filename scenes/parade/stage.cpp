@@ -68,4 +68,9 @@ render::Camera field_camera_for(const systems::SceneConfig& scene, int width, in
   return camera;
 }
 
+glm::vec3 stage_centre(const systems::SceneConfig& scene) {
+  const float across = 0.5f * (systems::lane_x(scene, 0) + systems::lane_x(scene, scene.lanes - 1));
+  return {across, 0.0f, 0.5f * (scene.start_z + scene.end_z)};
+}
+
 }  // namespace herd::scenes

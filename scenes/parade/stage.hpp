@@ -29,4 +29,7 @@ namespace herd::scenes {
 [[nodiscard]] render::Camera field_camera_for(const systems::SceneConfig& scene, int width, int height,
                                               float scale = 1.0f);
 
+/// The middle of the stage on the ground: between the outer lanes, halfway along them.
+[[nodiscard]] glm::vec3 stage_centre(const systems::SceneConfig& scene);
+
 }  // namespace herd::scenes

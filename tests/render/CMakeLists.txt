@@ -15,6 +15,7 @@ endforeach()
 herd_test_executable(herd_render_tests
   SOURCES
     log_test.cpp
+    view_input_test.cpp
     context_test.cpp
     gl_test.cpp
     shader_test.cpp

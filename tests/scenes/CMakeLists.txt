@@ -8,6 +8,7 @@ herd_test_executable(herd_scenes_tests
     plot_test.cpp
     font_test.cpp
     coat_memory_test.cpp
+    orbit_test.cpp
     parade_test.cpp
     vary_test.cpp
   LIBS herd_cli
@@ -283,6 +284,17 @@ if(HERD_XVFB_RUN)
                    -DSTATUS=0 "-DSTDOUT=^herd parade: 3 horses, window, 320x180[^\n]*\n.*herd parade: done, frame 3: [^\n]*\n$"
                    -P ${herd_expect_run})
   set_tests_properties(herd.parade.auto_under_xvfb PROPERTIES TIMEOUT 120)
+  # The mouse camera, dragged and zoomed by xdotool (scripts/setup.sh installs it).
+  find_program(HERD_XDOTOOL xdotool)
+  if(HERD_XDOTOOL)
+    add_test(NAME herd.parade.mouse_camera_under_xvfb
+             COMMAND ${HERD_XVFB_RUN} -a sh ${CMAKE_CURRENT_SOURCE_DIR}/mouse_camera.sh $<TARGET_FILE:herd>
+                     $<TARGET_FILE:herd_png_probe> ${herd_parade_dir}/mouse_camera)
+    set_tests_properties(herd.parade.mouse_camera_under_xvfb PROPERTIES TIMEOUT 180
+                         PASS_REGULAR_EXPRESSION "the mouse camera turned the view")
+  else()
+    message(STATUS "herd: xdotool not found, so the mouse camera's window test is not registered")
+  endif()
 endif()
 
 # A run stopped half-way (SIGTERM, a full disk as RLIMIT_FSIZE) leaves no DIR.partial and DIR as it was.

@@ -1,7 +1,8 @@
 // png_probe FILE [X0 Y0 X1 Y1 R G B]...: what check_png.cmake asks of a picture a `herd` run
 // wrote. Prints "size WxHxC", then for each query the pixels of colour (R, G, B) in the
-// rectangle [X0, X1) x [Y0, Y1) (row 0 at the top) as "count N". Exit 1 when the file cannot be
-// read or a query is malformed.
+// rectangle [X0, X1) x [Y0, Y1) (row 0 at the top) as "count N".
+// png_probe FILE --mean X0 Y0 X1 Y1: prints "size WxHxC", then the rectangle's mean colour as
+// "mean R G B" (whole numbers). Exit 1 when the file cannot be read or a query is malformed.
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -10,7 +11,8 @@
 #include "herd/render/image_io.hpp"
 
 int main(int argc, char** argv) {
-  if (argc < 2 || (argc - 2) % 7 != 0) {
+  const bool mean = argc == 7 && std::string(argv[2]) == "--mean";
+  if (argc < 2 || (!mean && (argc - 2) % 7 != 0)) {
     std::fprintf(stderr, "usage: png_probe FILE [X0 Y0 X1 Y1 R G B]...\n");
     return 1;
   }
@@ -21,16 +23,39 @@ int main(int argc, char** argv) {
   }
   const herd::anim::Image& im = *image;
   std::printf("size %dx%dx%d\n", im.width, im.height, im.channels);
+  if (mean) {
+    int v[4];
+    for (int i = 0; i < 4; ++i) v[i] = std::atoi(argv[3 + i]);
+    double sum[3] = {0.0, 0.0, 0.0};
+    long count = 0;
+    for (int y = std::max(v[1], 0); y < std::min(v[3], im.height); ++y) {
+      for (int x = std::max(v[0], 0); x < std::min(v[2], im.width); ++x) {
+        const std::size_t at =
+            (static_cast<std::size_t>(y) * static_cast<std::size_t>(im.width) + static_cast<std::size_t>(x)) *
+            static_cast<std::size_t>(im.channels);
+        for (int c = 0; c < 3 && c < im.channels; ++c) sum[c] += im.pixels[at + static_cast<std::size_t>(c)];
+        ++count;
+      }
+    }
+    if (count == 0 || im.channels < 3) {
+      std::fprintf(stderr, "png_probe: --mean: an empty rectangle or a grey picture\n");
+      return 1;
+    }
+    std::printf("mean %.0f %.0f %.0f\n", sum[0] / count, sum[1] / count, sum[2] / count);
+    return 0;
+  }
   for (int q = 2; q + 7 <= argc; q += 7) {
     int v[7];
     for (int i = 0; i < 7; ++i) v[i] = std::atoi(argv[q + i]);
     long count = 0;
     for (int y = std::max(v[1], 0); y < std::min(v[3], im.height); ++y) {
       for (int x = std::max(v[0], 0); x < std::min(v[2], im.width); ++x) {
-        const std::size_t at = (static_cast<std::size_t>(y) * static_cast<std::size_t>(im.width) +
-                                static_cast<std::size_t>(x)) *
-                               static_cast<std::size_t>(im.channels);
-        if (im.channels >= 3 && im.pixels[at] == v[4] && im.pixels[at + 1] == v[5] && im.pixels[at + 2] == v[6]) ++count;
+        const std::size_t at =
+            (static_cast<std::size_t>(y) * static_cast<std::size_t>(im.width) + static_cast<std::size_t>(x)) *
+            static_cast<std::size_t>(im.channels);
+        if (im.channels >= 3 && im.pixels[at] == v[4] && im.pixels[at + 1] == v[5] &&
+            im.pixels[at + 2] == v[6])
+          ++count;
       }
     }
     std::printf("count %ld\n", count);

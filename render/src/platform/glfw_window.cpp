@@ -67,6 +67,8 @@ class GlfwWindow final : public Window {
   bool should_close() const override { return glfwWindowShouldClose(window_) != 0; }
   void swap_buffers() override { glfwSwapBuffers(window_); }
   void poll_events() override { glfwPollEvents(); }
+  ViewInput take_view_input() override { return input_.take(); }
+  ViewInputTracker& input() { return input_; }
   int framebuffer_width() const override {
     int width = 0;
     int height = 0;
@@ -84,7 +86,18 @@ class GlfwWindow final : public Window {
 
  private:
   GLFWwindow* window_;
+  ViewInputTracker input_;
 };
+
+ViewInputTracker& tracker_of(GLFWwindow* window) {
+  return static_cast<GlfwWindow*>(glfwGetWindowUserPointer(window))->input();
+}
+
+glm::dvec2 cursor_of(GLFWwindow* window) {
+  glm::dvec2 at(0.0);
+  glfwGetCursorPos(window, &at.x, &at.y);
+  return at;
+}
 
 }  // namespace
 
@@ -108,11 +121,20 @@ Result<std::unique_ptr<Window>> create_window(Logger& logger, const WindowConfig
     glfwTerminate();
     return Error{"GLFW: no OpenGL 4.5 core window: " + reason};
   }
-  // Esc closes the window like its close button: should_close() reports both.
-  glfwSetKeyCallback(handle, [](GLFWwindow* w, int key, int, int action, int) {
-    if (key == GLFW_KEY_ESCAPE && action == GLFW_PRESS) glfwSetWindowShouldClose(w, GLFW_TRUE);
-  });
   auto window = std::make_unique<GlfwWindow>(handle);
+  glfwSetWindowUserPointer(handle, window.get());
+  // Esc closes the window like its close button: should_close() reports both. R or Home puts the
+  // view back.
+  glfwSetKeyCallback(handle, [](GLFWwindow* w, int key, int, int action, int) {
+    if (action != GLFW_PRESS) return;
+    if (key == GLFW_KEY_ESCAPE) glfwSetWindowShouldClose(w, GLFW_TRUE);
+    if (key == GLFW_KEY_R || key == GLFW_KEY_HOME) tracker_of(w).reset();
+  });
+  glfwSetMouseButtonCallback(handle, [](GLFWwindow* w, int button, int action, int) {
+    if (button == GLFW_MOUSE_BUTTON_LEFT) tracker_of(w).button(action == GLFW_PRESS, cursor_of(w));
+  });
+  glfwSetCursorPosCallback(handle, [](GLFWwindow* w, double x, double y) { tracker_of(w).cursor({x, y}); });
+  glfwSetScrollCallback(handle, [](GLFWwindow* w, double, double y) { tracker_of(w).scroll(y); });
   if (Status current = window->make_current(); !current) return current.error();
   glfwSwapInterval(config.vsync ? 1 : 0);
   window->mutable_info().platform = Platform::glfw_window;

@@ -5,6 +5,8 @@
 #include <memory>
 #include <string>
 
+#include <glm/glm.hpp>
+
 #include "herd/render/context.hpp"
 
 namespace herd::render {
@@ -19,6 +21,33 @@ struct WindowConfig {
   bool debug = true;    ///< debug context, GL debug output to the logger
 };
 
+/// What the pointer and the keys asked of the view since it was last taken: the window's mouse
+/// camera (drag to orbit, wheel to zoom, R or Home to reset).
+struct ViewInput {
+  glm::vec2 drag{0.0f};  ///< pixels the pointer moved with the left button held (x right, y down)
+  float scroll = 0.0f;   ///< wheel steps, positive away from the user
+  bool reset = false;    ///< R or Home was pressed
+};
+
+/// Collects pointer and key events between frames into one ViewInput. The window feeds it from
+/// its event callbacks; it knows nothing of any windowing library.
+class ViewInputTracker {
+ public:
+  /// The left button went down (true) or up (false) with the pointer at (x, y).
+  void button(bool down, glm::dvec2 at);
+  /// The pointer moved to `at` (screen coordinates).
+  void cursor(glm::dvec2 at);
+  void scroll(double steps) { pending_.scroll += static_cast<float>(steps); }
+  void reset() { pending_.reset = true; }
+  /// Everything since the last take(), and starts again from nothing.
+  [[nodiscard]] ViewInput take();
+
+ private:
+  bool dragging_ = false;
+  glm::dvec2 last_{0.0};
+  ViewInput pending_;
+};
+
 /// A window and its context. Only one Window may exist at a time (GLFW is process-wide); create
 /// and use it on the main thread.
 class Window : public Context {
@@ -29,6 +58,8 @@ class Window : public Context {
   virtual void swap_buffers() = 0;
   /// Processes pending window events.
   virtual void poll_events() = 0;
+  /// The pointer and keys' requests to the view since the last call (poll_events() gathers them).
+  [[nodiscard]] virtual ViewInput take_view_input() = 0;
   /// Size of the default framebuffer in pixels.
   [[nodiscard]] virtual int framebuffer_width() const = 0;
   [[nodiscard]] virtual int framebuffer_height() const = 0;
