@@ -1,5 +1,6 @@
 #include "herd/anim/crowd_palette_job.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 
@@ -72,7 +73,7 @@ bool CrowdPaletteJob::run() const {
   const BakedJoint* baked = clip->frame(frame).data();
   const std::uint8_t* flags = clip->joint_flags().data();
   const glm::vec4* bind_splats = clip->bind_translation_splats().data();
-  const std::size_t n = parents.size();
+  const std::size_t n = first_joints == 0 ? parents.size() : std::min(first_joints, parents.size());
   const int root = locomotion != nullptr ? locomotion->root_joint : -1;
   const bool pitched = locomotion != nullptr && locomotion->pitch != 0.0f;
   const float cos_p = pitched ? std::cos(locomotion->pitch) : 1.0f;
@@ -106,7 +107,8 @@ bool CrowdPaletteJob::run() const {
       }
       if (pitched) {
         const float sign = is_root ? 1.0f : -1.0f;
-        for (V& column : c) column = turn_x(column, cos_mask, _mm_set_ps(0.0f, sign * sin_p, -sign * sin_p, 0.0f));
+        for (V& column : c)
+          column = turn_x(column, cos_mask, _mm_set_ps(0.0f, sign * sin_p, -sign * sin_p, 0.0f));
       }
       m[0] = mul(c[0], splat<0>(scale));
       m[1] = mul(c[1], splat<1>(scale));
@@ -149,7 +151,9 @@ bool CrowdPaletteJob::run() const {
       out[2] = m[2];
       // The bind translation's coordinates come pre-broadcast from the baked clip.
       const glm::vec4* splat_b = &bind_splats[3 * j];
-      out[3] = add(add(add(mul(m[0], load(splat_b[0])), mul(m[1], load(splat_b[1]))), mul(m[2], load(splat_b[2]))), m[3]);
+      out[3] =
+          add(add(add(mul(m[0], load(splat_b[0])), mul(m[1], load(splat_b[1]))), mul(m[2], load(splat_b[2]))),
+              m[3]);
     } else {
       out[0] = apply(m, load(ib[0]));
       out[1] = apply(m, load(ib[1]));

@@ -11,12 +11,12 @@
 // in Parade::create). llvmpipe is slow: pick iterations with --benchmark_min_time or keep the
 // fixed ones below.
 //   herd_scenes_bench --benchmark_out=scenes.json --benchmark_out_format=json
+#include <compare>
 #include <cstdint>
 #include <cstdio>
 #include <map>
 #include <memory>
 #include <string>
-#include <tuple>
 
 #include <benchmark/benchmark.h>
 
@@ -31,28 +31,36 @@ using herd::scenes::ParadeOptions;
 
 herd::render::StderrLogger logger(herd::render::LogLevel::warning);
 
-ParadeOptions bench_options(int horses, double time_scale, int steps_per_frame, bool lod,
-                            herd::scenes::View view) {
+// What a benchmark's parade is; one parade per distinct one, kept for the whole program.
+struct BenchParade {
+  int horses = 9;
+  double time_scale = 1.0;
+  int steps_per_frame = -1;  // -1: the default
+  bool lod = true;
+  herd::scenes::View view = herd::scenes::View::side;
+  bool cull_palettes = true;
+  auto operator<=>(const BenchParade&) const = default;
+};
+
+ParadeOptions bench_options(const BenchParade& b) {
   ParadeOptions options;
   options.display = herd::scenes::DisplayMode::headless;
-  options.horses = horses;
+  options.horses = b.horses;
   options.seed = 20261212;
   options.size = {1280, 720};
-  options.time_scale = time_scale;
-  if (steps_per_frame >= 0) options.budget.steps_per_frame = steps_per_frame;
-  options.lod = lod;
-  options.view = view;
+  options.time_scale = b.time_scale;
+  if (b.steps_per_frame >= 0) options.budget.steps_per_frame = b.steps_per_frame;
+  options.lod = b.lod;
+  options.view = b.view;
+  options.cull_palettes = b.cull_palettes;
   return options;
 }
 
-// One parade per (horses, time scale, steps a frame (-1 = the default), levels of detail, view),
-// kept for the whole program.
-Parade* parade_for(int horses, double time_scale, int steps_per_frame = -1, bool lod = true,
-                   herd::scenes::View view = herd::scenes::View::side) {
-  static std::map<std::tuple<int, double, int, bool, herd::scenes::View>, std::unique_ptr<Parade>> parades;
-  auto& slot = parades[{horses, time_scale, steps_per_frame, lod, view}];
+Parade* parade_for(const BenchParade& wanted) {
+  static std::map<BenchParade, std::unique_ptr<Parade>> parades;
+  auto& slot = parades[wanted];
   if (!slot) {
-    auto created = Parade::create(bench_options(horses, time_scale, steps_per_frame, lod, view), logger);
+    auto created = Parade::create(bench_options(wanted), logger);
     if (!created) {
       std::fprintf(stderr, "parade_bench: %s\n", created.error().message.c_str());
       return nullptr;
@@ -105,6 +113,7 @@ void run_frames(benchmark::State& state, Parade* created) {
       static_cast<double>(after.variations_generated - before.variations_generated);
   const herd::scenes::ParadeStats stats = parade.stats();
   state.counters["culled"] = static_cast<double>(stats.culled);
+  state.counters["unposed"] = static_cast<double>(stats.unposed);
   double level_sum = 0.0;
   std::size_t drawn = 0;
   for (std::size_t level = 0; level < stats.drawn_per_level.size(); ++level) {
@@ -115,7 +124,7 @@ void run_frames(benchmark::State& state, Parade* created) {
 }
 
 void BM_ParadeFrame(benchmark::State& state) {
-  run_frames(state, parade_for(static_cast<int>(state.range(0)), 1.0));
+  run_frames(state, parade_for({.horses = static_cast<int>(state.range(0))}));
 }
 BENCHMARK(BM_ParadeFrame)->Arg(9)->Iterations(100)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ParadeFrame)->Arg(100)->Iterations(20)->Unit(benchmark::kMillisecond)->UseRealTime();
@@ -123,7 +132,7 @@ BENCHMARK(BM_ParadeFrame)->Arg(1000)->Iterations(5)->Unit(benchmark::kMillisecon
 
 // The same parades drawing the full mesh for every horse (--no-lod), to compare in one run.
 void BM_ParadeFrameNoLod(benchmark::State& state) {
-  run_frames(state, parade_for(static_cast<int>(state.range(0)), 1.0, -1, false));
+  run_frames(state, parade_for({.horses = static_cast<int>(state.range(0)), .lod = false}));
 }
 BENCHMARK(BM_ParadeFrameNoLod)->Arg(9)->Iterations(100)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ParadeFrameNoLod)->Arg(100)->Iterations(20)->Unit(benchmark::kMillisecond)->UseRealTime();
@@ -131,15 +140,30 @@ BENCHMARK(BM_ParadeFrameNoLod)->Arg(1000)->Iterations(5)->Unit(benchmark::kMilli
 
 // The field view (issue 17 §5): N horses over the plain, with levels of detail and without.
 void BM_FieldFrame(benchmark::State& state) {
-  run_frames(state, parade_for(static_cast<int>(state.range(0)), 1.0, -1, true, herd::scenes::View::field));
+  run_frames(state,
+             parade_for({.horses = static_cast<int>(state.range(0)), .view = herd::scenes::View::field}));
 }
 void BM_FieldFrameNoLod(benchmark::State& state) {
-  run_frames(state, parade_for(static_cast<int>(state.range(0)), 1.0, -1, false, herd::scenes::View::field));
+  run_frames(state, parade_for({.horses = static_cast<int>(state.range(0)),
+                                .lod = false,
+                                .view = herd::scenes::View::field}));
+}
+// The field view posing every horse every frame (no pose culling), for the palettes' share.
+void BM_FieldFramePosingAll(benchmark::State& state) {
+  run_frames(state, parade_for({.horses = static_cast<int>(state.range(0)),
+                                .view = herd::scenes::View::field,
+                                .cull_palettes = false}));
 }
 BENCHMARK(BM_FieldFrame)
     ->Arg(300)
     ->Arg(1000)
     ->Arg(3000)
+    ->Arg(10000)
+    ->Iterations(5)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(BM_FieldFramePosingAll)
+    ->Arg(1000)
     ->Arg(10000)
     ->Iterations(5)
     ->Unit(benchmark::kMillisecond)
@@ -155,7 +179,9 @@ BENCHMARK(BM_FieldFrameNoLod)
 // The walk at 20x (0.67 simulated seconds a frame): a horse crosses the 24 m scene in ~180
 // frames, so with nine one is recycled about every 20 frames.
 void BM_ParadeRecycling(benchmark::State& state) {
-  run_frames(state, parade_for(static_cast<int>(state.range(0)), 20.0, static_cast<int>(state.range(1))));
+  run_frames(state, parade_for({.horses = static_cast<int>(state.range(0)),
+                                .time_scale = 20.0,
+                                .steps_per_frame = static_cast<int>(state.range(1))}));
 }
 BENCHMARK(BM_ParadeRecycling)
     ->Args({9, 0})

@@ -92,7 +92,8 @@ struct Parade::State {
 
   render::Camera camera;
   render::Light light;
-  Orbit orbit;  // the window's mouse camera on top of `camera`
+  Orbit orbit;                                // the window's mouse camera on top of `camera`
+  std::optional<anim::RootBound> pose_bound;  // set: the simulation poses only the horses in view
   int camera_width = 0;
   int camera_height = 0;
   anim::Image last_frame;
@@ -247,6 +248,7 @@ Result<std::unique_ptr<Parade>> Parade::create(const ParadeOptions& requested, r
                                   .error_px = o.lod_error,
                                   .select = o.lod,
                                   .cull = o.cull};
+    if (o.cull && o.cull_palettes) s.pose_bound = anim::RootBound{detail.bound_centre, detail.bound_radius};
     if (Status set = s.render_system->set_level_of_detail(std::move(detail)); !set) return set.error();
   }
 
@@ -282,6 +284,33 @@ Result<FrameTimings> Parade::step() {
     s.manual_clock.advance(render::Microseconds{whole});
   }
 
+  // The frame's camera, known before the step so that the simulation poses only what it sees.
+  const glm::vec3 centre = stage_centre(s.simulation->scene());
+  const auto steered = [&](const render::Camera& base) {
+    return orbit_camera(base, orbit_pivot(base, centre), s.orbit);
+  };
+  render::Camera shown = s.camera;
+  int width = 0;
+  int height = 0;
+  bool one_view = true;  // everything drawn this frame is seen through `shown`
+  if (s.options.render && s.window != nullptr) {
+    s.window->poll_events();
+    width = s.window->framebuffer_width();
+    height = s.window->framebuffer_height();
+    if (width > 0 && height > 0 && (width != s.camera_width || height != s.camera_height)) {
+      s.camera = view_camera(s.options.view, s.simulation->scene(), width, height, s.stage_scale);
+      s.camera_width = width;
+      s.camera_height = height;
+    }
+    s.orbit = steer(s.orbit, s.window->take_view_input(), height);
+    shown = steered(s.camera);
+    // A saved frame of the requested size has a camera of its own.
+    one_view = !s.options.capture;
+  }
+  std::optional<systems::PoseCulling> culling;
+  if (s.pose_bound && one_view) culling = systems::PoseCulling{shown.projection * shown.view, *s.pose_bound};
+  s.simulation->set_pose_culling(culling);
+
   const std::uint64_t recycled_before = s.simulation->recycled();
   if (Status stepped = s.simulation->step(s.registry, static_cast<float>(s.dt)); !stepped)
     s.logger->log(render::LogLevel::warning, "parade: " + stepped.error().message);
@@ -293,34 +322,22 @@ Result<FrameTimings> Parade::step() {
 
   Status frame = Ok{};
   if (s.options.render) {
+    const std::span<const std::uint8_t> unposed = s.simulation->unposed();
     if (s.window != nullptr) {
-      s.window->poll_events();
-      const int width = s.window->framebuffer_width();
-      const int height = s.window->framebuffer_height();
-      s.orbit = steer(s.orbit, s.window->take_view_input(), height);
-      const glm::vec3 centre = stage_centre(s.simulation->scene());
-      const auto steered = [&](const render::Camera& base) {
-        return orbit_camera(base, orbit_pivot(base, centre), s.orbit);
-      };
       if (width > 0 && height > 0) {
-        if (width != s.camera_width || height != s.camera_height) {
-          s.camera = view_camera(s.options.view, s.simulation->scene(), width, height, s.stage_scale);
-          s.camera_width = width;
-          s.camera_height = height;
-        }
         frame = s.render_system->draw(s.registry, s.simulation->palettes(),
-                                      render::FrameTarget{0, width, height}, steered(s.camera), s.light);
+                                      render::FrameTarget{0, width, height}, shown, s.light, unposed);
       }
       if (frame && s.options.capture) {
         // The saved frame has the requested size, whatever the window's is.
         const render::Camera camera = view_camera(s.options.view, s.simulation->scene(), s.target->width(),
                                                   s.target->height(), s.stage_scale);
         frame = s.render_system->draw(s.registry, s.simulation->palettes(), s.target->frame_target(),
-                                      steered(camera), s.light);
+                                      steered(camera), s.light, unposed);
       }
     } else {
-      frame = s.render_system->draw(s.registry, s.simulation->palettes(), s.target->frame_target(), s.camera,
-                                    s.light);
+      frame = s.render_system->draw(s.registry, s.simulation->palettes(), s.target->frame_target(), shown,
+                                    s.light, unposed);
     }
     if (frame && s.options.capture) {
       Result<anim::Image> image = s.target->read();
@@ -412,6 +429,8 @@ ParadeStats Parade::stats() const {
   stats.resource_bytes_peak = std::max(s.resource_bytes_peak, stats.resource_bytes);
   if (s.render_system) {
     stats.culled = s.render_system->stats().culled;
+    const std::span<const std::uint8_t> unposed = s.simulation->unposed();
+    stats.unposed = static_cast<std::size_t>(std::count(unposed.begin(), unposed.end(), std::uint8_t{1}));
     stats.drawn_per_level = s.render_system->stats().drawn_per_level;
   }
   return stats;

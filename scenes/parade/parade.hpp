@@ -70,6 +70,7 @@ struct ParadeStats {
   std::uint64_t resource_bytes_peak = 0;  ///< highest resource_bytes seen after a frame
   render::ResourceStats resources;
   std::size_t culled = 0;                    ///< horses of the last frame outside the view
+  std::size_t unposed = 0;                   ///< of those, horses whose palettes were not computed
   std::vector<std::size_t> drawn_per_level;  ///< horses of the last frame drawn at each level
 };
 

@@ -78,6 +78,9 @@ struct ParadeOptions {
   bool lod = true;
   float lod_error = 1.0f;  ///< pixels, > 0
   bool cull = true;        ///< false: horses outside the view are drawn too
+  /// With cull: the simulation computes no palette for a horse outside the view (its root only,
+  /// to know). false: every palette every frame (a benchmark's baseline; the frames are the same).
+  bool cull_palettes = true;
   /// Simulated seconds per frame = time_scale / frame_rate: > 1 walks faster, so horses recycle
   /// sooner (the soak's speed-up).
   double time_scale = 1.0;

@@ -33,7 +33,8 @@ std::string parade_report_json(const Parade& parade, int indent) {
   report["variations_failed"] = stats.counters.failed;
   report["recycles"] = stats.counters.recycles;
   report["walk"] = foot_lock_json(parade.foot_lock());
-  report["last_frame"] = {{"culled", stats.culled}, {"drawn_per_level", stats.drawn_per_level}};
+  report["last_frame"] = {
+      {"culled", stats.culled}, {"unposed", stats.unposed}, {"drawn_per_level", stats.drawn_per_level}};
   report["layer_copies"] = stats.counters.layer_copies;
   report["texture_memory"] = {{"texture_size", o.texture_size},
                               {"layers", parade.texture_layers()},

@@ -1,8 +1,10 @@
 #include "herd/systems/animation_system.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "herd/anim/crowd_palette_job.hpp"
+#include "herd/systems/lod_job.hpp"
 
 namespace herd::systems {
 
@@ -62,19 +64,27 @@ bool HerdPaletteJob::run() const {
   for (const PaletteInstance& h : instances) {
     const std::span<glm::mat4> out = palettes.subspan(static_cast<std::size_t>(h.slot) * n, n);
     const anim::CrowdPaletteJob crowd{
-        clip, h.frame, parents, inverse_binds, h.rest_translations, h.rest_scales, h.locomotion, model, out};
+        clip,          h.frame,      parents, inverse_binds, h.rest_translations,
+        h.rest_scales, h.locomotion, model,   out,           first_joints};
     crowd.run();
     const glm::mat4 w = palette_world(h.transform, root_velocity, h.locomotion->stride_scale,
                                       static_cast<float>(h.frame) * frame_seconds, model_yaw);
+    const std::span<glm::mat4> computed = first_joints == 0 ? out : out.first(std::min(first_joints, n));
     if (h.transform.heading == 0.0f && model_yaw == 0.0f) {
       // W is a translation: only the palette's translation column moves (the common case).
       const glm::vec3 t(w[3]);
-      for (glm::mat4& m : out) m[3] += glm::vec4(t * m[3].w, 0.0f);
+      for (glm::mat4& m : computed) m[3] += glm::vec4(t * m[3].w, 0.0f);
     } else {
-      for (glm::mat4& m : out) m = w * m;
+      for (glm::mat4& m : computed) m = w * m;
     }
   }
   return true;
+}
+
+bool AnimationSystem::in_view(const glm::mat4& root) const {
+  // Placed as RenderSystem places it, so both see a horse alike.
+  return sphere_in_frustum(culling_->view_projection,
+                           root_sphere(root, culling_->bound.centre, culling_->bound.radius));
 }
 
 }  // namespace herd::systems

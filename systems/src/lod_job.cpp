@@ -1,5 +1,6 @@
 #include "herd/systems/lod_job.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
@@ -93,6 +94,11 @@ bool LodJob::run() const {
     levels[i] = std::uint8_t(chosen);
   }
   return true;
+}
+
+BoundingSphere root_sphere(const glm::mat4& root, glm::vec3 centre, float radius) {
+  const float scale = std::max(glm::length(glm::vec3(root[0])), 1e-6f);
+  return {glm::vec3(root * glm::vec4(centre, 1.0f)), radius * scale};
 }
 
 }  // namespace herd::systems

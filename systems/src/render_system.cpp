@@ -48,9 +48,8 @@ Status RenderSystem::choose_levels(std::span<const glm::mat4> palettes, const re
     // The root palette places the bound: its translation where the horse stands, its scale the
     // horse's (palettes are world space: the instance transforms are identity).
     const glm::mat4& root = palettes[std::size_t{slot} * joints];
-    const float scale = std::max(glm::length(glm::vec3(root[0])), 1e-6f);
-    spheres_[i] = {glm::vec3(root * glm::vec4(detail_->bound_centre, 1.0f)), detail_->bound_radius * scale};
-    scales_[i] = scale;
+    spheres_[i] = root_sphere(root, detail_->bound_centre, detail_->bound_radius);
+    scales_[i] = std::max(glm::length(glm::vec3(root[0])), 1e-6f);
     if (slot >= slot_levels_.size()) {
       slot_levels_.resize(std::size_t{slot} + 1, no_previous_level);
       slot_serials_.resize(std::size_t{slot} + 1, 0);
@@ -81,7 +80,8 @@ Status RenderSystem::choose_levels(std::span<const glm::mat4> palettes, const re
 
 Status RenderSystem::draw_instances(std::span<const RenderInstance> instances,
                                     std::span<const glm::mat4> palettes, const render::FrameTarget& target,
-                                    const render::Camera& camera, const render::Light& light) {
+                                    const render::Camera& camera, const render::Light& light,
+                                    std::span<const std::uint8_t> unposed) {
   sorted_.assign(instances.begin(), instances.end());
   std::sort(sorted_.begin(), sorted_.end(),
             [](const RenderInstance& a, const RenderInstance& b) { return a.slot < b.slot; });
@@ -144,6 +144,9 @@ Status RenderSystem::draw_instances(std::span<const RenderInstance> instances,
   levels_.assign(count, 0);
   if (detail_) {
     if (Status chosen = choose_levels(palettes, camera, target.height); !chosen) return chosen;
+  }
+  for (std::size_t i = 0; i < count; ++i) {
+    if (sorted_[i].slot < unposed.size() && unposed[sorted_[i].slot] != 0) visible_[i] = 0;
   }
 
   // The drawn horses' palettes, layers and levels, in slot order: the palette buffer as it is when

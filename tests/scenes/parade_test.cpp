@@ -446,6 +446,30 @@ std::vector<std::uint8_t> file_bytes(const std::filesystem::path& file) {
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
+// The field view with pose culling (the default) draws the frames of one that poses every horse
+// every frame, while leaving the palettes of the horses out of view uncomputed.
+TEST(Parade, PoseCullingChangesNoPixel) {
+  render::StderrLogger logger(render::LogLevel::warning);
+  ParadeOptions options = small_options(5);
+  options.view = View::field;
+  options.horses = 200;
+  options.texture_size = 16;
+  ParadeOptions posing_all = options;
+  posing_all.cull_palettes = false;
+  auto culled = make(options, logger);
+  auto all = make(posing_all, logger);
+  ASSERT_TRUE(culled && all);
+  for (int frame = 0; frame < 3; ++frame) {
+    ASSERT_TRUE(culled->step().has_value());
+    ASSERT_TRUE(all->step().has_value());
+    EXPECT_EQ(frame_hash(culled->last_frame()), frame_hash(all->last_frame())) << frame;
+  }
+  EXPECT_GT(culled->stats().unposed, 0u);
+  EXPECT_EQ(culled->stats().unposed, culled->stats().culled);
+  EXPECT_EQ(all->stats().unposed, 0u);
+  EXPECT_EQ(all->stats().culled, culled->stats().culled);
+}
+
 TEST(ParadeCommand, AnInPlaceWalkerInCentimetresParades) {
   TempDir dir("walker");
   const auto [model, recipe] = walker_files(dir);

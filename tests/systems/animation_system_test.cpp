@@ -199,3 +199,70 @@ TEST(HerdPaletteJob, RejectsASlotBeyondTheBuffer) {
 }
 
 }  // namespace
+
+// With pose culling, horses out of the view get no palette (but their roots) and are marked
+// unposed; their phases advance all the same, and one that walks into the view has this frame's
+// pose, the same as a system that poses everyone.
+TEST(AnimationSystem, PoseCullingPosesOnlyTheHorsesInView) {
+  const Fixture fx;
+  herd::ecs::Registry registry;
+  const std::vector<glm::vec3> places = {{0.0f, 0.0f, 0.0f}, {0.0f, 0.0f, 60.0f}, {0.0f, 0.0f, -3.0f}};
+  std::vector<herd::ecs::entity> entities;
+  for (std::uint32_t i = 0; i < places.size(); ++i) {
+    const auto e = registry.create();
+    registry.emplace<SkinComponent>(e, SkinComponent{});
+    registry.emplace<Movement>(e, Movement{});
+    registry.emplace<AnimationComponent>(e, AnimationComponent{0, 0.1f * static_cast<float>(i), 1.0f, i});
+    registry.emplace<Transform>(e, Transform{places[i], 0.0f});
+    entities.push_back(e);
+  }
+  SkinSystem skin_system(fx.skeleton, fx.velocity.z);
+  ASSERT_TRUE(skin_system.update(registry));
+  AnimationSystem all(fx.skeleton, fx.baked, fx.velocity);
+  AnimationSystem culling(fx.skeleton, fx.baked, fx.velocity);
+  // Looking from +X at the origin, about 10 m wide: the horse 60 m down the lane is out of view.
+  const glm::mat4 view =
+      glm::lookAt(glm::vec3(12.0f, 1.5f, 0.0f), glm::vec3(0.0f, 1.0f, 0.0f), glm::vec3(0, 1, 0));
+  const glm::mat4 projection = glm::perspective(glm::radians(40.0f), 16.0f / 9.0f, 0.1f, 200.0f);
+  const anim::RootBound bound{{0.0f, 0.0f, 0.0f}, 1.6f};
+  culling.set_pose_culling(PoseCulling{projection * view, bound});
+  const glm::mat4 untouched(7.0f);
+  std::vector<glm::mat4> expected(3 * 48), got(3 * 48, untouched);
+  herd::ecs::Registry copy;  // the same horses for the system that poses all
+  for (std::uint32_t i = 0; i < places.size(); ++i) {
+    const auto e = copy.create();
+    copy.emplace<SkinComponent>(e, registry.get<SkinComponent>(entities[i]));
+    copy.emplace<AnimationComponent>(e, registry.get<AnimationComponent>(entities[i]));
+    copy.emplace<Transform>(e, places[i]);
+  }
+  const float dt = 1.0f / 30.0f;
+  all.update(copy, dt, expected);
+  culling.update(registry, dt, got);
+  ASSERT_EQ(culling.unposed().size(), 3u);
+  EXPECT_EQ(culling.unposed()[0], 0);
+  EXPECT_EQ(culling.unposed()[1], 1);
+  EXPECT_EQ(culling.unposed()[2], 0);
+  EXPECT_TRUE(all.unposed()[1] == 0);
+  for (std::size_t j = 0; j < 48; ++j) {
+    EXPECT_EQ(got[0 * 48 + j], expected[0 * 48 + j]) << j;
+    EXPECT_EQ(got[2 * 48 + j], expected[2 * 48 + j]) << j;
+    // The culled horse: its root placed, the rest not computed.
+    EXPECT_EQ(got[1 * 48 + j], j == 0 ? expected[48] : untouched) << j;
+  }
+  EXPECT_EQ(registry.get<AnimationComponent>(entities[1]).phase,
+            copy.get<AnimationComponent>(entities[1]).phase);
+
+  // It walks into the view: posed on that very frame, as the system that poses all has it.
+  registry.get<Transform>(entities[1]).position = {0.0f, 0.0f, 2.0f};
+  copy.get<Transform>(entities[1]).position = {0.0f, 0.0f, 2.0f};
+  all.update(copy, dt, expected);
+  culling.update(registry, dt, got);
+  EXPECT_EQ(culling.unposed()[1], 0);
+  for (std::size_t j = 0; j < 48; ++j) EXPECT_EQ(got[48 + j], expected[48 + j]) << j;
+
+  // Without culling again, everyone is posed.
+  culling.set_pose_culling(std::nullopt);
+  registry.get<Transform>(entities[1]).position = places[1];
+  culling.update(registry, dt, got);
+  EXPECT_EQ(culling.unposed()[1], 0);
+}

@@ -293,6 +293,12 @@ TEST_F(RenderSystemTest, FarHorsesDrawCoarserLevelsAndUnseenOnesAreCulled) {
   ASSERT_TRUE(render.draw_instances(instances, palettes, target_->frame_target(), camera_, light_));
   EXPECT_EQ(render.stats().culled, 0u);
   EXPECT_EQ(render.stats().drawn_per_level.at(0), 3u);
+
+  // A horse the simulation left unposed (pose culling) is culled whatever its stale palette says.
+  const std::vector<std::uint8_t> unposed = {0, 1, 0};
+  ASSERT_TRUE(render.draw_instances(instances, palettes, target_->frame_target(), camera_, light_, unposed));
+  EXPECT_EQ(render.stats().culled, 1u);
+  EXPECT_EQ(render.stats().drawn_per_level.at(0), 2u);
 }
 
 // A parade frame with levels of detail at 1 pixel looks like the frame without them: compared over

@@ -19,14 +19,17 @@ namespace herd::anim {
 /// allocates nothing.
 struct CrowdPaletteJob {
   const BakedClip* clip = nullptr;
-  int frame = 0;                              ///< 0 <= frame < clip->num_frames()
-  std::span<const int> parents;               ///< Skeleton::parents()
-  std::span<const glm::mat4> inverse_binds;   ///< Skeleton::inverse_binds(), affine
+  int frame = 0;                                 ///< 0 <= frame < clip->num_frames()
+  std::span<const int> parents;                  ///< Skeleton::parents()
+  std::span<const glm::mat4> inverse_binds;      ///< Skeleton::inverse_binds(), affine
   std::span<const glm::vec3> rest_translations;  ///< the horse's own rest pose, one per joint
   std::span<const glm::vec3> rest_scales;        ///< the horse's own rest pose, one per joint
-  const Locomotion* locomotion = nullptr;     ///< optional
-  std::span<glm::mat4> model;                 ///< out: one per joint (scratch if unused)
-  std::span<glm::mat4> palette;               ///< out: one per joint
+  const Locomotion* locomotion = nullptr;        ///< optional
+  std::span<glm::mat4> model;                    ///< out: one per joint (scratch if unused)
+  std::span<glm::mat4> palette;                  ///< out: one per joint
+  /// Computes only joints [0, first_joints) (parents come first, so they are complete) and leaves
+  /// the rest of `model` and `palette` as they were; 0: every joint.
+  std::size_t first_joints = 0;
 
   /// True when clip is set, frame in range and every span has clip->num_joints() entries with
   /// parents before children; the locomotion's joints, if any, must be in range.

@@ -12,12 +12,14 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <vector>
 
 #include <glm/glm.hpp>
 
 #include "herd/anim/baked_clip.hpp"
+#include "herd/anim/levels.hpp"
 #include "herd/anim/locomotion.hpp"
 #include "herd/anim/skeleton.hpp"
 #include "herd/ecs/concept.hpp"
@@ -70,6 +72,8 @@ struct HerdPaletteJob {
   std::span<glm::mat4> model;     ///< scratch, one per joint
   std::span<glm::mat4> palettes;  ///< out: num_joints matrices per slot
   float model_yaw = 0.0f;         ///< radians about +Y that turn the model's forward axis onto +Z
+  /// Only joints [0, first_joints) of each palette (CrowdPaletteJob::first_joints); 0: all.
+  std::size_t first_joints = 0;
 
   /// True when the clip is set, the joint spans match it and every instance's frame, rest pose,
   /// locomotion and slot are in range.
@@ -78,8 +82,17 @@ struct HerdPaletteJob {
   bool run() const;
 };
 
+/// What AnimationSystem needs to pose only the horses a camera sees (issue 17 §2).
+struct PoseCulling {
+  glm::mat4 view_projection{1.0f};  ///< the frame's camera, world → clip
+  anim::RootBound bound;            ///< the model's bound over the walk (anim::clip_bound)
+};
+
 /// Advances every horse's walk and writes its palette (AnimationComponent, SkinComponent,
-/// Transform).
+/// Transform). With pose culling, a horse whose bound over the walk (placed by its root palette,
+/// which is computed first and alone) is outside the view keeps its old palette but for the
+/// root, and is marked culled for the frame: no palette work for the horses no one sees, and a
+/// horse coming into view has this frame's pose. Phases advance for all.
 class AnimationSystem {
  public:
   /// A system playing `clip` (baked from a clip whose mean root velocity is `root_velocity`, zero
@@ -91,6 +104,11 @@ class AnimationSystem {
 
   /// Matrices per palette slot.
   [[nodiscard]] std::size_t joints() const { return static_cast<std::size_t>(clip_->num_joints()); }
+
+  /// From the next update on, poses only what `culling` sees; nullopt: every horse.
+  void set_pose_culling(std::optional<PoseCulling> culling) { culling_ = culling; }
+  /// Per palette slot: 1 when the last update left the horse unposed, outside the view.
+  [[nodiscard]] std::span<const std::uint8_t> unposed() const { return unposed_; }
 
   /// Advances phases by `dt` seconds and writes each horse's palette into `palettes` at
   /// slot · joints(); horses whose shape is still pending keep their phase and palette.
@@ -120,14 +138,33 @@ class AnimationSystem {
       instances_[i].frame = frame_of_phase(phases_[i], clip_->num_frames());
     }
     model_.resize(joints());
-    const HerdPaletteJob job{clip_,
-                             skeleton_->parents(),
-                             skeleton_->inverse_binds(),
-                             root_velocity_,
-                             instances_,
-                             model_,
-                             palettes,
-                             model_yaw_};
+    unposed_.assign(joints() == 0 ? 0 : palettes.size() / joints(), 0);
+    HerdPaletteJob job{clip_,
+                       skeleton_->parents(),
+                       skeleton_->inverse_binds(),
+                       root_velocity_,
+                       instances_,
+                       model_,
+                       palettes,
+                       model_yaw_};
+    if (culling_) {
+      // The roots first: they place each horse's bound.
+      job.first_joints = 1;
+      const bool placed = job.run();
+      HERD_ECS_ASSERT(placed,
+                      "AnimationSystem: a palette slot beyond the buffer, or a shape of the wrong size");
+      if (!placed) return;
+      seen_.clear();
+      for (const PaletteInstance& instance : instances_) {
+        if (in_view(palettes[std::size_t{instance.slot} * joints()])) {
+          seen_.push_back(instance);
+        } else {
+          unposed_[instance.slot] = 1;
+        }
+      }
+      job.first_joints = 0;
+      job.instances = seen_;
+    }
     const bool ok = job.run();
     HERD_ECS_ASSERT(ok, "AnimationSystem: a palette slot beyond the buffer, or a shape of the wrong size");
     static_cast<void>(ok);
@@ -142,7 +179,13 @@ class AnimationSystem {
   std::vector<float> rates_;
   std::vector<float> phases_;
   std::vector<PaletteInstance> instances_;
+  std::vector<PaletteInstance> seen_;  // the instances in view, with pose culling
   std::vector<glm::mat4> model_;
+  std::optional<PoseCulling> culling_;
+  std::vector<std::uint8_t> unposed_;
+
+  // Whether the bound placed by root palette `root` is in the culling camera's view.
+  [[nodiscard]] bool in_view(const glm::mat4& root) const;
 };
 
 }  // namespace herd::systems

@@ -59,6 +59,11 @@ struct LodJob {
 /// Pixels that a length of `metres` covers on screen at `distance` metres from the eye.
 [[nodiscard]] float projected_pixels(float metres, float distance, const LodCamera& camera);
 
+/// Where a bound in the root palette's space (anim::RootBound: `centre`, `radius`) lies for a
+/// horse whose root palette is `root`: its centre carried by the palette, its radius scaled by the
+/// palette's scale (palettes are world space).
+[[nodiscard]] BoundingSphere root_sphere(const glm::mat4& root, glm::vec3 centre, float radius);
+
 /// True when the sphere lies at least partly inside the frustum of `view_projection` (or so
 /// close to a corner that the plane test cannot tell: the test is conservative).
 [[nodiscard]] bool sphere_in_frustum(const glm::mat4& view_projection, const BoundingSphere& sphere);

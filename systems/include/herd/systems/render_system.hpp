@@ -75,26 +75,28 @@ class RenderSystem {
   RenderSystem(render::CrowdRenderer& renderer, render::ResourceManager& resources);
 
   /// Draws the frame into `target`: sky, ground and every horse. `palettes` holds
-  /// CrowdRenderer::joint_count() matrices per slot (Simulation::palettes()). An Error when a
-  /// slot lies beyond `palettes`, a texture could not be copied (that horse shows layer 0), or
-  /// the renderer refused the frame (nothing drawn).
+  /// CrowdRenderer::joint_count() matrices per slot (Simulation::palettes()); `unposed` (may be
+  /// empty) marks per slot the horses whose palettes were left out this frame
+  /// (Simulation::unposed(), pose culling): they are culled too. An Error when a slot lies beyond
+  /// `palettes`, a texture could not be copied (that horse shows layer 0), or the renderer refused
+  /// the frame (nothing drawn).
   template <class R>
   requires ecs::RegistryFor<R, VariationComponent, AnimationComponent> Status
   draw(R& registry, std::span<const glm::mat4> palettes, const render::FrameTarget& target,
-       const render::Camera& camera, const render::Light& light) {
+       const render::Camera& camera, const render::Light& light, std::span<const std::uint8_t> unposed = {}) {
     instances_.clear();
     registry.template view<VariationComponent, AnimationComponent>().each(
         [this](auto, VariationComponent& v, AnimationComponent& a) {
           instances_.push_back({a.slot, &v});
         });
-    return draw_instances(instances_, palettes, target, camera, light);
+    return draw_instances(instances_, palettes, target, camera, light, unposed);
   }
 
   /// draw()'s work on `instances` (any order, distinct slots), for callers that keep their
   /// components elsewhere.
   Status draw_instances(std::span<const RenderInstance> instances, std::span<const glm::mat4> palettes,
                         const render::FrameTarget& target, const render::Camera& camera,
-                        const render::Light& light);
+                        const render::Light& light, std::span<const std::uint8_t> unposed = {});
 
   /// Chooses levels and culls from now on (see above). An Error, and nothing changed, for
   /// errors that do not match the renderer's level_count(), a bound radius that is not positive,

@@ -127,6 +127,11 @@ class Simulation {
 
   /// All horses' palettes: joints() matrices per slot (AnimationComponent::slot), world space.
   [[nodiscard]] std::span<const glm::mat4> palettes() const { return palettes_; }
+  /// From the next step on, poses only the horses `culling` sees (AnimationSystem); nullopt: all.
+  void set_pose_culling(std::optional<PoseCulling> culling) { animation_.set_pose_culling(culling); }
+  /// Per slot: 1 when the last step left the horse unposed, outside the view (its palette is
+  /// stale but for the root; RenderSystem::draw culls it).
+  [[nodiscard]] std::span<const std::uint8_t> unposed() const { return animation_.unposed(); }
   /// Matrices per slot.
   [[nodiscard]] std::size_t joints() const { return animation_.joints(); }
   /// Horses spawned (= palette slots).
