@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -260,17 +259,9 @@ Result<FootLock> lock_feet(const Skeleton& skeleton, const Clip& clip, const Gai
       const glm::vec3 target =
           glm::vec3(models[static_cast<std::size_t>(i)][static_cast<std::size_t>(foot.joint)][3]) +
           glm::vec3(s.x, 0.0f, s.y);
-      const float m = reach(skeleton, limb, foot.joint, target, lateral, models[static_cast<std::size_t>(i)],
-                            poses[static_cast<std::size_t>(i)]);
-      if (std::getenv("HERD_DEBUG_LOCK") && m > 0.05f) {
-        bool inc = false;
-        for (auto [a, b] : contacts)
-          for (int k = a; k <= b; ++k)
-            if (int(wrap(k)) == i) inc = true;
-        fprintf(stderr, "foot %d sample %d/%d shift %.2f miss %.2f %s\n", foot.joint, i, count,
-                glm::length(s), m, inc ? "contact" : "swing");
-      }
-      out.largest_miss = std::max(out.largest_miss, m);
+      const float miss = reach(skeleton, limb, foot.joint, target, lateral,
+                               models[static_cast<std::size_t>(i)], poses[static_cast<std::size_t>(i)]);
+      out.largest_miss = std::max(out.largest_miss, miss);
     }
   }
 
