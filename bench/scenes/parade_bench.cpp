@@ -80,8 +80,8 @@ void run_frames(benchmark::State& state, Parade* created) {
     return;
   }
   Parade& parade = *created;
-  FrameTimeHistogram frames;
-  FrameTimeHistogram simulation, variation, render;
+  FrameTimeHistogram frames, unread;  // whole frames; frames without their readback
+  FrameTimeHistogram simulation, variation, render, palettes, select, submit, finish, readback;
   const herd::scenes::ParadeCounters before = parade.counters();
   for (auto _ : state) {
     herd::Result<herd::scenes::FrameTimings> step = parade.step();
@@ -90,15 +90,30 @@ void run_frames(benchmark::State& state, Parade* created) {
       return;
     }
     frames.add(step->total_ms);
+    unread.add(step->total_ms - step->readback_ms);
     simulation.add(step->simulation_ms);
     variation.add(step->variation_ms);
     render.add(step->render_ms);
+    palettes.add(step->palettes_ms);
+    select.add(step->select_ms);
+    submit.add(step->submit_ms);
+    finish.add(step->finish_ms);
+    readback.add(step->readback_ms);
   }
-  // The split: the simulation (walk, palettes), the coats, and the drawing (level choice and
-  // culling, the draws, the GPU's work and the readback of the 1280x720 frame).
+  // The split, medians: the simulation (of it, the phases and palettes), the coats, and the
+  // drawing (coat adoption with culling and level choice, the draws as the CPU submits them,
+  // the GPU finishing the frame, the readback of the frame).
   state.counters["simulation_ms"] = simulation.quantile(0.5);
+  state.counters["palettes_ms"] = palettes.quantile(0.5);
   state.counters["variation_ms"] = variation.quantile(0.5);
   state.counters["render_ms"] = render.quantile(0.5);
+  state.counters["select_ms"] = select.quantile(0.5);
+  state.counters["submit_ms"] = submit.quantile(0.5);
+  state.counters["finish_ms"] = finish.quantile(0.5);
+  state.counters["readback_ms"] = readback.quantile(0.5);
+  // Frame times without the readback (issue 17 §5 reports those).
+  state.counters["unread_median_ms"] = unread.quantile(0.5);
+  state.counters["unread_p99_ms"] = unread.quantile(0.99);
   const herd::scenes::ParadeCounters after = parade.counters();
   state.counters["horses"] = parade.options().horses;
   state.counters["texture_size"] = parade.options().texture_size;

@@ -37,6 +37,8 @@ void delete_object(ObjectKind kind, std::uint32_t name) {
   }
 }
 
+void finish() { glFinish(); }
+
 Texture create_texture(std::uint32_t target) {
   GLuint id = 0;
   glCreateTextures(target, 1, &id);

@@ -15,6 +15,7 @@
 #include "herd/ecs/registry.hpp"
 #include "herd/render/clock.hpp"
 #include "herd/render/crowd_renderer.hpp"
+#include "herd/render/gl.hpp"
 #include "herd/render/texture_variator.hpp"
 #include "herd/render/window.hpp"
 #include "herd/systems/recipe.hpp"
@@ -339,8 +340,16 @@ Result<FrameTimings> Parade::step() {
       frame = s.render_system->draw(s.registry, s.simulation->palettes(), s.target->frame_target(), shown,
                                     s.light, unposed);
     }
+    timings.select_ms = s.render_system->stats().select_ms;
+    timings.submit_ms = s.render_system->stats().submit_ms;
+    // The GPU's work on the frame apart from reading it back.
+    const auto finishing = std::chrono::steady_clock::now();
+    render::gl::finish();
+    const auto finished = std::chrono::steady_clock::now();
+    timings.finish_ms = Milliseconds(finished - finishing).count();
     if (frame && s.options.capture) {
       Result<anim::Image> image = s.target->read();
+      timings.readback_ms = Milliseconds(std::chrono::steady_clock::now() - finished).count();
       if (image) {
         s.last_frame = std::move(image).value();
       } else {
@@ -360,6 +369,7 @@ Result<FrameTimings> Parade::step() {
   const auto end = std::chrono::steady_clock::now();
 
   timings.simulation_ms = Milliseconds(simulated - start).count();
+  timings.palettes_ms = s.simulation->palettes_ms();
   timings.variation_ms = Milliseconds(varied - simulated).count();
   timings.render_ms = Milliseconds(end - varied).count();
   timings.total_ms = Milliseconds(end - start).count();

@@ -35,6 +35,12 @@ struct FrameTimings {
   double simulation_ms = 0.0;  ///< Simulation::step
   double variation_ms = 0.0;   ///< VariationSystem::update
   double render_ms = 0.0;      ///< RenderSystem::draw, the readback and (window) the swap
+  // The split of simulation_ms and render_ms (the last frame's draw, headless or into the window):
+  double palettes_ms = 0.0;    ///< of simulation_ms: phases and palettes (Simulation::palettes_ms)
+  double select_ms = 0.0;      ///< of render_ms: coat adoption, culling and level choice
+  double submit_ms = 0.0;      ///< of render_ms: the draws as the CPU issues them
+  double finish_ms = 0.0;      ///< of render_ms: waiting for the GPU to finish the frame
+  double readback_ms = 0.0;    ///< of render_ms: reading the saved frame back
   std::uint64_t recycled = 0;  ///< horses recycled this frame
   systems::VariationFrameStats variation;
 };

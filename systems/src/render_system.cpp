@@ -1,6 +1,7 @@
 #include "herd/systems/render_system.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <string>
 #include <utility>
@@ -103,6 +104,7 @@ Status RenderSystem::draw_instances(std::span<const RenderInstance> instances,
     dense = dense && instance.slot == i;
   }
 
+  const auto selecting = std::chrono::steady_clock::now();
   Status status = Ok{};
   layers_.clear();
   std::size_t in_use = 0;
@@ -173,9 +175,13 @@ Status RenderSystem::draw_instances(std::span<const RenderInstance> instances,
   }
   transforms_.assign(instance_layers.size(), glm::mat4(1.0f));
 
+  const auto submitting = std::chrono::steady_clock::now();
   const Status drawn = renderer_->draw(
       target, camera, light,
       render::CrowdInstances{instance_palettes, transforms_, instance_layers, instance_levels});
+  const auto submitted = std::chrono::steady_clock::now();
+  stats_.select_ms = std::chrono::duration<double, std::milli>(submitting - selecting).count();
+  stats_.submit_ms = std::chrono::duration<double, std::milli>(submitted - submitting).count();
   ++stats_.frames;
   stats_.instances = count;
   stats_.layers_in_use = in_use;

@@ -446,6 +446,32 @@ std::vector<std::uint8_t> file_bytes(const std::filesystem::path& file) {
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
+// A frame's time splits into its parts: each within the part it belongs to, the readback only
+// when the frame is read back.
+TEST(Parade, FrameTimesSplitIntoTheirParts) {
+  render::StderrLogger logger(render::LogLevel::warning);
+  ParadeOptions options = small_options(3);
+  for (const bool capture : {true, false}) {
+    options.capture = capture;
+    auto parade = make(options, logger);
+    ASSERT_TRUE(parade);
+    const Result<FrameTimings> t = parade->step();
+    ASSERT_TRUE(t.has_value()) << t.error().message;
+    EXPECT_GT(t->palettes_ms, 0.0);
+    EXPECT_LE(t->palettes_ms, t->simulation_ms);
+    EXPECT_GT(t->submit_ms, 0.0);
+    EXPECT_GE(t->select_ms, 0.0);
+    EXPECT_GE(t->finish_ms, 0.0);
+    EXPECT_LE(t->select_ms + t->submit_ms + t->finish_ms + t->readback_ms, t->render_ms + 1e-6);
+    EXPECT_LE(t->simulation_ms + t->variation_ms + t->render_ms, t->total_ms + 1e-6);
+    if (capture) {
+      EXPECT_GT(t->readback_ms, 0.0);
+    } else {
+      EXPECT_EQ(t->readback_ms, 0.0);
+    }
+  }
+}
+
 // The field view with pose culling (the default) draws the frames of one that poses every horse
 // every frame, while leaving the palettes of the horses out of view uncomputed.
 TEST(Parade, PoseCullingChangesNoPixel) {

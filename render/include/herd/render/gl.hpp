@@ -25,6 +25,10 @@ enum class ObjectKind : std::uint8_t {
 /// Deletes one GL object of `kind` (glDeleteTextures, glDeleteShader, ...). Used by Object.
 void delete_object(ObjectKind kind, std::uint32_t name);
 
+/// Waits until the GPU has carried out every command so far (glFinish): for timing its work
+/// apart from what follows.
+void finish();
+
 /// Owns one GL object name of kind K; 0 is "no object". Move-only.
 template <ObjectKind K>
 class Object {

@@ -55,6 +55,8 @@ struct RenderStats {
   std::size_t layers_in_use = 0;             ///< horses of the last frame shown on a layer other than 0
   std::size_t culled = 0;                    ///< horses of the last frame outside the view, not drawn
   std::vector<std::size_t> drawn_per_level;  ///< horses of the last frame drawn at each level
+  double select_ms = 0.0;                    ///< the last frame's coat adoption, culling and level choice
+  double submit_ms = 0.0;                    ///< the last frame's CrowdRenderer::draw (the CPU's side)
 };
 
 /// What RenderSystem needs to choose levels and cull (set_level_of_detail()).

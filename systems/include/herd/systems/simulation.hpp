@@ -13,6 +13,7 @@
 // palettes(), ...).
 
 #include <algorithm>
+#include <chrono>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -120,7 +121,10 @@ class Simulation {
     recycle_.update(registry);
     Status status = skin_.update(registry);
     movement_.update(registry, dt);
+    const auto posing = std::chrono::steady_clock::now();
     animation_.update(registry, dt, palettes_);
+    palettes_ms_ =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - posing).count();
     ++frames_;
     return status;
   }
@@ -138,6 +142,8 @@ class Simulation {
   [[nodiscard]] std::size_t horses() const { return slots_; }
   /// Frames stepped.
   [[nodiscard]] std::uint64_t frames() const { return frames_; }
+  /// Milliseconds the last step spent on the phases and palettes (AnimationSystem).
+  [[nodiscard]] double palettes_ms() const { return palettes_ms_; }
   /// Horses recycled so far.
   [[nodiscard]] std::uint64_t recycled() const { return recycle_.recycled(); }
   /// The number the next new horse gets.
@@ -163,6 +169,7 @@ class Simulation {
   std::vector<glm::mat4> palettes_;
   std::size_t slots_ = 0;
   std::uint64_t frames_ = 0;
+  double palettes_ms_ = 0.0;
 };
 
 }  // namespace herd::systems
