@@ -5,7 +5,6 @@
 #include <vector>
 
 #include "coat_memory.hpp"
-#include "herd/anim/gait.hpp"
 #include "herd/anim/gltf.hpp"
 #include "herd/anim/horse.hpp"
 #include "herd/anim/model_queries.hpp"
@@ -56,10 +55,7 @@ Result<ParadeModel> load_parade_model(const std::filesystem::path& file, const s
   Result<std::size_t> walk = anim::walk_clip(out.model, !clip.empty() ? clip : std::string_view(recipe.clip));
   if (!walk) return out.error(walk.error().message);
   out.walk = *walk;
-  std::optional<float> speed = recipe.speed;
-  if (speed) *speed /= anim::metres_per_unit(anim::model_bounds(out.model));
-  Result<anim::WalkLock> locked =
-      anim::lock_walk(out.model, out.walk, {.forward = recipe.forward}, speed, !foot_lock);
+  Result<anim::WalkLock> locked = systems::lock_walk_for_recipe(recipe, out.model, out.walk, foot_lock);
   if (!locked) return out.error(locked.error().message);
   out.foot_lock = *locked;
   return out;

@@ -50,10 +50,7 @@ Result<VaryModel> prepare_vary_model(anim::Model model, std::string name, const 
   Result<std::size_t> walk = anim::walk_clip(model, !clip_name.empty() ? clip_name : recipe.clip);
   if (!walk) return Error{name_model(walk.error().message, out.name)};
   out.walk_clip = *walk;
-  std::optional<float> speed = recipe.speed;
-  if (speed) *speed /= anim::metres_per_unit(anim::model_bounds(model));
-  Result<anim::WalkLock> locked =
-      anim::lock_walk(model, out.walk_clip, {.forward = recipe.forward}, speed, !foot_lock);
+  Result<anim::WalkLock> locked = systems::lock_walk_for_recipe(recipe, model, out.walk_clip, foot_lock);
   if (!locked) return Error{out.name + ": " + locked.error().message};
   out.foot_lock = *locked;
   Result<anim::Clip> clip = anim::build_clip(model.clips[out.walk_clip], out.skeleton);

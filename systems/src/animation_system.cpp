@@ -63,9 +63,16 @@ bool HerdPaletteJob::run() const {
   const float frame_seconds = clip->duration() / static_cast<float>(clip->num_frames());
   for (const PaletteInstance& h : instances) {
     const std::span<glm::mat4> out = palettes.subspan(static_cast<std::size_t>(h.slot) * n, n);
-    const anim::CrowdPaletteJob crowd{
-        clip,          h.frame,      parents, inverse_binds, h.rest_translations,
-        h.rest_scales, h.locomotion, model,   out,           first_joints};
+    const anim::CrowdPaletteJob crowd{.clip = clip,
+                                      .frame = h.frame,
+                                      .parents = parents,
+                                      .inverse_binds = inverse_binds,
+                                      .rest_translations = h.rest_translations,
+                                      .rest_scales = h.rest_scales,
+                                      .locomotion = h.locomotion,
+                                      .model = model,
+                                      .palette = out,
+                                      .first_joints = first_joints};
     crowd.run();
     const glm::mat4 w = palette_world(h.transform, root_velocity, h.locomotion->stride_scale,
                                       static_cast<float>(h.frame) * frame_seconds, model_yaw);

@@ -795,6 +795,13 @@ Status prepare_model_for_recipe(const Recipe& recipe, anim::Model& model, int fl
   return Ok{};
 }
 
+Result<anim::WalkLock> lock_walk_for_recipe(const Recipe& recipe, anim::Model& model, std::size_t clip,
+                                            bool lock) {
+  std::optional<float> speed = recipe.speed;
+  if (speed) *speed /= anim::metres_per_unit(anim::model_bounds(model));
+  return anim::lock_walk(model, clip, {.forward = recipe.forward}, speed, !lock);
+}
+
 Status validate_recipe(const Recipe& recipe, std::span<const std::string> joint_names,
                        std::span<const std::string> mask_names) {
   return validate_with(recipe, joint_names, mask_names, "the skeleton");

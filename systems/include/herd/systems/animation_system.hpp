@@ -91,7 +91,7 @@ struct PoseCulling {
 /// Advances every horse's walk and writes its palette (AnimationComponent, SkinComponent,
 /// Transform). With pose culling, a horse whose bound over the walk (placed by its root palette,
 /// which is computed first and alone) is outside the view keeps its old palette but for the
-/// root, and is marked culled for the frame: no palette work for the horses no one sees, and a
+/// root, and is marked unposed for the frame: no palette work for the horses no one sees, and a
 /// horse coming into view has this frame's pose. Phases advance for all.
 class AnimationSystem {
  public:

@@ -17,6 +17,7 @@
 
 #include <glm/glm.hpp>
 
+#include "herd/anim/foot_lock.hpp"
 #include "herd/anim/model.hpp"
 #include "herd/anim/result.hpp"
 #include "herd/anim/skeleton.hpp"
@@ -162,6 +163,11 @@ struct Recipe {
 /// ..." for the model's own faults); `model` is unchanged then.
 [[nodiscard]] Status prepare_model_for_recipe(const Recipe& recipe, anim::Model& model, int flat_size,
                                               std::vector<std::string>* warnings = nullptr);
+
+/// anim::lock_walk on `model.clips[clip]` with the recipe's "forward" and its "speed" (m/s, in
+/// the model's own units for the lock); with `lock` false the sliding is only measured.
+[[nodiscard]] Result<anim::WalkLock> lock_walk_for_recipe(const Recipe& recipe, anim::Model& model,
+                                                          std::size_t clip, bool lock = true);
 
 /// Checks the names a recipe uses against a model: every bone among `joint_names`, every image
 /// mask among `mask_names` or the recipe's own `image_masks`.
