@@ -305,8 +305,8 @@ std::string describe_lock(const WalkLock& lock) {
   return text;
 }
 
-Result<WalkLock> lock_walk(Model& model, std::size_t clip, const GaitOptions& options,
-                           std::optional<float> speed, bool measure_only) {
+Result<WalkLockPlan> plan_walk_lock(const Model& model, std::size_t clip, const GaitOptions& options,
+                                    std::optional<float> speed, bool measure_only) {
   if (clip >= model.clips.size()) return Error{"model: animations: no clip " + std::to_string(clip)};
   Result<Skeleton> skeleton = build_skeleton(model.skeleton);
   if (!skeleton) return skeleton.error();
@@ -314,16 +314,17 @@ Result<WalkLock> lock_walk(Model& model, std::size_t clip, const GaitOptions& op
   if (!built) return built.error();
   Result<Gait> gait = analyse_gait(model, *skeleton, *built, options);
   if (!gait) return gait.error();
-  WalkLock out;
+  WalkLockPlan plan;
+  WalkLock& out = plan.lock;
   out.metres_per_unit = metres_per_unit(model_bounds(model));
   out.speed = speed ? *speed : gait->speed;
   Gait walked = *gait;
   walked.speed = out.speed;
   out.sliding_before = contact_sliding(*skeleton, *built, walked);
   out.sliding_after = out.sliding_before;
-  if (measure_only || gait->root_motion || !gait->moves || !(out.speed > 0.0f)) return out;
+  if (measure_only || gait->root_motion || !gait->moves || !(out.speed > 0.0f)) return plan;
   // A clip whose feet already stand still is left exactly as authored.
-  if (out.sliding_before * out.metres_per_unit < negligible_sliding) return out;
+  if (out.sliding_before * out.metres_per_unit < negligible_sliding) return plan;
   Result<FootLock> locked = lock_feet(*skeleton, *built, *gait, out.speed);
   if (!locked) return locked.error();
   Result<Clip> rebuilt = build_clip(locked->clip, *skeleton);
@@ -332,8 +333,16 @@ Result<WalkLock> lock_walk(Model& model, std::size_t clip, const GaitOptions& op
   out.sliding_after = contact_sliding(*skeleton, *rebuilt, walked);
   out.largest_shift = locked->largest_shift;
   out.largest_miss = locked->largest_miss;
-  model.clips[clip] = std::move(locked->clip);
-  return out;
+  plan.clip = std::move(locked->clip);
+  return plan;
+}
+
+Result<WalkLock> lock_walk(Model& model, std::size_t clip, const GaitOptions& options,
+                           std::optional<float> speed, bool measure_only) {
+  Result<WalkLockPlan> plan = plan_walk_lock(model, clip, options, speed, measure_only);
+  if (!plan) return plan.error();
+  if (plan->lock.locked) model.clips[clip] = std::move(plan->clip);
+  return plan->lock;
 }
 
 }  // namespace herd::anim

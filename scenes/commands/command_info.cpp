@@ -37,9 +37,9 @@ std::size_t key_count(const anim::RawClip& clip) {
 double rounded(double value, double per_unit) { return std::round(value * per_unit) / per_unit; }
 
 // The locomotion herd derives from clip `index` (anim::analyse_gait), in metres, and how far its
-// feet slide, as authored and as herd walks it (anim::lock_walk on `walks`, a copy of the model
-// without its images); an "error" member when the clip cannot be analysed.
-nlohmann::json describe_gait(const anim::Model& model, anim::Model& walks, std::size_t index,
+// feet slide, as authored and as herd walks it (anim::plan_walk_lock); an "error" member when the
+// clip cannot be analysed.
+nlohmann::json describe_gait(const anim::Model& model, std::size_t index,
                              const Result<anim::Skeleton>& skeleton, float metres) {
   const anim::RawClip& raw = model.clips[index];
   if (!skeleton) return {{"error", skeleton.error().message}};
@@ -51,8 +51,9 @@ nlohmann::json describe_gait(const anim::Model& model, anim::Model& walks, std::
   for (const anim::Foot& foot : gait->feet) {
     duty[skeleton->joint_names()[static_cast<std::size_t>(foot.joint)]] = rounded(foot.duty_factor, 1000.0);
   }
-  Result<anim::WalkLock> lock = anim::lock_walk(walks, index);
-  if (!lock) return {{"error", lock.error().message}};
+  Result<anim::WalkLockPlan> plan = anim::plan_walk_lock(model, index);
+  if (!plan) return {{"error", plan.error().message}};
+  const anim::WalkLock& lock = plan->lock;
   return {{"root_motion", gait->root_motion},
           {"moves", gait->moves},
           {"forward", anim::forward_name(gait->forward)},
@@ -61,9 +62,9 @@ nlohmann::json describe_gait(const anim::Model& model, anim::Model& walks, std::
           {"strides_per_cycle", gait->strides_per_cycle},
           {"ground_m", rounded(gait->ground * metres, 1000.0)},
           {"duty_factors", duty},
-          {"sliding_m", rounded(lock->sliding_before * metres, 10000.0)},
+          {"sliding_m", rounded(lock.sliding_before * metres, 10000.0)},
           {"locked_sliding_m",
-           lock->locked ? nlohmann::json(rounded(lock->sliding_after * metres, 10000.0)) : nlohmann::json()}};
+           lock.locked ? nlohmann::json(rounded(lock.sliding_after * metres, 10000.0)) : nlohmann::json()}};
 }
 
 nlohmann::json describe(const std::string& file, const anim::Model& model,
@@ -109,9 +110,6 @@ nlohmann::json describe(const std::string& file, const anim::Model& model,
     out["joints"]["root"] = skeleton->joint_names()[static_cast<std::size_t>(anim::root_joint(*skeleton))];
   out["metres_per_unit"] = metres;
   out["clips"] = nlohmann::json::array();
-  anim::Model walks = model;
-  walks.images.clear();
-  walks.masks.clear();
   for (std::size_t index = 0; index < model.clips.size(); ++index) {
     const anim::RawClip& clip = model.clips[index];
     out["clips"].push_back({{"name", clip.name},
@@ -120,7 +118,7 @@ nlohmann::json describe(const std::string& file, const anim::Model& model,
                             {"fps", clip.duration > 0.0f ? double(frame_count(clip)) / clip.duration : 0.0},
                             {"channels", clip.channels.size()},
                             {"keys", key_count(clip)},
-                            {"locomotion", describe_gait(model, walks, index, skeleton, metres)}});
+                            {"locomotion", describe_gait(model, index, skeleton, metres)}});
   }
   auto images = [](const std::vector<anim::Image>& list) {
     nlohmann::json array = nlohmann::json::array();

@@ -10,8 +10,14 @@ dir=$3
 rm -rf "$dir"
 "$herd" parade --window --frames 300 --out "$dir" --size 320x180 --texture-size 64 --horses 3 --quiet &
 parade=$!
-xdotool search --sync --name '^herd parade$' >/dev/null
-sleep 1
+xdotool search --sync --onlyvisible --name '^herd parade$' >/dev/null
+# Drag only once the window draws: frames land in DIR.partial as they are made.
+waited=0
+while [ ! -e "$dir.partial/frame_00010.png" ]; do
+  [ $waited -lt 600 ] || { echo "the parade drew no frames"; exit 1; }
+  sleep 0.1
+  waited=$((waited + 1))
+done
 xdotool mousemove 160 90 mousedown 1
 step=0
 while [ $step -lt 10 ]; do

@@ -50,6 +50,13 @@ struct WalkLock {
   float metres_per_unit = 1.0f;  ///< metres_per_unit(model_bounds(model)), for reports
 };
 
+/// What lock_walk() would do, without touching the model: its findings, and the locked clip
+/// when `lock.locked` (else an empty clip).
+struct WalkLockPlan {
+  WalkLock lock;
+  RawClip clip;
+};
+
 /// Locks the feet of `model.clips[clip]` when it walks in place (analyse_gait on the model, with
 /// `options`), at `speed` (model units/s) when given, else at the speed its feet give, and puts
 /// the locked clip in its place (same name and duration). A clip with root motion, one that
@@ -59,6 +66,12 @@ struct WalkLock {
 [[nodiscard]] Result<WalkLock> lock_walk(Model& model, std::size_t clip, const GaitOptions& options = {},
                                          std::optional<float> speed = std::nullopt,
                                          bool measure_only = false);
+
+/// lock_walk()'s work on a model it leaves as it is (for reports: `herd info`).
+[[nodiscard]] Result<WalkLockPlan> plan_walk_lock(const Model& model, std::size_t clip,
+                                                  const GaitOptions& options = {},
+                                                  std::optional<float> speed = std::nullopt,
+                                                  bool measure_only = false);
 
 /// One phrase for people: "" when nothing was locked, else how far the feet slid before and after
 /// ("its feet held on the ground: 5.6 cm of sliding as authored, 0.6 cm now").
