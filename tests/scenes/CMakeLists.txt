@@ -226,12 +226,17 @@ add_test(NAME herd.vary.two_horses
 set_tests_properties(herd.vary.two_horses PROPERTIES FIXTURES_SETUP herd_vary_files TIMEOUT 120)
 find_program(HERD_NODE node)
 set(herd_gltf_validator ${PROJECT_SOURCE_DIR}/tools/gltf-validator)
-if(HERD_NODE AND EXISTS ${herd_gltf_validator}/node_modules/gltf-validator/package.json)
-  add_test(NAME herd.vary.gltf_validator
-           COMMAND ${CMAKE_COMMAND} -DMODE=validate -DNODE=${HERD_NODE} -DVALIDATE=${herd_gltf_validator}/validate.js
-                   -DFILE=${herd_vary_dir}/two/horse_0001.glb -P ${herd_vary_script})
-  set_tests_properties(herd.vary.gltf_validator PROPERTIES FIXTURES_REQUIRED herd_vary_files TIMEOUT 120)
-endif()
+# Test NAME: the GLB FILE that the fixture FIXTURE's vary run wrote passes the validator (when
+# node and the validator are installed).
+function(herd_validate_vary_glb name file fixture)
+  if(HERD_NODE AND EXISTS ${herd_gltf_validator}/node_modules/gltf-validator/package.json)
+    add_test(NAME ${name}
+             COMMAND ${CMAKE_COMMAND} -DMODE=validate -DNODE=${HERD_NODE} -DVALIDATE=${herd_gltf_validator}/validate.js
+                     -DFILE=${file} -P ${herd_vary_script})
+    set_tests_properties(${name} PROPERTIES FIXTURES_REQUIRED ${fixture} TIMEOUT 120)
+  endif()
+endfunction()
+herd_validate_vary_glb(herd.vary.gltf_validator ${herd_vary_dir}/two/horse_0001.glb herd_vary_files)
 if(HERD_FOX_MODEL)
   # A fox of the shipped recipe, its walk with the paws held on the ground, also passes.
   add_test(NAME herd.vary.fox
@@ -239,12 +244,7 @@ if(HERD_FOX_MODEL)
                    "-DARGS=--count;1;--texture-size;64;--model;${HERD_FOX_MODEL};--recipe;${PROJECT_SOURCE_DIR}/systems/recipes/fox.json"
                    -DCOUNT=1 -DOUT=${herd_vary_dir}/fox -P ${herd_vary_script})
   set_tests_properties(herd.vary.fox PROPERTIES FIXTURES_SETUP herd_vary_fox TIMEOUT 120)
-  if(HERD_NODE AND EXISTS ${herd_gltf_validator}/node_modules/gltf-validator/package.json)
-    add_test(NAME herd.vary.fox_gltf_validator
-             COMMAND ${CMAKE_COMMAND} -DMODE=validate -DNODE=${HERD_NODE} -DVALIDATE=${herd_gltf_validator}/validate.js
-                     -DFILE=${herd_vary_dir}/fox/horse_0000.glb -P ${herd_vary_script})
-    set_tests_properties(herd.vary.fox_gltf_validator PROPERTIES FIXTURES_REQUIRED herd_vary_fox TIMEOUT 120)
-  endif()
+  herd_validate_vary_glb(herd.vary.fox_gltf_validator ${herd_vary_dir}/fox/horse_0000.glb herd_vary_fox)
 endif()
 foreach(bad recipe model count)
   if(bad STREQUAL "recipe")
