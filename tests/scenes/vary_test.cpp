@@ -231,7 +231,18 @@ TEST(VaryHorse, AModelWithoutAWalkIsRefused) {
 
 // --- the command ------------------------------------------------------------------------------
 
-class VaryCommand : public VaryTest {};
+class VaryCommand : public VaryTest {
+ protected:
+  // The test-made walker of `options` as walker.glb and its recipe as walker.json in the test's
+  // folder: {model, recipe}.
+  std::pair<fs::path, fs::path> walker_files(const herd::testing::WalkerOptions& options) {
+    const fs::path model = root_ / "walker.glb";
+    EXPECT_TRUE(anim::save_glb(herd::testing::walker_model(options), model).has_value());
+    const fs::path recipe = root_ / "walker.json";
+    write_text(recipe, herd::testing::walker_recipe_json);
+    return {model, recipe};
+  }
+};
 
 TEST_F(VaryCommand, WritesEachHorseAndAReport) {
   const fs::path out = root_ / "out";
@@ -596,11 +607,7 @@ TEST_F(VaryCommand, HelpNamesEveryFlag) {
 // --- the progress bar -------------------------------------------------------------------------
 
 TEST_F(VaryCommand, AnInPlaceWalkerInCentimetresWithTwoMeshesVaries) {
-  const fs::path model = root_ / "walker.glb";
-  ASSERT_TRUE(
-      anim::save_glb(herd::testing::walker_model({.unit = 100.0f, .two_meshes = true}), model).has_value());
-  const fs::path recipe = root_ / "walker.json";
-  write_text(recipe, herd::testing::walker_recipe_json);
+  const auto [model, recipe] = walker_files({.unit = 100.0f, .two_meshes = true});
   const fs::path out = root_ / "out";
   const Outcome result = run_herd({"vary", "--count", "2", "--texture-size", "64", "--model", model.string(),
                                    "--recipe", recipe.string(), "--out", out.string()});
@@ -625,13 +632,7 @@ TEST_F(VaryCommand, AnInPlaceWalkerInCentimetresWithTwoMeshesVaries) {
 // Two meshes with a texture each: both textures share one coat (an atlas of two cells a row),
 // and both are varied.
 TEST_F(VaryCommand, TwoTexturesOnOneSkinAreBothVaried) {
-  const fs::path model = root_ / "walker.glb";
-  ASSERT_TRUE(
-      anim::save_glb(herd::testing::walker_model({.unit = 100.0f, .two_meshes = true, .two_textures = true}),
-                     model)
-          .has_value());
-  const fs::path recipe = root_ / "walker.json";
-  write_text(recipe, herd::testing::walker_recipe_json);
+  const auto [model, recipe] = walker_files({.unit = 100.0f, .two_meshes = true, .two_textures = true});
   const fs::path out = root_ / "out";
   const Outcome result = run_herd({"vary", "--count", "3", "--texture-size", "64", "--model", model.string(),
                                    "--recipe", recipe.string(), "--out", out.string()});
