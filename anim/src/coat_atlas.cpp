@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 #include <string>
+#include <utility>
 
 namespace herd::anim {
 
@@ -44,8 +45,17 @@ bool tiles(const Model& model, int image) {
   return false;
 }
 
+// A size × size image of `channels`, every byte 0.
+Image blank(std::string name, int size, int channels) {
+  Image image{std::move(name), size, size, channels, {}};
+  image.pixels.assign(
+      static_cast<std::size_t>(size) * static_cast<std::size_t>(size) * static_cast<std::size_t>(channels),
+      0);
+  return image;
+}
+
 // Copies `image` (cell × cell) into `atlas` at texel (x0, y0), grey and RGB widened to the
-// atlas's channels (alpha opaque).
+// atlas's channels (alpha opaque); as it is where both have one channel.
 void blit(const Image& image, Image& atlas, int x0, int y0) {
   const auto in_channels = static_cast<std::size_t>(image.channels);
   const auto out_channels = static_cast<std::size_t>(atlas.channels);
@@ -172,10 +182,7 @@ Result<CoatAtlas> pack_coat_atlas(Model& model, int max_size, std::vector<std::s
     return Error{"coat atlas: " + std::to_string(packed.size()) + " textures do not fit " +
                  std::to_string(result.size) + " texels"};
 
-  Image atlas{"coat_atlas", result.size, result.size, channels, {}};
-  atlas.pixels.assign(static_cast<std::size_t>(result.size) * static_cast<std::size_t>(result.size) *
-                          static_cast<std::size_t>(channels),
-                      0);
+  Image atlas = blank("coat_atlas", result.size, channels);
   const auto cell_origin = [&](std::size_t k) {
     return glm::ivec2(static_cast<int>(k) % result.cells * cell, static_cast<int>(k) / result.cells * cell);
   };
@@ -194,20 +201,10 @@ Result<CoatAtlas> pack_coat_atlas(Model& model, int max_size, std::vector<std::s
       for (glm::vec2& uv : primitive.uvs) uv = origin + glm::clamp(uv, 0.0f, 1.0f) * scale;
     }
   }
-  // Masks, made for the coat's texture, into its cell.
+  // Masks (one channel), made for the coat's texture, into its cell.
   for (Image& mask : model.masks) {
-    Image placed{mask.name, result.size, result.size, mask.channels, {}};
-    placed.pixels.assign(static_cast<std::size_t>(result.size) * static_cast<std::size_t>(result.size) *
-                             static_cast<std::size_t>(mask.channels),
-                         0);
-    const Image resized = resize_image(mask, cell, cell);
-    for (int y = 0; y < cell; ++y) {
-      std::copy_n(&resized.pixels[static_cast<std::size_t>(y) * static_cast<std::size_t>(cell) *
-                                  static_cast<std::size_t>(mask.channels)],
-                  static_cast<std::size_t>(cell) * static_cast<std::size_t>(mask.channels),
-                  &placed.pixels[static_cast<std::size_t>(y) * static_cast<std::size_t>(result.size) *
-                                 static_cast<std::size_t>(mask.channels)]);
-    }
+    Image placed = blank(mask.name, result.size, mask.channels);
+    blit(resize_image(mask, cell, cell), placed, 0, 0);
     mask = std::move(placed);
   }
   // The atlas in the coat's place; the other packed images go, the materials follow.
