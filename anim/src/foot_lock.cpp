@@ -318,6 +318,7 @@ Result<WalkLockPlan> plan_walk_lock(const Model& model, std::size_t clip, const 
   WalkLock& out = plan.lock;
   out.metres_per_unit = metres_per_unit(model_bounds(model));
   out.speed = speed ? *speed : gait->speed;
+  plan.gait = *gait;
   Gait walked = *gait;
   walked.speed = out.speed;
   out.sliding_before = contact_sliding(*skeleton, *built, walked);

@@ -36,31 +36,28 @@ std::size_t key_count(const anim::RawClip& clip) {
 // Rounded for reading: millimetres and thousandths, as the text output prints them.
 double rounded(double value, double per_unit) { return std::round(value * per_unit) / per_unit; }
 
-// The locomotion herd derives from clip `index` (anim::analyse_gait), in metres, and how far its
-// feet slide, as authored and as herd walks it (anim::plan_walk_lock); an "error" member when the
-// clip cannot be analysed.
+// The locomotion herd derives from clip `index` (anim::analyse_gait, through
+// anim::plan_walk_lock), in metres, and how far its feet slide, as authored and as herd walks
+// it; an "error" member when the clip cannot be analysed.
 nlohmann::json describe_gait(const anim::Model& model, std::size_t index,
                              const Result<anim::Skeleton>& skeleton, float metres) {
-  const anim::RawClip& raw = model.clips[index];
   if (!skeleton) return {{"error", skeleton.error().message}};
-  Result<anim::Clip> clip = anim::build_clip(raw, *skeleton);
-  if (!clip) return {{"error", clip.error().message}};
-  Result<anim::Gait> gait = anim::analyse_gait(model, *skeleton, *clip);
-  if (!gait) return {{"error", gait.error().message}};
-  nlohmann::json duty = nlohmann::json::object();
-  for (const anim::Foot& foot : gait->feet) {
-    duty[skeleton->joint_names()[static_cast<std::size_t>(foot.joint)]] = rounded(foot.duty_factor, 1000.0);
-  }
+  // The clip's gait and its foot locking, found together.
   Result<anim::WalkLockPlan> plan = anim::plan_walk_lock(model, index);
   if (!plan) return {{"error", plan.error().message}};
+  const anim::Gait& gait = plan->gait;
   const anim::WalkLock& lock = plan->lock;
-  return {{"root_motion", gait->root_motion},
-          {"moves", gait->moves},
-          {"forward", anim::forward_name(gait->forward)},
-          {"speed_mps", rounded(gait->speed * metres, 1000.0)},
-          {"stride_m", rounded(gait->stride * metres, 1000.0)},
-          {"strides_per_cycle", gait->strides_per_cycle},
-          {"ground_m", rounded(gait->ground * metres, 1000.0)},
+  nlohmann::json duty = nlohmann::json::object();
+  for (const anim::Foot& foot : gait.feet) {
+    duty[skeleton->joint_names()[static_cast<std::size_t>(foot.joint)]] = rounded(foot.duty_factor, 1000.0);
+  }
+  return {{"root_motion", gait.root_motion},
+          {"moves", gait.moves},
+          {"forward", anim::forward_name(gait.forward)},
+          {"speed_mps", rounded(gait.speed * metres, 1000.0)},
+          {"stride_m", rounded(gait.stride * metres, 1000.0)},
+          {"strides_per_cycle", gait.strides_per_cycle},
+          {"ground_m", rounded(gait.ground * metres, 1000.0)},
           {"duty_factors", duty},
           {"sliding_m", rounded(lock.sliding_before * metres, 10000.0)},
           {"locked_sliding_m",

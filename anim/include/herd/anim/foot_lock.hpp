@@ -50,11 +50,12 @@ struct WalkLock {
   float metres_per_unit = 1.0f;  ///< metres_per_unit(model_bounds(model)), for reports
 };
 
-/// What lock_walk() would do, without touching the model: its findings, and the locked clip
-/// when `lock.locked` (else an empty clip).
+/// What lock_walk() would do, without touching the model: its findings, the locked clip when
+/// `lock.locked` (else an empty clip) and the gait it found.
 struct WalkLockPlan {
   WalkLock lock;
   RawClip clip;
+  Gait gait;  ///< the clip's gait as it came (analyse_gait on the model)
 };
 
 /// Locks the feet of `model.clips[clip]` when it walks in place (analyse_gait on the model, with
