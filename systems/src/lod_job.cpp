@@ -96,9 +96,10 @@ bool LodJob::run() const {
   return true;
 }
 
+float palette_scale(const glm::mat4& root) { return std::max(glm::length(glm::vec3(root[0])), 1e-6f); }
+
 BoundingSphere root_sphere(const glm::mat4& root, glm::vec3 centre, float radius) {
-  const float scale = std::max(glm::length(glm::vec3(root[0])), 1e-6f);
-  return {glm::vec3(root * glm::vec4(centre, 1.0f)), radius * scale};
+  return {glm::vec3(root * glm::vec4(centre, 1.0f)), radius * palette_scale(root)};
 }
 
 }  // namespace herd::systems

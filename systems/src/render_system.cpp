@@ -50,7 +50,7 @@ Status RenderSystem::choose_levels(std::span<const glm::mat4> palettes, const re
     // horse's (palettes are world space: the instance transforms are identity).
     const glm::mat4& root = palettes[std::size_t{slot} * joints];
     spheres_[i] = root_sphere(root, detail_->bound_centre, detail_->bound_radius);
-    scales_[i] = std::max(glm::length(glm::vec3(root[0])), 1e-6f);
+    scales_[i] = palette_scale(root);
     if (slot >= slot_levels_.size()) {
       slot_levels_.resize(std::size_t{slot} + 1, no_previous_level);
       slot_serials_.resize(std::size_t{slot} + 1, 0);

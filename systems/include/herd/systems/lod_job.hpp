@@ -59,6 +59,9 @@ struct LodJob {
 /// Pixels that a length of `metres` covers on screen at `distance` metres from the eye.
 [[nodiscard]] float projected_pixels(float metres, float distance, const LodCamera& camera);
 
+/// A root palette's scale: world metres per model metre (the length of its first column).
+[[nodiscard]] float palette_scale(const glm::mat4& root);
+
 /// Where a bound in the root palette's space (anim::RootBound: `centre`, `radius`) lies for a
 /// horse whose root palette is `root`: its centre carried by the palette, its radius scaled by the
 /// palette's scale (palettes are world space).
