@@ -57,17 +57,13 @@ glm::quat rotation_between(glm::vec3 from, glm::vec3 to) {
   return glm::normalize(glm::quat(1.0f + glm::dot(from, to), axis.x, axis.y, axis.z));
 }
 
-// The sample ranges [first, last] (last >= first, possibly past count: it wraps) of each contact
-// phase range on a grid of `count` samples, in order of first.
-std::vector<std::pair<int, int>> contact_samples(const Foot& foot, int count) {
+// The pose ranges [first, last] (last >= first, possibly past count: it wraps) of each of the
+// foot's contacts on a grid of `count` poses, in order of first.
+std::vector<std::pair<int, int>> contact_ranges(const Foot& foot, int count) {
   std::vector<std::pair<int, int>> ranges;
-  const auto n = static_cast<float>(count);
   for (const Contact& contact : foot.contacts) {
-    const int first = static_cast<int>(std::ceil(contact.start * n)) % count;
-    int end = static_cast<int>(std::ceil(contact.end * n));
-    if (contact.end <= contact.start) end += count;
-    if (end <= first) continue;
-    ranges.emplace_back(first, end - 1);
+    const ContactSamples samples = contact_samples(contact, count);
+    if (samples.end > samples.first) ranges.emplace_back(samples.first, samples.end - 1);
   }
   std::sort(ranges.begin(), ranges.end());
   return ranges;
@@ -224,7 +220,7 @@ Result<FootLock> lock_feet(const Skeleton& skeleton, const Clip& clip, const Gai
   FootLock out;
   for (const Foot& foot : gait.feet) {
     const Limb limb = limb_of(skeleton, foot);
-    const std::vector<std::pair<int, int>> contacts = contact_samples(foot, count);
+    const std::vector<std::pair<int, int>> contacts = contact_ranges(foot, count);
     if (limb.hip < 0 || contacts.empty()) continue;
     const auto ground_at = [&](int i) {
       const glm::vec4& p = models[wrap(i)][static_cast<std::size_t>(foot.joint)][3];

@@ -130,6 +130,19 @@ int common_ancestor(std::span<const int> parents, const std::vector<Foot>& feet)
 
 }  // namespace
 
+ContactSamples contact_samples(const Contact& contact, int count) {
+  const auto n = static_cast<float>(count);
+  ContactSamples samples{static_cast<int>(std::ceil(contact.start * n)),
+                         static_cast<int>(std::ceil(contact.end * n))};
+  if (contact.end <= contact.start) samples.end += count;
+  // A start within the last pose's step rounds up to the next cycle's first pose.
+  if (samples.first >= count) {
+    samples.first -= count;
+    samples.end -= count;
+  }
+  return samples;
+}
+
 Bounds skeleton_bounds(const Skeleton& skeleton) {
   const std::vector<glm::mat4> rest = model_matrices(skeleton.parents(), skeleton.rest_pose());
   Bounds bounds;

@@ -69,13 +69,12 @@ float contact_speed(const Skeleton& skeleton, const Clip& clip, std::span<const 
   float squares = 0.0f;
   for (std::size_t f = 0; f < gait.feet.size(); ++f) {
     for (const Contact& contact : gait.feet[f].contacts) {
-      const int first = static_cast<int>(std::ceil(contact.start * static_cast<float>(count)));
-      int last = static_cast<int>(std::ceil(contact.end * static_cast<float>(count)));
-      if (contact.end <= contact.start) last += count;
-      if (last <= first) continue;
-      const float seconds = static_cast<float>(last - first) * dt;
+      const auto [first, end] = contact_samples(contact, count);
+      if (end <= first) continue;
+      // From the contact's first pose to the one after its last.
+      const float seconds = static_cast<float>(end - first) * dt;
       const glm::vec3 d =
-          feet[f][static_cast<std::size_t>(last % count)] - feet[f][static_cast<std::size_t>(first % count)];
+          feet[f][static_cast<std::size_t>(end % count)] - feet[f][static_cast<std::size_t>(first)];
       moved += glm::dot(d, gait.forward) * seconds;
       squares += seconds * seconds;
     }

@@ -56,6 +56,22 @@ TEST(Gait, RootJointIsTheParentlessJointWithTheMostDescendants) {
   EXPECT_EQ(root_joint(horse().skeleton), 0);
 }
 
+TEST(Gait, ContactSamplesAreThePosesWithinAContact) {
+  // On 10 poses a cycle: phases 0.2..0.55 hold poses 2..5.
+  EXPECT_EQ(contact_samples({0.2f, 0.55f}, 10).first, 2);
+  EXPECT_EQ(contact_samples({0.2f, 0.55f}, 10).end, 6);
+  // Wrapping round: 0.8..0.15 holds poses 8, 9, 10 (0 a cycle on) and 11 (1).
+  EXPECT_EQ(contact_samples({0.8f, 0.15f}, 10).first, 8);
+  EXPECT_EQ(contact_samples({0.8f, 0.15f}, 10).end, 12);
+  // A start within the last pose's step begins at the next cycle's first pose: 0.95..0.3 holds
+  // poses 0..2, not a cycle and a third.
+  EXPECT_EQ(contact_samples({0.95f, 0.3f}, 10).first, 0);
+  EXPECT_EQ(contact_samples({0.95f, 0.3f}, 10).end, 3);
+  // Between two poses: none.
+  const ContactSamples none = contact_samples({0.21f, 0.29f}, 10);
+  EXPECT_LE(none.end, none.first);
+}
+
 TEST(Gait, ForwardAxesParseAndPrint) {
   EXPECT_EQ(parse_forward("+Z"), glm::vec3(0.0f, 0.0f, 1.0f));
   EXPECT_EQ(parse_forward("-x"), glm::vec3(-1.0f, 0.0f, 0.0f));

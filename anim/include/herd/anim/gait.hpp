@@ -64,6 +64,17 @@ struct Contact {
   float end = 0.0f;
 };
 
+/// The poses of a contact on a grid of `count` poses a cycle (pose i at phase i / count): from
+/// `first` (0 <= first < count) up to but not including `end` (past count where it wraps round);
+/// end <= first when no pose falls within it.
+struct ContactSamples {
+  int first = 0;
+  int end = 0;
+};
+
+/// `contact`'s poses on a grid of `count` (> 0).
+[[nodiscard]] ContactSamples contact_samples(const Contact& contact, int count);
+
 /// A limb's end joint and what the clip does with it.
 struct Foot {
   int joint = -1;                 ///< the end joint
