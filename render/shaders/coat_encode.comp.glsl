@@ -13,6 +13,7 @@
 layout(local_size_x = 8, local_size_y = 8) in;
 uniform sampler2D u_source;  // unit 0
 uniform int u_level;
+uniform int u_first_row;  // the dispatch's first block row (a level encoded in slices)
 #ifdef HERD_BC7
 layout(rgba32ui, binding = 0) writeonly uniform uimage2D u_blocks;
 const int palette_size = 16;
@@ -206,7 +207,7 @@ bool refit(Block block, out vec3 a, out vec3 b) {
 }
 
 void main() {
-  ivec2 block_at = ivec2(gl_GlobalInvocationID.xy);
+  ivec2 block_at = ivec2(gl_GlobalInvocationID.xy) + ivec2(0, u_first_row);
   ivec2 blocks = imageSize(u_blocks);
   if (block_at.x >= blocks.x || block_at.y >= blocks.y) return;
   ivec2 size = textureSize(u_source, u_level);

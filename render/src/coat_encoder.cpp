@@ -47,6 +47,18 @@ std::uint32_t gl_internal_format(CoatFormat format) {
   return 0;
 }
 
+TextureFormat texture_format(CoatFormat format) {
+  switch (format) {
+    case CoatFormat::rgba8:
+      return TextureFormat::rgba8;
+    case CoatFormat::bc1:
+      return TextureFormat::bc1;
+    case CoatFormat::bc7:
+      return TextureFormat::bc7;
+  }
+  return TextureFormat::rgba8;
+}
+
 std::uint32_t gl_srgb_internal_format(CoatFormat format) {
   switch (format) {
     case CoatFormat::rgba8:
@@ -146,24 +158,39 @@ std::uint32_t CoatEncoder::blocks_for(int width, int height, CoatFormat format) 
 
 Status CoatEncoder::encode_level(std::uint32_t source, int level, int size, CoatFormat format,
                                  std::uint32_t destination, int layer) const {
+  const int side = std::max(1, size >> level);
+  return encode_rows(source, level, size, format, destination, layer, 0, (side + 3) / 4);
+}
+
+Status CoatEncoder::encode_rows(std::uint32_t source, int level, int size, CoatFormat format,
+                                std::uint32_t destination, int layer, int first_row, int rows) const {
   if (format == CoatFormat::rgba8) return Error{"coat encoder: format: rgba8 is not a compressed format"};
   const int side = std::max(1, size >> level);
+  const int across = (side + 3) / 4;
+  if (first_row < 0 || rows < 0 || first_row + rows > across) {
+    return Error{"coat encoder: rows " + std::to_string(first_row) + " + " + std::to_string(rows) +
+                 " outside the level's " + std::to_string(across)};
+  }
+  if (rows == 0) return Ok{};
   const std::uint32_t blocks = blocks_for(side, side, format);
   const gl::Program& program = format == CoatFormat::bc1 ? bc1_ : bc7_;
   glUseProgram(program.id());
   glProgramUniform1i(program.id(), glGetUniformLocation(program.id(), "u_level"), level);
+  glProgramUniform1i(program.id(), glGetUniformLocation(program.id(), "u_first_row"), first_row);
   glBindTextureUnit(0, source);
   glBindImageTexture(0, blocks, 0, GL_FALSE, 0, GL_WRITE_ONLY,
                      format == CoatFormat::bc1 ? GL_RG32UI : GL_RGBA32UI);
-  const int across = (side + 3) / 4;
-  const auto groups = static_cast<GLuint>((across + group_size - 1) / group_size);
-  glDispatchCompute(groups, groups, 1);
+  glDispatchCompute(static_cast<GLuint>((across + group_size - 1) / group_size),
+                    static_cast<GLuint>((rows + group_size - 1) / group_size), 1);
   glMemoryBarrier(GL_TEXTURE_UPDATE_BARRIER_BIT | GL_SHADER_IMAGE_ACCESS_BARRIER_BIT);
+  GLint target = 0;
+  glGetTextureParameteriv(destination, GL_TEXTURE_TARGET, &target);
   if (side >= 4) {
     // The blocks as texels of the integer texture, copied into the compressed level: the copy's
-    // extent is in the source's texels (blocks), the destination's region is that many blocks.
-    glCopyImageSubData(blocks, GL_TEXTURE_2D, 0, 0, 0, 0, destination, GL_TEXTURE_2D_ARRAY, level, 0, 0,
-                       layer, across, across, 1);
+    // extent is in the source's texels (blocks), the destination's region is that many blocks,
+    // its offset in the level's texels.
+    glCopyImageSubData(blocks, GL_TEXTURE_2D, 0, 0, first_row, 0, destination, static_cast<GLenum>(target),
+                       level, 0, 4 * first_row, layer, across, rows, 1);
   } else {
     // A level smaller than a block (2² and 1²) is no whole block, which a copy cannot address:
     // its one block goes through a buffer instead, on the GPU (no wait for the dispatch).
@@ -175,8 +202,13 @@ Status CoatEncoder::encode_level(std::uint32_t source, int level, int size, Coat
     glBindBuffer(GL_PIXEL_UNPACK_BUFFER, small_level_.id());
     GLint stored = 0;  // the layer's own format (the sRGB twin, say), which the upload must name
     glGetTextureLevelParameteriv(destination, level, GL_TEXTURE_INTERNAL_FORMAT, &stored);
-    glCompressedTextureSubImage3D(destination, level, 0, 0, layer, side, side, 1, static_cast<GLenum>(stored),
-                                  bytes, nullptr);
+    if (target == GL_TEXTURE_2D_ARRAY) {
+      glCompressedTextureSubImage3D(destination, level, 0, 0, layer, side, side, 1, static_cast<GLenum>(stored),
+                                    bytes, nullptr);
+    } else {
+      glCompressedTextureSubImage2D(destination, level, 0, 0, side, side, static_cast<GLenum>(stored), bytes,
+                                    nullptr);
+    }
     glBindBuffer(GL_PIXEL_UNPACK_BUFFER, 0);
   }
   glBindImageTexture(0, 0, 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RG32UI);

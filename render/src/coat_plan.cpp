@@ -163,6 +163,7 @@ Result<CoatPlan> plan_coat(const CoatPlanInput& in) {
     return Error{"coat plan: the size layout's image mask tiles are not one per image mask"};
   }
   if (in.filter_slices < 1) return Error{"coat plan: filter slices: must be at least 1"};
+  if (in.encode_slices < 0) return Error{"coat plan: encode slices: must not be negative"};
 
   CoatPlan plan;
   plan.size = in.size;
@@ -229,6 +230,7 @@ Result<CoatPlan> plan_coat(const CoatPlanInput& in) {
     }
   }
   plan.steps.push_back({CoatStep::Kind::mipmaps, -1, 0, 0});
+  for (int s = 0; s < in.encode_slices; ++s) plan.steps.push_back({CoatStep::Kind::encode, -1, 0, s});
   return plan;
 }
 

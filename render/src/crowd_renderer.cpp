@@ -484,14 +484,18 @@ Status CrowdRenderer::set_layer(std::uint32_t layer, std::uint32_t texture) {
                   std::to_string(height) + ", layers are " + std::to_string(s.size) + "x" +
                   std::to_string(s.size));
   }
-  if (format != GL_RGBA8 && format != GL_SRGB8_ALPHA8) {
-    return s.fail("crowd renderer: set_layer: texture format is not RGBA8");
+  const CoatFormat layers_format = s.config.coat_format;
+  const bool encoded = layers_format != CoatFormat::rgba8 &&
+                       static_cast<std::uint32_t>(format) == gl_internal_format(layers_format);
+  if (format != GL_RGBA8 && format != GL_SRGB8_ALPHA8 && !encoded) {
+    return s.fail("crowd renderer: set_layer: texture format is neither RGBA8 nor the layers' " +
+                  std::string(to_string(layers_format)));
   }
   if (levels < s.levels) {
     return s.fail("crowd renderer: set_layer: texture has " + std::to_string(levels) + " mip levels, " +
                   std::to_string(s.levels) + " needed");
   }
-  if (s.encoder) {
+  if (s.encoder && !encoded) {
     if (Status encoded =
             s.encoder->encode(texture, s.size, s.config.coat_format, s.coats.id(), static_cast<int>(layer));
         !encoded) {

@@ -66,8 +66,16 @@ std::string_view to_string(TextureFormat format) {
       return "rgba32f";
     case TextureFormat::r32f:
       return "r32f";
+    case TextureFormat::bc1:
+      return "bc1";
+    case TextureFormat::bc7:
+      return "bc7";
   }
   return "unknown";
+}
+
+bool block_compressed(TextureFormat format) {
+  return format == TextureFormat::bc1 || format == TextureFormat::bc7;
 }
 
 std::size_t bytes_per_pixel(TextureFormat format) {
@@ -88,6 +96,9 @@ std::size_t bytes_per_pixel(TextureFormat format) {
       return 16;
     case TextureFormat::r32f:
       return 4;
+    case TextureFormat::bc1:
+    case TextureFormat::bc7:
+      return 0;
   }
   return 0;
 }
@@ -97,7 +108,10 @@ int channel_count(TextureFormat format) {
     case TextureFormat::rgba8:
     case TextureFormat::rgba16f:
     case TextureFormat::rgba32f:
+    case TextureFormat::bc7:
       return 4;
+    case TextureFormat::bc1:
+      return 3;
     case TextureFormat::rg8:
     case TextureFormat::rg16f:
       return 2;
@@ -127,6 +141,10 @@ std::uint32_t gl_internal_format(TextureFormat format) {
       return GL_RGBA32F;
     case TextureFormat::r32f:
       return GL_R32F;
+    case TextureFormat::bc1:
+      return GL_COMPRESSED_RGB_S3TC_DXT1_EXT;
+    case TextureFormat::bc7:
+      return GL_COMPRESSED_RGBA_BPTC_UNORM;
   }
   return GL_RGBA8;
 }
@@ -144,7 +162,11 @@ std::size_t target_bytes(const TargetKey& key) {
   for (int level = 0; level < levels; ++level) {
     const auto w = static_cast<std::size_t>(std::max(1, key.width >> level));
     const auto h = static_cast<std::size_t>(std::max(1, key.height >> level));
-    bytes += w * h * bytes_per_pixel(key.format);
+    if (block_compressed(key.format)) {
+      bytes += ((w + 3) / 4) * ((h + 3) / 4) * (key.format == TextureFormat::bc1 ? 8 : 16);
+    } else {
+      bytes += w * h * bytes_per_pixel(key.format);
+    }
   }
   return bytes;
 }
@@ -254,23 +276,29 @@ Status ResourceManager::allocate(Slot& slot, const TargetKey& key) {
   glTextureParameteri(texture.id(), GL_TEXTURE_MAG_FILTER, GL_LINEAR);
   glTextureParameteri(texture.id(), GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
   glTextureParameteri(texture.id(), GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-  gl::Framebuffer framebuffer = gl::create_framebuffer();
-  glNamedFramebufferTexture(framebuffer.id(), GL_COLOR_ATTACHMENT0, texture.id(), 0);
+  // A compressed coat cannot be drawn into: it has no framebuffer.
+  gl::Framebuffer framebuffer;
+  if (!block_compressed(key.format)) {
+    framebuffer = gl::create_framebuffer();
+    glNamedFramebufferTexture(framebuffer.id(), GL_COLOR_ATTACHMENT0, texture.id(), 0);
+  }
   const GLenum error = glGetError();
   if (error != GL_NO_ERROR) {
     return Error{"resource manager: target " + describe(key) + ": allocation failed (GL error " + hex(error) +
                  (error == GL_OUT_OF_MEMORY ? ", out of memory)" : ")")};
   }
-  const GLenum status = glCheckNamedFramebufferStatus(framebuffer.id(), GL_FRAMEBUFFER);
-  if (status != GL_FRAMEBUFFER_COMPLETE) {
-    return Error{"resource manager: target " + describe(key) + ": framebuffer incomplete (status " +
-                 hex(status) + ")"};
+  if (framebuffer) {
+    const GLenum status = glCheckNamedFramebufferStatus(framebuffer.id(), GL_FRAMEBUFFER);
+    if (status != GL_FRAMEBUFFER_COMPLETE) {
+      return Error{"resource manager: target " + describe(key) + ": framebuffer incomplete (status " +
+                   hex(status) + ")"};
+    }
+    ++stats_.live_framebuffers;
   }
   slot.target = RenderTarget{texture.id(), framebuffer.id(), key};
   slot.texture = std::move(texture);
   slot.framebuffer = std::move(framebuffer);
   ++stats_.live_textures;
-  ++stats_.live_framebuffers;
   stats_.live_bytes += target_bytes(key);
   return Ok{};
 }
@@ -471,10 +499,10 @@ void ResourceManager::leave(Slot& slot) {
 void ResourceManager::destroy(std::uint32_t index) {
   Slot& slot = slots_[index];
   leave(slot);
+  if (slot.framebuffer) --stats_.live_framebuffers;
   slot.texture.reset();
   slot.framebuffer.reset();
   --stats_.live_textures;
-  --stats_.live_framebuffers;
   stats_.live_bytes -= target_bytes(slot.target.key);
   ++stats_.deleted;
   ++stats_.keys[slot.key_index].deleted;

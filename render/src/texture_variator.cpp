@@ -95,6 +95,8 @@ std::string_view to_string(VariationPass pass) {
       return "filter";
     case VariationPass::mipmaps:
       return "mipmaps";
+    case VariationPass::encode:
+      return "encode";
   }
   return "?";
 }
@@ -137,6 +139,11 @@ Result<TextureVariator> TextureVariator::create(ResourceManager& resources, cons
     return Error{"texture variator: filter_slices: " + std::to_string(filled.filter_slices) +
                  " (must be 1 to 64)"};
   }
+  if (filled.encode_slices == 0) filled.encode_slices = default_encode_slices;
+  if (filled.encode_slices < 1 || filled.encode_slices > 64) {
+    return Error{"texture variator: encode_slices: " + std::to_string(filled.encode_slices) +
+                 " (must be 1 to 64)"};
+  }
   if (filled.mask_downscale != 1 && filled.mask_downscale != 2 && filled.mask_downscale != 4) {
     return Error{"texture variator: mask_downscale: " + std::to_string(filled.mask_downscale) +
                  " (must be 1, 2 or 4)"};
@@ -153,9 +160,15 @@ Result<TextureVariator> TextureVariator::create(ResourceManager& resources, cons
   if (!dilation) return dilation.error();
   auto mipmaps = MipmapPass::create();
   if (!mipmaps) return mipmaps.error();
+  std::optional<CoatEncoder> encoder;
+  if (filled.coat_format != CoatFormat::rgba8) {
+    auto made = CoatEncoder::create();
+    if (!made) return made.error();
+    encoder.emplace(std::move(made).value());
+  }
   return TextureVariator(resources, std::move(procedural).value(), std::move(positions).value(),
                          std::move(blender).value(), std::move(filter).value(), std::move(dilation).value(),
-                         std::move(mipmaps).value(), filled, info.max_texture_size);
+                         std::move(mipmaps).value(), std::move(encoder), filled, info.max_texture_size);
 }
 
 Result<PreparedModel> TextureVariator::prepare(const anim::Model& model) const {
@@ -296,11 +309,13 @@ struct VariationJob::State {
         output(resources),
         spare(resources),
         masks(resources),
+        encoded(resources),
         clock(&stats, timed) {}
 
   const TextureVariator* variator;
   ResourceManager* resources;
   const PreparedModel* model = nullptr;
+  OwnerId owner = 0;
   std::vector<TextureModifier> layers;  // the enabled modifiers, in order
   CoatPlan plan;
   std::size_t next_step = 0;
@@ -316,12 +331,19 @@ struct VariationJob::State {
   HeldTargets masks;
   std::vector<TargetHandle> mask_targets;
   std::vector<std::uint32_t> folded;
+  // With a compressed coat format: the coat's blocks, from the first encoding step; the job's
+  // output after the last one.
+  HeldTargets encoded;
+  TargetHandle encoded_handle;
+  int encode_slices = 0;
 
   VariationStats stats;
   PassClock clock;
 
   // Lets go of everything: a failed job holds nothing.
   void fail() {
+    encoded.release_all();
+    encoded_handle = {};
     masks.release_all();
     spare.release_all();
     output.release_all();
@@ -366,7 +388,7 @@ Result<TargetHandle> TextureVariator::generate(const PreparedModel& model, const
                                                bool timed) const {
   if (stats != nullptr) *stats = VariationStats{};
   // Every step at once: the filter in one draw, as slices would only add their bookkeeping.
-  auto job = start(model, variation, size, owner, timed, 1);
+  auto job = start(model, variation, size, owner, timed, 1, 1);
   if (!job) return job.error();
   while (!job->done()) {
     if (Status status = job->step(); !status) return status.error();
@@ -377,11 +399,12 @@ Result<TargetHandle> TextureVariator::generate(const PreparedModel& model, const
 
 Result<VariationJob> TextureVariator::begin(const PreparedModel& model, const TextureVariation& variation,
                                             int size, OwnerId owner, bool timed) const {
-  return start(model, variation, size, owner, timed, config_.filter_slices);
+  return start(model, variation, size, owner, timed, config_.filter_slices, config_.encode_slices);
 }
 
 Result<VariationJob> TextureVariator::start(const PreparedModel& model, const TextureVariation& variation,
-                                            int size, OwnerId owner, bool timed, int slices) const {
+                                            int size, OwnerId owner, bool timed, int filter_slices,
+                                            int encode_slices) const {
   if (size <= 0) return Error{"texture variation: size: " + std::to_string(size) + " (must be positive)"};
   if (max_texture_size_ > 0 && size > max_texture_size_) {
     return Error{"texture variation: size: " + std::to_string(size) + " exceeds the GPU's maximum of " +
@@ -398,6 +421,7 @@ Result<VariationJob> TextureVariator::start(const PreparedModel& model, const Te
   auto job = std::make_unique<VariationJob::State>(*this, resources, timed);
   VariationJob::State& j = *job;
   j.model = &model;
+  j.owner = owner;
   std::vector<std::vector<int>> image_masks;
   bool procedural = false;
   for (const TextureModifier& modifier : variation.modifiers) {
@@ -427,11 +451,13 @@ Result<VariationJob> TextureVariator::start(const PreparedModel& model, const Te
   input.mask_scale = config_.mask_downscale;
   input.mask_layout = j.mask_cache != nullptr ? &j.mask_cache->layout : nullptr;
   input.layout = &j.cache->layout;
-  input.filter_slices = filter_.can_slice(dilate ? &*j.cache->layout.dilation : nullptr) ? slices : 1;
+  input.filter_slices = filter_.can_slice(dilate ? &*j.cache->layout.dilation : nullptr) ? filter_slices : 1;
+  input.encode_slices = encoder_ ? encode_slices : 0;
   input.limits = {filter_.layers_per_pass(), filter_.mask_units()};
   auto plan = plan_coat(input);
   if (!plan) return plan.error();
   j.plan = std::move(plan).value();
+  j.encode_slices = input.encode_slices;
 
   auto output = resources.acquire(TargetKey{size, size, TextureFormat::rgba8, true}, owner);
   if (!output) return output.error();
@@ -469,12 +495,49 @@ Status TextureVariator::advance(VariationJob::State& j) const {
         j.spare.release_all();
         break;
       }
+      case CoatStep::Kind::encode:
+        status = encode_slice(j, step.slice);
+        break;
     }
   }
   ++j.stats.steps;
   ++j.next_step;
   if (!status) j.fail();
   return status;
+}
+
+Status TextureVariator::encode_slice(VariationJob::State& j, int slice) const {
+  const int size = j.plan.size;
+  const CoatFormat format = config_.coat_format;
+  if (slice == 0) {
+    auto encoded = resources_->acquire(TargetKey{size, size, texture_format(format), true}, j.owner);
+    if (!encoded) return encoded.error();
+    j.encoded.add(*encoded);
+    j.encoded_handle = *encoded;
+  }
+  const std::uint32_t source = resources_->get(j.output_handle)->texture;
+  const std::uint32_t destination = resources_->get(j.encoded_handle)->texture;
+  const int rows = (size + 3) / 4;
+  const int first = rows * slice / j.encode_slices;
+  const int end = rows * (slice + 1) / j.encode_slices;
+  if (Status status = encoder_->encode_rows(source, 0, size, format, destination, 0, first, end - first);
+      !status) {
+    return status;
+  }
+  if (slice + 1 == j.encode_slices) {
+    for (int level = 1; level < mip_levels(size); ++level) {
+      if (Status status = encoder_->encode_level(source, level, size, format, destination, 0); !status)
+        return status;
+    }
+    // The blocks are the coat now: the RGBA8 one goes back to the pool (the next coat's hit).
+    j.output.release_all();
+    j.output.add(j.encoded_handle);
+    j.encoded.dismiss();
+    j.output_handle = j.encoded_handle;
+    j.encoded_handle = {};
+  }
+  j.clock.mark(VariationPass::encode);
+  return Ok{};
 }
 
 std::uint32_t TextureVariator::image_texture(const VariationJob::State& j, ImageMaskRef ref) const {

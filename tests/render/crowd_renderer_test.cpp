@@ -490,6 +490,24 @@ TEST_F(CrowdRendererHorseTest, CompressedLayersDrawHorsesLikeTheRgba8Ones) {
     ASSERT_TRUE(renderer->set_layer(1, coat->id()));
     const anim::Image base = render(*renderer, frame);
     const anim::Image varied = render(*renderer, on_layer_1);
+    if (format != CoatFormat::rgba8) {
+      // A coat already in the layers' format (a VariationJob's) goes in block for block: the
+      // same frame as the RGBA8 coat encoded by set_layer(); one in the other format is refused.
+      const int size = renderer->texture_size();
+      auto encoder = CoatEncoder::create();
+      ASSERT_TRUE(encoder.has_value()) << encoder.error().message;
+      const gl::Texture blocks = gl::create_texture(GL_TEXTURE_2D);
+      glTextureStorage2D(blocks.id(), mip_levels(size), gl_internal_format(format), size, size);
+      ASSERT_TRUE(encoder->encode(coat->id(), size, format, blocks.id(), 0));
+      ASSERT_TRUE(renderer->clear_layer(1));
+      ASSERT_TRUE(renderer->set_layer(1, blocks.id()));
+      EXPECT_EQ(render(*renderer, on_layer_1).pixels, varied.pixels);
+      const gl::Texture other = gl::create_texture(GL_TEXTURE_2D);
+      glTextureStorage2D(other.id(), mip_levels(size),
+                         gl_internal_format(format == CoatFormat::bc1 ? CoatFormat::bc7 : CoatFormat::bc1), size,
+                         size);
+      EXPECT_FALSE(renderer->set_layer(1, other.id()));
+    }
     ASSERT_TRUE(renderer->clear_layer(1));
     const anim::Image cleared = render(*renderer, on_layer_1);
     EXPECT_EQ(cleared.pixels, base.pixels) << "clear_layer() puts the base coat back";
@@ -506,7 +524,7 @@ TEST_F(CrowdRendererHorseTest, CompressedLayersDrawHorsesLikeTheRgba8Ones) {
     EXPECT_LT(horse_psnr(reference[0], varied, background, &pixels), 20.0) << "layer 1 holds the coat given";
   }
   EXPECT_LT(coat_bytes(1024, CoatFormat::bc1), 750000u);
-  EXPECT_EQ(warnings(), 0u);
+  EXPECT_EQ(warnings(), 2u) << "the two refused coats of the other format";
 }
 
 // Levels of detail (issue 17): each instance draws the level it names, placed and coated as its

@@ -32,6 +32,41 @@ TEST(TargetKey, BytesAndLevels) {
   EXPECT_EQ(channel_count(TextureFormat::rg16f), 2);
   EXPECT_EQ(bytes_per_pixel(TextureFormat::rgba32f), 16u);
   EXPECT_EQ(to_string(TextureFormat::r16f), "r16f");
+  // Block-compressed coats count their 4 × 4 blocks, a level under a block taking a whole one:
+  // 64², 32², 16², 8², 4² and two levels of one block.
+  EXPECT_TRUE(block_compressed(TextureFormat::bc1));
+  EXPECT_FALSE(block_compressed(TextureFormat::rgba8));
+  EXPECT_EQ(target_bytes({64, 64, TextureFormat::bc1, true}), (256u + 64u + 16u + 4u + 1u + 1u + 1u) * 8u);
+  EXPECT_EQ(target_bytes({64, 64, TextureFormat::bc7, false}), 256u * 16u);
+  EXPECT_EQ(to_string(TextureFormat::bc7), "bc7");
+}
+
+// A compressed coat is a target without a framebuffer (nothing draws into it), pooled like any.
+TEST_F(ResourceManagerTest, CompressedTargetsHaveNoFramebufferAndArePooled) {
+  ResourceManager manager(clock, log);
+  const TargetKey key{64, 64, TextureFormat::bc1, true};
+  auto handle = manager.acquire(key, 7);
+  ASSERT_TRUE(handle.has_value()) << handle.error().message;
+  const RenderTarget* target = manager.get(*handle);
+  ASSERT_NE(target, nullptr);
+  EXPECT_EQ(target->framebuffer, 0u);
+  GLint format = 0, levels = 0;
+  glGetTextureLevelParameteriv(target->texture, 0, GL_TEXTURE_INTERNAL_FORMAT, &format);
+  glGetTextureParameteriv(target->texture, GL_TEXTURE_IMMUTABLE_LEVELS, &levels);
+  EXPECT_EQ(static_cast<GLenum>(format), static_cast<GLenum>(GL_COMPRESSED_RGB_S3TC_DXT1_EXT));
+  EXPECT_EQ(levels, 7);
+  EXPECT_EQ(manager.stats().live_textures, 1u);
+  EXPECT_EQ(manager.stats().live_framebuffers, 0u);
+  EXPECT_EQ(manager.stats().assigned.bytes, target_bytes(key));
+  manager.release(*handle);
+  auto again = manager.acquire(key);
+  ASSERT_TRUE(again.has_value());
+  EXPECT_EQ(manager.stats().hits, 1u);
+  manager.release(*again);
+  EXPECT_EQ(manager.trim(), 1u);
+  EXPECT_EQ(manager.stats().live_textures, 0u);
+  EXPECT_EQ(manager.stats().live_framebuffers, 0u);
+  EXPECT_EQ(manager.stats().live_bytes, 0u);
 }
 
 TEST_F(ResourceManagerTest, ConfigZeroMeansDefault) {

@@ -616,6 +616,69 @@ TEST_F(TextureVariatorTest, TheFilterInSlicesGivesTheSameTexture) {
   EXPECT_FALSE(TextureVariator::create(resources(), info(), {.filter_slices = -1}).has_value());
 }
 
+// Every level of a compressed texture, its blocks as GL stores them, level after level.
+std::vector<std::uint8_t> compressed_blocks(std::uint32_t texture) {
+  GLint levels = 0;
+  glGetTextureParameteriv(texture, GL_TEXTURE_IMMUTABLE_LEVELS, &levels);
+  std::vector<std::uint8_t> all;
+  for (int level = 0; level < levels; ++level) {
+    GLint bytes = 0;
+    glGetTextureLevelParameteriv(texture, level, GL_TEXTURE_COMPRESSED_IMAGE_SIZE, &bytes);
+    std::vector<std::uint8_t> blocks(static_cast<std::size_t>(bytes));
+    glGetCompressedTextureImage(texture, level, bytes, blocks.data());
+    all.insert(all.end(), blocks.begin(), blocks.end());
+  }
+  return all;
+}
+
+// With a compressed coat format the encoding is the job's last steps (issue 18): the job hands
+// over a BC1 (BC7) target of every level whose blocks are the RGBA8 coat's encoded at once,
+// however the encoding is sliced, and the RGBA8 coat goes back to the pool.
+TEST_F(TextureVariatorTest, ACompressedCoatFormatEncodesAsTheJobsLastSteps) {
+  auto rgba8 = variator_->generate(*prepared_, test_variation(), kSize, 42);
+  ASSERT_TRUE(rgba8.has_value()) << rgba8.error().message;
+  const int rgba8_steps = variator_->begin(*prepared_, test_variation(), kSize, 42)->steps_total();
+  auto encoder = CoatEncoder::create();
+  ASSERT_TRUE(encoder.has_value()) << encoder.error().message;
+  for (CoatFormat format : {CoatFormat::bc1, CoatFormat::bc7}) {
+    SCOPED_TRACE(std::string(to_string(format)));
+    const TargetKey key{kSize, kSize, texture_format(format), true};
+    auto expected_target = resources().acquire(key);
+    ASSERT_TRUE(expected_target.has_value());
+    ASSERT_TRUE(encoder->encode(resources().get(*rgba8)->texture, kSize, format,
+                                resources().get(*expected_target)->texture, 0));
+    const std::vector<std::uint8_t> expected = compressed_blocks(resources().get(*expected_target)->texture);
+    resources().release(*expected_target);
+    ASSERT_EQ(expected.size(), target_bytes(key));
+    for (int slices : {1, 3, 5}) {  // 16 block rows: 5 slices are uneven
+      SCOPED_TRACE(slices);
+      make(VariatorConfig{.coat_format = format, .encode_slices = slices});
+      auto whole = variator_->generate(*prepared_, test_variation(), kSize, 42);  // the size's caches too
+      ASSERT_TRUE(whole.has_value());
+      EXPECT_EQ(compressed_blocks(resources().get(*whole)->texture), expected) << "generate() encodes too";
+      resources().release(*whole);
+      const std::size_t held_before = resources().held().size();
+      auto job = variator_->begin(*prepared_, test_variation(), kSize, 42);
+      ASSERT_TRUE(job.has_value()) << job.error().message;
+      EXPECT_EQ(job->steps_total(), rgba8_steps + slices);
+      while (!job->done()) {
+        ASSERT_TRUE(job->step());
+        scribble_between_steps(resources());
+      }
+      const TargetHandle texture = job->take();
+      ASSERT_TRUE(texture);
+      EXPECT_EQ(resources().owner(texture), 42u);
+      EXPECT_EQ(resources().get(texture)->key, key);
+      EXPECT_EQ(resources().held().size(), held_before + 1) << "the RGBA8 coat went back";
+      EXPECT_GT(job->stats().draws[static_cast<int>(VariationPass::encode)], 0);
+      EXPECT_EQ(compressed_blocks(resources().get(texture)->texture), expected);
+      resources().release(texture);
+    }
+  }
+  resources().release(*rgba8);
+  EXPECT_FALSE(TextureVariator::create(resources(), info(), {.encode_slices = -1}).has_value());
+}
+
 TEST_F(TextureVariatorTest, AJobLeftHalfWayReleasesWhatItHolds) {
   (void)generate(test_variation());  // the size's caches, kept by the prepared model
   const std::size_t held_before = resources().held().size();

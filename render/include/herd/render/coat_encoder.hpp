@@ -35,6 +35,9 @@ enum class CoatFormat : std::uint8_t {
 [[nodiscard]] std::optional<CoatFormat> coat_format_named(std::string_view name);
 /// The GL internal format of a layer in `format`.
 [[nodiscard]] std::uint32_t gl_internal_format(CoatFormat format);
+/// The resource manager's format of a finished coat in `format` (a pooled target of it holds a
+/// coat ready for CrowdRenderer::set_layer()).
+[[nodiscard]] TextureFormat texture_format(CoatFormat format);
 /// Its sRGB twin (the same bits, sampled as sRGB-encoded colour, as the crowd renderer's coats are).
 [[nodiscard]] std::uint32_t gl_srgb_internal_format(CoatFormat format);
 /// Bytes of one level of `width` × `height` in `format` (blocks round up).
@@ -64,10 +67,15 @@ class CoatEncoder {
   [[nodiscard]] static Result<CoatEncoder> create();
 
   /// Encodes level `level` of `source` (an RGBA8 texture with that level) into level `level` of
-  /// layer `layer` of `destination`, a 2D array texture of gl_internal_format(`format`) or its
-  /// sRGB twin (bc1 or bc7) whose level has the same size. An Error for rgba8 (nothing to encode).
+  /// `destination`: layer `layer` of a 2D array texture, or a 2D texture (`layer` 0), of
+  /// gl_internal_format(`format`) or its sRGB twin (bc1 or bc7) whose level has the same size.
+  /// An Error for rgba8 (nothing to encode).
   [[nodiscard]] Status encode_level(std::uint32_t source, int level, int size, CoatFormat format,
                                     std::uint32_t destination, int layer) const;
+  /// encode_level() for the block rows first_row .. first_row + rows of the level only (a level's
+  /// encoding spread over several calls; the rows outside are left as they are).
+  [[nodiscard]] Status encode_rows(std::uint32_t source, int level, int size, CoatFormat format,
+                                   std::uint32_t destination, int layer, int first_row, int rows) const;
   /// Every level of a size² coat, in turn.
   [[nodiscard]] Status encode(std::uint32_t source, int size, CoatFormat format, std::uint32_t destination,
                               int layer) const;

@@ -113,11 +113,11 @@ struct CoatChunk {
 
 /// One step of a coat's job.
 struct CoatStep {
-  enum class Kind : std::uint8_t { masks, filter, mipmaps };
+  enum class Kind : std::uint8_t { masks, filter, mipmaps, encode };
   Kind kind = Kind::masks;
-  int chunk = 0;  ///< −1 for the mipmaps
+  int chunk = 0;  ///< −1 for the mipmaps and the encoding
   int layer = 0;  ///< masks: the layer of the chunk
-  int slice = 0;  ///< filter: the slice
+  int slice = 0;  ///< filter, encode: the slice
 };
 
 /// A coat's whole plan: its chunks and its steps in order.
@@ -129,7 +129,7 @@ struct CoatPlan {
   std::vector<CoatStep> steps;
   /// Whether step `s` is the first of its chunk (which then makes the chunk's targets).
   [[nodiscard]] bool starts_chunk(std::size_t s) const {
-    return steps[s].kind != CoatStep::Kind::mipmaps && (s == 0 || steps[s - 1].chunk != steps[s].chunk);
+    return steps[s].chunk >= 0 && (s == 0 || steps[s - 1].chunk != steps[s].chunk);
   }
 };
 
@@ -144,6 +144,10 @@ struct CoatPlanInput {
       nullptr;  ///< the mask size's (with mask_tiles) when a layer has procedural masks
   const SizeLayout* layout = nullptr;  ///< the coat size's (with dilation and image_masks) when dilating
   int filter_slices = 1;               ///< steps of the last chunk's filter draw (with a dilation)
+  /// Steps that encode the finished coat into a compressed one, after the mipmaps (0: the coat
+  /// stays RGBA8). Slice k of n encodes the k-th n-th of level 0's block rows, the last one the
+  /// smaller levels too.
+  int encode_slices = 0;
   CoatLimits limits;
 };
 

@@ -135,10 +135,12 @@ class CrowdRenderer {
   /// Edge of every layer in texels.
   [[nodiscard]] int texture_size() const;
 
-  /// Copies a GL_TEXTURE_2D (RGBA8, texture_size², at least as many mip levels as the array) into
-  /// `layer` (1 .. layer_count()-1) with glCopyImageSubData, every level (encoded into the
-  /// layer's blocks when the coats are compressed). An Error (and nothing copied) for layer 0 or
-  /// out of range, or a texture of another size, format or fewer levels.
+  /// Copies a GL_TEXTURE_2D (texture_size², at least as many mip levels as the array) into
+  /// `layer` (1 .. layer_count()-1) with glCopyImageSubData, every level: an RGBA8 texture as it
+  /// is, or encoded into the layer's blocks when the coats are compressed; a texture already in
+  /// the layers' compressed format (a VariationJob's of that coat format) block for block. An
+  /// Error (and nothing copied) for layer 0 or out of range, or a texture of another size,
+  /// format or fewer levels.
   Status set_layer(std::uint32_t layer, std::uint32_t texture);
   /// Puts the base texture back into `layer` (e.g. when its horse is recycled).
   Status clear_layer(std::uint32_t layer);

@@ -32,12 +32,16 @@
 
 namespace herd::render {
 
-/// Pixel formats of render targets (all colour-renderable in GL 4.5 core).
-enum class TextureFormat : std::uint8_t { rgba8, rg8, r8, rgba16f, rg16f, r16f, rgba32f, r32f };
+/// Pixel formats of render targets: colour-renderable in GL 4.5 core, and the two block-compressed
+/// formats of finished coats (BC1: GL_COMPRESSED_RGB_S3TC_DXT1_EXT, BC7: GL_COMPRESSED_RGBA_BPTC_UNORM),
+/// which are written by copies and uploads and have no framebuffer.
+enum class TextureFormat : std::uint8_t { rgba8, rg8, r8, rgba16f, rg16f, r16f, rgba32f, r32f, bc1, bc7 };
 
 /// "rgba8", "r16f", ...
 [[nodiscard]] std::string_view to_string(TextureFormat format);
-/// Bytes per texel.
+/// Whether `format` is block-compressed (4 × 4 texels a block: bc1, bc7).
+[[nodiscard]] bool block_compressed(TextureFormat format);
+/// Bytes per texel; 0 for a block-compressed format (target_bytes() counts its blocks).
 [[nodiscard]] std::size_t bytes_per_pixel(TextureFormat format);
 /// Channels per texel (1, 2 or 4).
 [[nodiscard]] int channel_count(TextureFormat format);
@@ -77,7 +81,7 @@ enum class TargetState : std::uint8_t { none, intermediate, assigned, idle, free
 /// A render target's GL names and key, as a lookup returns it.
 struct RenderTarget {
   std::uint32_t texture = 0;      ///< GL_TEXTURE_2D, immutable storage of key's format and levels
-  std::uint32_t framebuffer = 0;  ///< colour attachment 0 = texture level 0, complete
+  std::uint32_t framebuffer = 0;  ///< colour attachment 0 = texture level 0, complete (0 when compressed)
   TargetKey key;
 };
 

@@ -9,9 +9,11 @@
 //   (d) the colour filters of a chunk of modifiers in one draw, each tile shaded with the
 //       modifiers whose masks reach it, with (b) the seam dilation folded in through a
 //       DilationMap (the last chunk's draw, which may be sliced into several steps),
-//   (e) the mipmaps (MipmapPass).
+//   (e) the mipmaps (MipmapPass),
+//   (f) with a compressed coat format, the coat encoded into BC1 or BC7 (CoatEncoder; issue 18).
 // Every target comes from the ResourceManager; intermediates go back as soon as they are
-// consumed; the output (RGBA8, full mip chain) is acquired assigned to the caller's owner id.
+// consumed; the output (RGBA8, or the coat format's, full mip chain) is acquired assigned to the
+// caller's owner id.
 //
 // generate() makes a texture at once. begin() returns the same work as a VariationJob whose
 // step() runs one step of the plan, so a caller with a frame budget can spread a texture over
@@ -21,6 +23,7 @@
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -28,6 +31,7 @@
 
 #include "herd/anim/model.hpp"
 #include "herd/anim/result.hpp"
+#include "herd/render/coat_encoder.hpp"
 #include "herd/render/coat_plan.hpp"
 #include "herd/render/colour_filter.hpp"
 #include "herd/render/context.hpp"
@@ -56,6 +60,14 @@ struct VariatorConfig {
   /// every step at once, draws it in one (the slices' bookkeeping costs a parade coat about
   /// 0.8 ms on llvmpipe). The texels do not depend on it.
   int filter_slices = 0;
+  /// What a coat is made into: RGBA8 (the output of every pass), or encoded after its mipmaps
+  /// into a BC1 or BC7 target (TextureFormat::bc1, bc7; the RGBA8 coat goes back to the pool),
+  /// as encode_slices more steps of a VariationJob.
+  CoatFormat coat_format = CoatFormat::rgba8;
+  /// The encoding as this many steps of a VariationJob from begin(), each a share of level 0's
+  /// blocks (the last one the smaller levels too); 0 = default_encode_slices. generate() encodes
+  /// in one. The blocks do not depend on it.
+  int encode_slices = 0;
 };
 
 /// The edge of the flat coat TextureVariator::prepare() makes for a model with no base-colour texture.
@@ -64,10 +76,13 @@ inline constexpr int default_flat_coat_size = 1024;
 /// The filter's slices when VariatorConfig::filter_slices is 0: the largest pass in thirds.
 inline constexpr int default_filter_slices = 3;
 
+/// The encoding's slices when VariatorConfig::encode_slices is 0.
+inline constexpr int default_encode_slices = 3;
+
 /// The passes, for timings.
-enum class VariationPass : std::uint8_t { procedural, blend, filter, mipmaps };
-inline constexpr int variation_pass_count = 4;
-/// "procedural", "blend", "filter", "mipmaps".
+enum class VariationPass : std::uint8_t { procedural, blend, filter, mipmaps, encode };
+inline constexpr int variation_pass_count = 5;
+/// "procedural", "blend", "filter", "mipmaps", "encode".
 [[nodiscard]] std::string_view to_string(VariationPass pass);
 
 /// What one generate() did; timing it waits for the GPU after every pass (glFinish).
@@ -182,7 +197,8 @@ class TextureVariator {
   /// parameters); generate() runs it first.
   [[nodiscard]] Status validate(const PreparedModel& model, const TextureVariation& variation) const;
 
-  /// Renders one texture of `size` × `size` for `owner` (non-zero). Returns the output target,
+  /// Renders one texture of `size` × `size` for `owner` (non-zero), in config().coat_format.
+  /// Returns the output target,
   /// assigned to `owner`; release it through the ResourceManager. With `stats`, fills it in, and
   /// with `timed` also waits for the GPU after each pass to time it. An Error (and nothing left
   /// acquired) for a zero or too large size, owner 0, or a variation validate() rejects.
@@ -208,7 +224,7 @@ class TextureVariator {
   friend class VariationJob;
   TextureVariator(ResourceManager& resources, ProceduralPass procedural, PositionMapPass positions,
                   TextureBlender blender, ColourFilterPass filter, DilationPass dilation, MipmapPass mipmaps,
-                  VariatorConfig config, int max_texture_size)
+                  std::optional<CoatEncoder> encoder, VariatorConfig config, int max_texture_size)
       : resources_(&resources),
         procedural_(std::move(procedural)),
         positions_(std::move(positions)),
@@ -216,12 +232,13 @@ class TextureVariator {
         filter_(std::move(filter)),
         dilation_(std::move(dilation)),
         mipmaps_(std::move(mipmaps)),
+        encoder_(std::move(encoder)),
         config_(config),
         max_texture_size_(max_texture_size) {}
 
-  // begin() with the dilating filter draw in `slices` steps.
+  // begin() with the dilating filter draw in `filter_slices` steps and the encoding in `encode_slices`.
   Result<VariationJob> start(const PreparedModel& model, const TextureVariation& variation, int size,
-                             OwnerId owner, bool timed, int slices) const;
+                             OwnerId owner, bool timed, int filter_slices, int encode_slices) const;
   // One step of `job` (VariationJob::step).
   Status advance(VariationJob::State& job) const;
   // A chunk's first step: its folded image masks and its mask targets, cleared, with the
@@ -231,6 +248,8 @@ class TextureVariator {
   Status draw_masks(VariationJob::State& job, const PlannedLayer& layer) const;
   // A slice of a chunk's filter draw.
   Status filter_chunk(VariationJob::State& job, int chunk, int slice) const;
+  // A slice of the encoding; the last one hands the job's output over to the encoded coat.
+  Status encode_slice(VariationJob::State& job, int slice) const;
   // The GL texture of an image mask as a plan names it.
   [[nodiscard]] std::uint32_t image_texture(const VariationJob::State& job, ImageMaskRef ref) const;
 
@@ -247,6 +266,7 @@ class TextureVariator {
   ColourFilterPass filter_;
   DilationPass dilation_;
   MipmapPass mipmaps_;
+  std::optional<CoatEncoder> encoder_;  // with a compressed coat format
   VariatorConfig config_;
   int max_texture_size_ = 0;
 };
