@@ -89,6 +89,16 @@ std::string clip_name(const ParsedArgs& args) {
   return std::string(*text);
 }
 
+render::CoatFormat coat_format(const ParsedArgs& args) {
+  const auto text = args.value(coat_format_option.name);
+  if (!text) return render::CoatFormat::rgba8;
+  const std::optional<render::CoatFormat> format = render::coat_format_named(*text);
+  if (!format) {
+    throw UsageError(std::string(coat_format_option.name) + ": expected rgba8, bc1 or bc7, got '" + *text + "'");
+  }
+  return *format;
+}
+
 int mask_scale(const ParsedArgs& args) {
   const auto text = args.value(mask_scale_option.name);
   if (!text) return 1;

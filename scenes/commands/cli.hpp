@@ -11,6 +11,8 @@
 #include <string_view>
 #include <vector>
 
+#include "herd/render/coat_encoder.hpp"
+
 namespace herd::cli {
 
 /// A bad command line; main() prints it as one line and exits with status 2.
@@ -62,6 +64,14 @@ inline constexpr OptionSpec mask_scale_option{
     "procedural masks at 1/N of the coat size: 1 (default), 2 or 4; faster, softer edges"};
 /// --mask-scale: 1, 2 or 4 (1 when absent); UsageError otherwise.
 [[nodiscard]] int mask_scale(const ParsedArgs& args);
+
+/// --coat-format, shared by the commands that make coats (parade and soak keep their live coats
+/// in it; vary, which writes lossless PNG, reports the PSNR it would have).
+inline constexpr OptionSpec coat_format_option{
+    "--coat-format", "rgba8|bc1|bc7",
+    "how a live horse keeps its coat: rgba8 (default, 5.6 MB at 1024px), bc1 (0.7 MB) or bc7 (1.4 MB)"};
+/// --coat-format: rgba8 when absent; UsageError for another name.
+[[nodiscard]] render::CoatFormat coat_format(const ParsedArgs& args);
 
 /// --clip NAME, shared by the commands that walk a model.
 inline constexpr OptionSpec clip_option{

@@ -28,7 +28,7 @@ namespace {
 
 using scenes::StopOnSignal;
 
-constexpr std::array<OptionSpec, 22> options = {{
+constexpr std::array<OptionSpec, 23> options = {{
     {"--headless", "", "render offscreen (EGL), even when a display exists"},
     {"--window", "", "open a window (fails without a display)"},
     {"--view", "side|field", "the side view of a few lanes (default), or a wide field from high up"},
@@ -43,6 +43,7 @@ constexpr std::array<OptionSpec, 22> options = {{
     {"--size", "WxH", "frame size in pixels (default 1280x720)"},
     {"--texture-size", "PX", "coat texture edge, a power of two (default 1024, lower for big crowds)"},
     mask_scale_option,
+    coat_format_option,
     {"--time-scale", "X", "simulated seconds per frame x 30: above 1 horses walk and recycle faster"},
     {"--variations-per-frame", "N", "texture generations a frame may start (default 1)"},
     {"--variation-steps", "N",
@@ -109,6 +110,7 @@ int run_parade(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
   }
   o.texture_size = texture_size(args, 0);
   o.mask_scale = mask_scale(args);
+  o.coat_format = coat_format(args);
   o.time_scale = args.number("--time-scale", 1.0, 0.001, 1000.0);
   o.budget.max_per_frame = static_cast<int>(args.integer("--variations-per-frame", 1, 0, 64));
   o.budget.steps_per_frame =
@@ -148,7 +150,7 @@ int run_parade(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
   if (!quiet) {
     out << "herd parade: " << resolved.horses << " horses, " << to_string(resolved.display) << ", "
         << resolved.size.width << "x" << resolved.size.height << ", textures " << resolved.texture_size
-        << "px on " << parade.context_info().renderer << (o.frames == 0 ? " (endless: Ctrl-C to stop)" : "")
+        << "px " << render::to_string(resolved.coat_format) << " on " << parade.context_info().renderer << (o.frames == 0 ? " (endless: Ctrl-C to stop)" : "")
         << std::endl;
     out << "herd parade: " << parade.model_name() << " "
         << scenes::walk_note(parade.clip_name(), parade.foot_lock()) << std::endl;

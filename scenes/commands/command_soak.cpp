@@ -28,13 +28,14 @@ namespace herd::cli {
 
 namespace {
 
-constexpr std::array<OptionSpec, 14> options = {{
+constexpr std::array<OptionSpec, 15> options = {{
     {"--seconds", "T", "wall time of both runs together, split evenly (required)"},
     {"--horses", "N", "horses in the parade (default 9)"},
     clip_option,
     no_foot_lock_option,
     {"--recycle-rate", "R", "target recycles per second (default 4)"},
     {"--texture-size", "PX", "coat texture edge, a power of two (default 1024)"},
+    coat_format_option,
     {"--seed", "S", "run seed (default 1)"},
     {"--interval", "S", "seconds between samples (default 0.1)"},
     {"--fps", "F", "frames per second the runs are paced to (default 30)"},
@@ -55,6 +56,7 @@ int run_soak_command(const ParsedArgs& args, std::ostream& out, std::ostream& er
   options.foot_lock = !args.has(no_foot_lock_option.name);
   options.recycle_rate = args.number("--recycle-rate", 4.0, 0.01, 1000.0);
   options.texture_size = texture_size(args, 1024);
+  options.coat_format = coat_format(args);
   options.seed =
       static_cast<std::uint64_t>(args.integer("--seed", 1, 0, std::numeric_limits<std::int64_t>::max()));
   options.sample_interval = args.number("--interval", 0.1, 0.01, 60.0);
@@ -125,6 +127,8 @@ int run_soak_command(const ParsedArgs& args, std::ostream& out, std::ostream& er
       {"walk", scenes::foot_lock_json(outcome->foot_lock)},
       {"recycle_rate_target", options.recycle_rate},
       {"texture_size", options.texture_size},
+      {"coat_format", std::string(render::to_string(options.coat_format))},
+      {"layer_bytes", outcome->layer_bytes},
       {"seed", options.seed},
       {"sample_interval", options.sample_interval},
       {"frame_rate", options.frame_rate},

@@ -34,6 +34,8 @@ constexpr OptionSpec options[] = {
     no_foot_lock_option,
     {"--texture-size", "PX", "width and height of each coat texture (default 1024)"},
     mask_scale_option,
+    {coat_format_option.name, coat_format_option.value_name,
+     "report each coat's PSNR as a live horse would keep it: rgba8 (default, lossless), bc1 or bc7"},
     {"--out", "DIR", "folder for the PNGs, GLBs and report.json (required; made if missing)"},
 };
 
@@ -69,6 +71,7 @@ int run_vary_command(const ParsedArgs& args, std::ostream& out, std::ostream& er
   options.seed = parse_seed(args);
   options.texture_size = texture_size(args, default_texture_size);
   options.mask_scale = mask_scale(args);
+  options.coat_format = coat_format(args);
   options.out = args.required("--out");
   if (options.out.empty()) throw UsageError("--out: expected a folder name");
   options.model = args.value("--model").value_or("");
@@ -108,8 +111,10 @@ const Command& vary_command() {
       "writes each one's coat texture (horse_NNNN.png, PX x PX) and the horse as a GLB\n"
       "(horse_NNNN.glb: its own skeleton shape, the walk as it plays it with its hooves on the\n"
       "ground, the coat as its base colour), then report.json: the seed, each horse's subsystem,\n"
-      "rolled values, files and milliseconds, and the mean and median per variation. Everything\n"
-      "is checked before the first file is written; files appear only once complete.",
+      "rolled values, files and milliseconds, and the mean and median per variation. The PNGs\n"
+      "are lossless; with --coat-format bc1 or bc7 the report also gives each coat's PSNR encoded\n"
+      "so (over its chart texels), as the parade would keep it. Everything is checked before the\n"
+      "first file is written; files appear only once complete.",
       options,
       0,
       run_vary_command,

@@ -174,7 +174,8 @@ Result<std::unique_ptr<Parade>> Parade::create(const ParadeOptions& requested, r
   // The coat size: one layer per horse (up to max_texture_slots) and the base coat.
   const int slots = std::min(o.horses, max_texture_slots);
   anim::Image& base_image = m.model.images[m.base_coat];
-  Result<int> coat_size = coat_texture_size(o.texture_size, base_image.width, slots + 1, o.texture_memory);
+  Result<int> coat_size =
+      coat_texture_size(o.texture_size, base_image.width, slots + 1, o.texture_memory, o.coat_format);
   if (!coat_size) return coat_size.error();
   o.texture_size = *coat_size;
   if (base_image.width != o.texture_size)
@@ -214,7 +215,8 @@ Result<std::unique_ptr<Parade>> Parade::create(const ParadeOptions& requested, r
   s.dt = o.time_scale / o.frame_rate;
   s.resources = std::make_unique<render::ResourceManager>(*s.clock, logger);
   Result<render::TextureVariator> variator =
-      render::TextureVariator::create(*s.resources, s.context->info(), {.mask_downscale = o.mask_scale});
+      render::TextureVariator::create(*s.resources, s.context->info(),
+                                      {.mask_downscale = o.mask_scale, .coat_format = o.coat_format});
   if (!variator) return variator.error();
   s.variator.emplace(std::move(variator).value());
   Result<render::PreparedModel> prepared = s.variator->prepare(model);
@@ -232,7 +234,8 @@ Result<std::unique_ptr<Parade>> Parade::create(const ParadeOptions& requested, r
                                       {.texture_slots = slots,
                                        .texture_size = o.texture_size,
                                        .ground_size = s.stage_scale * 400.0f * view_reach,
-                                       .fade_distance = s.stage_scale * 120.0f * view_reach});
+                                       .fade_distance = s.stage_scale * 120.0f * view_reach,
+                                       .coat_format = o.coat_format});
     if (!renderer) return m.error(renderer.error().message);
     s.renderer.emplace(std::move(renderer).value());
     Result<render::OffscreenTarget> target = render::OffscreenTarget::create(o.size.width, o.size.height);
@@ -416,8 +419,7 @@ int Parade::texture_layers() const { return state_->renderer ? state_->renderer-
 
 std::uint64_t Parade::texture_array_bytes() const {
   if (!state_->renderer) return 0;
-  return static_cast<std::uint64_t>(state_->renderer->layer_count()) *
-         mipmapped_rgba8_bytes(state_->renderer->texture_size());
+  return static_cast<std::uint64_t>(state_->renderer->layer_count()) * state_->renderer->layer_bytes();
 }
 
 ParadeStats Parade::stats() const {

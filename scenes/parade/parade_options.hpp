@@ -9,6 +9,7 @@
 #include <string_view>
 
 #include "herd/anim/result.hpp"
+#include "herd/render/coat_encoder.hpp"
 #include "herd/systems/variation_system.hpp"
 
 namespace herd::scenes {
@@ -69,6 +70,9 @@ struct ParadeOptions {
   /// array (one layer per horse, full mips) fits texture_memory (at least 64).
   int texture_size = 0;
   std::uint64_t texture_memory = 512ull << 20;  ///< bytes the texture array may take
+  /// How a live horse keeps its coat: RGBA8, or encoded on the GPU into BC1 or BC7 as the last
+  /// steps of its VariationJob (issue 18); the automatic coat size counts the format's bytes.
+  render::CoatFormat coat_format = render::CoatFormat::rgba8;
   /// Procedural masks at 1/mask_scale of the coat's size (1, 2 or 4): faster coats, softer mask
   /// edges (render::VariatorConfig::mask_downscale).
   int mask_scale = 1;

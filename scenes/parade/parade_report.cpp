@@ -37,7 +37,9 @@ std::string parade_report_json(const Parade& parade, int indent) {
       {"culled", stats.culled}, {"unposed", stats.unposed}, {"drawn_per_level", stats.drawn_per_level}};
   report["layer_copies"] = stats.counters.layer_copies;
   report["texture_memory"] = {{"texture_size", o.texture_size},
+                              {"coat_format", std::string(render::to_string(o.coat_format))},
                               {"layers", parade.texture_layers()},
+                              {"layer_bytes", render::coat_bytes(o.texture_size, o.coat_format)},
                               {"array_bytes", stats.texture_array_bytes},
                               {"resource_bytes", stats.resource_bytes},
                               {"resource_bytes_peak", stats.resource_bytes_peak},
@@ -64,6 +66,7 @@ std::string parade_report_json(const Parade& parade, int indent) {
                        {"recipe", parade.recipe_name()},
                        {"size", std::to_string(o.size.width) + "x" + std::to_string(o.size.height)},
                        {"texture_size", o.texture_size},
+                       {"coat_format", std::string(render::to_string(o.coat_format))},
                        {"mask_scale", o.mask_scale},
                        {"variations", o.variations},
                        {"lod", o.lod},

@@ -9,7 +9,7 @@
 #include <thread>
 #include <vector>
 
-#include "coat_memory.hpp"
+#include "herd/render/coat_encoder.hpp"
 #include "herd/render/driver_memory.hpp"
 #include "herd/render/resource_manager.hpp"
 #include "process_memory.hpp"
@@ -40,9 +40,10 @@ ParadeOptions parade_options(const SoakOptions& options, bool variations, double
   parade.seed = options.seed;
   parade.size = options.frame;
   parade.texture_size = options.texture_size;
+  parade.coat_format = options.coat_format;
   // The array holds one layer per horse; let it be as large as that needs.
-  parade.texture_memory =
-      static_cast<std::uint64_t>(options.horses + 1) * mipmapped_rgba8_bytes(options.texture_size);
+  parade.texture_memory = static_cast<std::uint64_t>(options.horses + 1) *
+                          render::coat_bytes(options.texture_size, options.coat_format);
   parade.variations = variations;
   parade.time_scale = time_scale;
   parade.frame_rate = options.frame_rate;
@@ -281,7 +282,7 @@ Result<SoakOutcome> run_soak(const SoakOptions& options, render::Logger& logger,
     return Error{"frame rate: expected 1 to 1000"};
 
   SoakOutcome outcome;
-  outcome.layer_bytes = static_cast<double>(mipmapped_rgba8_bytes(options.texture_size));
+  outcome.layer_bytes = static_cast<double>(render::coat_bytes(options.texture_size, options.coat_format));
   outcome.object_band = render::ResourceManager::default_free_stack_capacity;
   Result<double> rate = calibrate(options, logger);
   if (!rate) return rate.error();

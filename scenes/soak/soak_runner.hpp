@@ -30,6 +30,7 @@ struct SoakOptions {
   bool foot_lock = true;      ///< ParadeOptions::foot_lock
   double recycle_rate = 4.0;  ///< target recycles per second of wall time
   int texture_size = 1024;    ///< coat texture edge
+  render::CoatFormat coat_format = render::CoatFormat::rgba8;  ///< ParadeOptions::coat_format
   std::uint64_t seed = 1;
   double sample_interval = 0.1;  ///< seconds between samples
   double frame_rate = 30.0;      ///< frames per second of wall time the runner paces to
@@ -44,7 +45,7 @@ struct SoakOutcome {
   std::vector<SoakRun> runs;     ///< variations off, then on
   double time_scale = 1.0;       ///< simulated seconds per frame × frame_rate
   double calibrated_rate = 0.0;  ///< recycles per simulated second (calibration)
-  double layer_bytes = 0.0;      ///< one coat layer with its mips
+  double layer_bytes = 0.0;      ///< one coat layer with its mips, in the soak's coat format
   std::uint64_t texture_array_bytes = 0;
   std::string model;              ///< the model's name (Parade::model_name)
   std::string clip;               ///< the clip its horses walk

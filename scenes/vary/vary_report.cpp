@@ -35,9 +35,10 @@ nlohmann::ordered_json summary(const std::vector<double>& ms) {
 }  // namespace
 
 void VaryReport::add(std::uint64_t serial, const systems::HorseRoll& roll, const anim::Locomotion& locomotion,
-                     const std::string& stem, double ms, double coat_ms) {
+                     const std::string& stem, double ms, double coat_ms, std::optional<double> coat_psnr_db) {
   total_ms_.push_back(ms);
   texture_ms_.push_back(coat_ms);
+  if (coat_psnr_db) psnr_db_.push_back(*coat_psnr_db);
   nlohmann::ordered_json entry;
   entry["serial"] = serial;
   const nlohmann::ordered_json rolled = nlohmann::ordered_json::parse(systems::roll_report_json(roll));
@@ -49,6 +50,7 @@ void VaryReport::add(std::uint64_t serial, const systems::HorseRoll& roll, const
                          {"stride_scale", locomotion.stride_scale}};
   entry["files"] = {{"texture", stem + ".png"}, {"model", stem + ".glb"}};
   entry["ms"] = {{"total", rounded(ms)}, {"texture", rounded(coat_ms)}};
+  if (coat_psnr_db) entry["coat_psnr_db"] = rounded(*coat_psnr_db);
   horses_.push_back(std::move(entry));
 }
 
@@ -62,6 +64,7 @@ nlohmann::ordered_json VaryReport::json(const VaryRun& run) const {
   report["count"] = run.count;
   report["texture_size"] = run.texture_size;
   report["mask_scale"] = run.mask_scale;
+  report["coat_format"] = run.coat_format;
   report["model"] = run.model;
   report["clip"] = run.clip;
   report["walk"] = foot_lock_json(run.foot_lock);
@@ -72,6 +75,11 @@ nlohmann::ordered_json VaryReport::json(const VaryRun& run) const {
   for (double ms : total_ms_) per_variation["each"].push_back(rounded(ms));
   report["ms_per_variation"] = std::move(per_variation);
   report["texture_ms"] = summary(texture_ms_);
+  if (!psnr_db_.empty()) {
+    report["coat_psnr_db"] = {{"mean", rounded(mean(psnr_db_))},
+                              {"min", rounded(*std::ranges::min_element(psnr_db_))},
+                              {"max", rounded(*std::ranges::max_element(psnr_db_))}};
+  }
   report["horses"] = horses_;
   return report;
 }

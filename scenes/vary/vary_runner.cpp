@@ -5,7 +5,9 @@
 #include <cstdint>
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <ostream>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
@@ -48,6 +50,16 @@ std::string horse_stem(std::uint64_t serial, std::int64_t count) {
   return "horse_" + digits;
 }
 
+// An RGBA8 image's colour alone (the coat of a model whose base texture has no alpha).
+anim::Image drop_alpha(const anim::Image& rgba) {
+  anim::Image rgb{rgba.name, rgba.width, rgba.height, 3, std::vector<std::uint8_t>(rgba.pixels.size() / 4 * 3)};
+  for (std::size_t t = 0, o = 0; t + 3 < rgba.pixels.size(); t += 4, o += 3) {
+    std::copy_n(rgba.pixels.begin() + static_cast<std::ptrdiff_t>(t), 3,
+                rgb.pixels.begin() + static_cast<std::ptrdiff_t>(o));
+  }
+  return rgb;
+}
+
 std::string horse_label(std::uint64_t serial, const systems::HorseRoll& roll) {
   return "horse " + std::to_string(serial) + " (seed " + std::to_string(roll.seed) + "): ";
 }
@@ -72,14 +84,32 @@ Result<VaryModel> load_source(const VaryOptions& options, const systems::Recipe&
   return prepare_vary_model(std::move(*loaded), name, recipe, options.clip, options.foot_lock);
 }
 
+// The PSNR over its chart texels of level 0 of `coat` (an RGBA8 texture of coat_size², read back
+// as `texels`) encoded in `format` by `encoder`, decoded by GL.
+Result<double> encoded_psnr(const render::CoatEncoder& encoder, render::ResourceManager& resources,
+                            std::uint32_t coat, const anim::Image& texels, render::CoatFormat format) {
+  const int size = texels.width;
+  Result<render::TargetHandle> blocks =
+      resources.acquire(render::TargetKey{size, size, render::texture_format(format), false});
+  if (!blocks) return blocks.error();
+  const std::uint32_t encoded = resources.get(*blocks)->texture;
+  Status done = encoder.encode_level(coat, 0, size, format, encoded, 0);
+  Result<anim::Image> decoded = done ? render::read_coat_layer(encoded, size, 0, 0) : done.error();
+  resources.release(*blocks);
+  if (!decoded) return decoded.error();
+  return render::chart_psnr(std::span(&texels, 1), std::span(&*decoded, 1));
+}
+
 // One horse's coat (read back), shape and walk, written as STEM.png and STEM.glb into `folder`.
 struct WrittenHorse {
   anim::Locomotion locomotion;
   double coat_ms = 0.0;
+  std::optional<double> coat_psnr_db;  // with an encoder: the coat's PSNR in its format
 };
 
 Result<WrittenHorse> write_horse(const VaryModel& source, render::TextureVariator& variator,
                                  render::ResourceManager& resources, const render::PreparedModel& prepared,
+                                 const render::CoatEncoder* encoder, render::CoatFormat format,
                                  const systems::HorseRoll& roll, std::uint64_t serial, int coat_size,
                                  const std::filesystem::path& folder, const std::string& stem) {
   const Clock::time_point start = Clock::now();
@@ -87,12 +117,22 @@ Result<WrittenHorse> write_horse(const VaryModel& source, render::TextureVariato
   Result<render::TargetHandle> target =
       variator.generate(prepared, roll.texture, coat_size, static_cast<render::OwnerId>(serial) + 1);
   if (!target) return Error{stem + ": coat: " + target.error().message};
-  Result<anim::Image> texture =
-      render::read_texture(resources.get(*target)->texture, base.channels == 4 ? 4 : 3);
+  const std::uint32_t coat = resources.get(*target)->texture;
+  // RGBA first: the alpha marks the chart texels the PSNR counts.
+  Result<anim::Image> texture = render::read_texture(coat, 4);
+  WrittenHorse written;
+  if (texture && encoder != nullptr) {
+    Result<double> psnr = encoded_psnr(*encoder, resources, coat, *texture, format);
+    if (!psnr) {
+      resources.release(*target);
+      return Error{stem + ": coat: " + std::string(render::to_string(format)) + ": " + psnr.error().message};
+    }
+    written.coat_psnr_db = *psnr;
+  }
   resources.release(*target);
   if (!texture) return Error{stem + ": coat: " + texture.error().message};
+  if (base.channels != 4) *texture = drop_alpha(*texture);
   texture->name = stem;
-  WrittenHorse written;
   written.coat_ms = milliseconds_since(start);
 
   Result<std::vector<std::uint8_t>> png = anim::encode_png(*texture);
@@ -136,6 +176,12 @@ Result<VaryOutcome> run_vary(const VaryOptions& options, render::Logger& logger,
   if (!variator) return variator.error();
   Result<render::PreparedModel> prepared = variator->prepare(source->model);
   if (!prepared) return Error{name_model(prepared.error().message, source->name)};
+  std::optional<render::CoatEncoder> encoder;
+  if (options.coat_format != render::CoatFormat::rgba8) {
+    Result<render::CoatEncoder> made = render::CoatEncoder::create();
+    if (!made) return made.error();
+    encoder.emplace(std::move(made).value());
+  }
 
   // Horse i is serial i of the run, as the parade numbers its horses. Rolls are cheap and
   // deterministic: made once here to check them, and again when each horse is written.
@@ -162,11 +208,12 @@ Result<VaryOutcome> run_vary(const VaryOptions& options, render::Logger& logger,
     const Clock::time_point start = Clock::now();
     const systems::HorseRoll roll = roller.roll(serial);
     const std::string stem = horse_stem(serial, options.count);
-    Result<WrittenHorse> horse = write_horse(*source, *variator, resources, *prepared, roll, serial,
-                                             options.texture_size, folder->path(), stem);
+    Result<WrittenHorse> horse =
+        write_horse(*source, *variator, resources, *prepared, encoder ? &*encoder : nullptr, options.coat_format,
+                    roll, serial, options.texture_size, folder->path(), stem);
     if (!horse) return horse.error();
     const double ms = milliseconds_since(start);
-    report.add(serial, roll, horse->locomotion, stem, ms, horse->coat_ms);
+    report.add(serial, roll, horse->locomotion, stem, ms, horse->coat_ms, horse->coat_psnr_db);
     char note[64];
     std::snprintf(note, sizeof note, " %.0f ms", ms);
     progress.step(stem + " " + roll.subsystem + note);
@@ -178,6 +225,7 @@ Result<VaryOutcome> run_vary(const VaryOptions& options, render::Logger& logger,
       options.count,
       options.texture_size,
       options.mask_scale,
+      std::string(render::to_string(options.coat_format)),
       source->name,
       source->walk.name(),
       source->foot_lock,

@@ -11,6 +11,7 @@
 
 #include "herd/anim/foot_lock.hpp"
 #include "herd/anim/result.hpp"
+#include "herd/render/coat_encoder.hpp"
 #include "herd/render/log.hpp"
 #include "progress.hpp"
 
@@ -22,6 +23,8 @@ struct VaryOptions {
   std::uint64_t seed = 1;     ///< the run seed (the parade's)
   int texture_size = 1024;    ///< coat edge in texels, already checked (cli::texture_size)
   int mask_scale = 1;         ///< masks drawn at 1/mask_scale of the coat size
+  /// The format whose PSNR the report gives for each coat (the PNGs are lossless whatever it is).
+  render::CoatFormat coat_format = render::CoatFormat::rgba8;
   std::filesystem::path out;  ///< the folder
   std::string model;          ///< glTF file; empty: the built-in horse
   std::string recipe;         ///< recipe file; empty: the built-in parade recipe

@@ -94,8 +94,8 @@ endforeach()
 # fails, see the soak's report), the files it writes, and its usage and I/O errors.
 set(herd_soak_dir ${CMAKE_CURRENT_BINARY_DIR}/soak)
 add_test(NAME herd.soak.short
-         COMMAND herd soak --seconds 10 --horses 9 --recycle-rate 6 --texture-size 128 --status-every 2
-                 --out ${herd_soak_dir})
+         COMMAND herd soak --seconds 10 --horses 9 --recycle-rate 6 --texture-size 128 --coat-format bc1
+                 --status-every 2 --out ${herd_soak_dir})
 set_tests_properties(herd.soak.short PROPERTIES FIXTURES_SETUP herd_soak_output TIMEOUT 600
   PASS_REGULAR_EXPRESSION "herd soak: built-in horse walks its clip 'walk'\n.*herd soak: variations_on: [2-4] s of 5 s, [0-9]+ frames, [0-9]+ recycles, rss [0-9.]+ MB\n.*herd soak: wrote [^\n]*summary.json\nherd soak: (PASS|FAIL) off: rss [^\n]* \\| on: rss [^\n]* \\| per horse: [^\n]*\n$")
 add_test(NAME herd.soak.csv COMMAND ${CMAKE_COMMAND} -E cat ${herd_soak_dir}/samples.csv)
@@ -104,6 +104,10 @@ set_tests_properties(herd.soak.csv PROPERTIES FIXTURES_REQUIRED herd_soak_output
 add_test(NAME herd.soak.summary COMMAND ${CMAKE_COMMAND} -E cat ${herd_soak_dir}/summary.json)
 set_tests_properties(herd.soak.summary PROPERTIES FIXTURES_REQUIRED herd_soak_output TIMEOUT 30
   PASS_REGULAR_EXPRESSION "\"memory_per_horse\": {.*\"pass\": (true|false),.*\"variations_on\": {.*\"filter_programs\": {.*\"llvmpipe_threads\": \"0\".*\"verdict\": \"herd soak: ")
+# The coats were BC1, 8 bytes a block: 128² with mips is 1,367 blocks.
+add_test(NAME herd.soak.summary_coat_format COMMAND ${CMAKE_COMMAND} -E cat ${herd_soak_dir}/summary.json)
+set_tests_properties(herd.soak.summary_coat_format PROPERTIES FIXTURES_REQUIRED herd_soak_output TIMEOUT 30
+  PASS_REGULAR_EXPRESSION "\"coat_format\": \"bc1\",.*\"layer_bytes\": 10936[.]0")
 # The plot: 1600 x 720 RGBA with the host RSS line (its colour) inside each panel's plot area.
 add_test(NAME herd.soak.plot
          COMMAND ${CMAKE_COMMAND} -DFILE=${herd_soak_dir}/soak.png -DSIZE=1600x720x4

@@ -118,7 +118,6 @@ TEST(FrameHash, OnePixelChangesIt) {
   EXPECT_EQ(frame_hash(image), before);
   image.pixels[13] = 10;
   EXPECT_NE(frame_hash(image), before);
-  EXPECT_EQ(mipmapped_rgba8_bytes(4), (16u + 4u + 1u) * 4u);
 }
 
 TEST(Parade, SameSeedGivesTheSameFramesTwice) {
@@ -206,7 +205,7 @@ TEST(Parade, RecyclingHappensAndTheStatsAddUp) {
   EXPECT_GT(stats.frame_ms_median, 0.0);
   EXPECT_GE(stats.frame_ms_p99, stats.frame_ms_median);
   EXPECT_GE(stats.frame_ms_max, stats.frame_ms_p99);
-  EXPECT_EQ(stats.texture_array_bytes, 4u * mipmapped_rgba8_bytes(128));  // three horses + the base layer
+  EXPECT_EQ(stats.texture_array_bytes, 4u * render::coat_bytes(128, render::CoatFormat::rgba8));  // three horses + the base layer
   EXPECT_EQ(stats.texture_bytes, stats.texture_array_bytes + stats.resource_bytes);
   EXPECT_EQ(stats.resource_bytes, stats.resources.assigned.bytes + stats.resources.intermediate.bytes +
                                       stats.resources.idle.bytes + stats.resources.free_stack.bytes);
@@ -325,6 +324,46 @@ TEST(Parade, BadSizesAreErrorsBeforeAnythingStarts) {
   EXPECT_EQ(parade.error().message, "mask scale 3: expected 1, 2 or 4");
 }
 
+// Compressed coats (issue 18): the same parade with BC1 or BC7 coats as with RGBA8 ones, frame
+// for frame close but not equal (the coats' blocks differ, nothing else), with layers an eighth or
+// a quarter as large; recycled horses get coats encoded as their jobs' last steps.
+TEST(Parade, CompressedCoatsDrawTheSameParade) {
+  render::NullLogger logger;
+  ParadeOptions options = small_options(3);
+  options.size = {640, 360};
+  options.texture_size = 256;
+  options.time_scale = 60.0;  // two seconds a frame: horses recycle within the run
+  std::vector<anim::Image> rgba8_frames;
+  for (render::CoatFormat format : {render::CoatFormat::rgba8, render::CoatFormat::bc1, render::CoatFormat::bc7}) {
+    SCOPED_TRACE(std::string(render::to_string(format)));
+    options.coat_format = format;
+    auto parade = make(options, logger);
+    ASSERT_TRUE(parade);
+    std::vector<anim::Image> frames;
+    for (int i = 0; i < 12; ++i) {
+      ASSERT_TRUE(parade->step().has_value());
+      if (i % 4 == 3) frames.push_back(parade->last_frame());
+    }
+    EXPECT_GT(parade->counters().recycles, 0u);
+    EXPECT_EQ(parade->counters().failed, 0u);
+    EXPECT_EQ(parade->stats().texture_array_bytes, 4u * render::coat_bytes(256, format));
+    if (format == render::CoatFormat::rgba8) {
+      rgba8_frames = std::move(frames);
+      continue;
+    }
+    for (std::size_t f = 0; f < frames.size(); ++f) {
+      const std::vector<std::uint8_t>& a = rgba8_frames[f].pixels;
+      const std::vector<std::uint8_t>& b = frames[f].pixels;
+      ASSERT_EQ(a.size(), b.size());
+      double squared = 0.0;
+      for (std::size_t i = 0; i < a.size(); ++i) squared += (a[i] - b[i]) * (a[i] - b[i]);
+      EXPECT_GT(squared, 0.0) << "frame " << f << ": the coats are the compressed ones";
+      const double psnr = 10.0 * std::log10(255.0 * 255.0 * static_cast<double>(a.size()) / squared);
+      EXPECT_GE(psnr, 35.0) << "frame " << f;
+    }
+  }
+}
+
 TEST(Parade, AutomaticTextureSizeShrinksForBigCrowds) {
   render::NullLogger logger;
   ParadeOptions options = small_options();
@@ -367,6 +406,9 @@ TEST(ParadeCommand, WritesFramesAndStats) {
   EXPECT_EQ(stats["options"]["size"], "320x180");
   EXPECT_EQ(stats["options"]["seed"], 5);
   EXPECT_EQ(stats["options"]["mask_scale"], 2);
+  EXPECT_EQ(stats["options"]["coat_format"], "rgba8");
+  EXPECT_EQ(stats["texture_memory"]["coat_format"], "rgba8");
+  EXPECT_EQ(stats["texture_memory"]["layer_bytes"], render::coat_bytes(128, render::CoatFormat::rgba8));
   EXPECT_EQ(stats["options"]["lod"], true);
   EXPECT_EQ(stats["options"]["cull"], true);
   // Both horses are drawn or culled, each at one of the built-in horse's five levels.
@@ -396,6 +438,10 @@ TEST(ParadeCommand, BadInputWritesNothing) {
   EXPECT_EQ(run_herd({"parade", "--out", out.string()}).status, 2);
   EXPECT_EQ(run_herd({"parade", "--horses", "0"}).status, 2);
   EXPECT_EQ(run_herd({"parade", "--mask-scale", "8"}).status, 2);
+  const Outcome no_format = run_herd({"parade", "--coat-format", "dxt5"});
+  EXPECT_EQ(no_format.status, 2);
+  EXPECT_NE(no_format.err.find("--coat-format: expected rgba8, bc1 or bc7, got 'dxt5'"), std::string::npos)
+      << no_format.err;
   const Outcome no_view = run_herd({"parade", "--view", "top"});
   EXPECT_EQ(no_view.status, 2);
   EXPECT_NE(no_view.err.find("--view: expected side or field, got 'top'"), std::string::npos) << no_view.err;
@@ -622,7 +668,8 @@ TEST(ParadeCommand, HelpNamesTheContractFlags) {
   EXPECT_EQ(result.status, 0);
   for (const char* flag :
        {"--headless", "--window", "--horses", "--seed", "--frames", "--out", "--model", "--recipe", "--size",
-        "--mask-scale", "--clip", "--no-foot-lock", "--view", "--lod-error", "--no-lod", "--no-cull"}) {
+        "--mask-scale", "--clip", "--no-foot-lock", "--view", "--lod-error", "--no-lod", "--no-cull",
+        "--coat-format"}) {
     EXPECT_NE(result.out.find(flag), std::string::npos) << flag;
   }
 }

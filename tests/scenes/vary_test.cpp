@@ -408,6 +408,38 @@ TEST_F(VaryCommand, AMaskScaleMakesTheSameHorsesWithSofterMaskEdges) {
   EXPECT_GE(changed, 1);  // at least one of the three has procedural masks
 }
 
+// --coat-format bc1 (bc7): the same lossless PNGs, and the report gives each coat's PSNR as a
+// live horse would keep it, within the bounds (BC1 ≥ 34 dB, BC7 ≥ 42 dB).
+TEST_F(VaryCommand, ACoatFormatReportsThePsnrItWouldHave) {
+  const std::string model = model_file();
+  auto vary = [&](const std::string& format) {
+    const Outcome result = run_herd({"vary", "--count", "2", "--seed", "4", "--texture-size", "128",
+                                     "--coat-format", format, "--model", model, "--out", root_ / format});
+    EXPECT_EQ(result.status, 0) << result.err;
+    std::ifstream file(root_ / format / "report.json");
+    return nlohmann::json::parse(file);
+  };
+  const nlohmann::json plain = vary("rgba8");
+  EXPECT_EQ(plain["coat_format"], "rgba8");
+  EXPECT_FALSE(plain.contains("coat_psnr_db"));
+  EXPECT_FALSE(plain["horses"][0].contains("coat_psnr_db"));
+  for (const auto& [format, bound] : {std::pair{"bc1", 34.0}, std::pair{"bc7", 42.0}}) {
+    SCOPED_TRACE(format);
+    const nlohmann::json report = vary(format);
+    EXPECT_EQ(report["coat_format"], format);
+    ASSERT_EQ(report["horses"].size(), 2u);
+    for (const nlohmann::json& horse : report["horses"]) {
+      const double psnr = horse["coat_psnr_db"].get<double>();
+      EXPECT_GE(psnr, bound);
+      EXPECT_LT(psnr, 99.0) << "an encoded coat is not lossless";
+    }
+    EXPECT_GE(report["coat_psnr_db"]["min"].get<double>(), bound);
+    for (const char* name : {"horse_0000.png", "horse_0001.png"}) {
+      EXPECT_EQ(read_bytes(root_ / format / name), read_bytes(root_ / "rgba8" / name)) << name;
+    }
+  }
+}
+
 TEST_F(VaryCommand, TheHorsesAreTheParadesHorsesOfTheSeed) {
   const Outcome result = run_herd({"vary", "--count", "3", "--seed", "5", "--texture-size", "64", "--model",
                                    model_file(), "--out", root_ / "out"});
@@ -581,6 +613,8 @@ TEST_F(VaryCommand, UsageErrorsExitTwoAndWriteNothing) {
                  "herd vary: --texture-size: ", "got '0'", out);
   expect_failure(run_herd({"vary", "--count", "1", "--mask-scale", "3", "--out", out}), 2,
                  "herd vary: --mask-scale: expected 1, 2 or 4", "got '3'", out);
+  expect_failure(run_herd({"vary", "--count", "1", "--coat-format", "BC1", "--out", out}), 2,
+                 "herd vary: --coat-format: expected rgba8, bc1 or bc7", "got 'BC1'", out);
   // Within the parser's range, beyond what GL allows (llvmpipe and today's GPUs stop at 32768).
   expect_failure(
       run_herd({"vary", "--count", "1", "--texture-size", "65536", "--model", model_file(), "--out", out}), 2,
@@ -599,7 +633,8 @@ TEST_F(VaryCommand, HelpNamesEveryFlag) {
   const Outcome result = run_herd({"vary", "--help"});
   EXPECT_EQ(result.status, 0);
   for (const char* flag : {"--count N", "--seed S", "--model FILE.glb", "--recipe FILE.json",
-                           "--texture-size PX", "--mask-scale N", "--out DIR"}) {
+                           "--texture-size PX", "--mask-scale N", "--coat-format rgba8|bc1|bc7",
+                           "--out DIR"}) {
     EXPECT_NE(result.out.find(flag), std::string::npos) << flag;
   }
 }
