@@ -32,10 +32,16 @@ AllocatorSettings tune_allocator() {
   constexpr int mmap_threshold = 256 * 1024;
   constexpr int trim_threshold = 64 * 1024 * 1024;
   if (mallopt(M_MMAP_THRESHOLD, mmap_threshold) == 1 && mallopt(M_TRIM_THRESHOLD, trim_threshold) == 1) {
-    return {true, mmap_threshold, trim_threshold};
+    return {true, mmap_threshold, trim_threshold, 10.0};
   }
 #endif
   return {};
+}
+
+void release_free_heap() {
+#if HERD_GLIBC_MALLOC
+  malloc_trim(0);
+#endif
 }
 
 std::optional<HeapFigures> heap_figures() {

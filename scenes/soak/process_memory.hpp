@@ -25,6 +25,8 @@ struct AllocatorSettings {
   bool tuned = false;                ///< false: the C library's defaults (or no glibc)
   std::uint64_t mmap_threshold = 0;  ///< blocks of at least this get their own mapping (tuned only)
   std::uint64_t trim_threshold = 0;  ///< free heap top kept before it is given back (tuned only)
+  /// Seconds between release_free_heap() calls during a run (tuned only; 0: never).
+  double release_interval = 0.0;
 };
 /// The soak's allocator settings for this process (glibc's allocator only; else untuned): a fixed
 /// mmap threshold of 256 KiB and a trim threshold of 64 MiB. Why: glibc raises its mmap threshold
@@ -36,6 +38,15 @@ struct AllocatorSettings {
 /// comes from the heap). Fixing it also stops glibc's dynamic trim threshold; 64 MiB is where that
 /// rule ends (twice its largest mmap threshold), so the heap keeps its working set as glibc would.
 /// Call once, before the soak allocates. Any process can do the same (mallopt or GLIBC_TUNABLES).
+/// The settings also ask for release_free_heap() every 10 s: see there.
 AllocatorSettings tune_allocator();
+
+/// Gives the pages of the heap's free chunks back to the system (glibc's malloc_trim(0)); nothing
+/// with another allocator. Why: the heap's live bytes stay flat over a soak (±1 MB), but its free
+/// chunks drift up, about 0.5 MB a minute with variations on: the driver's and the passes'
+/// transient blocks under the mmap threshold land at new places between long-lived ones, and the
+/// free space they leave stays resident. Released every few seconds, the resident set follows the
+/// live heap instead of its high-water mark. Cheap (a walk of the free lists).
+void release_free_heap();
 
 }  // namespace herd::scenes

@@ -205,8 +205,16 @@ Result<SoakRun> run_once(const SoakOptions& options, bool variations, double tim
       std::chrono::duration_cast<SteadyClock::duration>(Seconds(1.0 / options.frame_rate));
   const auto sample_period =
       std::chrono::duration_cast<SteadyClock::duration>(Seconds(options.sample_interval));
+  // The samples' own memory is taken and touched before the clock starts: grown as samples came,
+  // it rose through the resident set it measures (200 bytes ten times a second, 0.12 MB a minute,
+  // most of what the run with variations off drifted by).
+  run.samples.resize(static_cast<std::size_t>(seconds / options.sample_interval) + 16);
+  run.samples.clear();
   const auto start = SteadyClock::now();
   const auto end = start + std::chrono::duration_cast<SteadyClock::duration>(Seconds(seconds));
+  const auto release_period =
+      std::chrono::duration_cast<SteadyClock::duration>(Seconds(options.release_interval));
+  auto next_release = start + release_period;
   auto next_frame = start;
   auto next_sample = start;
   double next_progress = options.progress_interval;
@@ -235,6 +243,10 @@ Result<SoakRun> run_once(const SoakOptions& options, bool variations, double tim
     }
     Result<FrameTimings> stepped = parade.step();
     if (!stepped) return Error{run.name + ": " + stepped.error().message};
+    if (options.release_interval > 0.0 && SteadyClock::now() >= next_release) {
+      release_free_heap();
+      next_release += release_period;
+    }
     next_frame += frame_period;
     // Behind schedule (a slow frame): carry on from now rather than rushing frames to catch up.
     if (next_frame + frame_period < SteadyClock::now()) next_frame = SteadyClock::now();

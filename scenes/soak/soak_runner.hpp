@@ -38,6 +38,8 @@ struct SoakOptions {
       2.0;  ///< each run first steps this long unsampled (shader compilation, first targets)
   FrameSize frame{320, 180};        ///< the (small) offscreen frame each step draws
   double progress_interval = 60.0;  ///< seconds between the status lines of a run
+  /// Seconds between release_free_heap() calls (0: never; tune_allocator()'s release_interval).
+  double release_interval = 0.0;
 };
 
 /// What the soak measured.

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -320,6 +322,29 @@ TEST(Soak, TunedAllocatorMapsLargeBlocksOnTheirOwn) {
     EXPECT_LT(heap_figures()->mmapped_bytes, mapped + (1u << 20));
   } else {
     EXPECT_FALSE(settings.tuned);
+  }
+}
+
+// Free chunks inside the heap (here 32 MB of 100 KB blocks, under the tuned trim threshold and
+// held in place by a block after them) stay resident until release_free_heap() gives their pages back.
+TEST(Soak, ReleasingTheFreeHeapGivesItsPagesBack) {
+  const AllocatorSettings settings = tune_allocator();
+  if constexpr (glibc_malloc) {
+    EXPECT_EQ(settings.release_interval, 10.0);
+    std::vector<char*> blocks;
+    for (int i = 0; i < 320; ++i) {
+      blocks.push_back(new char[100'000]);
+      std::fill_n(blocks.back(), 100'000, static_cast<char>(i));
+    }
+    char* const pin = new char[1000];  // the heap's top stays in use: no ordinary trim
+    for (char* block : blocks) delete[] block;
+    const std::uint64_t kept = resident_set_bytes();
+    release_free_heap();
+    EXPECT_LT(resident_set_bytes() + (24u << 20), kept);
+    delete[] pin;
+  } else {
+    release_free_heap();  // nothing to do, and nothing goes wrong
+    EXPECT_EQ(settings.release_interval, 0.0);
   }
 }
 
