@@ -3,6 +3,7 @@
 #include <epoxy/gl.h>
 
 #include <algorithm>
+#include <bit>
 #include <array>
 #include <cmath>
 #include <limits>
@@ -161,23 +162,28 @@ void upload_storage(gl::Buffer& buffer, const void* data, std::size_t bytes) {
   if (bytes > 0) glNamedBufferSubData(buffer.id(), 0, static_cast<GLsizeiptr>(bytes), data);
 }
 
-// The instances 0..count-1 ordered by level (by index within a level) into `order`, and where
-// each level's run ends into `ends`: a counting sort, with no allocation once the vectors grew.
-// No levels given: every instance draws level 0.
-void sort_by_level(std::span<const std::uint8_t> levels, std::size_t count, int level_count,
-                   std::vector<std::uint32_t>& order, std::vector<std::uint32_t>& ends) {
+// The instances 0..count-1 ordered by their run (level × arrays + coat array; by index within a
+// run) into `order`, and where each run ends into `ends`: a counting sort, with no allocation once
+// the vectors grew. No levels given: level 0; no arrays given: array 0.
+void sort_into_runs(std::span<const std::uint8_t> levels, std::span<const std::uint8_t> arrays, std::size_t count,
+                    int level_count, int array_count, std::vector<std::uint32_t>& order,
+                    std::vector<std::uint32_t>& ends) {
   order.resize(count);
-  ends.assign(static_cast<std::size_t>(level_count), static_cast<std::uint32_t>(count));
-  if (levels.empty()) {
+  ends.assign(static_cast<std::size_t>(level_count * array_count), static_cast<std::uint32_t>(count));
+  if (levels.empty() && arrays.empty()) {
     for (std::size_t i = 0; i < count; ++i) order[i] = static_cast<std::uint32_t>(i);
     return;
   }
+  const auto run_of = [&](std::size_t i) {
+    return (levels.empty() ? 0u : std::size_t{levels[i]}) * static_cast<std::size_t>(array_count) +
+           (arrays.empty() ? 0u : std::size_t{arrays[i]});
+  };
   std::fill(ends.begin(), ends.end(), 0u);
-  for (std::uint8_t level : levels) ++ends[level];
+  for (std::size_t i = 0; i < count; ++i) ++ends[run_of(i)];
   std::uint32_t start = 0;
   for (std::uint32_t& end : ends) start += std::exchange(end, start);  // each run's start
   // Placing an instance moves its run's start on; once all are placed, it is the run's end.
-  for (std::size_t i = 0; i < count; ++i) order[ends[levels[i]]++] = static_cast<std::uint32_t>(i);
+  for (std::size_t i = 0; i < count; ++i) order[ends[run_of(i)]++] = static_cast<std::uint32_t>(i);
 }
 
 // Every level of layer `from` of a coat array into layer `to`, texel for texel (block for block
@@ -212,13 +218,18 @@ Result<gl::Texture> upload_srgb(const anim::Image& image) {
 
 }  // namespace
 
+// One size class of coats: a 2D array texture whose layer 0 is the base coat at its size.
+struct CoatArray {
+  gl::Texture coats;
+  int size = 0;    // its layers' edge
+  int levels = 1;  // mip levels
+  int layers = 1;  // base layer included
+};
+
 struct CrowdRenderer::State {
   Logger* logger = nullptr;
   CrowdRendererConfig config;
   int joints = 0;
-  int size = 0;
-  int levels = 1;
-  int layers = 1;
   std::vector<GpuPrimitive> primitives;
   std::vector<gl::Texture> own_textures;  // the images of primitives not on the coat
   glm::vec3 footprint_centre{0.0f};
@@ -227,15 +238,24 @@ struct CrowdRenderer::State {
   gl::VertexArray empty_vao;
   gl::Buffer palettes, transforms, layer_ids, draw_order;
   int detail_levels = 1;                  // anim::level_errors(model).size()
-  std::vector<std::uint32_t> order;       // this frame's instances sorted by level
-  std::vector<std::uint32_t> level_ends;  // per level: end of its run in `order`
-  gl::Texture coats;
+  std::vector<std::uint32_t> order;     // this frame's instances sorted by level and coat array
+  std::vector<std::uint32_t> run_ends;  // per level × arrays + array: end of its run in `order`
+  std::vector<CoatArray> arrays;        // [0] at config.texture_size, [k] at half of [k - 1]
   gl::Sampler sampler;
   std::optional<CoatEncoder> encoder;  // with compressed coats
 
   Status fail(std::string message) const {
     logger->log(LogLevel::warning, message);
     return Error{std::move(message)};
+  }
+  // The array `array` names, or an Error naming `what` when there is none.
+  Result<const CoatArray*> array_named(int array, const std::string& what) const {
+    if (array < 0 || array >= static_cast<int>(arrays.size())) {
+      return fail("crowd renderer: " + what + ": coat array " + std::to_string(array) + " outside 0.." +
+                  std::to_string(arrays.size() - 1))
+          .error();
+    }
+    return &arrays[static_cast<std::size_t>(array)];
   }
 };
 
@@ -246,12 +266,21 @@ CrowdRenderer::~CrowdRenderer() = default;
 
 int CrowdRenderer::joint_count() const { return state_->joints; }
 int CrowdRenderer::level_count() const { return state_->detail_levels; }
-int CrowdRenderer::layer_count() const { return state_->layers; }
-int CrowdRenderer::texture_size() const { return state_->size; }
-std::uint32_t CrowdRenderer::texture_array() const { return state_->coats.id(); }
+int CrowdRenderer::array_count() const { return static_cast<int>(state_->arrays.size()); }
+int CrowdRenderer::layer_count(int array) const { return state_->arrays.at(static_cast<std::size_t>(array)).layers; }
+int CrowdRenderer::texture_size(int array) const { return state_->arrays.at(static_cast<std::size_t>(array)).size; }
+std::uint32_t CrowdRenderer::texture_array(int array) const {
+  return state_->arrays.at(static_cast<std::size_t>(array)).coats.id();
+}
 CoatFormat CrowdRenderer::coat_format() const { return state_->config.coat_format; }
-std::size_t CrowdRenderer::layer_bytes() const {
-  return coat_bytes(state_->size, state_->config.coat_format);
+std::size_t CrowdRenderer::layer_bytes(int array) const {
+  return coat_bytes(texture_size(array), state_->config.coat_format);
+}
+std::optional<int> CrowdRenderer::array_of_size(int size) const {
+  for (std::size_t a = 0; a < state_->arrays.size(); ++a) {
+    if (state_->arrays[a].size == size) return static_cast<int>(a);
+  }
+  return std::nullopt;
 }
 
 Result<CrowdRenderer> CrowdRenderer::create(const anim::Model& model, Logger& logger,
@@ -262,6 +291,7 @@ Result<CrowdRenderer> CrowdRenderer::create(const anim::Model& model, Logger& lo
   if (state->config.ground_size <= 0.0f) state->config.ground_size = default_ground_size;
   if (state->config.fade_distance <= 0.0f) state->config.fade_distance = default_fade_distance;
   const int slots = config.texture_slots > 0 ? config.texture_slots : default_texture_slots;
+  int size = 0;  // the first coat array's edge
   state->joints = static_cast<int>(model.skeleton.joints.size());
   if (state->joints == 0) return Error{"crowd renderer: model: skeleton: no joints"};
 
@@ -274,21 +304,35 @@ Result<CrowdRenderer> CrowdRenderer::create(const anim::Model& model, Logger& lo
     auto texels = rgba_texels(*base_image);
     if (!texels) return texels.error();
     base_texels = std::move(texels).value();
-    state->size = base_image->width;
+    size = base_image->width;
   } else {
-    state->size = config.texture_size > 0 ? config.texture_size : default_texture_size;
-    base_texels.assign(static_cast<std::size_t>(state->size) * static_cast<std::size_t>(state->size) * 4,
-                       255);
+    size = config.texture_size > 0 ? config.texture_size : default_texture_size;
+    base_texels.assign(static_cast<std::size_t>(size) * static_cast<std::size_t>(size) * 4, 255);
   }
-  if (config.texture_size > 0 && config.texture_size != state->size) {
+  if (config.texture_size > 0 && config.texture_size != size) {
     return Error{"crowd renderer: config: texture_size " + std::to_string(config.texture_size) +
-                 " differs from the base texture's " + std::to_string(state->size)};
+                 " differs from the base texture's " + std::to_string(size)};
   }
   GLint max_layers = 0;
   glGetIntegerv(GL_MAX_ARRAY_TEXTURE_LAYERS, &max_layers);
   if (slots + 1 > max_layers) {
     return Error{"crowd renderer: config: texture_slots " + std::to_string(slots) + " exceeds the driver's " +
                  std::to_string(max_layers - 1)};
+  }
+  if (config.more_coat_arrays.size() > max_coat_arrays - 1) {
+    return Error{"crowd renderer: config: more_coat_arrays: " + std::to_string(config.more_coat_arrays.size()) +
+                 " arrays, at most " + std::to_string(max_coat_arrays - 1)};
+  }
+  for (std::size_t k = 0; k < config.more_coat_arrays.size(); ++k) {
+    const CoatArrayConfig& more = config.more_coat_arrays[k];
+    const bool halved = more.size >= 4 && more.size <= size && size % more.size == 0 &&
+                        std::has_single_bit(static_cast<unsigned>(size / more.size));
+    if (!halved || more.slots < 1 || more.slots + 1 > max_layers) {
+      return Error{"crowd renderer: config: more_coat_arrays[" + std::to_string(k) + "]: " +
+                   std::to_string(more.slots) + " layers of " + std::to_string(more.size) + " (an array needs 1 to " +
+                   std::to_string(max_layers - 1) + " layers of " + std::to_string(size) +
+                   " halved zero or more times, at least 4)"};
+    }
   }
 
   // Primitives, each with every level of detail the model has (anim::build_levels; a model
@@ -417,42 +461,57 @@ Result<CrowdRenderer> CrowdRenderer::create(const anim::Model& model, Logger& lo
   state->layer_ids = gl::create_buffer();
   state->draw_order = gl::create_buffer();
 
-  // The coat array: sRGB so that sampling and mip filtering happen in linear space. Every layer
+  // The coat arrays: sRGB so that sampling and mip filtering happen in linear space. Every layer
   // starts as the base coat, so a slot whose variation is pending already shows a plausible horse.
-  state->levels = mip_count(state->size);
-  state->layers = slots + 1;
-  state->coats = gl::create_texture(GL_TEXTURE_2D_ARRAY);
-  const GLuint coats = state->coats.id();
+  CoatArray& first = state->arrays.emplace_back();
+  first.size = size;
+  first.levels = mip_count(size);
+  first.layers = slots + 1;
+  first.coats = gl::create_texture(GL_TEXTURE_2D_ARRAY);
+  const GLuint coats = first.coats.id();
   const CoatFormat format = config.coat_format;
-  glTextureStorage3D(coats, state->levels, gl_srgb_internal_format(format), state->size, state->size,
-                     state->layers);
+  glTextureStorage3D(coats, first.levels, gl_srgb_internal_format(format), size, size, first.layers);
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
   if (format == CoatFormat::rgba8) {
-    for (int layer = 0; layer < state->layers; ++layer) {
-      glTextureSubImage3D(coats, 0, 0, 0, layer, state->size, state->size, 1, GL_RGBA, GL_UNSIGNED_BYTE,
-                          base_texels.data());
-    }
+    glTextureSubImage3D(coats, 0, 0, 0, 0, size, size, 1, GL_RGBA, GL_UNSIGNED_BYTE, base_texels.data());
     glGenerateTextureMipmap(coats);
   } else {
     // The base coat's chain made as the RGBA8 layers' is (sRGB-aware), encoded into layer 0 from
-    // an RGBA8 view of it (the encoder reads the stored bytes), then copied block for block.
+    // an RGBA8 view of it (the encoder reads the stored bytes).
     auto encoder = CoatEncoder::create();
     if (!encoder) return Error{"crowd renderer: " + encoder.error().message};
     state->encoder = std::move(encoder).value();
     gl::Texture base = gl::create_texture(GL_TEXTURE_2D);
-    glTextureStorage2D(base.id(), state->levels, GL_SRGB8_ALPHA8, state->size, state->size);
-    glTextureSubImage2D(base.id(), 0, 0, 0, state->size, state->size, GL_RGBA, GL_UNSIGNED_BYTE,
-                        base_texels.data());
+    glTextureStorage2D(base.id(), first.levels, GL_SRGB8_ALPHA8, size, size);
+    glTextureSubImage2D(base.id(), 0, 0, 0, size, size, GL_RGBA, GL_UNSIGNED_BYTE, base_texels.data());
     glGenerateTextureMipmap(base.id());
     GLuint bytes_view = 0;
     glGenTextures(1, &bytes_view);
-    glTextureView(bytes_view, GL_TEXTURE_2D, base.id(), GL_RGBA8, 0, static_cast<GLuint>(state->levels), 0,
-                  1);
-    const Status encoded = state->encoder->encode(bytes_view, state->size, format, coats, 0);
+    glTextureView(bytes_view, GL_TEXTURE_2D, base.id(), GL_RGBA8, 0, static_cast<GLuint>(first.levels), 0, 1);
+    const Status encoded = state->encoder->encode(bytes_view, size, format, coats, 0);
     glDeleteTextures(1, &bytes_view);
     if (!encoded) return Error{"crowd renderer: " + encoded.error().message};
-    for (int layer = 1; layer < state->layers; ++layer)
-      copy_layer(coats, state->levels, state->size, 0, layer);
+  }
+  // The other arrays' base coat is the first's from the level of their size on (texel for texel,
+  // block for block), the same coat a horse drawn that small samples from the first array.
+  for (const CoatArrayConfig& more : config.more_coat_arrays) {
+    CoatArray& array = state->arrays.emplace_back();
+    array.size = more.size;
+    array.levels = mip_count(array.size);
+    array.layers = more.slots + 1;
+    array.coats = gl::create_texture(GL_TEXTURE_2D_ARRAY);
+    glTextureStorage3D(array.coats.id(), array.levels, gl_srgb_internal_format(format), array.size, array.size,
+                       array.layers);
+    const int first_level = std::countr_zero(static_cast<unsigned>(size / array.size));
+    for (int level = 0; level < array.levels; ++level) {
+      const int edge = std::max(1, array.size >> level);
+      glCopyImageSubData(coats, GL_TEXTURE_2D_ARRAY, first_level + level, 0, 0, 0, array.coats.id(),
+                         GL_TEXTURE_2D_ARRAY, level, 0, 0, 0, edge, edge, 1);
+    }
+  }
+  for (const CoatArray& array : state->arrays) {
+    for (int layer = 1; layer < array.layers; ++layer)
+      copy_layer(array.coats.id(), array.levels, array.size, 0, layer);
   }
   state->sampler = gl::create_sampler();
   glSamplerParameteri(state->sampler.id(), GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
@@ -463,11 +522,16 @@ Result<CrowdRenderer> CrowdRenderer::create(const anim::Model& model, Logger& lo
   return CrowdRenderer(std::move(state));
 }
 
-Status CrowdRenderer::set_layer(std::uint32_t layer, std::uint32_t texture) {
+Status CrowdRenderer::set_layer(std::uint32_t layer, std::uint32_t texture) { return set_layer(0, layer, texture); }
+
+Status CrowdRenderer::set_layer(int array, std::uint32_t layer, std::uint32_t texture) {
   State& s = *state_;
-  if (layer == base_layer || layer >= static_cast<std::uint32_t>(s.layers)) {
+  Result<const CoatArray*> named = s.array_named(array, "set_layer");
+  if (!named) return named.error();
+  const CoatArray& a = **named;
+  if (layer == base_layer || layer >= static_cast<std::uint32_t>(a.layers)) {
     return s.fail("crowd renderer: set_layer: layer " + std::to_string(layer) + " outside 1.." +
-                  std::to_string(s.layers - 1));
+                  std::to_string(a.layers - 1));
   }
   if (texture == 0 || glIsTexture(texture) != GL_TRUE) {
     return s.fail("crowd renderer: set_layer: " + std::to_string(texture) + " is not a texture");
@@ -479,10 +543,10 @@ Status CrowdRenderer::set_layer(std::uint32_t layer, std::uint32_t texture) {
   glGetTextureLevelParameteriv(texture, 0, GL_TEXTURE_HEIGHT, &height);
   glGetTextureLevelParameteriv(texture, 0, GL_TEXTURE_INTERNAL_FORMAT, &format);
   glGetTextureParameteriv(texture, GL_TEXTURE_IMMUTABLE_LEVELS, &levels);
-  if (width != s.size || height != s.size) {
+  if (width != a.size || height != a.size) {
     return s.fail("crowd renderer: set_layer: texture is " + std::to_string(width) + "x" +
-                  std::to_string(height) + ", layers are " + std::to_string(s.size) + "x" +
-                  std::to_string(s.size));
+                  std::to_string(height) + ", layers are " + std::to_string(a.size) + "x" +
+                  std::to_string(a.size));
   }
   const CoatFormat layers_format = s.config.coat_format;
   const bool encoded = layers_format != CoatFormat::rgba8 &&
@@ -491,33 +555,38 @@ Status CrowdRenderer::set_layer(std::uint32_t layer, std::uint32_t texture) {
     return s.fail("crowd renderer: set_layer: texture format is neither RGBA8 nor the layers' " +
                   std::string(to_string(layers_format)));
   }
-  if (levels < s.levels) {
+  if (levels < a.levels) {
     return s.fail("crowd renderer: set_layer: texture has " + std::to_string(levels) + " mip levels, " +
-                  std::to_string(s.levels) + " needed");
+                  std::to_string(a.levels) + " needed");
   }
   if (s.encoder && !encoded) {
-    if (Status encoded =
-            s.encoder->encode(texture, s.size, s.config.coat_format, s.coats.id(), static_cast<int>(layer));
-        !encoded) {
-      return s.fail("crowd renderer: set_layer: " + encoded.error().message);
+    if (Status status =
+            s.encoder->encode(texture, a.size, layers_format, a.coats.id(), static_cast<int>(layer));
+        !status) {
+      return s.fail("crowd renderer: set_layer: " + status.error().message);
     }
     return Ok{};
   }
-  for (int level = 0; level < s.levels; ++level) {
-    const int edge = std::max(1, s.size >> level);
-    glCopyImageSubData(texture, GL_TEXTURE_2D, level, 0, 0, 0, s.coats.id(), GL_TEXTURE_2D_ARRAY, level, 0, 0,
+  for (int level = 0; level < a.levels; ++level) {
+    const int edge = std::max(1, a.size >> level);
+    glCopyImageSubData(texture, GL_TEXTURE_2D, level, 0, 0, 0, a.coats.id(), GL_TEXTURE_2D_ARRAY, level, 0, 0,
                        static_cast<GLint>(layer), edge, edge, 1);
   }
   return Ok{};
 }
 
-Status CrowdRenderer::clear_layer(std::uint32_t layer) {
+Status CrowdRenderer::clear_layer(std::uint32_t layer) { return clear_layer(0, layer); }
+
+Status CrowdRenderer::clear_layer(int array, std::uint32_t layer) {
   State& s = *state_;
-  if (layer == base_layer || layer >= static_cast<std::uint32_t>(s.layers)) {
+  Result<const CoatArray*> named = s.array_named(array, "clear_layer");
+  if (!named) return named.error();
+  const CoatArray& a = **named;
+  if (layer == base_layer || layer >= static_cast<std::uint32_t>(a.layers)) {
     return s.fail("crowd renderer: clear_layer: layer " + std::to_string(layer) + " outside 1.." +
-                  std::to_string(s.layers - 1));
+                  std::to_string(a.layers - 1));
   }
-  copy_layer(s.coats.id(), s.levels, s.size, 0, static_cast<int>(layer));
+  copy_layer(a.coats.id(), a.levels, a.size, 0, static_cast<int>(layer));
   return Ok{};
 }
 
@@ -539,11 +608,20 @@ Status CrowdRenderer::draw(const FrameTarget& target, const Camera& camera, cons
     return s.fail("crowd renderer: draw: layers: " + std::to_string(instances.layers.size()) + " for " +
                   std::to_string(count) + " instances; frame skipped");
   }
+  if (!instances.arrays.empty() && instances.arrays.size() != count) {
+    return s.fail("crowd renderer: draw: arrays: " + std::to_string(instances.arrays.size()) + " for " +
+                  std::to_string(count) + " instances; frame skipped");
+  }
   for (std::size_t i = 0; i < count; ++i) {
-    if (instances.layers[i] >= static_cast<std::uint32_t>(s.layers)) {
+    const std::size_t array = instances.arrays.empty() ? 0 : instances.arrays[i];
+    if (array >= s.arrays.size()) {
+      return s.fail("crowd renderer: draw: arrays[" + std::to_string(i) + "] = " + std::to_string(array) +
+                    " outside 0.." + std::to_string(s.arrays.size() - 1) + "; frame skipped");
+    }
+    if (instances.layers[i] >= static_cast<std::uint32_t>(s.arrays[array].layers)) {
       return s.fail("crowd renderer: draw: layers[" + std::to_string(i) +
                     "] = " + std::to_string(instances.layers[i]) + " outside 0.." +
-                    std::to_string(s.layers - 1) + "; frame skipped");
+                    std::to_string(s.arrays[array].layers - 1) + "; frame skipped");
     }
   }
   if (!instances.levels.empty() && instances.levels.size() != count) {
@@ -565,7 +643,8 @@ Status CrowdRenderer::draw(const FrameTarget& target, const Camera& camera, cons
   upload_storage(s.palettes, instances.palettes.data(), instances.palettes.size_bytes());
   upload_storage(s.transforms, instances.transforms.data(), instances.transforms.size_bytes());
   upload_storage(s.layer_ids, instances.layers.data(), instances.layers.size_bytes());
-  sort_by_level(instances.levels, count, s.detail_levels, s.order, s.level_ends);
+  const int array_count = static_cast<int>(s.arrays.size());
+  sort_into_runs(instances.levels, instances.arrays, count, s.detail_levels, array_count, s.order, s.run_ends);
   upload_storage(s.draw_order, s.order.data(), s.order.size() * sizeof(std::uint32_t));
 
   const glm::mat4 view_projection = camera.projection * camera.view;
@@ -629,7 +708,7 @@ Status CrowdRenderer::draw(const FrameTarget& target, const Camera& camera, cons
     glDisable(GL_BLEND);
     glDepthMask(GL_TRUE);
 
-    // The crowd: one instanced draw per level and primitive, over that level's run of `order`.
+    // The crowd: one instanced draw per level, coat array and primitive, over that run of `order`.
     glUseProgram(s.skin.id());
     glUniformMatrix4fv(0, 1, GL_FALSE, glm::value_ptr(view_projection));
     glUniform1i(1, s.joints);
@@ -639,7 +718,6 @@ Status CrowdRenderer::draw(const FrameTarget& target, const Camera& camera, cons
     glUniform3fv(5, 1, glm::value_ptr(camera.position));
     glUniform3fv(8, 1, glm::value_ptr(c.sky_horizon));
     glUniform1f(9, c.fade_distance);
-    glBindTextureUnit(0, s.coats.id());
     glBindSampler(0, s.sampler.id());
     glBindSampler(1, s.sampler.id());
     for (const GpuPrimitive& prim : s.primitives) {
@@ -648,10 +726,11 @@ Status CrowdRenderer::draw(const FrameTarget& target, const Camera& camera, cons
       if (prim.shading == Shading::own) glBindTextureUnit(1, s.own_textures[prim.own_texture].id());
       glBindVertexArray(prim.vao.id());
       std::uint32_t first = 0;
-      for (int level = 0; level < s.detail_levels; ++level) {
-        const std::uint32_t end = s.level_ends[static_cast<std::size_t>(level)];
+      for (std::size_t run = 0; run < s.run_ends.size(); ++run) {
+        const std::uint32_t end = s.run_ends[run];
         if (end > first) {
-          const IndexRange& range = prim.levels[static_cast<std::size_t>(level)];
+          const IndexRange& range = prim.levels[run / static_cast<std::size_t>(array_count)];
+          glBindTextureUnit(0, s.arrays[run % static_cast<std::size_t>(array_count)].coats.id());
           glUniform1ui(10, first);
           glDrawElementsInstanced(GL_TRIANGLES, range.count, GL_UNSIGNED_INT,
                                   reinterpret_cast<const void*>(range.offset),

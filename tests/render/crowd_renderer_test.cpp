@@ -12,6 +12,7 @@
 
 #include "gl_test_context.hpp"
 #include "herd/anim/clip.hpp"
+#include "herd/anim/coat_atlas.hpp"
 #include "herd/anim/horse.hpp"
 #include "herd/anim/levels.hpp"
 #include "herd/anim/local_to_model_job.hpp"
@@ -101,7 +102,8 @@ struct Frame {
   std::vector<glm::mat4> transforms;
   std::vector<std::uint32_t> layers;
   std::vector<std::uint8_t> levels;  ///< empty: every instance draws level 0
-  [[nodiscard]] CrowdInstances instances() const { return {palettes, transforms, layers, levels}; }
+  std::vector<std::uint8_t> arrays;  ///< empty: every instance's layer is in coat array 0
+  [[nodiscard]] CrowdInstances instances() const { return {palettes, transforms, layers, levels, arrays}; }
 };
 
 // `zs.size()` boxes in bind pose on the lane (x = 0) at the given z.
@@ -525,6 +527,57 @@ TEST_F(CrowdRendererHorseTest, CompressedLayersDrawHorsesLikeTheRgba8Ones) {
   }
   EXPECT_LT(coat_bytes(1024, CoatFormat::bc1), 750000u);
   EXPECT_EQ(warnings(), 2u) << "the two refused coats of the other format";
+}
+
+// Coat arrays by size (issue 18 §2): an instance draws its layer from the array it names; a
+// smaller array's base layer is the first's base coat at its size, so a horse on it looks like one
+// on the first array's; a coat goes into the array of its size only; bad arrays are refused.
+TEST_F(CrowdRendererHorseTest, InstancesDrawTheirLayersFromTheArraysTheyName) {
+  const int size = 1024;
+  auto renderer = CrowdRenderer::create(*horse, log, {.texture_slots = 1, .more_coat_arrays = {{size / 4, 2}}});
+  ASSERT_TRUE(renderer.has_value()) << renderer.error().message;
+  ASSERT_EQ(renderer->array_count(), 2);
+  EXPECT_EQ(renderer->texture_size(1), size / 4);
+  EXPECT_EQ(renderer->layer_count(1), 3);
+  EXPECT_EQ(renderer->array_of_size(size / 4), 1);
+  EXPECT_FALSE(renderer->array_of_size(size / 2).has_value());
+  Frame frame = walking_horses(*horse, 3, 3.5f);
+  const anim::Image background = render(*renderer, lane_frame({}, 48));
+  const anim::Image first = render(*renderer, frame);
+  frame.arrays = {1, 1, 1};
+  const anim::Image small = render(*renderer, frame);
+  int pixels = 0;
+  EXPECT_GE(horse_psnr(first, small, background, &pixels), 30.0) << "the base coat, at a quarter of the size";
+  EXPECT_GT(pixels, 2000);
+  // A quarter-size coat (the base inverted) in layer 2 of the small array: the middle horse only.
+  auto index = anim::base_coat_index(*horse);
+  ASSERT_TRUE(index.has_value());
+  anim::Image inverted = anim::resize_image(horse->images[*index], size / 4, size / 4);
+  for (std::size_t i = 0; i < inverted.pixels.size(); ++i) {
+    if (inverted.channels < 4 || i % 4 != 3) inverted.pixels[i] = static_cast<std::uint8_t>(255 - inverted.pixels[i]);
+  }
+  auto coat = upload_texture(inverted, true);
+  ASSERT_TRUE(coat.has_value());
+  glGenerateTextureMipmap(coat->id());
+  EXPECT_FALSE(renderer->set_layer(0, 1, coat->id())) << "a coat of another size than the array's";
+  ASSERT_TRUE(renderer->set_layer(1, 2, coat->id()));
+  frame.layers = {0, 2, 0};
+  const anim::Image varied = render(*renderer, frame);
+  EXPECT_LT(horse_psnr(small, varied, background, &pixels), 25.0);
+  ASSERT_TRUE(renderer->clear_layer(1, 2));
+  EXPECT_EQ(render(*renderer, frame).pixels, small.pixels);
+  // Out of range: an array, a layer of the small array, a config of a size that is no halving.
+  frame.arrays = {1, 2, 1};
+  const Status refused = renderer->draw(OffscreenTarget::create(64, 36)->frame_target(), Camera{}, Light{},
+                                        frame.instances());
+  EXPECT_FALSE(refused);
+  frame.arrays = {1, 1, 1};
+  frame.layers = {0, 3, 0};
+  EXPECT_FALSE(renderer->draw(OffscreenTarget::create(64, 36)->frame_target(), Camera{}, Light{}, frame.instances()));
+  EXPECT_FALSE(renderer->set_layer(2, 1, coat->id()));
+  EXPECT_FALSE(CrowdRenderer::create(*horse, log, {.texture_slots = 1, .more_coat_arrays = {{size / 3, 2}}}));
+  EXPECT_FALSE(CrowdRenderer::create(*horse, log, {.texture_slots = 1, .more_coat_arrays = {{size / 4, 0}}}));
+  EXPECT_EQ(warnings(), 4u) << "each refused call warned once (create() returns its Error)";
 }
 
 // Levels of detail (issue 17): each instance draws the level it names, placed and coated as its

@@ -15,7 +15,9 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <span>
+#include <vector>
 
 #include <glm/glm.hpp>
 
@@ -87,6 +89,12 @@ class OffscreenTarget {
   int height_ = 0;
 };
 
+/// A coat array besides the first: `slots` layers besides its own base layer 0, of `size`².
+struct CoatArrayConfig {
+  int size = 0;
+  int slots = 0;
+};
+
 /// Settings; zero means the default.
 struct CrowdRendererConfig {
   int texture_slots = 0;  ///< texture layers besides the base layer 0; 0 → 32
@@ -99,16 +107,25 @@ struct CrowdRendererConfig {
   /// How each layer keeps its coat: RGBA8, or block-compressed by the GPU as set_layer() takes
   /// it (BC1: 0.7 MB a 1024² coat with mips, BC7: 1.4 MB, against 5.6 MB).
   CoatFormat coat_format = CoatFormat::rgba8;
+  /// Coat arrays after the first (size classes, issue 18 §2), each of a size that is the first's
+  /// halved zero or more times (at least 4): several may share a size, as one array holds at most
+  /// GL_MAX_ARRAY_TEXTURE_LAYERS layers. Empty: the one array. At most max_coat_arrays in all.
+  std::vector<CoatArrayConfig> more_coat_arrays{};
 };
 
+/// Coat arrays a crowd renderer keeps at most.
+inline constexpr std::size_t max_coat_arrays = 24;
+
 /// What one frame draws: instance i uses palettes[i·J .. i·J+J) (J = joint count), transforms[i]
-/// (model → world, applied after skinning), texture layer layers[i] (0 = base texture) and
-/// level of detail levels[i] (0 = the full mesh; empty: level 0 for every instance).
+/// (model → world, applied after skinning), texture layer layers[i] (0 = base texture) of coat
+/// array arrays[i] (empty: array 0 for every instance) and level of detail levels[i] (0 = the
+/// full mesh; empty: level 0 for every instance).
 struct CrowdInstances {
   std::span<const glm::mat4> palettes;
   std::span<const glm::mat4> transforms;
   std::span<const std::uint32_t> layers;
   std::span<const std::uint8_t> levels;
+  std::span<const std::uint8_t> arrays{};
 };
 
 /// Draws a crowd of one model. Not copyable; movable.
@@ -130,10 +147,14 @@ class CrowdRenderer {
   [[nodiscard]] int joint_count() const;
   /// Levels of detail an instance may draw (anim::level_errors(model).size(); 1 without levels).
   [[nodiscard]] int level_count() const;
-  /// Layers in the texture array, base layer included (texture_slots + 1).
-  [[nodiscard]] int layer_count() const;
-  /// Edge of every layer in texels.
-  [[nodiscard]] int texture_size() const;
+  /// Coat arrays: 1 + config.more_coat_arrays.size().
+  [[nodiscard]] int array_count() const;
+  /// Layers in coat array `array`, base layer included (texture_slots + 1 for array 0).
+  [[nodiscard]] int layer_count(int array = 0) const;
+  /// Edge of coat array `array`'s layers in texels.
+  [[nodiscard]] int texture_size(int array = 0) const;
+  /// The first coat array of layers `size`², if there is one.
+  [[nodiscard]] std::optional<int> array_of_size(int size) const;
 
   /// Copies a GL_TEXTURE_2D (texture_size², at least as many mip levels as the array) into
   /// `layer` (1 .. layer_count()-1) with glCopyImageSubData, every level: an RGBA8 texture as it
@@ -142,8 +163,12 @@ class CrowdRenderer {
   /// Error (and nothing copied) for layer 0 or out of range, or a texture of another size,
   /// format or fewer levels.
   Status set_layer(std::uint32_t layer, std::uint32_t texture);
+  /// The same into `layer` of coat array `array` (a texture of that array's size).
+  Status set_layer(int array, std::uint32_t layer, std::uint32_t texture);
   /// Puts the base texture back into `layer` (e.g. when its horse is recycled).
   Status clear_layer(std::uint32_t layer);
+  /// The same in coat array `array`.
+  Status clear_layer(int array, std::uint32_t layer);
 
   /// Draws sky, ground, shadows and the instances into `target`. With zero instances it draws
   /// the background only. Invalid input (spans of the wrong length, a layer or level out of
@@ -151,11 +176,12 @@ class CrowdRenderer {
   Status draw(const FrameTarget& target, const Camera& camera, const Light& light,
               const CrowdInstances& instances);
 
-  /// The GL texture array (GL_TEXTURE_2D_ARRAY, SRGB8_ALPHA8), for inspection.
-  [[nodiscard]] std::uint32_t texture_array() const;
-  /// How the layers keep their coats, and the bytes of one layer with its mips.
+  /// Coat array `array`'s GL texture (GL_TEXTURE_2D_ARRAY, SRGB8_ALPHA8 or the compressed
+  /// format's sRGB twin), for inspection.
+  [[nodiscard]] std::uint32_t texture_array(int array = 0) const;
+  /// How the layers keep their coats, and the bytes of one layer of `array` with its mips.
   [[nodiscard]] CoatFormat coat_format() const;
-  [[nodiscard]] std::size_t layer_bytes() const;
+  [[nodiscard]] std::size_t layer_bytes(int array = 0) const;
 
  private:
   struct State;
