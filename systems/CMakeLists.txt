@@ -12,7 +12,7 @@ target_sources(herd_systems PRIVATE
   src/horse_roller.cpp
   src/movement_system.cpp src/recycle_system.cpp src/skin_system.cpp src/animation_system.cpp src/simulation.cpp
   src/variation_system.cpp src/render_system.cpp
-  src/lod_job.cpp
+  src/lod_job.cpp src/coat_classes.cpp
 )
 target_link_libraries(herd_systems PUBLIC herd::ecs herd::anim herd::render nlohmann_json::nlohmann_json)
 

@@ -14,6 +14,7 @@ void assign_roll(HorseRoll&& roll, std::uint64_t serial, VariationComponent& var
   variation.values = std::move(roll.values);
   variation.variation = std::move(roll.texture);
   variation.state = ComponentState::pending;
+  variation.coat_size = 0;
   skin.shape = roll.shape;
   skin.modifier = std::move(roll.skeleton);
   skin.state = ComponentState::pending;

@@ -90,11 +90,11 @@ void VariationSystem::log_failure(std::uint64_t serial, bool ahead, const std::s
 }
 
 VariationSystem::WorkMap::iterator VariationSystem::begin_work(std::uint64_t serial, std::uint64_t seed,
-                                                               const render::TextureVariation& variation, bool ahead,
-                                                               VariationFrameStats& frame) {
+                                                               const render::TextureVariation& variation, int size,
+                                                               bool ahead, VariationFrameStats& frame) {
   ++frame.started;
   Work work{seed, ahead, std::nullopt, {}};
-  Result<render::VariationJob> job = variator_->begin(*model_, variation, texture_size_, owner_of(serial));
+  Result<render::VariationJob> job = variator_->begin(*model_, variation, size, owner_of(serial));
   if (!job) {
     log_failure(serial, ahead, job.error().message);
     ++frame.failed;
@@ -197,7 +197,8 @@ VariationFrameStats VariationSystem::update_pending(std::span<VariationComponent
           continue;
         }
         ++started;
-        it = begin_work(horse->serial, horse->seed, horse->variation, false, frame);
+        it = begin_work(horse->serial, horse->seed, horse->variation,
+                        horse->coat_size > 0 ? horse->coat_size : texture_size_, false, frame);
         if (it == work_.end()) {
           hand_over(*horse, work_.at(horse->serial));
           continue;
@@ -218,7 +219,7 @@ VariationFrameStats VariationSystem::update_pending(std::span<VariationComponent
         if (!may_start(started, steps, start)) break;
         ++started;
         const HorseRoll roll = roller_.roll(serial);
-        it = begin_work(serial, roll.seed, roll.texture, true, frame);
+        it = begin_work(serial, roll.seed, roll.texture, texture_size_, true, frame);
         if (it == work_.end()) continue;
       }
       if (!run_work(serial, it->second, steps, start, frame)) break;

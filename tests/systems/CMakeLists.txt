@@ -9,6 +9,7 @@ herd_test_executable(herd_systems_tests
     odr_test.cpp
     variation_system_test.cpp render_system_test.cpp coat_compression_test.cpp
     lod_job_test.cpp
+    coat_classes_test.cpp
   LIBS herd::systems
 )
 target_compile_definitions(herd_systems_tests PRIVATE HERD_RECIPES_DIR="${PROJECT_SOURCE_DIR}/systems/recipes")

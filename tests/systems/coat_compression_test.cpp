@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "gpu_test_support.hpp"
+#include "herd/anim/horse.hpp"
 #include "herd/render/coat_encoder.hpp"
 #include "herd/render/image_io.hpp"
 #include "herd/systems/horse_roll.hpp"
@@ -55,6 +56,48 @@ TEST_F(GpuSystemsTest, TwentyParadeCoatsCompressWithinTheQualityBounds) {
   EXPECT_LT(render::chart_psnr(std::span(originals).first(coats - 1), shifted), 30.0);
   RecordProperty("psnr_bc1_db", std::to_string(psnr_bc1));
   RecordProperty("psnr_bc7_db", std::to_string(psnr_bc7));
+}
+
+}  // namespace
+}  // namespace herd::systems
+
+namespace herd::systems {
+namespace {
+
+// A horse that changes size class keeps its coat (issue 18 §2): the coat made at half the size
+// from the same roll matches the full-size coat's level 1 over the chart texels: those both coats
+// cover (a coat's alpha is 255 on its charts and on its seam margin, which is 8 texels whatever
+// the size, so twice as wide at half the size, where level 1 of the larger coat is already empty).
+TEST_F(GpuSystemsTest, ACoatMadeAtHalfTheSizeMatchesTheFullCoatsMipLevel) {
+  auto recipe = builtin_recipe();
+  ASSERT_TRUE(recipe.has_value());
+  const anim::Model horse = anim::build_horse(1024);
+  auto prepared = variator_->prepare(horse);
+  ASSERT_TRUE(prepared.has_value()) << prepared.error().message;
+  for (int size : {1024, 512, 256}) {
+    std::vector<anim::Image> halves, levels;
+    for (int i = 0; i < 6; ++i) {
+      const HorseRoll roll = roll_horse(*recipe, horse_seed(47, static_cast<std::uint64_t>(i)));
+      auto full = variator_->generate(*prepared, roll.texture, size, 1);
+      auto half = variator_->generate(*prepared, roll.texture, size / 2, 1);
+      ASSERT_TRUE(full && half);
+      auto level = render::read_texture(resources->get(*full)->texture, 4, 1);
+      auto small = render::read_texture(resources->get(*half)->texture, 4, 0);
+      resources->release(*full);
+      resources->release(*half);
+      ASSERT_TRUE(level && small);
+      for (std::size_t t = 3; t < small->pixels.size(); t += 4) {
+        if (level->pixels[t] != 255) small->pixels[t] = 0;  // counted where both cover
+      }
+      levels.push_back(std::move(level).value());
+      halves.push_back(std::move(small).value());
+    }
+    const double psnr = render::chart_psnr(halves, levels);
+    RecordProperty("psnr_db_" + std::to_string(size) + "_to_" + std::to_string(size / 2), std::to_string(psnr));
+    // Measured on llvmpipe: 38.7, 34.8 and 30.1 dB (the smaller the coat, the more of it lies
+    // near a seam or a mask's edge).
+    EXPECT_GE(psnr, 30.0) << size << " to " << size / 2;
+  }
 }
 
 }  // namespace

@@ -151,9 +151,9 @@ TEST_F(RenderSystemTest, HorsesBeyondTheLayerCapacityUseTheBaseLayer) {
   ASSERT_NE(renderer, nullptr);
   auto variation = make_variation(81, VariationBudget{5, 1000.0, 0});
   RenderSystem render(*renderer, *resources);
-  EXPECT_EQ(render.layer_of_slot(1), 2u);
-  EXPECT_EQ(render.layer_of_slot(2), render::CrowdRenderer::base_layer);
   frame(sim, registry, *variation, render);
+  EXPECT_EQ(render.place_of_slot(1), (CoatPlace{0, 2}));
+  EXPECT_EQ(render.place_of_slot(2), CoatPlace{}) << "the base layer";
   const auto horses = by_slot(registry, 5);
   for (const VariationComponent* horse : horses) EXPECT_EQ(horse->state, ComponentState::ready);
   const std::vector<std::uint32_t> expected{1, 2, 0, 0, 0};
@@ -361,6 +361,142 @@ TEST_F(RenderSystemTest, LevelsAtOnePixelLookLikeTheFullMesh) {
   // change over larger triangles. A hole, a horse on another's palette or a missing one falls
   // far below 20 dB.
   EXPECT_GE(psnr, 20.0);
+}
+
+// Coat size classes (issue 18 §2): a renderer with 128², 64² and 32² coat arrays.
+class CoatClassTest : public RenderSystemTest {
+ protected:
+  void SetUp() override {
+    RenderSystemTest::SetUp();
+    if (HasFatalFailure()) return;
+    auto renderer = render::CrowdRenderer::create(
+        gpu_test::small_horse(), log, {.texture_slots = 2, .more_coat_arrays = {{64, 2}, {32, 6}}});
+    ASSERT_TRUE(renderer.has_value()) << renderer.error().message;
+    renderer_ = std::make_unique<render::CrowdRenderer>(std::move(renderer).value());
+  }
+  void TearDown() override {
+    renderer_.reset();
+    RenderSystemTest::TearDown();
+  }
+  // A system choosing levels (one, the model has no others) and coat classes.
+  std::unique_ptr<RenderSystem> make_system() {
+    auto system = std::make_unique<RenderSystem>(*renderer_, *resources);
+    EXPECT_TRUE(system->set_level_of_detail({.level_errors = anim::level_errors(gpu_test::small_horse()),
+                                             .bound_centre = {0.0f, 1.0f, 0.0f},
+                                             .bound_radius = 1.4f}));
+    EXPECT_TRUE(system->set_coat_classes({.default_size = gpu_test::kTextureSize}));
+    return system;
+  }
+  // A side camera framing `scene_width` metres across the lanes.
+  render::Camera side_at(float scene_width) const {
+    render::SideCameraConfig config;
+    config.aspect = static_cast<float>(kWidth) / static_cast<float>(kHeight);
+    config.scene_width = scene_width;
+    return render::side_camera(config);
+  }
+  std::unique_ptr<render::CrowdRenderer> renderer_;
+};
+
+// A horse seen smaller has the same coat made at its new class's size, shows the old one until
+// then, and the new coat matches the old one's mip level of that size (PSNR ≥ 30 dB over the
+// chart texels); the layer it left goes back.
+TEST_F(CoatClassTest, AHorseDrawnSmallerKeepsItsCoatAtTheSmallerSize) {
+  EXPECT_FALSE(RenderSystem(*renderer_, *resources).set_coat_classes({.default_size = 100}));
+  Simulation sim = gpu_test::make_simulation(gpu_test::short_scene(41));
+  ecs::Registry registry;
+  sim.spawn(registry, 1);
+  auto variation = make_variation(41, VariationBudget{1, 1000.0, 0});
+  auto system = make_system();
+  const auto frame_at = [&](const render::Camera& camera) {
+    ASSERT_TRUE(sim.step(registry, 0.01f));  // no recycling: the same horse throughout
+    variation->update(registry, sim.next_serial());
+    ASSERT_TRUE(system->draw(registry, sim.palettes(), target_->frame_target(), camera, light_));
+  };
+  const render::Camera near = side_at(3.0f);
+  frame_at(near);
+  frame_at(near);
+  const CoatPlace before = system->place_of_slot(0);
+  ASSERT_EQ(before.array, 0) << "near: the 128² class";
+  ASSERT_NE(before.layer, 0u);
+  const std::uint64_t serial = by_slot(registry, 1)[0]->serial;
+  EXPECT_EQ(system->stats().coat_class_changes, 0u);
+
+  // Far off: a class change is asked for, and the old coat shows while it is made.
+  const render::Camera far = side_at(200.0f);
+  frame_at(far);
+  EXPECT_EQ(system->stats().coat_class_changes, 1u);
+  VariationComponent& horse = *by_slot(registry, 1)[0];
+  EXPECT_EQ(horse.state, ComponentState::pending);
+  EXPECT_EQ(horse.coat_size, 32);
+  EXPECT_EQ(system->last_layers()[0], before.layer);
+  for (int f = 0; f < 4 && system->place_of_slot(0) == before; ++f) frame_at(far);
+  const CoatPlace after = system->place_of_slot(0);
+  ASSERT_EQ(after.array, 2) << "far: the 32² class";
+  EXPECT_EQ(horse.serial, serial);
+  EXPECT_EQ(system->layer_serial(after.layer, 2), serial);
+  EXPECT_FALSE(system->layer_serial(before.layer, 0).has_value()) << "the 128² layer went back";
+
+  // The 32² layer holds the horse's coat: it is the one the VariationSystem makes at 32² from the
+  // horse's roll, and the 128² layer it left held that coat at 128² (systems' coat tests compare
+  // the two sizes: ACoatMadeAtHalfTheSizeMatchesTheFullCoatsMipLevel).
+  auto made = variator_->generate(*prepared_, horse.variation, 32, 1);
+  ASSERT_TRUE(made.has_value());
+  auto expected = render::read_texture(resources->get(*made)->texture, 4, 0);
+  resources->release(*made);
+  auto small = render::read_coat_layer(renderer_->texture_array(2), 32, 0, static_cast<int>(after.layer));
+  ASSERT_TRUE(expected && small);
+  EXPECT_EQ(small->pixels, expected->pixels);
+  EXPECT_EQ(log.count(render::LogLevel::warning), 0u);
+  variation->clear();
+}
+
+// The budget holds under a crowd walking toward the camera: as the horses come nearer, more of
+// them want the 128² class than its two layers, the two largest on screen get it and the
+// others step down; no class ever holds more than its layers, and every horse keeps a coat.
+TEST_F(CoatClassTest, ACrowdWalkingTowardTheCameraStaysWithinTheArrays) {
+  SceneConfig scene = gpu_test::short_scene(43);
+  scene.start_z = -30.0f;
+  scene.end_z = 6.0f;
+  Simulation sim = gpu_test::make_simulation(scene);
+  ecs::Registry registry;
+  sim.spawn(registry, 6);
+  auto variation = make_variation(43, VariationBudget{6, 1000.0, 0}, true, 32);
+  auto system = make_system();
+  // From ahead of the lanes (+Z), looking back along them: the horses walk toward the eye.
+  render::Camera camera = camera_;
+  camera.position = {0.0f, 1.5f, 9.0f};
+  camera.view = glm::lookAt(camera.position, glm::vec3(0.0f, 0.8f, -10.0f), glm::vec3(0.0f, 1.0f, 0.0f));
+  std::size_t most_in_largest = 0;
+  for (int f = 0; f < 40; ++f) {
+    ASSERT_TRUE(sim.step(registry, 0.5f));
+    variation->update(registry, sim.next_serial());
+    ASSERT_TRUE(system->draw(registry, sim.palettes(), target_->frame_target(), camera, light_));
+    const std::span<const std::uint8_t> classes = system->last_coat_classes();
+    const std::span<const float> px = system->last_screen_px();
+    std::size_t wanted[3] = {};
+    for (std::uint8_t c : classes) {
+      ASSERT_LT(c, 3) << "every horse has a class (the 32² one holds them all)";
+      ++wanted[c];
+    }
+    EXPECT_LE(wanted[0], 2u);
+    EXPECT_LE(wanted[1], 2u);
+    EXPECT_LE(system->stats().coats_per_array.at(0), 2u);
+    EXPECT_LE(system->stats().coats_per_array.at(1), 2u);
+    // A horse left out of the 128² class is no larger on screen than both that have it.
+    if (wanted[0] == 2) {
+      for (std::size_t i = 0; i < classes.size(); ++i) {
+        if (classes[i] == 0 || px[i] == 0.0f) continue;
+        std::size_t larger = 0;
+        for (std::size_t j = 0; j < classes.size(); ++j) larger += classes[j] == 0 && px[j] >= px[i] ? 1 : 0;
+        EXPECT_EQ(larger, 2u) << "frame " << f << " horse " << i;
+      }
+    }
+    most_in_largest = std::max(most_in_largest, system->stats().coats_per_array.at(0));
+  }
+  EXPECT_EQ(most_in_largest, 2u) << "the near horses reached the 128² class";
+  EXPECT_GT(system->stats().coat_class_changes, 2u);
+  EXPECT_EQ(system->stats().copy_failures, 0u);
+  variation->clear();
 }
 
 }  // namespace

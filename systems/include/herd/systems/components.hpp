@@ -50,6 +50,10 @@ struct VariationComponent {
   /// base coat, or that a renderer adopted the texture (RenderSystem: copied into its layer).
   TextureId texture;
   ComponentState state = ComponentState::pending;
+  /// The edge its coat is made at; 0: the VariationSystem's texture size. A renderer with coat
+  /// size classes sets it, and the state to pending, to have the same coat made at another size
+  /// (RenderSystem::set_coat_classes); a new roll starts at 0.
+  int coat_size = 0;
 };
 
 /// The horse's shape: the rolled modifier (input) and what the SkinSystem derives from it.

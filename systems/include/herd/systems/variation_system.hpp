@@ -96,7 +96,8 @@ struct VariationTotals {
 /// Generates the horses' coat textures (VariationComponent) within a per-frame budget.
 class VariationSystem {
  public:
-  /// A system generating `texture_size`² textures of `model` through `variator`; `resources` is
+  /// A system generating `texture_size`² textures of `model` through `variator` (a horse whose
+  /// VariationComponent::coat_size is set gets its coat at that size); `resources` is
   /// the variator's ResourceManager. `roller` rolls the upcoming serials for pre-generation (the
   /// run's, Simulation::roller(), so they are the horses the RecycleSystem will make).
   /// `clock` times the budget; `logger` gets the failures. All references must outlive the
@@ -161,9 +162,9 @@ class VariationSystem {
 
   [[nodiscard]] bool may_step(int steps, render::Microseconds start) const;
   [[nodiscard]] bool may_start(int started, int steps, render::Microseconds start) const;
-  // Begins serial's coat; the entry, or work_.end() when it could not begin (made failed).
+  // Begins serial's coat at size²; the entry, or work_.end() when it could not begin (made failed).
   WorkMap::iterator begin_work(std::uint64_t serial, std::uint64_t seed, const render::TextureVariation& variation,
-                               bool ahead, VariationFrameStats& frame);
+                               int size, bool ahead, VariationFrameStats& frame);
   // Runs the entry's steps while the budget lasts; true when the coat is made (or failed).
   bool run_work(std::uint64_t serial, Work& work, int& steps, render::Microseconds start, VariationFrameStats& frame);
   void log_failure(std::uint64_t serial, bool ahead, const std::string& reason) const;
