@@ -13,6 +13,7 @@
 #include <string_view>
 #include <utility>
 
+#include "coat_memory.hpp"
 #include "commands.hpp"
 #include "herd/render/image_io.hpp"
 #include "herd/render/log.hpp"
@@ -28,7 +29,7 @@ namespace {
 
 using scenes::StopOnSignal;
 
-constexpr std::array<OptionSpec, 23> options = {{
+constexpr std::array<OptionSpec, 24> options = {{
     {"--headless", "", "render offscreen (EGL), even when a display exists"},
     {"--window", "", "open a window (fails without a display)"},
     {"--view", "side|field", "the side view of a few lanes (default), or a wide field from high up"},
@@ -41,9 +42,11 @@ constexpr std::array<OptionSpec, 23> options = {{
     clip_option,
     no_foot_lock_option,
     {"--size", "WxH", "frame size in pixels (default 1280x720)"},
-    {"--texture-size", "PX", "coat texture edge, a power of two (default 1024, lower for big crowds)"},
+    {"--texture-size", "PX", "the largest coat's edge, a power of two (default 1024)"},
     mask_scale_option,
     coat_format_option,
+    {"--texture-budget", "MiB",
+     "memory for the coats (default 512): far horses get smaller coats, the farthest step down first"},
     {"--time-scale", "X", "simulated seconds per frame x 30: above 1 horses walk and recycle faster"},
     {"--variations-per-frame", "N", "texture generations a frame may start (default 1)"},
     {"--variation-steps", "N",
@@ -111,6 +114,16 @@ int run_parade(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
   o.texture_size = texture_size(args, 0);
   o.mask_scale = mask_scale(args);
   o.coat_format = coat_format(args);
+  const double budget_mib = args.number("--texture-budget", 512.0, 0.0, 1024.0 * 1024.0);
+  o.texture_budget = static_cast<std::uint64_t>(budget_mib * 1024.0 * 1024.0);
+  // A budget that holds no coat of the smallest class is a bad command line (exit 2).
+  if (Result<scenes::ParadeCoats> coats = scenes::plan_parade_coats(
+          o.texture_size > 0 ? o.texture_size : scenes::auto_texture_size, o.horses, o.texture_budget, o.coat_format);
+      !coats) {
+    // "texture budget: 0.5 MiB (...) holds no ..." as "--texture-budget 0.5 MiB (...) holds no ...".
+    const std::string& reason = coats.error().message;
+    throw UsageError("--texture-budget " + reason.substr(reason.find(": ") + 2));
+  }
   o.time_scale = args.number("--time-scale", 1.0, 0.001, 1000.0);
   o.budget.max_per_frame = static_cast<int>(args.integer("--variations-per-frame", 1, 0, 64));
   o.budget.steps_per_frame =
@@ -206,7 +219,10 @@ const Command& parade_command() {
       "the options and the renderer). DIR's files appear once the run ends (stopped by a signal\n"
       "too); a run that fails leaves DIR as it was. The same --seed gives the same frames.\n"
       "--view field shows a plain of 1,000 horses from high up. Each horse draws the coarsest level\n"
-      "of detail whose error covers at most --lod-error pixels, and none when it is out of view. A\n"
+      "of detail whose error covers at most --lod-error pixels, and none when it is out of view.\n"
+      "Coats come in sizes from --texture-size down to an eighth of it, each horse's following how\n"
+      "large it is drawn, all within --texture-budget; --coat-format bc1 or bc7 keeps them\n"
+      "compressed (an eighth or a quarter of RGBA8's memory). A\n"
       "bad recipe, model or size is one error line and exit status 1, with nothing written.",
       options,
       0,

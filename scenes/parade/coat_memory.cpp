@@ -12,24 +12,50 @@ std::string describe_bytes(std::uint64_t bytes) {
   return text;
 }
 
-Result<int> coat_texture_size(int requested, int base_width, int layers, std::uint64_t memory,
-                              render::CoatFormat format) {
-  const auto array_bytes = [&](int size) {
-    return static_cast<std::uint64_t>(layers) * render::coat_bytes(size, format);
-  };
-  int size = requested;
-  if (size == 0) {
-    size = auto_texture_size;
-    while (size > base_width && size > min_auto_texture_size) size /= 2;
-    while (size > min_auto_texture_size && array_bytes(size) > memory) size /= 2;
-  }
-  if (array_bytes(size) > memory) {
-    return Error{"texture size " + std::to_string(size) + ": " + std::to_string(layers) + " " +
-                 std::string(render::to_string(format)) + " layers need " +
-                 describe_bytes(array_bytes(size)) + ", more than the " + describe_bytes(memory) +
-                 " texture memory allowed (choose a smaller texture size)"};
-  }
+int largest_coat_size(int requested, int base_width) {
+  if (requested > 0) return requested;
+  int size = auto_texture_size;
+  while (size > base_width && size > min_auto_texture_size) size /= 2;
   return size;
+}
+
+Result<ParadeCoats> plan_parade_coats(int largest, int horses, std::uint64_t budget, render::CoatFormat format) {
+  Result<systems::CoatClassPlan> plan =
+      systems::plan_coat_classes(budget, horses, largest, format, coat_array_layers);
+  if (!plan) return plan.error();
+  ParadeCoats coats;
+  coats.plan = std::move(plan).value();
+  const std::vector<int>& sizes = coats.plan.sizes;
+  const std::vector<int>& capacities = coats.plan.capacities;
+  // Each class in arrays of at most coat_array_layers layers, each with its own base layer.
+  for (std::size_t k = 0; k < sizes.size(); ++k) {
+    for (int left = capacities[k]; left > 0;) {
+      const int slots = std::min(left, coat_array_layers - 1);
+      if (coats.first_slots == 0) {
+        coats.first_slots = slots;
+      } else {
+        coats.more.push_back({sizes[k], slots});
+      }
+      left -= slots;
+    }
+  }
+  coats.initial_size = sizes.back();
+  for (std::size_t k = 0; k < sizes.size(); ++k) {
+    if (capacities[k] >= horses) {
+      coats.initial_size = sizes[k];
+      break;
+    }
+  }
+  return coats;
+}
+
+std::uint64_t every_class_budget(int largest, int horses, render::CoatFormat format) {
+  std::uint64_t bytes = 0;
+  for (const int size : systems::coat_class_sizes(largest)) {
+    bytes += static_cast<std::uint64_t>(systems::coat_class_layers(horses, coat_array_layers)) *
+             render::coat_bytes(size, format);
+  }
+  return bytes;
 }
 
 }  // namespace herd::scenes

@@ -31,9 +31,6 @@ namespace {
 
 using Milliseconds = std::chrono::duration<double, std::milli>;
 
-// GL 4.5 guarantees at least 2048 array layers; one is the base coat.
-constexpr int max_texture_slots = 2047;
-
 render::Camera view_camera(View view, const systems::SceneConfig& scene, int width, int height, float scale) {
   return view == View::field ? field_camera_for(scene, width, height, scale)
                              : camera_for(scene, width, height, scale);
@@ -171,13 +168,13 @@ Result<std::unique_ptr<Parade>> Parade::create(const ParadeOptions& requested, r
   if (Status valid = systems::validate_recipe(checked, simulation->assets().skeleton, mask_names); !valid)
     return Error{valid.error().message + " (model " + s.model_name + ")"};
 
-  // The coat size: one layer per horse (up to max_texture_slots) and the base coat.
-  const int slots = std::min(o.horses, max_texture_slots);
+  // The coat arrays within the budget: size classes from the largest coat down, new coats at the
+  // largest class that holds every horse.
   anim::Image& base_image = m.model.images[m.base_coat];
-  Result<int> coat_size =
-      coat_texture_size(o.texture_size, base_image.width, slots + 1, o.texture_memory, o.coat_format);
-  if (!coat_size) return coat_size.error();
-  o.texture_size = *coat_size;
+  Result<ParadeCoats> coats = plan_parade_coats(largest_coat_size(o.texture_size, base_image.width), o.horses,
+                                                o.texture_budget, o.coat_format);
+  if (!coats) return coats.error();
+  o.texture_size = coats->plan.sizes.front();
   if (base_image.width != o.texture_size)
     base_image = anim::resize_image(base_image, o.texture_size, o.texture_size);
   // Levels of detail, which only the renderer draws (the coats are made on the full mesh).
@@ -231,11 +228,12 @@ Result<std::unique_ptr<Parade>> Parade::create(const ParadeOptions& requested, r
         o.view == View::field ? std::max(1.0f, 3.0f * plain / (s.stage_scale * 120.0f)) : 1.0f;
     Result<render::CrowdRenderer> renderer =
         render::CrowdRenderer::create(model, logger,
-                                      {.texture_slots = slots,
+                                      {.texture_slots = coats->first_slots,
                                        .texture_size = o.texture_size,
                                        .ground_size = s.stage_scale * 400.0f * view_reach,
                                        .fade_distance = s.stage_scale * 120.0f * view_reach,
-                                       .coat_format = o.coat_format});
+                                       .coat_format = o.coat_format,
+                                       .more_coat_arrays = coats->more});
     if (!renderer) return m.error(renderer.error().message);
     s.renderer.emplace(std::move(renderer).value());
     Result<render::OffscreenTarget> target = render::OffscreenTarget::create(o.size.width, o.size.height);
@@ -254,13 +252,25 @@ Result<std::unique_ptr<Parade>> Parade::create(const ParadeOptions& requested, r
                                   .cull = o.cull};
     if (o.cull && o.cull_palettes) s.pose_bound = anim::RootBound{detail.bound_centre, detail.bound_radius};
     if (Status set = s.render_system->set_level_of_detail(std::move(detail)); !set) return set.error();
+    if (Status set = s.render_system->set_coat_classes({.default_size = coats->initial_size}); !set)
+      return set.error();
   }
 
   s.simulation.emplace(std::move(simulation).value());
   s.variation = std::make_unique<systems::VariationSystem>(*s.variator, *s.prepared, *s.resources, *s.clock,
-                                                           logger, o.texture_size, s.simulation->roller(),
+                                                           logger, coats->initial_size, s.simulation->roller(),
                                                            o.budget, o.variations);
   s.simulation->spawn(s.registry, static_cast<std::size_t>(o.horses));
+  s.camera = view_camera(o.view, scene, o.size.width, o.size.height, s.stage_scale);
+  if (o.render && o.variations) {
+    // The first coats at the sizes their horses are drawn at: the herd posed where it stands (a
+    // step of no time) and the classes chosen as the first frame will.
+    if (Status posed = s.simulation->step(s.registry, 0.0f); !posed) return posed.error();
+    if (Status chosen = s.render_system->choose_coat_sizes(s.registry, s.simulation->palettes(), s.camera,
+                                                           o.size.height);
+        !chosen)
+      return chosen.error();
+  }
   if (o.warm_start && o.budget.max_per_frame > 0) {
     // Each update() runs at least one coat step while any horse is pending, so this ends.
     for (;;) {
@@ -268,7 +278,6 @@ Result<std::unique_ptr<Parade>> Parade::create(const ParadeOptions& requested, r
       if (made.pending == 0) break;
     }
   }
-  s.camera = view_camera(o.view, scene, o.size.width, o.size.height, s.stage_scale);
   s.camera_width = o.size.width;
   s.camera_height = o.size.height;
   return std::unique_ptr<Parade>(new Parade(std::move(state)));
@@ -415,11 +424,32 @@ ParadeCounters Parade::counters() const {
   return c;
 }
 
-int Parade::texture_layers() const { return state_->renderer ? state_->renderer->layer_count() : 0; }
+std::vector<CoatClassStats> Parade::coat_classes() const {
+  std::vector<CoatClassStats> classes;
+  const render::CrowdRenderer* renderer = state_->renderer ? &*state_->renderer : nullptr;
+  if (renderer == nullptr) return classes;
+  const std::vector<std::size_t>& in_use = state_->render_system->stats().coats_per_array;
+  for (int a = 0; a < renderer->array_count(); ++a) {
+    const int size = renderer->texture_size(a);
+    if (classes.empty() || classes.back().size != size) classes.push_back({size, 0, 0, 0, renderer->layer_bytes(a)});
+    CoatClassStats& c = classes.back();
+    c.layers += static_cast<std::uint64_t>(renderer->layer_count(a));
+    c.capacity += static_cast<std::uint64_t>(renderer->layer_count(a) - 1);
+    if (static_cast<std::size_t>(a) < in_use.size()) c.coats += in_use[static_cast<std::size_t>(a)];
+  }
+  return classes;
+}
+
+int Parade::texture_layers() const {
+  int layers = 0;
+  for (const CoatClassStats& c : coat_classes()) layers += static_cast<int>(c.layers);
+  return layers;
+}
 
 std::uint64_t Parade::texture_array_bytes() const {
-  if (!state_->renderer) return 0;
-  return static_cast<std::uint64_t>(state_->renderer->layer_count()) * state_->renderer->layer_bytes();
+  std::uint64_t bytes = 0;
+  for (const CoatClassStats& c : coat_classes()) bytes += c.layers * c.layer_bytes;
+  return bytes;
 }
 
 ParadeStats Parade::stats() const {
@@ -444,7 +474,9 @@ ParadeStats Parade::stats() const {
     const std::span<const std::uint8_t> unposed = s.simulation->unposed();
     stats.unposed = static_cast<std::size_t>(std::count(unposed.begin(), unposed.end(), std::uint8_t{1}));
     stats.drawn_per_level = s.render_system->stats().drawn_per_level;
+    stats.coat_class_changes = s.render_system->stats().coat_class_changes;
   }
+  stats.coat_classes = coat_classes();
   return stats;
 }
 

@@ -59,6 +59,15 @@ struct ParadeCounters {
   std::uint64_t filter_programs = 0;       ///< colour filter programs compiled (kept for the run)
 };
 
+/// One coat size class of the renderer (its arrays together).
+struct CoatClassStats {
+  int size = 0;                 ///< its coats' edge
+  std::uint64_t layers = 0;     ///< layers of its arrays, their base layers included
+  std::uint64_t capacity = 0;   ///< coats it holds
+  std::uint64_t coats = 0;      ///< horses of the last frame showing a coat of it
+  std::uint64_t layer_bytes = 0;  ///< one coat with its mips, in the coat format: a horse's bytes
+};
+
 /// A run's summary (what stats.json holds besides the options).
 struct ParadeStats {
   std::uint64_t frames = 0;
@@ -78,6 +87,8 @@ struct ParadeStats {
   std::size_t culled = 0;                    ///< horses of the last frame outside the view
   std::size_t unposed = 0;                   ///< of those, horses whose palettes were not computed
   std::vector<std::size_t> drawn_per_level;  ///< horses of the last frame drawn at each level
+  std::vector<CoatClassStats> coat_classes;  ///< largest first
+  std::uint64_t coat_class_changes = 0;      ///< coats made again at another class's size
 };
 
 /// The running parade. Not copyable or movable (the systems point into it). Needs its own thread
@@ -117,7 +128,9 @@ class Parade {
   [[nodiscard]] const render::ResourceStats& resource_stats() const;
   /// Frames, recycles, variations.
   [[nodiscard]] ParadeCounters counters() const;
-  /// Layers of the texture array (base layer included) and their bytes.
+  /// The coat size classes (largest first; none without a renderer).
+  [[nodiscard]] std::vector<CoatClassStats> coat_classes() const;
+  /// Layers of the coat arrays (base layers included) and their bytes.
   [[nodiscard]] int texture_layers() const;
   [[nodiscard]] std::uint64_t texture_array_bytes() const;
   /// The last frame read back (rows top to bottom, RGBA8); empty before the first captured frame.

@@ -66,10 +66,12 @@ struct ParadeOptions {
   std::string clip;              ///< the clip to walk; empty = the recipe's, else anim::walk_clip's choice
   bool foot_lock = true;         ///< hold an in-place clip's feet on the ground (anim::lock_walk)
   FrameSize size;                ///< frame size (1 .. 16384 each way, within the GPU's limit)
-  /// Coat texture edge (power of two, 16 .. 4096); 0 = automatic: 1024, halved until the texture
-  /// array (one layer per horse, full mips) fits texture_memory (at least 64).
+  /// The largest coat edge (power of two, 16 .. 4096); 0 = automatic: 1024, or the base coat's
+  /// width when that is smaller. Coats come in size classes from it down (coat_memory.hpp).
   int texture_size = 0;
-  std::uint64_t texture_memory = 512ull << 20;  ///< bytes the texture array may take
+  /// Bytes the coat arrays may take (--texture-budget): every horse a coat of the smallest class,
+  /// the rest shared by the larger classes; when they are full, the farthest horses step down.
+  std::uint64_t texture_budget = 512ull << 20;
   /// How a live horse keeps its coat: RGBA8, or encoded on the GPU into BC1 or BC7 as the last
   /// steps of its VariationJob (issue 18); the automatic coat size counts the format's bytes.
   render::CoatFormat coat_format = render::CoatFormat::rgba8;

@@ -36,10 +36,21 @@ std::string parade_report_json(const Parade& parade, int indent) {
   report["last_frame"] = {
       {"culled", stats.culled}, {"unposed", stats.unposed}, {"drawn_per_level", stats.drawn_per_level}};
   report["layer_copies"] = stats.counters.layer_copies;
+  nlohmann::json classes = nlohmann::json::array();
+  for (const CoatClassStats& c : stats.coat_classes) {
+    classes.push_back({{"size", c.size},
+                       {"layers", c.layers},
+                       {"capacity", c.capacity},
+                       {"coats", c.coats},
+                       {"bytes_per_horse", c.layer_bytes}});
+  }
   report["texture_memory"] = {{"texture_size", o.texture_size},
                               {"coat_format", std::string(render::to_string(o.coat_format))},
+                              {"budget_bytes", o.texture_budget},
                               {"layers", parade.texture_layers()},
                               {"layer_bytes", render::coat_bytes(o.texture_size, o.coat_format)},
+                              {"classes", std::move(classes)},
+                              {"coat_class_changes", stats.coat_class_changes},
                               {"array_bytes", stats.texture_array_bytes},
                               {"resource_bytes", stats.resource_bytes},
                               {"resource_bytes_peak", stats.resource_bytes_peak},
@@ -67,6 +78,7 @@ std::string parade_report_json(const Parade& parade, int indent) {
                        {"size", std::to_string(o.size.width) + "x" + std::to_string(o.size.height)},
                        {"texture_size", o.texture_size},
                        {"coat_format", std::string(render::to_string(o.coat_format))},
+                       {"texture_budget", o.texture_budget},
                        {"mask_scale", o.mask_scale},
                        {"variations", o.variations},
                        {"lod", o.lod},

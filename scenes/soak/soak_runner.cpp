@@ -9,6 +9,7 @@
 #include <thread>
 #include <vector>
 
+#include "coat_memory.hpp"
 #include "herd/render/coat_encoder.hpp"
 #include "herd/render/driver_memory.hpp"
 #include "herd/render/resource_manager.hpp"
@@ -41,9 +42,8 @@ ParadeOptions parade_options(const SoakOptions& options, bool variations, double
   parade.size = options.frame;
   parade.texture_size = options.texture_size;
   parade.coat_format = options.coat_format;
-  // The array holds one layer per horse; let it be as large as that needs.
-  parade.texture_memory = static_cast<std::uint64_t>(options.horses + 1) *
-                          render::coat_bytes(options.texture_size, options.coat_format);
+  // Every size class holds a layer per horse: the soak's horses keep texture_size coats.
+  parade.texture_budget = every_class_budget(options.texture_size, options.horses, options.coat_format);
   parade.variations = variations;
   parade.time_scale = time_scale;
   parade.frame_rate = options.frame_rate;

@@ -147,7 +147,7 @@ set_tests_properties(herd.parade.headless_60 PROPERTIES FIXTURES_SETUP herd_para
   PASS_REGULAR_EXPRESSION "herd parade: wrote 60 frames and stats.json to [^\n]*frames\n$")
 add_test(NAME herd.parade.stats COMMAND ${CMAKE_COMMAND} -E cat ${herd_parade_dir}/frames/stats.json)
 set_tests_properties(herd.parade.stats PROPERTIES FIXTURES_REQUIRED herd_parade_frames TIMEOUT 30
-  PASS_REGULAR_EXPRESSION "\"frame_ms\": {[^}]*\"median\": [0-9.e+-]+,[^}]*\"p99\": [0-9.e+-]+.*\"frames\": 60,.*\"recycles\": [1-9][0-9]*,.*\"texture_memory\": {[^}]*\"total_bytes\": [1-9][0-9]*.*\"variations_generated\": [1-9][0-9]*")
+  PASS_REGULAR_EXPRESSION "\"frame_ms\": {[^}]*\"median\": [0-9.e+-]+,[^}]*\"p99\": [0-9.e+-]+.*\"frames\": 60,.*\"recycles\": [1-9][0-9]*,.*\"texture_memory\": {.*\"classes\": \\[.*\"size\": 256.*\"total_bytes\": [1-9][0-9]*.*\"variations_generated\": [1-9][0-9]*")
 # The last frame: the requested size, and not the first frame (the horses walked).
 add_test(NAME herd.parade.last_frame
          COMMAND ${CMAKE_COMMAND} -DFILE=${herd_parade_dir}/frames/frame_00059.png -DSIZE=640x360x4

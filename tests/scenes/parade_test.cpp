@@ -205,7 +205,10 @@ TEST(Parade, RecyclingHappensAndTheStatsAddUp) {
   EXPECT_GT(stats.frame_ms_median, 0.0);
   EXPECT_GE(stats.frame_ms_p99, stats.frame_ms_median);
   EXPECT_GE(stats.frame_ms_max, stats.frame_ms_p99);
-  EXPECT_EQ(stats.texture_array_bytes, 4u * render::coat_bytes(128, render::CoatFormat::rgba8));  // three horses + the base layer
+  // Three horses and the base layer in each class (128², 64², 32²).
+  EXPECT_EQ(stats.texture_array_bytes, 4u * (render::coat_bytes(128, render::CoatFormat::rgba8) +
+                                             render::coat_bytes(64, render::CoatFormat::rgba8) +
+                                             render::coat_bytes(32, render::CoatFormat::rgba8)));
   EXPECT_EQ(stats.texture_bytes, stats.texture_array_bytes + stats.resource_bytes);
   EXPECT_EQ(stats.resource_bytes, stats.resources.assigned.bytes + stats.resources.intermediate.bytes +
                                       stats.resources.idle.bytes + stats.resources.free_stack.bytes);
@@ -306,13 +309,12 @@ TEST(Parade, BadSizesAreErrorsBeforeAnythingStarts) {
   Result<std::unique_ptr<Parade>> parade = Parade::create(options, logger);
   ASSERT_FALSE(parade.has_value());
   EXPECT_NE(parade.error().message.find("size 0x180"), std::string::npos) << parade.error().message;
-  // A thousand 1024² layers do not fit the default texture memory.
+  // A texture budget that holds not one coat of the smallest class.
   options = small_options();
-  options.horses = 1000;
-  options.texture_size = 1024;
+  options.texture_budget = 1000;
   parade = Parade::create(options, logger);
   ASSERT_FALSE(parade.has_value());
-  EXPECT_NE(parade.error().message.find("texture memory"), std::string::npos) << parade.error().message;
+  EXPECT_NE(parade.error().message.find("texture budget"), std::string::npos) << parade.error().message;
   options.horses = 0;
   parade = Parade::create(options, logger);
   ASSERT_FALSE(parade.has_value());
@@ -346,7 +348,10 @@ TEST(Parade, CompressedCoatsDrawTheSameParade) {
     }
     EXPECT_GT(parade->counters().recycles, 0u);
     EXPECT_EQ(parade->counters().failed, 0u);
-    EXPECT_EQ(parade->stats().texture_array_bytes, 4u * render::coat_bytes(256, format));
+    // Three horses and the base layer in each class (256² down to 32²).
+    EXPECT_EQ(parade->stats().texture_array_bytes,
+              4u * (render::coat_bytes(256, format) + render::coat_bytes(128, format) +
+                    render::coat_bytes(64, format) + render::coat_bytes(32, format)));
     if (format == render::CoatFormat::rgba8) {
       rgba8_frames = std::move(frames);
       continue;
@@ -364,22 +369,38 @@ TEST(Parade, CompressedCoatsDrawTheSameParade) {
   }
 }
 
-TEST(Parade, AutomaticTextureSizeShrinksForBigCrowds) {
+// The texture budget plans the coat classes (issue 18 §2): in 64 MiB two horses get every class
+// (1024² to 128², three layers each with the base layer); in 8 MiB no 1024² coat fits, one
+// 512² does, and new coats are made at 256², the largest class that holds both.
+TEST(Parade, TheTextureBudgetPlansTheCoatClasses) {
   render::NullLogger logger;
   ParadeOptions options = small_options();
   options.texture_size = 0;
   options.horses = 2;
-  options.texture_memory = 64ull << 20;  // three 1024² layers (17 MB) fit
+  options.texture_budget = 64ull << 20;
   auto parade = make(options, logger);
   ASSERT_TRUE(parade);
   EXPECT_EQ(parade->options().texture_size, 1024);
-  EXPECT_EQ(parade->texture_layers(), 3);
+  EXPECT_EQ(parade->texture_layers(), 4 * 3);
+  std::vector<CoatClassStats> classes = parade->coat_classes();
+  ASSERT_EQ(classes.size(), 4u);
+  EXPECT_EQ(classes[3].size, 128);
+  EXPECT_EQ(classes[3].capacity, 2u);
+  EXPECT_EQ(classes[0].layer_bytes, render::coat_bytes(1024, render::CoatFormat::rgba8));
   parade.reset();
-  options.texture_memory = 8ull << 20;  // three 1024² layers do not; three 512² (4.2 MB) do
+  options.texture_budget = 8ull << 20;
   parade = make(options, logger);
   ASSERT_TRUE(parade);
   EXPECT_EQ(parade->options().texture_size, 512);
+  classes = parade->coat_classes();
+  ASSERT_EQ(classes.size(), 3u);
+  EXPECT_EQ(classes[0].capacity, 1u);
+  EXPECT_LE(parade->texture_array_bytes(), 8ull << 20);
   ASSERT_TRUE(parade->step().has_value());
+  // Both horses show coats, one of them at most in the 512² class.
+  std::uint64_t shown = 0;
+  for (const CoatClassStats& c : parade->stats().coat_classes) shown += c.coats;
+  EXPECT_EQ(shown, 2u);
 }
 
 using cli::test_support::Outcome;
