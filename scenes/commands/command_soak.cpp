@@ -120,6 +120,10 @@ int run_soak_command(const ParsedArgs& args, std::ostream& out, std::ostream& er
   const scenes::SoakSummary summary = scenes::summarise(
       outcome->runs, static_cast<std::size_t>(options.horses), outcome->layer_bytes, limits);
 
+  nlohmann::json classes = nlohmann::json::array();
+  for (const scenes::CoatClassStats& c : outcome->coat_classes) {
+    classes.push_back({{"size", c.size}, {"layers", c.layers}, {"bytes_per_horse", c.layer_bytes}});
+  }
   const nlohmann::json settings = {
       {"seconds", options.seconds},
       {"seconds_per_run", options.seconds / 2.0},
@@ -131,6 +135,7 @@ int run_soak_command(const ParsedArgs& args, std::ostream& out, std::ostream& er
       {"texture_size", options.texture_size},
       {"coat_format", std::string(render::to_string(options.coat_format))},
       {"layer_bytes", outcome->layer_bytes},
+      {"coat_classes", std::move(classes)},
       {"seed", options.seed},
       {"sample_interval", options.sample_interval},
       {"frame_rate", options.frame_rate},

@@ -19,9 +19,10 @@ int largest_coat_size(int requested, int base_width) {
   return size;
 }
 
-Result<ParadeCoats> plan_parade_coats(int largest, int horses, std::uint64_t budget, render::CoatFormat format) {
+Result<ParadeCoats> plan_parade_coats(int largest, int horses, std::uint64_t budget, render::CoatFormat format,
+                                      int classes) {
   Result<systems::CoatClassPlan> plan =
-      systems::plan_coat_classes(budget, horses, largest, format, coat_array_layers);
+      systems::plan_coat_classes(budget, horses, largest, format, coat_array_layers, classes);
   if (!plan) return plan.error();
   ParadeCoats coats;
   coats.plan = std::move(plan).value();
@@ -49,9 +50,9 @@ Result<ParadeCoats> plan_parade_coats(int largest, int horses, std::uint64_t bud
   return coats;
 }
 
-std::uint64_t every_class_budget(int largest, int horses, render::CoatFormat format) {
+std::uint64_t every_class_budget(int largest, int horses, render::CoatFormat format, int classes) {
   std::uint64_t bytes = 0;
-  for (const int size : systems::coat_class_sizes(largest)) {
+  for (const int size : systems::coat_class_sizes(largest, classes)) {
     bytes += static_cast<std::uint64_t>(systems::coat_class_layers(horses, coat_array_layers)) *
              render::coat_bytes(size, format);
   }

@@ -38,12 +38,15 @@ struct ParadeCoats {
   int initial_size = 0;
 };
 
-/// The arrays for `horses` coats of at most `largest`² in `format` within `budget` bytes
-/// (systems::plan_coat_classes, whose Error it returns for a budget that holds no coat).
+/// The arrays for `horses` coats of at most `largest`² in `format` within `budget` bytes, in at
+/// most `classes` size classes (1: every coat `largest`²) (systems::plan_coat_classes, whose
+/// Error it returns for a budget that holds no coat).
 [[nodiscard]] Result<ParadeCoats> plan_parade_coats(int largest, int horses, std::uint64_t budget,
-                                                    render::CoatFormat format);
+                                                    render::CoatFormat format,
+                                                    int classes = systems::max_coat_classes);
 
-/// The budget that gives every class of coat_class_sizes(largest) a layer for each of `horses`.
-[[nodiscard]] std::uint64_t every_class_budget(int largest, int horses, render::CoatFormat format);
+/// The budget that gives every one of `classes` classes from `largest` a layer for each of `horses`.
+[[nodiscard]] std::uint64_t every_class_budget(int largest, int horses, render::CoatFormat format,
+                                               int classes = systems::max_coat_classes);
 
 }  // namespace herd::scenes

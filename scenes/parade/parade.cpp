@@ -172,7 +172,8 @@ Result<std::unique_ptr<Parade>> Parade::create(const ParadeOptions& requested, r
   // largest class that holds every horse.
   anim::Image& base_image = m.model.images[m.base_coat];
   Result<ParadeCoats> coats = plan_parade_coats(largest_coat_size(o.texture_size, base_image.width), o.horses,
-                                                o.texture_budget, o.coat_format);
+                                                o.texture_budget, o.coat_format,
+                                                o.coat_classes ? systems::max_coat_classes : 1);
   if (!coats) return coats.error();
   o.texture_size = coats->plan.sizes.front();
   if (base_image.width != o.texture_size)
@@ -252,8 +253,10 @@ Result<std::unique_ptr<Parade>> Parade::create(const ParadeOptions& requested, r
                                   .cull = o.cull};
     if (o.cull && o.cull_palettes) s.pose_bound = anim::RootBound{detail.bound_centre, detail.bound_radius};
     if (Status set = s.render_system->set_level_of_detail(std::move(detail)); !set) return set.error();
-    if (Status set = s.render_system->set_coat_classes({.default_size = coats->initial_size}); !set)
-      return set.error();
+    if (o.coat_classes) {
+      if (Status set = s.render_system->set_coat_classes({.default_size = coats->initial_size}); !set)
+        return set.error();
+    }
   }
 
   s.simulation.emplace(std::move(simulation).value());
@@ -262,7 +265,7 @@ Result<std::unique_ptr<Parade>> Parade::create(const ParadeOptions& requested, r
                                                            o.budget, o.variations);
   s.simulation->spawn(s.registry, static_cast<std::size_t>(o.horses));
   s.camera = view_camera(o.view, scene, o.size.width, o.size.height, s.stage_scale);
-  if (o.render && o.variations) {
+  if (o.render && o.variations && o.coat_classes) {
     // The first coats at the sizes their horses are drawn at: the herd posed where it stands (a
     // step of no time) and the classes chosen as the first frame will.
     if (Status posed = s.simulation->step(s.registry, 0.0f); !posed) return posed.error();

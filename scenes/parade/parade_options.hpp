@@ -72,6 +72,9 @@ struct ParadeOptions {
   /// Bytes the coat arrays may take (--texture-budget): every horse a coat of the smallest class,
   /// the rest shared by the larger classes; when they are full, the farthest horses step down.
   std::uint64_t texture_budget = 512ull << 20;
+  /// Coats in size classes that follow the screen; false: every coat texture_size² (one class, as
+  /// the soak measures it).
+  bool coat_classes = true;
   /// How a live horse keeps its coat: RGBA8, or encoded on the GPU into BC1 or BC7 as the last
   /// steps of its VariationJob (issue 18); the automatic coat size counts the format's bytes.
   render::CoatFormat coat_format = render::CoatFormat::rgba8;

@@ -79,6 +79,7 @@ std::string parade_report_json(const Parade& parade, int indent) {
                        {"texture_size", o.texture_size},
                        {"coat_format", std::string(render::to_string(o.coat_format))},
                        {"texture_budget", o.texture_budget},
+                       {"coat_classes", o.coat_classes},
                        {"mask_scale", o.mask_scale},
                        {"variations", o.variations},
                        {"lod", o.lod},

@@ -42,8 +42,10 @@ ParadeOptions parade_options(const SoakOptions& options, bool variations, double
   parade.size = options.frame;
   parade.texture_size = options.texture_size;
   parade.coat_format = options.coat_format;
-  // Every size class holds a layer per horse: the soak's horses keep texture_size coats.
-  parade.texture_budget = every_class_budget(options.texture_size, options.horses, options.coat_format);
+  // One coat size, a layer per horse: the soak measures texture_size coats, however small its
+  // frame draws them.
+  parade.coat_classes = false;
+  parade.texture_budget = every_class_budget(options.texture_size, options.horses, options.coat_format, 1);
   parade.variations = variations;
   parade.time_scale = time_scale;
   parade.frame_rate = options.frame_rate;
@@ -176,6 +178,7 @@ Result<SoakRun> run_once(const SoakOptions& options, bool variations, double tim
   Parade& parade = **created;
   const std::uint64_t fixed_bytes = parade.texture_array_bytes();
   outcome.texture_array_bytes = fixed_bytes;
+  outcome.coat_classes = parade.coat_classes();
   outcome.driver = parade.context_info().renderer;
   if (outcome.clip.empty())
     report("herd soak: " + parade.model_name() + " " + walk_note(parade.clip_name(), parade.foot_lock()));

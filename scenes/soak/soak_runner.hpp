@@ -49,6 +49,7 @@ struct SoakOutcome {
   double calibrated_rate = 0.0;  ///< recycles per simulated second (calibration)
   double layer_bytes = 0.0;      ///< one coat layer with its mips, in the soak's coat format
   std::uint64_t texture_array_bytes = 0;
+  std::vector<CoatClassStats> coat_classes;  ///< the coat arrays (one class: texture_size)
   std::string model;              ///< the model's name (Parade::model_name)
   std::string clip;               ///< the clip its horses walk
   anim::WalkLock foot_lock;       ///< what foot locking did to it

@@ -18,9 +18,10 @@ std::string describe_budget(std::uint64_t bytes) {
 
 }  // namespace
 
-std::vector<int> coat_class_sizes(int largest) {
+std::vector<int> coat_class_sizes(int largest, int classes) {
   std::vector<int> sizes{largest};
-  while (static_cast<int>(sizes.size()) < max_coat_classes && sizes.back() / 2 >= min_coat_class_size)
+  while (static_cast<int>(sizes.size()) < std::min(classes, max_coat_classes) &&
+         sizes.back() / 2 >= min_coat_class_size)
     sizes.push_back(sizes.back() / 2);
   return sizes;
 }
@@ -31,12 +32,12 @@ int coat_class_layers(int coats, int max_array_layers) {
 }
 
 Result<CoatClassPlan> plan_coat_classes(std::uint64_t budget, int horses, int largest, render::CoatFormat format,
-                                        int max_array_layers) {
+                                        int max_array_layers, int classes) {
   if (horses < 1) return Error{"coat classes: horses: " + std::to_string(horses) + " (at least 1)"};
   if (largest < 1 || (largest & (largest - 1)) != 0)
     return Error{"coat classes: size: " + std::to_string(largest) + " is not a power of two"};
   if (max_array_layers < 2) return Error{"coat classes: max_array_layers: at least 2"};
-  const std::vector<int> sizes = coat_class_sizes(largest);
+  const std::vector<int> sizes = coat_class_sizes(largest, classes);
   const auto bytes_of = [&](int size, int coats) {
     return static_cast<std::uint64_t>(coat_class_layers(coats, max_array_layers)) *
            static_cast<std::uint64_t>(render::coat_bytes(size, format));

@@ -38,19 +38,20 @@ inline constexpr int max_coat_classes = 4;
 inline constexpr int min_coat_class_size = 32;
 
 /// The class edges from `largest` (a power of two): it, halved while there are fewer than
-/// max_coat_classes and the half is at least min_coat_class_size.
-[[nodiscard]] std::vector<int> coat_class_sizes(int largest);
+/// `classes` (at most max_coat_classes) and the half is at least min_coat_class_size.
+[[nodiscard]] std::vector<int> coat_class_sizes(int largest, int classes = max_coat_classes);
 
 /// Layers `coats` coats take in arrays of at most `max_array_layers` layers, a base layer each.
 [[nodiscard]] int coat_class_layers(int coats, int max_array_layers);
 
-/// The classes of `horses` coats in `format` within `budget` bytes: coat_class_sizes(largest),
+/// The classes of `horses` coats in `format` within `budget` bytes: coat_class_sizes(largest, classes),
 /// capacities as the header says, each class's coats in arrays of at most `max_array_layers`
 /// layers (a base layer each, counted in the budget). A class that would hold no coat is left
 /// out. An Error for a budget that holds no coat of the smallest class (with its base layer), for
 /// no horses, or an edge that is not a power of two.
 [[nodiscard]] Result<CoatClassPlan> plan_coat_classes(std::uint64_t budget, int horses, int largest,
-                                                      render::CoatFormat format, int max_array_layers = 2048);
+                                                      render::CoatFormat format, int max_array_layers = 2048,
+                                                      int classes = max_coat_classes);
 
 /// A horse with no class: no coat of its own (the base coat).
 inline constexpr std::uint8_t no_coat_class = 0xFF;
