@@ -203,8 +203,8 @@ Status CoatEncoder::encode_rows(std::uint32_t source, int level, int size, CoatF
     GLint stored = 0;  // the layer's own format (the sRGB twin, say), which the upload must name
     glGetTextureLevelParameteriv(destination, level, GL_TEXTURE_INTERNAL_FORMAT, &stored);
     if (target == GL_TEXTURE_2D_ARRAY) {
-      glCompressedTextureSubImage3D(destination, level, 0, 0, layer, side, side, 1, static_cast<GLenum>(stored),
-                                    bytes, nullptr);
+      glCompressedTextureSubImage3D(destination, level, 0, 0, layer, side, side, 1,
+                                    static_cast<GLenum>(stored), bytes, nullptr);
     } else {
       glCompressedTextureSubImage2D(destination, level, 0, 0, side, side, static_cast<GLenum>(stored), bytes,
                                     nullptr);

@@ -3,8 +3,8 @@
 #include <epoxy/gl.h>
 
 #include <algorithm>
-#include <bit>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -165,8 +165,8 @@ void upload_storage(gl::Buffer& buffer, const void* data, std::size_t bytes) {
 // The instances 0..count-1 ordered by their run (level × arrays + coat array; by index within a
 // run) into `order`, and where each run ends into `ends`: a counting sort, with no allocation once
 // the vectors grew. No levels given: level 0; no arrays given: array 0.
-void sort_into_runs(std::span<const std::uint8_t> levels, std::span<const std::uint8_t> arrays, std::size_t count,
-                    int level_count, int array_count, std::vector<std::uint32_t>& order,
+void sort_into_runs(std::span<const std::uint8_t> levels, std::span<const std::uint8_t> arrays,
+                    std::size_t count, int level_count, int array_count, std::vector<std::uint32_t>& order,
                     std::vector<std::uint32_t>& ends) {
   order.resize(count);
   ends.assign(static_cast<std::size_t>(level_count * array_count), static_cast<std::uint32_t>(count));
@@ -237,7 +237,7 @@ struct CrowdRenderer::State {
   gl::Program skin, sky, ground, shadow;
   gl::VertexArray empty_vao;
   gl::Buffer palettes, transforms, layer_ids, draw_order;
-  int detail_levels = 1;                  // anim::level_errors(model).size()
+  int detail_levels = 1;                // anim::level_errors(model).size()
   std::vector<std::uint32_t> order;     // this frame's instances sorted by level and coat array
   std::vector<std::uint32_t> run_ends;  // per level × arrays + array: end of its run in `order`
   std::vector<CoatArray> arrays;        // [0] at config.texture_size, [k] at half of [k - 1]
@@ -267,8 +267,12 @@ CrowdRenderer::~CrowdRenderer() = default;
 int CrowdRenderer::joint_count() const { return state_->joints; }
 int CrowdRenderer::level_count() const { return state_->detail_levels; }
 int CrowdRenderer::array_count() const { return static_cast<int>(state_->arrays.size()); }
-int CrowdRenderer::layer_count(int array) const { return state_->arrays.at(static_cast<std::size_t>(array)).layers; }
-int CrowdRenderer::texture_size(int array) const { return state_->arrays.at(static_cast<std::size_t>(array)).size; }
+int CrowdRenderer::layer_count(int array) const {
+  return state_->arrays.at(static_cast<std::size_t>(array)).layers;
+}
+int CrowdRenderer::texture_size(int array) const {
+  return state_->arrays.at(static_cast<std::size_t>(array)).size;
+}
 std::uint32_t CrowdRenderer::texture_array(int array) const {
   return state_->arrays.at(static_cast<std::size_t>(array)).coats.id();
 }
@@ -320,18 +324,19 @@ Result<CrowdRenderer> CrowdRenderer::create(const anim::Model& model, Logger& lo
                  std::to_string(max_layers - 1)};
   }
   if (config.more_coat_arrays.size() > max_coat_arrays - 1) {
-    return Error{"crowd renderer: config: more_coat_arrays: " + std::to_string(config.more_coat_arrays.size()) +
-                 " arrays, at most " + std::to_string(max_coat_arrays - 1)};
+    return Error{
+        "crowd renderer: config: more_coat_arrays: " + std::to_string(config.more_coat_arrays.size()) +
+        " arrays, at most " + std::to_string(max_coat_arrays - 1)};
   }
   for (std::size_t k = 0; k < config.more_coat_arrays.size(); ++k) {
     const CoatArrayConfig& more = config.more_coat_arrays[k];
     const bool halved = more.size >= 4 && more.size <= size && size % more.size == 0 &&
                         std::has_single_bit(static_cast<unsigned>(size / more.size));
     if (!halved || more.slots < 1 || more.slots + 1 > max_layers) {
-      return Error{"crowd renderer: config: more_coat_arrays[" + std::to_string(k) + "]: " +
-                   std::to_string(more.slots) + " layers of " + std::to_string(more.size) + " (an array needs 1 to " +
-                   std::to_string(max_layers - 1) + " layers of " + std::to_string(size) +
-                   " halved zero or more times, at least 4)"};
+      return Error{"crowd renderer: config: more_coat_arrays[" + std::to_string(k) +
+                   "]: " + std::to_string(more.slots) + " layers of " + std::to_string(more.size) +
+                   " (an array needs 1 to " + std::to_string(max_layers - 1) + " layers of " +
+                   std::to_string(size) + " halved zero or more times, at least 4)"};
     }
   }
 
@@ -500,8 +505,8 @@ Result<CrowdRenderer> CrowdRenderer::create(const anim::Model& model, Logger& lo
     array.levels = mip_count(array.size);
     array.layers = more.slots + 1;
     array.coats = gl::create_texture(GL_TEXTURE_2D_ARRAY);
-    glTextureStorage3D(array.coats.id(), array.levels, gl_srgb_internal_format(format), array.size, array.size,
-                       array.layers);
+    glTextureStorage3D(array.coats.id(), array.levels, gl_srgb_internal_format(format), array.size,
+                       array.size, array.layers);
     const int first_level = std::countr_zero(static_cast<unsigned>(size / array.size));
     for (int level = 0; level < array.levels; ++level) {
       const int edge = std::max(1, array.size >> level);
@@ -522,7 +527,9 @@ Result<CrowdRenderer> CrowdRenderer::create(const anim::Model& model, Logger& lo
   return CrowdRenderer(std::move(state));
 }
 
-Status CrowdRenderer::set_layer(std::uint32_t layer, std::uint32_t texture) { return set_layer(0, layer, texture); }
+Status CrowdRenderer::set_layer(std::uint32_t layer, std::uint32_t texture) {
+  return set_layer(0, layer, texture);
+}
 
 Status CrowdRenderer::set_layer(int array, std::uint32_t layer, std::uint32_t texture) {
   State& s = *state_;
@@ -644,7 +651,8 @@ Status CrowdRenderer::draw(const FrameTarget& target, const Camera& camera, cons
   upload_storage(s.transforms, instances.transforms.data(), instances.transforms.size_bytes());
   upload_storage(s.layer_ids, instances.layers.data(), instances.layers.size_bytes());
   const int array_count = static_cast<int>(s.arrays.size());
-  sort_into_runs(instances.levels, instances.arrays, count, s.detail_levels, array_count, s.order, s.run_ends);
+  sort_into_runs(instances.levels, instances.arrays, count, s.detail_levels, array_count, s.order,
+                 s.run_ends);
   upload_storage(s.draw_order, s.order.data(), s.order.size() * sizeof(std::uint32_t));
 
   const glm::mat4 view_projection = camera.projection * camera.view;

@@ -94,7 +94,8 @@ render::CoatFormat coat_format(const ParsedArgs& args) {
   if (!text) return render::CoatFormat::rgba8;
   const std::optional<render::CoatFormat> format = render::coat_format_named(*text);
   if (!format) {
-    throw UsageError(std::string(coat_format_option.name) + ": expected rgba8, bc1 or bc7, got '" + *text + "'");
+    throw UsageError(std::string(coat_format_option.name) + ": expected rgba8, bc1 or bc7, got '" + *text +
+                     "'");
   }
   return *format;
 }

@@ -117,8 +117,9 @@ int run_parade(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
   const double budget_mib = args.number("--texture-budget", 512.0, 0.0, 1024.0 * 1024.0);
   o.texture_budget = static_cast<std::uint64_t>(budget_mib * 1024.0 * 1024.0);
   // A budget that holds no coat of the smallest class is a bad command line (exit 2).
-  if (Result<scenes::ParadeCoats> coats = scenes::plan_parade_coats(
-          o.texture_size > 0 ? o.texture_size : scenes::auto_texture_size, o.horses, o.texture_budget, o.coat_format);
+  if (Result<scenes::ParadeCoats> coats =
+          scenes::plan_parade_coats(o.texture_size > 0 ? o.texture_size : scenes::auto_texture_size, o.horses,
+                                    o.texture_budget, o.coat_format);
       !coats) {
     // "texture budget: 0.5 MiB (...) holds no ..." as "--texture-budget 0.5 MiB (...) holds no ...".
     const std::string& reason = coats.error().message;
@@ -163,8 +164,8 @@ int run_parade(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
   if (!quiet) {
     out << "herd parade: " << resolved.horses << " horses, " << to_string(resolved.display) << ", "
         << resolved.size.width << "x" << resolved.size.height << ", textures " << resolved.texture_size
-        << "px " << render::to_string(resolved.coat_format) << " on " << parade.context_info().renderer << (o.frames == 0 ? " (endless: Ctrl-C to stop)" : "")
-        << std::endl;
+        << "px " << render::to_string(resolved.coat_format) << " on " << parade.context_info().renderer
+        << (o.frames == 0 ? " (endless: Ctrl-C to stop)" : "") << std::endl;
     out << "herd parade: " << parade.model_name() << " "
         << scenes::walk_note(parade.clip_name(), parade.foot_lock()) << std::endl;
   }

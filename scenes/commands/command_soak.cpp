@@ -42,7 +42,8 @@ constexpr std::array<OptionSpec, 15> options = {{
     {"--prime", "S", "seconds each run steps unsampled before its clock starts (default 2)"},
     {"--status-every", "S", "seconds between the status lines printed during each run (default 60)"},
     {"--out", "DIR", "where samples.csv, soak.png and summary.json go (default herd-soak)"},
-    {"--default-malloc", "", "keep the C library's allocator defaults (no fixed mmap threshold, no heap release)"},
+    {"--default-malloc", "",
+     "keep the C library's allocator defaults (no fixed mmap threshold, no heap release)"},
     {"--lp-threads", "N", "llvmpipe rasterizer threads (default 0: the rendering thread; -1: its default)"},
 }};
 
@@ -87,8 +88,8 @@ int run_soak_command(const ParsedArgs& args, std::ostream& out, std::ostream& er
 
   if (allocator.tuned) {
     out << "herd soak: allocator: mmap threshold " << allocator.mmap_threshold / 1024
-        << " KiB, trim threshold " << allocator.trim_threshold / (1024 * 1024) << " MiB, free heap released every "
-        << allocator.release_interval << " s\n";
+        << " KiB, trim threshold " << allocator.trim_threshold / (1024 * 1024)
+        << " MiB, free heap released every " << allocator.release_interval << " s\n";
   } else {
     out << "herd soak: allocator: not tuned (the C library's defaults, or a sanitizer's allocator)\n";
   }

@@ -19,8 +19,8 @@ int largest_coat_size(int requested, int base_width) {
   return size;
 }
 
-Result<ParadeCoats> plan_parade_coats(int largest, int horses, std::uint64_t budget, render::CoatFormat format,
-                                      int classes) {
+Result<ParadeCoats> plan_parade_coats(int largest, int horses, std::uint64_t budget,
+                                      render::CoatFormat format, int classes) {
   Result<systems::CoatClassPlan> plan =
       systems::plan_coat_classes(budget, horses, largest, format, coat_array_layers, classes);
   if (!plan) return plan.error();

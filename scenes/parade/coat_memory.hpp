@@ -31,9 +31,9 @@ inline constexpr int coat_array_layers = 2048;
 
 /// A parade's coat arrays.
 struct ParadeCoats {
-  systems::CoatClassPlan plan;                 ///< its classes
-  int first_slots = 0;                         ///< layers of the first array besides its base layer
-  std::vector<render::CoatArrayConfig> more;   ///< the other arrays, class by class
+  systems::CoatClassPlan plan;                ///< its classes
+  int first_slots = 0;                        ///< layers of the first array besides its base layer
+  std::vector<render::CoatArrayConfig> more;  ///< the other arrays, class by class
   /// The edge new coats are made at: the largest class that holds every horse, else the smallest.
   int initial_size = 0;
 };

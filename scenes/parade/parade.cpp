@@ -171,9 +171,9 @@ Result<std::unique_ptr<Parade>> Parade::create(const ParadeOptions& requested, r
   // The coat arrays within the budget: size classes from the largest coat down, new coats at the
   // largest class that holds every horse.
   anim::Image& base_image = m.model.images[m.base_coat];
-  Result<ParadeCoats> coats = plan_parade_coats(largest_coat_size(o.texture_size, base_image.width), o.horses,
-                                                o.texture_budget, o.coat_format,
-                                                o.coat_classes ? systems::max_coat_classes : 1);
+  Result<ParadeCoats> coats =
+      plan_parade_coats(largest_coat_size(o.texture_size, base_image.width), o.horses, o.texture_budget,
+                        o.coat_format, o.coat_classes ? systems::max_coat_classes : 1);
   if (!coats) return coats.error();
   o.texture_size = coats->plan.sizes.front();
   if (base_image.width != o.texture_size)
@@ -212,9 +212,8 @@ Result<std::unique_ptr<Parade>> Parade::create(const ParadeOptions& requested, r
   s.clock = o.simulated_clock ? static_cast<render::Clock*>(&s.manual_clock) : &s.steady_clock;
   s.dt = o.time_scale / o.frame_rate;
   s.resources = std::make_unique<render::ResourceManager>(*s.clock, logger);
-  Result<render::TextureVariator> variator =
-      render::TextureVariator::create(*s.resources, s.context->info(),
-                                      {.mask_downscale = o.mask_scale, .coat_format = o.coat_format});
+  Result<render::TextureVariator> variator = render::TextureVariator::create(
+      *s.resources, s.context->info(), {.mask_downscale = o.mask_scale, .coat_format = o.coat_format});
   if (!variator) return variator.error();
   s.variator.emplace(std::move(variator).value());
   Result<render::PreparedModel> prepared = s.variator->prepare(model);
@@ -261,16 +260,16 @@ Result<std::unique_ptr<Parade>> Parade::create(const ParadeOptions& requested, r
 
   s.simulation.emplace(std::move(simulation).value());
   s.variation = std::make_unique<systems::VariationSystem>(*s.variator, *s.prepared, *s.resources, *s.clock,
-                                                           logger, coats->initial_size, s.simulation->roller(),
-                                                           o.budget, o.variations);
+                                                           logger, coats->initial_size,
+                                                           s.simulation->roller(), o.budget, o.variations);
   s.simulation->spawn(s.registry, static_cast<std::size_t>(o.horses));
   s.camera = view_camera(o.view, scene, o.size.width, o.size.height, s.stage_scale);
   if (o.render && o.variations && o.coat_classes) {
     // The first coats at the sizes their horses are drawn at: the herd posed where it stands (a
     // step of no time) and the classes chosen as the first frame will.
     if (Status posed = s.simulation->step(s.registry, 0.0f); !posed) return posed.error();
-    if (Status chosen = s.render_system->choose_coat_sizes(s.registry, s.simulation->palettes(), s.camera,
-                                                           o.size.height);
+    if (Status chosen =
+            s.render_system->choose_coat_sizes(s.registry, s.simulation->palettes(), s.camera, o.size.height);
         !chosen)
       return chosen.error();
   }
@@ -434,7 +433,8 @@ std::vector<CoatClassStats> Parade::coat_classes() const {
   const std::vector<std::size_t>& in_use = state_->render_system->stats().coats_per_array;
   for (int a = 0; a < renderer->array_count(); ++a) {
     const int size = renderer->texture_size(a);
-    if (classes.empty() || classes.back().size != size) classes.push_back({size, 0, 0, 0, renderer->layer_bytes(a)});
+    if (classes.empty() || classes.back().size != size)
+      classes.push_back({size, 0, 0, 0, renderer->layer_bytes(a)});
     CoatClassStats& c = classes.back();
     c.layers += static_cast<std::uint64_t>(renderer->layer_count(a));
     c.capacity += static_cast<std::uint64_t>(renderer->layer_count(a) - 1);

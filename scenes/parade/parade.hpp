@@ -61,10 +61,10 @@ struct ParadeCounters {
 
 /// One coat size class of the renderer (its arrays together).
 struct CoatClassStats {
-  int size = 0;                 ///< its coats' edge
-  std::uint64_t layers = 0;     ///< layers of its arrays, their base layers included
-  std::uint64_t capacity = 0;   ///< coats it holds
-  std::uint64_t coats = 0;      ///< horses of the last frame showing a coat of it
+  int size = 0;                   ///< its coats' edge
+  std::uint64_t layers = 0;       ///< layers of its arrays, their base layers included
+  std::uint64_t capacity = 0;     ///< coats it holds
+  std::uint64_t coats = 0;        ///< horses of the last frame showing a coat of it
   std::uint64_t layer_bytes = 0;  ///< one coat with its mips, in the coat format: a horse's bytes
 };
 

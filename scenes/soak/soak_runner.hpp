@@ -26,10 +26,10 @@ namespace herd::scenes {
 struct SoakOptions {
   double seconds = 60.0;  ///< both runs together: half with variations off, then half on
   int horses = 9;
-  std::string clip;           ///< the clip to walk (ParadeOptions::clip)
-  bool foot_lock = true;      ///< ParadeOptions::foot_lock
-  double recycle_rate = 4.0;  ///< target recycles per second of wall time
-  int texture_size = 1024;    ///< coat texture edge
+  std::string clip;                                            ///< the clip to walk (ParadeOptions::clip)
+  bool foot_lock = true;                                       ///< ParadeOptions::foot_lock
+  double recycle_rate = 4.0;                                   ///< target recycles per second of wall time
+  int texture_size = 1024;                                     ///< coat texture edge
   render::CoatFormat coat_format = render::CoatFormat::rgba8;  ///< ParadeOptions::coat_format
   std::uint64_t seed = 1;
   double sample_interval = 0.1;  ///< seconds between samples
@@ -50,12 +50,12 @@ struct SoakOutcome {
   double layer_bytes = 0.0;      ///< one coat layer with its mips, in the soak's coat format
   std::uint64_t texture_array_bytes = 0;
   std::vector<CoatClassStats> coat_classes;  ///< the coat arrays (one class: texture_size)
-  std::string model;              ///< the model's name (Parade::model_name)
-  std::string clip;               ///< the clip its horses walk
-  anim::WalkLock foot_lock;       ///< what foot locking did to it
-  std::string driver;             ///< GL_RENDERER
-  std::string driver_memory;      ///< the extension the driver figure came from, or "none"
-  std::uint64_t object_band = 0;  ///< the pool's bound on GL object counts (its free stack)
+  std::string model;                         ///< the model's name (Parade::model_name)
+  std::string clip;                          ///< the clip its horses walk
+  anim::WalkLock foot_lock;                  ///< what foot locking did to it
+  std::string driver;                        ///< GL_RENDERER
+  std::string driver_memory;                 ///< the extension the driver figure came from, or "none"
+  std::uint64_t object_band = 0;             ///< the pool's bound on GL object counts (its free stack)
 };
 
 /// Runs the calibration and both runs. `progress` (may be empty) gets one line per phase and,

@@ -52,7 +52,8 @@ std::string horse_stem(std::uint64_t serial, std::int64_t count) {
 
 // An RGBA8 image's colour alone (the coat of a model whose base texture has no alpha).
 anim::Image drop_alpha(const anim::Image& rgba) {
-  anim::Image rgb{rgba.name, rgba.width, rgba.height, 3, std::vector<std::uint8_t>(rgba.pixels.size() / 4 * 3)};
+  anim::Image rgb{rgba.name, rgba.width, rgba.height, 3,
+                  std::vector<std::uint8_t>(rgba.pixels.size() / 4 * 3)};
   for (std::size_t t = 0, o = 0; t + 3 < rgba.pixels.size(); t += 4, o += 3) {
     std::copy_n(rgba.pixels.begin() + static_cast<std::ptrdiff_t>(t), 3,
                 rgb.pixels.begin() + static_cast<std::ptrdiff_t>(o));
@@ -209,8 +210,8 @@ Result<VaryOutcome> run_vary(const VaryOptions& options, render::Logger& logger,
     const systems::HorseRoll roll = roller.roll(serial);
     const std::string stem = horse_stem(serial, options.count);
     Result<WrittenHorse> horse =
-        write_horse(*source, *variator, resources, *prepared, encoder ? &*encoder : nullptr, options.coat_format,
-                    roll, serial, options.texture_size, folder->path(), stem);
+        write_horse(*source, *variator, resources, *prepared, encoder ? &*encoder : nullptr,
+                    options.coat_format, roll, serial, options.texture_size, folder->path(), stem);
     if (!horse) return horse.error();
     const double ms = milliseconds_since(start);
     report.add(serial, roll, horse->locomotion, stem, ms, horse->coat_ms, horse->coat_psnr_db);

@@ -19,10 +19,10 @@ namespace herd::scenes {
 
 /// What `herd vary` writes.
 struct VaryOptions {
-  std::int64_t count = 1;     ///< horses 0..count-1
-  std::uint64_t seed = 1;     ///< the run seed (the parade's)
-  int texture_size = 1024;    ///< coat edge in texels, already checked (cli::texture_size)
-  int mask_scale = 1;         ///< masks drawn at 1/mask_scale of the coat size
+  std::int64_t count = 1;   ///< horses 0..count-1
+  std::uint64_t seed = 1;   ///< the run seed (the parade's)
+  int texture_size = 1024;  ///< coat edge in texels, already checked (cli::texture_size)
+  int mask_scale = 1;       ///< masks drawn at 1/mask_scale of the coat size
   /// The format whose PSNR the report gives for each coat (the PNGs are lossless whatever it is).
   render::CoatFormat coat_format = render::CoatFormat::rgba8;
   std::filesystem::path out;  ///< the folder

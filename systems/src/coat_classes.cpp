@@ -31,8 +31,8 @@ int coat_class_layers(int coats, int max_array_layers) {
   return coats + (coats + slots - 1) / slots;
 }
 
-Result<CoatClassPlan> plan_coat_classes(std::uint64_t budget, int horses, int largest, render::CoatFormat format,
-                                        int max_array_layers, int classes) {
+Result<CoatClassPlan> plan_coat_classes(std::uint64_t budget, int horses, int largest,
+                                        render::CoatFormat format, int max_array_layers, int classes) {
   if (horses < 1) return Error{"coat classes: horses: " + std::to_string(horses) + " (at least 1)"};
   if (largest < 1 || (largest & (largest - 1)) != 0)
     return Error{"coat classes: size: " + std::to_string(largest) + " is not a power of two"};
@@ -77,7 +77,8 @@ Result<CoatClassPlan> plan_coat_classes(std::uint64_t budget, int horses, int la
 bool CoatClassJob::validate() const {
   const std::size_t n = screen_px.size();
   if (visible.size() != n || previous.size() != n || order.size() != n || classes.size() != n) return false;
-  if (sizes.empty() || sizes.size() > static_cast<std::size_t>(max_coat_classes) || capacities.size() != sizes.size())
+  if (sizes.empty() || sizes.size() > static_cast<std::size_t>(max_coat_classes) ||
+      capacities.size() != sizes.size())
     return false;
   for (std::size_t k = 1; k < sizes.size(); ++k) {
     if (sizes[k] >= sizes[k - 1]) return false;
@@ -100,7 +101,8 @@ bool CoatClassJob::run() const {
     }
     const float needed = std::max(0.0f, screen_px[i]) * texels_per_pixel;
     int wanted = 0;  // the smallest class whose edge covers the need, else the largest
-    while (wanted < smallest && static_cast<float>(sizes[static_cast<std::size_t>(wanted + 1)]) >= needed) ++wanted;
+    while (wanted < smallest && static_cast<float>(sizes[static_cast<std::size_t>(wanted + 1)]) >= needed)
+      ++wanted;
     if (held >= 0 && wanted > held) {
       // Smaller than its coat now: only as far as the band allows.
       int smaller = held;

@@ -93,7 +93,8 @@ Status RenderSystem::adopt(VariationComponent& v, ShownCoat& shown) {
     } else if (place.layer == render::CrowdRenderer::base_layer) {
       ++stats_.coats_without_layer;  // every array of its size is full: asked again
       shown.homeless = v.serial;
-    } else if (const Status copied = renderer_->set_layer(place.array, place.layer, texture->texture); copied) {
+    } else if (const Status copied = renderer_->set_layer(place.array, place.layer, texture->texture);
+               copied) {
       if (!in_place) give_back(shown);
       shown = {v.serial, place.array, place.layer, std::nullopt};
       layer_serials_[static_cast<std::size_t>(place.array)][place.layer] = v.serial;
@@ -171,7 +172,18 @@ void RenderSystem::choose_coat_classes(const render::Camera& camera, int target_
   job.run();  // the spans and settings were checked when they were set
   // A pending horse's coat is made at its class's size (where it is not begun yet); a ready horse
   // whose coat belongs in another class has the same coat made at that size, and shows the coat
-  // it has until the new one is adopted.
+  // it has until the new one is adopted. A coat is made only for a class with a layer free for
+  // it (free layers less the coats on their way there), or for a smaller class than the horse's
+  // (its layer then goes back): no coat is made that could not be shown. Two horses that would
+  // swap full classes keep their coats (both valid, one of them larger than it needs).
+  free_for_class_.assign(class_sizes_.size(), 0);
+  for (std::size_t a = 0; a < free_layers_.size(); ++a)
+    free_for_class_[class_of_array_[a]] += static_cast<int>(free_layers_[a].size());
+  for (std::size_t i = 0; i < count; ++i) {
+    const std::uint8_t wanted = wanted_classes_[i];
+    if (sorted_[i].variation->state == ComponentState::pending && wanted != no_coat_class)
+      --free_for_class_[wanted];
+  }
   for (std::size_t i = 0; i < count; ++i) {
     VariationComponent& v = *sorted_[i].variation;
     const ShownCoat& shown = shown_[sorted_[i].slot];
@@ -181,9 +193,13 @@ void RenderSystem::choose_coat_classes(const render::Camera& camera, int target_
       v.coat_size = class_sizes_[wanted];
       continue;
     }
-    const bool moves = shown.serial == v.serial && shown.layer != render::CrowdRenderer::base_layer &&
-                       class_of_array_[static_cast<std::size_t>(shown.array)] != wanted;
+    const bool holds = shown.serial == v.serial && shown.layer != render::CrowdRenderer::base_layer;
+    const std::uint8_t held = holds ? class_of_array_[static_cast<std::size_t>(shown.array)] : no_coat_class;
+    const bool moves = holds && held != wanted;
     if (!moves && shown.homeless != v.serial) continue;
+    const bool smaller = moves && wanted > held;
+    if (!smaller && free_for_class_[wanted] <= 0) continue;
+    --free_for_class_[wanted];
     v.coat_size = class_sizes_[wanted];
     v.state = ComponentState::pending;
     ++stats_.coat_class_changes;
@@ -252,12 +268,13 @@ Result<bool> RenderSystem::sort_instances(std::span<const RenderInstance> instan
     }
     dense = dense && instance.slot == i;
   }
-  if (!sorted_.empty() && sorted_.back().slot >= shown_.size()) shown_.resize(std::size_t{sorted_.back().slot} + 1);
+  if (!sorted_.empty() && sorted_.back().slot >= shown_.size())
+    shown_.resize(std::size_t{sorted_.back().slot} + 1);
   return dense;
 }
 
-Status RenderSystem::select(std::span<const glm::mat4> palettes, const render::Camera& camera, int target_height,
-                            std::span<const std::uint8_t> unposed) {
+Status RenderSystem::select(std::span<const glm::mat4> palettes, const render::Camera& camera,
+                            int target_height, std::span<const std::uint8_t> unposed) {
   // Which horses are drawn, at which level: all at level 0 without level-of-detail settings.
   const std::size_t count = sorted_.size();
   visible_.assign(count, 1);
@@ -272,8 +289,9 @@ Status RenderSystem::select(std::span<const glm::mat4> palettes, const render::C
   return Ok{};
 }
 
-Status RenderSystem::choose_coat_sizes(std::span<const RenderInstance> instances, std::span<const glm::mat4> palettes,
-                                       const render::Camera& camera, int target_height) {
+Status RenderSystem::choose_coat_sizes(std::span<const RenderInstance> instances,
+                                       std::span<const glm::mat4> palettes, const render::Camera& camera,
+                                       int target_height) {
   Result<bool> sorted = sort_instances(instances, palettes);
   if (!sorted) return sorted.error();
   return select(palettes, camera, target_height, {});
@@ -341,9 +359,9 @@ Status RenderSystem::draw_instances(std::span<const RenderInstance> instances,
   transforms_.assign(instance_layers.size(), glm::mat4(1.0f));
 
   const auto submitting = std::chrono::steady_clock::now();
-  const Status drawn = renderer_->draw(
-      target, camera, light,
-      render::CrowdInstances{instance_palettes, transforms_, instance_layers, instance_levels, instance_arrays});
+  const Status drawn = renderer_->draw(target, camera, light,
+                                       render::CrowdInstances{instance_palettes, transforms_, instance_layers,
+                                                              instance_levels, instance_arrays});
   const auto submitted = std::chrono::steady_clock::now();
   stats_.select_ms = std::chrono::duration<double, std::milli>(submitting - selecting).count();
   stats_.submit_ms = std::chrono::duration<double, std::milli>(submitted - submitting).count();

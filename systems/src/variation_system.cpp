@@ -84,14 +84,15 @@ void VariationSystem::prune_issued() {
 }
 
 void VariationSystem::log_failure(std::uint64_t serial, bool ahead, const std::string& reason) const {
-  logger_->log(render::LogLevel::warning, "VariationSystem: horse " + std::to_string(serial) +
-                                              (ahead ? " (made ahead): " : ": ") + reason +
-                                              (ahead ? "; it will keep the base coat" : "; it keeps the base coat"));
+  logger_->log(render::LogLevel::warning,
+               "VariationSystem: horse " + std::to_string(serial) + (ahead ? " (made ahead): " : ": ") +
+                   reason + (ahead ? "; it will keep the base coat" : "; it keeps the base coat"));
 }
 
 VariationSystem::WorkMap::iterator VariationSystem::begin_work(std::uint64_t serial, std::uint64_t seed,
-                                                               const render::TextureVariation& variation, int size,
-                                                               bool ahead, VariationFrameStats& frame) {
+                                                               const render::TextureVariation& variation,
+                                                               int size, bool ahead,
+                                                               VariationFrameStats& frame) {
   ++frame.started;
   Work work{seed, ahead, std::nullopt, {}};
   Result<render::VariationJob> job = variator_->begin(*model_, variation, size, owner_of(serial));
@@ -254,8 +255,8 @@ std::size_t VariationSystem::pregenerated_count() const {
 }
 
 std::size_t VariationSystem::in_progress_count() const {
-  return static_cast<std::size_t>(
-      std::count_if(work_.begin(), work_.end(), [](const auto& entry) { return entry.second.job.has_value(); }));
+  return static_cast<std::size_t>(std::count_if(
+      work_.begin(), work_.end(), [](const auto& entry) { return entry.second.job.has_value(); }));
 }
 
 }  // namespace herd::systems

@@ -506,8 +506,8 @@ TEST_F(CrowdRendererHorseTest, CompressedLayersDrawHorsesLikeTheRgba8Ones) {
       EXPECT_EQ(render(*renderer, on_layer_1).pixels, varied.pixels);
       const gl::Texture other = gl::create_texture(GL_TEXTURE_2D);
       glTextureStorage2D(other.id(), mip_levels(size),
-                         gl_internal_format(format == CoatFormat::bc1 ? CoatFormat::bc7 : CoatFormat::bc1), size,
-                         size);
+                         gl_internal_format(format == CoatFormat::bc1 ? CoatFormat::bc7 : CoatFormat::bc1),
+                         size, size);
       EXPECT_FALSE(renderer->set_layer(1, other.id()));
     }
     ASSERT_TRUE(renderer->clear_layer(1));
@@ -534,7 +534,8 @@ TEST_F(CrowdRendererHorseTest, CompressedLayersDrawHorsesLikeTheRgba8Ones) {
 // on the first array's; a coat goes into the array of its size only; bad arrays are refused.
 TEST_F(CrowdRendererHorseTest, InstancesDrawTheirLayersFromTheArraysTheyName) {
   const int size = 1024;
-  auto renderer = CrowdRenderer::create(*horse, log, {.texture_slots = 1, .more_coat_arrays = {{size / 4, 2}}});
+  auto renderer =
+      CrowdRenderer::create(*horse, log, {.texture_slots = 1, .more_coat_arrays = {{size / 4, 2}}});
   ASSERT_TRUE(renderer.has_value()) << renderer.error().message;
   ASSERT_EQ(renderer->array_count(), 2);
   EXPECT_EQ(renderer->texture_size(1), size / 4);
@@ -554,7 +555,8 @@ TEST_F(CrowdRendererHorseTest, InstancesDrawTheirLayersFromTheArraysTheyName) {
   ASSERT_TRUE(index.has_value());
   anim::Image inverted = anim::resize_image(horse->images[*index], size / 4, size / 4);
   for (std::size_t i = 0; i < inverted.pixels.size(); ++i) {
-    if (inverted.channels < 4 || i % 4 != 3) inverted.pixels[i] = static_cast<std::uint8_t>(255 - inverted.pixels[i]);
+    if (inverted.channels < 4 || i % 4 != 3)
+      inverted.pixels[i] = static_cast<std::uint8_t>(255 - inverted.pixels[i]);
   }
   auto coat = upload_texture(inverted, true);
   ASSERT_TRUE(coat.has_value());
@@ -568,12 +570,13 @@ TEST_F(CrowdRendererHorseTest, InstancesDrawTheirLayersFromTheArraysTheyName) {
   EXPECT_EQ(render(*renderer, frame).pixels, small.pixels);
   // Out of range: an array, a layer of the small array, a config of a size that is no halving.
   frame.arrays = {1, 2, 1};
-  const Status refused = renderer->draw(OffscreenTarget::create(64, 36)->frame_target(), Camera{}, Light{},
-                                        frame.instances());
+  const Status refused =
+      renderer->draw(OffscreenTarget::create(64, 36)->frame_target(), Camera{}, Light{}, frame.instances());
   EXPECT_FALSE(refused);
   frame.arrays = {1, 1, 1};
   frame.layers = {0, 3, 0};
-  EXPECT_FALSE(renderer->draw(OffscreenTarget::create(64, 36)->frame_target(), Camera{}, Light{}, frame.instances()));
+  EXPECT_FALSE(
+      renderer->draw(OffscreenTarget::create(64, 36)->frame_target(), Camera{}, Light{}, frame.instances()));
   EXPECT_FALSE(renderer->set_layer(2, 1, coat->id()));
   EXPECT_FALSE(CrowdRenderer::create(*horse, log, {.texture_slots = 1, .more_coat_arrays = {{size / 3, 2}}}));
   EXPECT_FALSE(CrowdRenderer::create(*horse, log, {.texture_slots = 1, .more_coat_arrays = {{size / 4, 0}}}));

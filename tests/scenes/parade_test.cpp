@@ -336,7 +336,8 @@ TEST(Parade, CompressedCoatsDrawTheSameParade) {
   options.texture_size = 256;
   options.time_scale = 60.0;  // two seconds a frame: horses recycle within the run
   std::vector<anim::Image> rgba8_frames;
-  for (render::CoatFormat format : {render::CoatFormat::rgba8, render::CoatFormat::bc1, render::CoatFormat::bc7}) {
+  for (render::CoatFormat format :
+       {render::CoatFormat::rgba8, render::CoatFormat::bc1, render::CoatFormat::bc7}) {
     SCOPED_TRACE(std::string(render::to_string(format)));
     options.coat_format = format;
     auto parade = make(options, logger);
@@ -687,10 +688,9 @@ TEST(ParadeCommand, TheHorsesRecipeOnTheFoxNamesTheFoxsNearestBones) {
 TEST(ParadeCommand, HelpNamesTheContractFlags) {
   const Outcome result = run_herd({"parade", "--help"});
   EXPECT_EQ(result.status, 0);
-  for (const char* flag :
-       {"--headless", "--window", "--horses", "--seed", "--frames", "--out", "--model", "--recipe", "--size",
-        "--mask-scale", "--clip", "--no-foot-lock", "--view", "--lod-error", "--no-lod", "--no-cull",
-        "--coat-format"}) {
+  for (const char* flag : {"--headless", "--window", "--horses", "--seed", "--frames", "--out", "--model",
+                           "--recipe", "--size", "--mask-scale", "--clip", "--no-foot-lock", "--view",
+                           "--lod-error", "--no-lod", "--no-cull", "--coat-format"}) {
     EXPECT_NE(result.out.find(flag), std::string::npos) << flag;
   }
 }

@@ -632,9 +632,9 @@ TEST_F(VaryCommand, AnOutputFolderThatCannotBeMadeIsAnError) {
 TEST_F(VaryCommand, HelpNamesEveryFlag) {
   const Outcome result = run_herd({"vary", "--help"});
   EXPECT_EQ(result.status, 0);
-  for (const char* flag : {"--count N", "--seed S", "--model FILE.glb", "--recipe FILE.json",
-                           "--texture-size PX", "--mask-scale N", "--coat-format rgba8|bc1|bc7",
-                           "--out DIR"}) {
+  for (const char* flag :
+       {"--count N", "--seed S", "--model FILE.glb", "--recipe FILE.json", "--texture-size PX",
+        "--mask-scale N", "--coat-format rgba8|bc1|bc7", "--out DIR"}) {
     EXPECT_NE(result.out.find(flag), std::string::npos) << flag;
   }
 }

@@ -97,7 +97,8 @@ TEST(CoatClasses, ThePlanSharesTheBudgetSmallestFirst) {
   ASSERT_EQ(plan->capacities.size(), 4u);
   EXPECT_EQ(plan->capacities.back(), 100) << "every horse a 128² coat";
   EXPECT_LE(plan->bytes, 64 * mib);
-  for (std::size_t k = 1; k < plan->capacities.size(); ++k) EXPECT_LE(plan->capacities[k - 1], plan->capacities[k]);
+  for (std::size_t k = 1; k < plan->capacities.size(); ++k)
+    EXPECT_LE(plan->capacities[k - 1], plan->capacities[k]);
   EXPECT_EQ(coat_class_layers(2047, 2048), 2048);
   EXPECT_EQ(coat_class_layers(2048, 2048), 2050) << "a second array, with its base layer";
   EXPECT_FALSE(plan_coat_classes(64 * mib, 0, 1024, render::CoatFormat::rgba8).has_value());

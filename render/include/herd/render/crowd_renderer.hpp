@@ -10,8 +10,10 @@
 // colours). Needs a current GL 4.5 context for its whole life.
 //
 // Texture capacity: `texture_slots` layers besides layer 0 (default 32; at 1024² with mips a layer
-// is about 5.6 MB). Past it there is no layer to copy into: set_layer() refuses an index out of
-// range, and the caller gives the extra instances layer 0 (the base coat) or shares slots.
+// is about 5.6 MB in RGBA8), and as many more coat arrays as the config names, each of its own
+// size and layers (size classes; each has its own base layer 0). Past an array's layers there is
+// no layer to copy into: set_layer() refuses an index out of range, and the caller gives the
+// extra instances layer 0 (the base coat) or shares slots.
 
 #include <cstdint>
 #include <memory>

@@ -58,18 +58,18 @@ inline constexpr std::uint8_t no_coat_class = 0xFF;
 
 /// One frame's choice of coat classes for a set of horses. Owns nothing; allocates nothing.
 struct CoatClassJob {
-  std::span<const int> sizes;          ///< edges, largest first (CoatClassPlan::sizes)
-  std::span<const int> capacities;     ///< per class (CoatClassPlan::capacities)
+  std::span<const int> sizes;       ///< edges, largest first (CoatClassPlan::sizes)
+  std::span<const int> capacities;  ///< per class (CoatClassPlan::capacities)
   /// Coat texels wanted per pixel of the horse's diameter. 4: a coat's atlas holds the whole
   /// horse, and the side in view spans about a quarter of the atlas across, so its texels come
   /// about one to a pixel.
   float texels_per_pixel = 4.0f;
-  float coarsen_band = 0.8f;           ///< go smaller only within this fraction, in (0, 1]
-  std::span<const float> screen_px;    ///< per horse: its bounding sphere's diameter on screen
+  float coarsen_band = 0.8f;               ///< go smaller only within this fraction, in (0, 1]
+  std::span<const float> screen_px;        ///< per horse: its bounding sphere's diameter on screen
   std::span<const std::uint8_t> visible;   ///< per horse: 1 in view, 0 not
   std::span<const std::uint8_t> previous;  ///< per horse: the class of its coat now, or no_coat_class
-  std::span<std::uint32_t> order;      ///< scratch, per horse
-  std::span<std::uint8_t> classes;     ///< out, per horse: the class its coat belongs in, or no_coat_class
+  std::span<std::uint32_t> order;          ///< scratch, per horse
+  std::span<std::uint8_t> classes;  ///< out, per horse: the class its coat belongs in, or no_coat_class
 
   /// True when the per-horse spans have one length, sizes and capacities one length of 1 to
   /// max_coat_classes, sizes fall, texels_per_pixel > 0 and coarsen_band in (0, 1].

@@ -127,9 +127,8 @@ class RenderSystem {
   /// nothing and adopting no texture; pending horses get their class's coat size. For the coats
   /// of a first frame, made before it is drawn (the parade's warm start).
   template <class R>
-  requires ecs::RegistryFor<R, VariationComponent, AnimationComponent> Status
-  choose_coat_sizes(R& registry, std::span<const glm::mat4> palettes, const render::Camera& camera,
-                    int target_height) {
+  requires ecs::RegistryFor<R, VariationComponent, AnimationComponent> Status choose_coat_sizes(
+      R& registry, std::span<const glm::mat4> palettes, const render::Camera& camera, int target_height) {
     instances_.clear();
     registry.template view<VariationComponent, AnimationComponent>().each(
         [this](auto, VariationComponent& v, AnimationComponent& a) {
@@ -199,10 +198,10 @@ class RenderSystem {
   std::vector<std::vector<std::optional<std::uint64_t>>> layer_serials_;  // per array, per layer
   std::vector<std::vector<std::uint32_t>> free_layers_;                   // per array, highest first
   std::vector<ShownCoat> shown_;                                          // per slot
-  std::vector<RenderInstance> instances_;                    // draw()'s scratch
-  std::vector<RenderInstance> sorted_;                       // by slot
-  std::vector<glm::mat4> palettes_;                          // gathered when slots are not 0..n-1
-  std::vector<glm::mat4> transforms_;                        // identity, one per instance
+  std::vector<RenderInstance> instances_;                                 // draw()'s scratch
+  std::vector<RenderInstance> sorted_;                                    // by slot
+  std::vector<glm::mat4> palettes_;    // gathered when slots are not 0..n-1
+  std::vector<glm::mat4> transforms_;  // identity, one per instance
   std::vector<std::uint32_t> layers_;
   std::vector<std::uint8_t> arrays_;
   // LodJob over sorted_ (their spheres from their root palettes): visible_ and levels_.
@@ -224,6 +223,7 @@ class RenderSystem {
   std::vector<float> screen_px_;                     // per instance, slot order
   std::vector<std::uint8_t> held_classes_, wanted_classes_;
   std::vector<std::uint32_t> class_order_;
+  std::vector<int> free_for_class_;  // per class: free layers less the coats on their way
   RenderStats stats_;
 };
 

@@ -163,10 +163,12 @@ class VariationSystem {
   [[nodiscard]] bool may_step(int steps, render::Microseconds start) const;
   [[nodiscard]] bool may_start(int started, int steps, render::Microseconds start) const;
   // Begins serial's coat at size²; the entry, or work_.end() when it could not begin (made failed).
-  WorkMap::iterator begin_work(std::uint64_t serial, std::uint64_t seed, const render::TextureVariation& variation,
-                               int size, bool ahead, VariationFrameStats& frame);
+  WorkMap::iterator begin_work(std::uint64_t serial, std::uint64_t seed,
+                               const render::TextureVariation& variation, int size, bool ahead,
+                               VariationFrameStats& frame);
   // Runs the entry's steps while the budget lasts; true when the coat is made (or failed).
-  bool run_work(std::uint64_t serial, Work& work, int& steps, render::Microseconds start, VariationFrameStats& frame);
+  bool run_work(std::uint64_t serial, Work& work, int& steps, render::Microseconds start,
+                VariationFrameStats& frame);
   void log_failure(std::uint64_t serial, bool ahead, const std::string& reason) const;
   void drop(Work& work);
   void give(VariationComponent& horse, render::TargetHandle handle);
