@@ -7,6 +7,15 @@
 #include <utility>
 
 namespace herd::systems {
+namespace {
+
+// What the jobs need of a frame's camera: its view-projection, eye, height in pixels and field of view.
+LodCamera lod_camera(const render::Camera& camera, int target_height) {
+  return {camera.projection * camera.view, camera.position, static_cast<float>(target_height),
+          2.0f * std::atan(1.0f / camera.projection[1][1])};
+}
+
+}  // namespace
 
 RenderSystem::RenderSystem(render::CrowdRenderer& renderer, render::ResourceManager& resources)
     : renderer_(&renderer), resources_(&resources) {
@@ -138,8 +147,7 @@ void RenderSystem::choose_coat_classes(const render::Camera& camera, int target_
   held_classes_.resize(count);
   wanted_classes_.resize(count);
   class_order_.resize(count);
-  const LodCamera lens{camera.projection * camera.view, camera.position, static_cast<float>(target_height),
-                       2.0f * std::atan(1.0f / camera.projection[1][1])};
+  const LodCamera lens = lod_camera(camera, target_height);
   for (std::size_t i = 0; i < count; ++i) {
     const VariationComponent& v = *sorted_[i].variation;
     if (visible_[i] != 0) {
@@ -230,8 +238,7 @@ Status RenderSystem::choose_levels(std::span<const glm::mat4> palettes, const re
     previous_[i] = slot_levels_[slot];
   }
   LodJob job;
-  job.camera = {camera.projection * camera.view, camera.position, static_cast<float>(target_height),
-                2.0f * std::atan(1.0f / camera.projection[1][1])};
+  job.camera = lod_camera(camera, target_height);
   job.level_errors = detail_->level_errors;
   job.error_px = detail_->error_px;
   job.cull = detail_->cull;
