@@ -460,6 +460,12 @@ TEST(ParadeCommand, BadInputWritesNothing) {
   EXPECT_EQ(run_herd({"parade", "--out", out.string()}).status, 2);
   EXPECT_EQ(run_herd({"parade", "--horses", "0"}).status, 2);
   EXPECT_EQ(run_herd({"parade", "--mask-scale", "8"}).status, 2);
+  const Outcome no_budget = run_herd({"parade", "--texture-budget", "0.01", "--out", out.string(), "--frames", "1"});
+  EXPECT_EQ(no_budget.status, 2);
+  EXPECT_NE(no_budget.err.find("--texture-budget 0.01 MiB (10485 bytes) holds no 128px rgba8 coat"),
+            std::string::npos)
+      << no_budget.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
   const Outcome no_format = run_herd({"parade", "--coat-format", "dxt5"});
   EXPECT_EQ(no_format.status, 2);
   EXPECT_NE(no_format.err.find("--coat-format: expected rgba8, bc1 or bc7, got 'dxt5'"), std::string::npos)
