@@ -1,6 +1,6 @@
 // Fuzz target: the command line of each `herd` command, parsed as the command parses it before it
 // runs: parse_args against the command's option specs, every option read as an integer and as a
-// number, --mask-scale and --size. The input is the command's index (first byte) and its
+// number, --mask-scale, --coat-format, --size and --texture-budget's plan. The input is the command's index (first byte) and its
 // arguments, separated by NUL bytes. A bad line must be a UsageError of one line.
 #include <cstddef>
 #include <cstdint>
@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "cli.hpp"
+#include "coat_memory.hpp"
 #include "parade.hpp"
 
 namespace {
@@ -64,6 +65,15 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       }
     }
     (void)mask_scale(parsed);
+    (void)coat_format(parsed);
+    if (auto budget = parsed.value("--texture-budget")) {
+      // As the parade command checks it: the plan of a budget in MiB, an Error of one line.
+      const double mib = parsed.number("--texture-budget", 512.0, 0.0, 1024.0 * 1024.0);
+      auto coats = herd::scenes::plan_parade_coats(herd::scenes::auto_texture_size, 9,
+                                                   static_cast<std::uint64_t>(mib * 1024.0 * 1024.0),
+                                                   coat_format(parsed));
+      if (!coats) expect_one_line(coats.error().message);
+    }
   } catch (const UsageError& error) {
     expect_one_line(error.what());
   }
