@@ -223,8 +223,8 @@ const Command& parade_command() {
       "of detail whose error covers at most --lod-error pixels, and none when it is out of view.\n"
       "Coats come in sizes from --texture-size down to an eighth of it, each horse's following how\n"
       "large it is drawn, all within --texture-budget; --coat-format bc1 or bc7 keeps them\n"
-      "compressed (an eighth or a quarter of RGBA8's memory). A\n"
-      "bad recipe, model or size is one error line and exit status 1, with nothing written.",
+      "compressed (an eighth or a quarter of RGBA8's memory). A bad recipe, model or size is one\n"
+      "error line and exit status 1, with nothing written.",
       options,
       0,
       &run_parade,
