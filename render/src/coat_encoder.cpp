@@ -71,23 +71,16 @@ std::uint32_t gl_srgb_internal_format(CoatFormat format) {
   return 0;
 }
 
+// A coat's bytes are its pooled target's: the resource manager counts blocks for the compressed
+// formats.
 std::size_t level_bytes(int width, int height, CoatFormat format) {
-  const auto w = static_cast<std::size_t>(std::max(width, 1));
-  const auto h = static_cast<std::size_t>(std::max(height, 1));
-  if (format == CoatFormat::rgba8) return 4 * w * h;
-  const std::size_t blocks = ((w + 3) / 4) * ((h + 3) / 4);
-  return blocks * (format == CoatFormat::bc1 ? 8 : 16);
+  return target_bytes(TargetKey{std::max(width, 1), std::max(height, 1), texture_format(format), false});
 }
 
 int mip_levels(int size) { return std::bit_width(static_cast<unsigned>(std::max(size, 1))); }
 
 std::size_t coat_bytes(int size, CoatFormat format) {
-  std::size_t bytes = 0;
-  for (int level = 0; level < mip_levels(size); ++level) {
-    const int side = std::max(1, size >> level);
-    bytes += level_bytes(side, side, format);
-  }
-  return bytes;
+  return target_bytes(TargetKey{std::max(size, 1), std::max(size, 1), texture_format(format), true});
 }
 
 gl::Texture create_coat_layers(int size, CoatFormat format, int layers) {
