@@ -240,7 +240,7 @@ struct CrowdRenderer::State {
   int detail_levels = 1;                // anim::level_errors(model).size()
   std::vector<std::uint32_t> order;     // this frame's instances sorted by level and coat array
   std::vector<std::uint32_t> run_ends;  // per level × arrays + array: end of its run in `order`
-  std::vector<CoatArray> arrays;        // [0] at config.texture_size, [k] at half of [k - 1]
+  std::vector<CoatArray> arrays;        // [0] at config.texture_size, then config.more_coat_arrays
   gl::Sampler sampler;
   std::optional<CoatEncoder> encoder;  // with compressed coats
 
@@ -248,14 +248,21 @@ struct CrowdRenderer::State {
     logger->log(LogLevel::warning, message);
     return Error{std::move(message)};
   }
-  // The array `array` names, or an Error naming `what` when there is none.
-  Result<const CoatArray*> array_named(int array, const std::string& what) const {
+  // The array `array` names when `layer` is one of its layers a coat may go into (not the base
+  // layer), or an Error naming `what` (and logged).
+  Result<const CoatArray*> coat_layer(int array, std::uint32_t layer, const std::string& what) const {
     if (array < 0 || array >= static_cast<int>(arrays.size())) {
       return fail("crowd renderer: " + what + ": coat array " + std::to_string(array) + " outside 0.." +
                   std::to_string(arrays.size() - 1))
           .error();
     }
-    return &arrays[static_cast<std::size_t>(array)];
+    const CoatArray& a = arrays[static_cast<std::size_t>(array)];
+    if (layer == base_layer || layer >= static_cast<std::uint32_t>(a.layers)) {
+      return fail("crowd renderer: " + what + ": layer " + std::to_string(layer) + " outside 1.." +
+                  std::to_string(a.layers - 1))
+          .error();
+    }
+    return &a;
   }
 };
 
@@ -533,13 +540,9 @@ Status CrowdRenderer::set_layer(std::uint32_t layer, std::uint32_t texture) {
 
 Status CrowdRenderer::set_layer(int array, std::uint32_t layer, std::uint32_t texture) {
   State& s = *state_;
-  Result<const CoatArray*> named = s.array_named(array, "set_layer");
+  Result<const CoatArray*> named = s.coat_layer(array, layer, "set_layer");
   if (!named) return named.error();
   const CoatArray& a = **named;
-  if (layer == base_layer || layer >= static_cast<std::uint32_t>(a.layers)) {
-    return s.fail("crowd renderer: set_layer: layer " + std::to_string(layer) + " outside 1.." +
-                  std::to_string(a.layers - 1));
-  }
   if (texture == 0 || glIsTexture(texture) != GL_TRUE) {
     return s.fail("crowd renderer: set_layer: " + std::to_string(texture) + " is not a texture");
   }
@@ -586,13 +589,9 @@ Status CrowdRenderer::clear_layer(std::uint32_t layer) { return clear_layer(0, l
 
 Status CrowdRenderer::clear_layer(int array, std::uint32_t layer) {
   State& s = *state_;
-  Result<const CoatArray*> named = s.array_named(array, "clear_layer");
+  Result<const CoatArray*> named = s.coat_layer(array, layer, "clear_layer");
   if (!named) return named.error();
   const CoatArray& a = **named;
-  if (layer == base_layer || layer >= static_cast<std::uint32_t>(a.layers)) {
-    return s.fail("crowd renderer: clear_layer: layer " + std::to_string(layer) + " outside 1.." +
-                  std::to_string(a.layers - 1));
-  }
   copy_layer(a.coats.id(), a.levels, a.size, 0, static_cast<int>(layer));
   return Ok{};
 }
