@@ -20,11 +20,9 @@ LodCamera lod_camera(const render::Camera& camera, int target_height) {
 RenderSystem::RenderSystem(render::CrowdRenderer& renderer, render::ResourceManager& resources)
     : renderer_(&renderer), resources_(&resources) {
   const auto arrays = static_cast<std::size_t>(renderer.array_count());
-  layer_serials_.resize(arrays);
   free_layers_.resize(arrays);
   for (std::size_t a = 0; a < arrays; ++a) {
     const auto layers = static_cast<std::uint32_t>(renderer.layer_count(static_cast<int>(a)));
-    layer_serials_[a].resize(layers);
     // Highest first: the lowest free layer is the one taken next.
     for (std::uint32_t layer = layers; layer-- > 1;) free_layers_[a].push_back(layer);
   }
@@ -77,7 +75,6 @@ CoatPlace RenderSystem::take_layer(int size) {
 
 void RenderSystem::give_back(ShownCoat& shown) {
   if (shown.layer == render::CrowdRenderer::base_layer) return;
-  layer_serials_[static_cast<std::size_t>(shown.array)][shown.layer].reset();
   std::vector<std::uint32_t>& free = free_layers_[static_cast<std::size_t>(shown.array)];
   // Kept highest first, so that layers are taken lowest first whatever order they came back in.
   free.insert(std::lower_bound(free.begin(), free.end(), shown.layer, std::greater<>()), shown.layer);
@@ -106,7 +103,6 @@ Status RenderSystem::adopt(VariationComponent& v, ShownCoat& shown) {
                copied) {
       if (!in_place) give_back(shown);
       shown = {v.serial, place.array, place.layer, std::nullopt};
-      layer_serials_[static_cast<std::size_t>(place.array)][place.layer] = v.serial;
       ++stats_.copies;
     } else {
       ShownCoat taken{0, place.array, place.layer, std::nullopt};
@@ -135,10 +131,11 @@ Status RenderSystem::set_level_of_detail(LevelOfDetail settings) {
 }
 
 std::optional<std::uint64_t> RenderSystem::layer_serial(std::uint32_t layer, int array) const {
-  if (array < 0 || static_cast<std::size_t>(array) >= layer_serials_.size()) return std::nullopt;
-  const auto& serials = layer_serials_[static_cast<std::size_t>(array)];
-  if (layer >= serials.size()) return std::nullopt;
-  return serials[layer];
+  if (layer == render::CrowdRenderer::base_layer) return std::nullopt;
+  for (const ShownCoat& shown : shown_) {
+    if (shown.array == array && shown.layer == layer) return shown.serial;
+  }
+  return std::nullopt;
 }
 
 void RenderSystem::choose_coat_classes(const render::Camera& camera, int target_height) {
@@ -201,9 +198,8 @@ void RenderSystem::choose_coat_classes(const render::Camera& camera, int target_
       v.coat_size = class_sizes_[wanted];
       continue;
     }
-    const bool holds = shown.serial == v.serial && shown.layer != render::CrowdRenderer::base_layer;
-    const std::uint8_t held = holds ? class_of_array_[static_cast<std::size_t>(shown.array)] : no_coat_class;
-    const bool moves = holds && held != wanted;
+    const std::uint8_t held = held_classes_[i];  // a ready horse's: the class of the coat it shows
+    const bool moves = held != no_coat_class && held != wanted;
     if (!moves && shown.homeless != v.serial) continue;
     const bool smaller = moves && wanted > held;
     if (!smaller && free_for_class_[wanted] <= 0) continue;

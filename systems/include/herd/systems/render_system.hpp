@@ -158,7 +158,7 @@ class RenderSystem {
   /// Where slot `slot`'s coat is kept (layer 0: none).
   [[nodiscard]] CoatPlace place_of_slot(std::uint32_t slot) const;
   /// The serial whose coat `layer` of coat array `array` shows (none for the base layer, an
-  /// unused or failed one).
+  /// unused or failed one): a scan of the slots, for inspection.
   [[nodiscard]] std::optional<std::uint64_t> layer_serial(std::uint32_t layer, int array = 0) const;
   /// The layers, and their coat arrays, each instance of the last frame used, in slot order.
   [[nodiscard]] std::span<const std::uint32_t> last_layers() const { return layers_; }
@@ -195,13 +195,12 @@ class RenderSystem {
 
   render::CrowdRenderer* renderer_;
   render::ResourceManager* resources_;
-  std::vector<std::vector<std::optional<std::uint64_t>>> layer_serials_;  // per array, per layer
-  std::vector<std::vector<std::uint32_t>> free_layers_;                   // per array, highest first
-  std::vector<ShownCoat> shown_;                                          // per slot
-  std::vector<RenderInstance> instances_;                                 // draw()'s scratch
-  std::vector<RenderInstance> sorted_;                                    // by slot
-  std::vector<glm::mat4> palettes_;    // gathered when slots are not 0..n-1
-  std::vector<glm::mat4> transforms_;  // identity, one per instance
+  std::vector<std::vector<std::uint32_t>> free_layers_;  // per array, highest first
+  std::vector<ShownCoat> shown_;                         // per slot
+  std::vector<RenderInstance> instances_;                // draw()'s scratch
+  std::vector<RenderInstance> sorted_;                   // by slot
+  std::vector<glm::mat4> palettes_;                      // gathered when slots are not 0..n-1
+  std::vector<glm::mat4> transforms_;                    // identity, one per instance
   std::vector<std::uint32_t> layers_;
   std::vector<std::uint8_t> arrays_;
   // LodJob over sorted_ (their spheres from their root palettes): visible_ and levels_.
