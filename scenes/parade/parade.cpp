@@ -31,6 +31,13 @@ namespace {
 
 using Milliseconds = std::chrono::duration<double, std::milli>;
 
+// The coat arrays' bytes, base layers included.
+std::uint64_t array_bytes(const std::vector<CoatClassStats>& classes) {
+  std::uint64_t bytes = 0;
+  for (const CoatClassStats& c : classes) bytes += c.layers * c.layer_bytes;
+  return bytes;
+}
+
 render::Camera view_camera(View view, const systems::SceneConfig& scene, int width, int height, float scale) {
   return view == View::field ? field_camera_for(scene, width, height, scale)
                              : camera_for(scene, width, height, scale);
@@ -449,11 +456,7 @@ int Parade::texture_layers() const {
   return layers;
 }
 
-std::uint64_t Parade::texture_array_bytes() const {
-  std::uint64_t bytes = 0;
-  for (const CoatClassStats& c : coat_classes()) bytes += c.layers * c.layer_bytes;
-  return bytes;
-}
+std::uint64_t Parade::texture_array_bytes() const { return array_bytes(coat_classes()); }
 
 ParadeStats Parade::stats() const {
   const State& s = *state_;
@@ -467,7 +470,8 @@ ParadeStats Parade::stats() const {
   stats.variation_ms_median = s.variation_ms.quantile(0.5);
   stats.render_ms_median = s.render_ms.quantile(0.5);
   stats.counters = counters();
-  stats.texture_array_bytes = texture_array_bytes();
+  stats.coat_classes = coat_classes();
+  stats.texture_array_bytes = array_bytes(stats.coat_classes);
   stats.resources = s.resources->stats();
   stats.resource_bytes = stats.resources.live_bytes;
   stats.texture_bytes = stats.texture_array_bytes + stats.resource_bytes;
@@ -479,7 +483,6 @@ ParadeStats Parade::stats() const {
     stats.drawn_per_level = s.render_system->stats().drawn_per_level;
     stats.coat_class_changes = s.render_system->stats().coat_class_changes;
   }
-  stats.coat_classes = coat_classes();
   return stats;
 }
 
