@@ -50,17 +50,6 @@ std::string horse_stem(std::uint64_t serial, std::int64_t count) {
   return "horse_" + digits;
 }
 
-// An RGBA8 image's colour alone (the coat of a model whose base texture has no alpha).
-anim::Image drop_alpha(const anim::Image& rgba) {
-  anim::Image rgb{rgba.name, rgba.width, rgba.height, 3,
-                  std::vector<std::uint8_t>(rgba.pixels.size() / 4 * 3)};
-  for (std::size_t t = 0, o = 0; t + 3 < rgba.pixels.size(); t += 4, o += 3) {
-    std::copy_n(rgba.pixels.begin() + static_cast<std::ptrdiff_t>(t), 3,
-                rgb.pixels.begin() + static_cast<std::ptrdiff_t>(o));
-  }
-  return rgb;
-}
-
 std::string horse_label(std::uint64_t serial, const systems::HorseRoll& roll) {
   return "horse " + std::to_string(serial) + " (seed " + std::to_string(roll.seed) + "): ";
 }
@@ -85,11 +74,12 @@ Result<VaryModel> load_source(const VaryOptions& options, const systems::Recipe&
   return prepare_vary_model(std::move(*loaded), name, recipe, options.clip, options.foot_lock);
 }
 
-// The PSNR over its chart texels of level 0 of `coat` (an RGBA8 texture of coat_size², read back
-// as `texels`) encoded in `format` by `encoder`, decoded by GL.
+// The PSNR over its chart texels (read back as RGBA: the alpha marks them) of level 0 of `coat`, an
+// RGBA8 texture of size², encoded in `format` by `encoder` and decoded by GL.
 Result<double> encoded_psnr(const render::CoatEncoder& encoder, render::ResourceManager& resources,
-                            std::uint32_t coat, const anim::Image& texels, render::CoatFormat format) {
-  const int size = texels.width;
+                            std::uint32_t coat, int size, render::CoatFormat format) {
+  Result<anim::Image> texels = render::read_texture(coat, 4);
+  if (!texels) return texels.error();
   Result<render::TargetHandle> blocks =
       resources.acquire(render::TargetKey{size, size, render::texture_format(format), false});
   if (!blocks) return blocks.error();
@@ -98,7 +88,7 @@ Result<double> encoded_psnr(const render::CoatEncoder& encoder, render::Resource
   Result<anim::Image> decoded = done ? render::read_coat_layer(encoded, size, 0, 0) : done.error();
   resources.release(*blocks);
   if (!decoded) return decoded.error();
-  return render::chart_psnr(std::span(&texels, 1), std::span(&*decoded, 1));
+  return render::chart_psnr(std::span(&*texels, 1), std::span(&*decoded, 1));
 }
 
 // One horse's coat (read back), shape and walk, written as STEM.png and STEM.glb into `folder`.
@@ -119,20 +109,18 @@ Result<WrittenHorse> write_horse(const VaryModel& source, render::TextureVariato
       variator.generate(prepared, roll.texture, coat_size, static_cast<render::OwnerId>(serial) + 1);
   if (!target) return Error{stem + ": coat: " + target.error().message};
   const std::uint32_t coat = resources.get(*target)->texture;
-  // RGBA first: the alpha marks the chart texels the PSNR counts.
-  Result<anim::Image> texture = render::read_texture(coat, 4);
   WrittenHorse written;
-  if (texture && encoder != nullptr) {
-    Result<double> psnr = encoded_psnr(*encoder, resources, coat, *texture, format);
+  if (encoder != nullptr) {
+    Result<double> psnr = encoded_psnr(*encoder, resources, coat, coat_size, format);
     if (!psnr) {
       resources.release(*target);
       return Error{stem + ": coat: " + std::string(render::to_string(format)) + ": " + psnr.error().message};
     }
     written.coat_psnr_db = *psnr;
   }
+  Result<anim::Image> texture = render::read_texture(coat, base.channels == 4 ? 4 : 3);
   resources.release(*target);
   if (!texture) return Error{stem + ": coat: " + texture.error().message};
-  if (base.channels != 4) *texture = drop_alpha(*texture);
   texture->name = stem;
   written.coat_ms = milliseconds_since(start);
 
