@@ -88,14 +88,23 @@ std::size_t choose_subsystem(const Recipe& recipe, std::uint64_t seed) {
   return recipe.subsystems.size() - 1;  // only reached through rounding at the very top
 }
 
-HorseRoll roll_horse(const Recipe& recipe, std::uint64_t seed) {
+HorseRoll roll_horse(const Recipe& recipe, std::uint64_t seed) { return roll_horse(recipe, seed, {}); }
+
+HorseRoll roll_horse(const Recipe& recipe, std::uint64_t seed, const RollOverrides& overrides) {
+  assert((!overrides.subsystem || *overrides.subsystem < recipe.subsystems.size()) &&
+         "roll_horse: the overriding subsystem is one of the recipe's");
   HorseRoll roll;
   roll.seed = seed;
-  roll.subsystem_index = choose_subsystem(recipe, seed);
+  roll.subsystem_index = overrides.subsystem ? *overrides.subsystem : choose_subsystem(recipe, seed);
   const Subsystem& sub = recipe.subsystems[roll.subsystem_index];
   roll.subsystem = sub.name;
 
-  const std::vector<double> values = recipe.parameters.roll(seed);
+  std::vector<double> values = recipe.parameters.roll(seed);
+  if (overrides.shape) {
+    const float by_value[shape_value_count] = {overrides.shape->height, overrides.shape->weight,
+                                               overrides.shape->tail};
+    for (int v = 0; v < shape_value_count; ++v) values[recipe.shape[static_cast<std::size_t>(v)]] = by_value[v];
+  }
   const auto params = recipe.parameters.parameters();
   for (std::size_t i = 0; i < params.size(); ++i) {
     const std::string& path = params[i].path;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cassert>
+#include <charconv>
 #include <type_traits>
 #include <utility>
 
@@ -25,6 +26,28 @@ double draw_noise(const Noise& noise, Rng& rng) {
 }
 
 }  // namespace
+
+std::string format_number(double x) {
+  char buffer[64];
+  const auto [end, ec] = std::to_chars(buffer, buffer + sizeof(buffer), x);
+  if (ec != std::errc()) return "?";
+  return std::string(buffer, end);
+}
+
+std::string format_range(Range range) {
+  // Appended piece by piece: GCC 12 warns (-Wrestrict, a false positive) on "[" + std::string&&.
+  std::string out("[");
+  out += format_number(range.min);
+  out += ", ";
+  out += format_number(range.max);
+  out += ']';
+  return out;
+}
+
+Status check_in_domain(double x, Range domain) {
+  if (x >= domain.min && x <= domain.max) return Ok{};
+  return Error{format_number(x) + " is outside " + format_range(domain)};
+}
 
 double draw(const Rule& rule, Rng& rng) {
   return std::visit(

@@ -40,39 +40,25 @@ using nlohmann::json;
 constexpr double max_magnitude = 1e6;
 constexpr int max_repeat = 8;
 
-// Field domains: every rolled value is clamped into its field's domain, and fixed values and
-// distribution limits outside it are errors.
-constexpr Range unit_signed{-1.0, 1.0};
-constexpr Range flag_domain{0.0, 1.0};
-constexpr Range frequency_domain{0.0, 1000.0};
-constexpr Range displacement_domain{-1e4, 1e4};
-constexpr Range sharpness_domain{0.0, 1000.0};
-constexpr Range distortion_domain{0.0, 100.0};
-constexpr Range position_domain{-1000.0, 1000.0};
-constexpr Range falloff_domain{0.0, 100.0};
-constexpr Range shape_domain{-0.5, 0.5};
+// Field domains (field_domains in recipe.hpp): every rolled value is clamped into its field's
+// domain, and fixed values and distribution limits outside it are errors.
+constexpr Range unit_signed = field_domains::lightness;
+constexpr Range flag_domain = field_domains::flag;
+constexpr Range frequency_domain = field_domains::frequency;
+constexpr Range displacement_domain = field_domains::displacement;
+constexpr Range sharpness_domain = field_domains::sharpness;
+constexpr Range distortion_domain = field_domains::distortion;
+constexpr Range position_domain = field_domains::bound;
+constexpr Range falloff_domain = field_domains::falloff;
+constexpr Range shape_domain = field_domains::shape;
+static_assert(field_domains::saturation.min == unit_signed.min && field_domains::saturation.max == unit_signed.max &&
+              field_domains::threshold.min == unit_signed.min && field_domains::threshold.max == unit_signed.max);
 
 // Thrown inside the parser only; parse_recipe turns it into an Error.
 struct ParseFailure {
   std::string message;
 };
 
-std::string format_number(double x) {
-  char buffer[64];
-  const auto [end, ec] = std::to_chars(buffer, buffer + sizeof(buffer), x);
-  if (ec != std::errc()) return "?";
-  return std::string(buffer, end);
-}
-
-std::string format_range(Range r) {
-  // Appended piece by piece: GCC 12 warns (-Wrestrict, a false positive) on "[" + std::string&&.
-  std::string out("[");
-  out += format_number(r.min);
-  out += ", ";
-  out += format_number(r.max);
-  out += ']';
-  return out;
-}
 
 // A string from the input, cut short and with control characters escaped, for messages.
 std::string quote_text(std::string_view text) {
@@ -200,9 +186,7 @@ class Parser {
   }
 
   void check_in_domain(double x, Range domain, const std::string& path, const std::string& what) const {
-    if (x < domain.min || x > domain.max) {
-      fail(path, what + format_number(x) + " is outside " + format_range(domain));
-    }
+    if (Status inside = systems::check_in_domain(x, domain); !inside) fail(path, what + inside.error().message);
   }
 
   ParameterId add(std::string path, Rule rule, std::optional<Range> clamp, Range domain) {

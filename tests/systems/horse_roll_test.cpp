@@ -319,5 +319,43 @@ TEST(HorseRoll, ReportJsonCarriesEveryRolledValue) {
     EXPECT_EQ(report["values"][v.path].get<double>(), v.value) << v.path;
 }
 
+// RollOverrides hold what a tool sets by hand; everything else is drawn as roll_horse draws it.
+TEST(HorseRoll, OverridesHoldTheSubsystemAndTheShapeAndDrawTheRest) {
+  const Recipe& recipe = parade();
+  const std::uint64_t seed = horse_seed(5, 3);
+  const HorseRoll drawn = roll_horse(recipe, seed);
+  EXPECT_EQ(roll_report_json(roll_horse(recipe, seed, {})), roll_report_json(drawn)) << "no override, no change";
+
+  const std::size_t other = (drawn.subsystem_index + 1) % recipe.subsystems.size();
+  const HorseRoll picked = roll_horse(recipe, seed, {.subsystem = other});
+  EXPECT_EQ(picked.subsystem_index, other);
+  EXPECT_EQ(picked.subsystem, recipe.subsystems[other].name);
+  EXPECT_EQ(picked.shape.height, drawn.shape.height) << "the shape does not depend on the subsystem";
+
+  const ShapeValues tall{0.1f, -0.05f, 0.2f};
+  const HorseRoll shaped = roll_horse(recipe, seed, {.shape = tall});
+  EXPECT_EQ(shaped.shape.height, tall.height);
+  EXPECT_EQ(shaped.shape.weight, tall.weight);
+  EXPECT_EQ(shaped.shape.tail, tall.tail);
+  EXPECT_EQ(*shaped.value("/shape/height"), static_cast<double>(tall.height)) << "the report gives the held value";
+  EXPECT_TRUE(same_texture(shaped.texture, drawn.texture)) << "the coat is drawn as before";
+  // The skeleton takes the held shape: the same operations as a horse drawn with it would get.
+  ASSERT_EQ(shaped.skeleton.operations().size(), drawn.skeleton.operations().size());
+  bool changed = false;
+  for (std::size_t i = 0; i < shaped.skeleton.operations().size(); ++i)
+    changed = changed || shaped.skeleton.operations()[i].value != drawn.skeleton.operations()[i].value;
+  EXPECT_TRUE(changed);
+}
+
+TEST(Parameter, DomainsAreCheckedInTheRecipesWords) {
+  EXPECT_TRUE(check_in_domain(0.5, field_domains::lightness).has_value());
+  EXPECT_TRUE(check_in_domain(-1.0, field_domains::lightness).has_value()) << "the ends are inside";
+  const Status outside = check_in_domain(1.5, field_domains::lightness);
+  ASSERT_FALSE(outside.has_value());
+  EXPECT_EQ(outside.error().message, "1.5 is outside [-1, 1]");
+  EXPECT_EQ(format_number(0.1), "0.1");
+  EXPECT_EQ(format_range(field_domains::shape), "[-0.5, 0.5]");
+}
+
 }  // namespace
 }  // namespace herd::systems

@@ -54,6 +54,17 @@ struct HorseRoll {
 /// Rolls the horse seeded `seed` (see horse_seed()). Same recipe and seed, same roll, bit for bit.
 [[nodiscard]] HorseRoll roll_horse(const Recipe& recipe, std::uint64_t seed);
 
+/// What a tool may hold fixed in a roll instead of drawing it (herd studio: a subsystem picked by
+/// hand, shape values set by sliders).
+struct RollOverrides {
+  std::optional<std::size_t> subsystem;  ///< an index into Recipe::subsystems (checked by the caller)
+  std::optional<ShapeValues> shape;      ///< the shape the skeleton modifiers take as their inputs
+};
+
+/// roll_horse with what `overrides` names held fixed; every other value is drawn as roll_horse
+/// draws it. The shape's values in HorseRoll::values are the overriding ones.
+[[nodiscard]] HorseRoll roll_horse(const Recipe& recipe, std::uint64_t seed, const RollOverrides& overrides);
+
 /// The roll as a JSON object for reports: {"seed", "subsystem", "shape": {"height", "weight",
 /// "tail"}, "enabled_texture_modifiers", "bone_operations", "values": {JSON pointer: value}}.
 [[nodiscard]] std::string roll_report_json(const HorseRoll& roll, int indent = -1);

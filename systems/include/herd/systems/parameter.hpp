@@ -32,6 +32,13 @@ struct Range {
   [[nodiscard]] double clamp(double x) const { return x < min ? min : (x > max ? max : x); }
 };
 
+/// `x` as the recipe's messages write numbers (the shortest form that reads back exactly).
+[[nodiscard]] std::string format_number(double x);
+/// "[min, max]".
+[[nodiscard]] std::string format_range(Range range);
+/// Ok when `x` lies in `domain`; else an Error "X is outside [MIN, MAX]" (the recipe's words).
+[[nodiscard]] Status check_in_domain(double x, Range domain);
+
 /// Always the same value.
 struct Fixed {
   double value = 0.0;

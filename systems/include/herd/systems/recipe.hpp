@@ -29,6 +29,23 @@ namespace herd::systems {
 /// The recipe format version this code reads.
 inline constexpr int recipe_version = 1;
 
+/// The domains of a recipe's fields: every rolled value is clamped into its field's, and a fixed
+/// value or distribution limit outside it is an Error (check_in_domain's words). Tools that set
+/// the same fields by hand (herd studio) check them against the same domains.
+namespace field_domains {
+inline constexpr Range lightness{-1.0, 1.0};
+inline constexpr Range saturation{-1.0, 1.0};
+inline constexpr Range flag{0.0, 1.0};
+inline constexpr Range frequency{0.0, 1000.0};
+inline constexpr Range displacement{-1e4, 1e4};
+inline constexpr Range threshold{-1.0, 1.0};
+inline constexpr Range sharpness{0.0, 1000.0};
+inline constexpr Range distortion{0.0, 100.0};
+inline constexpr Range bound{-1000.0, 1000.0};  ///< a procedural texture's bounds, metres
+inline constexpr Range falloff{0.0, 100.0};
+inline constexpr Range shape{-0.5, 0.5};  ///< height, weight and tail
+}  // namespace field_domains
+
 /// The horse's shape values: relative changes, 0 = as modelled, 0.1 = +10 %.
 enum class ShapeValue : std::uint8_t { height, weight, tail };
 /// Number of ShapeValue values.
