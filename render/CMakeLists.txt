@@ -31,6 +31,7 @@ target_sources(herd_render PRIVATE
   src/coat_encoder.cpp
   src/texture_variator.cpp
   src/crowd_renderer.cpp
+  src/line_overlay.cpp
   src/driver_memory.cpp
 )
 # herd::anim's headers (Image, Result) appear in ours; the GL libraries stay implementation

@@ -659,7 +659,7 @@ Status CrowdRenderer::draw(const FrameTarget& target, const Camera& camera, cons
   const CrowdRendererConfig& c = s.config;
 
   glBindFramebuffer(GL_FRAMEBUFFER, target.framebuffer);
-  glViewport(0, 0, target.width, target.height);
+  glViewport(target.x, target.y, target.width, target.height);
   glDisable(GL_SCISSOR_TEST);
   glDisable(GL_CULL_FACE);
   glDisable(GL_BLEND);

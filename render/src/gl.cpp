@@ -39,6 +39,22 @@ void delete_object(ObjectKind kind, std::uint32_t name) {
 
 void finish() { glFinish(); }
 
+void clear_framebuffer(std::uint32_t framebuffer, float r, float g, float b) {
+  glBindFramebuffer(GL_FRAMEBUFFER, framebuffer);
+  glDisable(GL_SCISSOR_TEST);
+  glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+  glDepthMask(GL_TRUE);
+  glClearColor(r, g, b, 1.0f);
+  glClearDepth(1.0);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+}
+
+void show_red_as_grey(std::uint32_t texture, bool grey) {
+  const GLint as_grey[4] = {GL_RED, GL_RED, GL_RED, GL_ONE};
+  const GLint as_is[4] = {GL_RED, GL_GREEN, GL_BLUE, GL_ALPHA};
+  glTextureParameteriv(texture, GL_TEXTURE_SWIZZLE_RGBA, grey ? as_grey : as_is);
+}
+
 Texture create_texture(std::uint32_t target) {
   GLuint id = 0;
   glCreateTextures(target, 1, &id);

@@ -228,6 +228,34 @@ Result<anim::Image> read_texture(std::uint32_t texture, int channels, int level)
   return image;
 }
 
+Result<anim::Image> read_window_frame(int width, int height) {
+  if (width <= 0 || height <= 0) {
+    return Error{"window frame: size " + std::to_string(width) + "x" + std::to_string(height) + " is empty"};
+  }
+  const auto row = static_cast<std::size_t>(width) * 4;
+  std::vector<std::uint8_t> bottom_up(row * static_cast<std::size_t>(height));
+  {
+    const PixelStoreScope scope;
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
+    glReadBuffer(GL_BACK);
+    glReadnPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, static_cast<GLsizei>(bottom_up.size()),
+                  bottom_up.data());
+    if (glGetError() != GL_NO_ERROR) return Error{"window frame: readback failed"};
+  }
+  anim::Image image;
+  image.name = "frame";
+  image.width = width;
+  image.height = height;
+  image.channels = 4;
+  image.pixels.resize(bottom_up.size());
+  // GL's row 0 is the bottom of the frame.
+  for (int y = 0; y < height; ++y) {
+    std::copy_n(bottom_up.begin() + static_cast<std::ptrdiff_t>(row * static_cast<std::size_t>(height - 1 - y)), row,
+                image.pixels.begin() + static_cast<std::ptrdiff_t>(row * static_cast<std::size_t>(y)));
+  }
+  return image;
+}
+
 Result<FloatImage> read_texture_float(std::uint32_t texture, int channels, int level) {
   Result<TextureLevelInfo> info = texture_level_info(texture, level);
   if (!info) return info.error();

@@ -402,9 +402,7 @@ Result<VariationJob> TextureVariator::begin(const PreparedModel& model, const Te
   return start(model, variation, size, owner, timed, config_.filter_slices, config_.encode_slices);
 }
 
-Result<VariationJob> TextureVariator::start(const PreparedModel& model, const TextureVariation& variation,
-                                            int size, OwnerId owner, bool timed, int filter_slices,
-                                            int encode_slices) const {
+Status TextureVariator::check_output(int size, OwnerId owner) const {
   if (size <= 0) return Error{"texture variation: size: " + std::to_string(size) + " (must be positive)"};
   if (max_texture_size_ > 0 && size > max_texture_size_) {
     return Error{"texture variation: size: " + std::to_string(size) + " exceeds the GPU's maximum of " +
@@ -415,6 +413,39 @@ Result<VariationJob> TextureVariator::start(const PreparedModel& model, const Te
                  " is not a multiple of the mask scale " + std::to_string(config_.mask_downscale)};
   }
   if (owner == 0) return Error{"texture variation: owner: 0 (the output texture needs an owner)"};
+  return Ok{};
+}
+
+Result<TargetHandle> TextureVariator::mask(const PreparedModel& model, const TextureModifier& modifier, int size,
+                                           OwnerId owner) const {
+  if (Status checked = check_output(size, owner); !checked) return checked.error();
+  TextureVariation alone;
+  alone.modifiers.push_back(modifier);
+  if (Status valid = validate(model, alone); !valid) return valid.error();
+  if (modifier.procedural.empty()) return Error{"texture variation: mask: the modifier has no procedural texture"};
+  if (modifier.image_masks.size() > static_cast<std::size_t>(ProceduralPass::max_restricts)) {
+    return Error{"texture variation: mask: more than " + std::to_string(ProceduralPass::max_restricts) +
+                 " image masks to show at once"};
+  }
+  auto cache = size_cache(model, size, false, true, false);
+  if (!cache) return cache.error();
+  auto target = resources_->acquire(TargetKey{size, size, TextureFormat::r8, false}, owner);
+  if (!target) return target.error();
+  std::vector<std::uint32_t> images;
+  for (const std::string& name : modifier.image_masks) images.push_back(model.mask_texture(name));
+  auto shaded = procedural_.render_tiles(resources_->get((*cache)->positions)->texture, *(*cache)->layout.mask_tiles,
+                                         modifier.procedural, *resources_->get(*target), -1, images);
+  if (!shaded) {
+    resources_->release(*target);
+    return shaded.error();
+  }
+  return *target;
+}
+
+Result<VariationJob> TextureVariator::start(const PreparedModel& model, const TextureVariation& variation,
+                                            int size, OwnerId owner, bool timed, int filter_slices,
+                                            int encode_slices) const {
+  if (Status checked = check_output(size, owner); !checked) return checked.error();
   if (Status status = validate(model, variation); !status) return status.error();
 
   ResourceManager& resources = *resources_;

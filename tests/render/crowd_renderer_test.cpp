@@ -1,8 +1,10 @@
 #include "herd/render/crowd_renderer.hpp"
+#include "herd/render/line_overlay.hpp"
 
 #include <epoxy/gl.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -247,6 +249,63 @@ TEST_F(CrowdRendererTest, APrimitiveWithAnotherTextureKeepsItAndAFlatCoatIsNotTi
   const glm::ivec3 b = pixel(render(*textured_renderer, still), at);
   EXPECT_LE(std::abs(a.r - b.r) + std::abs(a.g - b.g) + std::abs(a.b - b.b), 6) << a.r << " vs " << b.r;
   EXPECT_EQ(warnings(), 0u);
+}
+
+// A frame drawn into a part of its target (FrameTarget's x and y) lands there, the same picture
+// as drawn alone, and leaves the rest as it was; bones drawn over it by the LineOverlay too.
+TEST_F(CrowdRendererTest, AFrameDrawnIntoAPartOfItsTargetLeavesTheRestAlone) {
+  auto renderer = CrowdRenderer::create(box_model(), log, {.texture_slots = 2});
+  ASSERT_TRUE(renderer.has_value()) << renderer.error().message;
+  const anim::Image alone = render(*renderer, lane_frame({0.0f}));
+  constexpr int margin = 16;
+  auto wide = OffscreenTarget::create(frame_width + margin, frame_height + margin);
+  ASSERT_TRUE(wide.has_value());
+  gl::clear_framebuffer(wide->frame_target().framebuffer, 1.0f, 0.0f, 1.0f);
+  FrameTarget part{wide->frame_target().framebuffer, frame_width, frame_height, margin, 0};
+  const Camera camera = side_camera(camera_config(frame_width, frame_height));
+  ASSERT_TRUE(renderer->draw(part, camera, Light{}, lane_frame({0.0f}).instances()).has_value());
+  auto image = wide->read();
+  ASSERT_TRUE(image.has_value());
+  // GL's y = 0 is the bottom: the part fills the bottom rows, from column `margin`.
+  for (int y = 0; y < frame_height + margin; ++y) {
+    for (int x = 0; x < frame_width + margin; ++x) {
+      const glm::ivec3 got = pixel(*image, {x, y});
+      if (x < margin || y < margin) {
+        ASSERT_EQ(got, glm::ivec3(255, 0, 255)) << "outside the part at " << x << "," << y;
+      } else {
+        // The same picture up to a level of rounding: the pixels' window coordinates differ.
+        const glm::ivec3 d = glm::abs(got - pixel(alone, {x - margin, y - margin}));
+        ASSERT_LE(std::max({d.x, d.y, d.z}), 1) << "inside the part at " << x << "," << y;
+      }
+    }
+  }
+
+  auto overlay = LineOverlay::create();
+  ASSERT_TRUE(overlay.has_value()) << overlay.error().message;
+  const std::vector<glm::vec3> bone = {{0.0f, 0.2f, -1.0f}, {0.0f, 1.6f, 1.0f}};
+  ASSERT_TRUE(overlay->draw(part, camera, bone, glm::vec3(1.0f, 1.0f, 0.0f)).has_value());
+  auto lined = wide->read();
+  ASSERT_TRUE(lined.has_value());
+  int yellow = 0;
+  for (int y = 0; y < frame_height + margin; ++y) {
+    for (int x = 0; x < frame_width + margin; ++x) {
+      const bool is_yellow = pixel(*lined, {x, y}) == glm::ivec3(255, 255, 0);
+      yellow += is_yellow ? 1 : 0;
+      if (is_yellow) {
+        EXPECT_TRUE(x >= margin && y >= margin) << "a bone pixel outside the part";
+      }
+    }
+  }
+  EXPECT_GT(yellow, 20) << "the bone shows as a line with a dot at each end";
+  const glm::ivec2 middle = project(camera, {0.0f, 0.9f, 0.0f}, frame_width, frame_height) + margin;
+  bool over_the_box = false;
+  for (int dy = -1; dy <= 1; ++dy) {
+    for (int dx = -1; dx <= 1; ++dx)
+      over_the_box = over_the_box || pixel(*lined, middle + glm::ivec2(dx, dy)) == glm::ivec3(255, 255, 0);
+  }
+  EXPECT_TRUE(over_the_box) << "the line passes over the box, not behind it";
+  EXPECT_FALSE(overlay->draw(part, camera, std::span(bone).first(1), glm::vec3(1.0f)).has_value())
+      << "an odd number of points is refused";
 }
 
 TEST_F(CrowdRendererTest, TwoRendersAreBitIdentical) {

@@ -710,5 +710,77 @@ TEST_F(TextureVariatorTest, BeginChecksWhatGenerateChecks) {
   EXPECT_EQ(resources().held().size(), 0u);
 }
 
+// mask(): the union of a modifier's procedural textures times its image masks, as the CPU
+// reference computes it, in an R8 target that View texture shows grey.
+TEST_F(TextureVariatorTest, TheMaskOfAModifierMatchesTheCpuReference) {
+  const TextureModifier modifier = test_variation().modifiers[0];  // two textures, restricted by "coat"
+  auto handle = variator_->mask(*prepared_, modifier, kSize, 7);
+  ASSERT_TRUE(handle.has_value()) << handle.error().message;
+  EXPECT_EQ(resources().get(*handle)->key.format, TextureFormat::r8);
+  auto image = read_texture(resources().get(*handle)->texture, 1);
+  ASSERT_TRUE(image.has_value()) << image.error().message;
+  const anim::Model model = test_model();
+  const anim::Image& coat = model.masks[0];
+  int compared = 0;
+  int lit = 0;
+  for (int y = 0; y < kSize; ++y) {
+    for (int x = 0; x < kSize; ++x) {
+      const glm::vec2 uv{(x + 0.5f) / kSize, (y + 0.5f) / kSize};
+      const Island* island = nullptr;
+      for (const Island& i : kIslands) {
+        if (glm::all(glm::greaterThan(uv, i.uv0 + 0.5f / kSize)) && glm::all(glm::lessThan(uv, i.uv1 - 0.5f / kSize)))
+          island = &i;
+      }
+      if (island == nullptr) continue;
+      const glm::vec3 p = island->origin + uv.x * island->axis_u + uv.y * island->axis_v;
+      float united = 0.0f;
+      bool ambiguous = false;
+      for (const ProceduralTexture& t : modifier.procedural) {
+        united = std::max(united, procedural_value(t, p));
+        ambiguous = ambiguous ||
+                    std::abs(simplex_noise(procedural_noise_input(t, p)) - effective_threshold(t, p)) < 2e-3f;
+      }
+      if (ambiguous) continue;
+      const std::size_t at = static_cast<std::size_t>(y) * kSize + static_cast<std::size_t>(x);
+      const float expected = std::round(united * 255.0f) / 255.0f * (coat.pixels[at] / 255.0f);
+      EXPECT_NEAR(image->pixels[at] / 255.0f, expected, 2.5f / 255.0f) << "texel " << x << "," << y;
+      ++compared;
+      lit += image->pixels[at] > 0 ? 1 : 0;
+    }
+  }
+  EXPECT_GT(compared, 500);
+  EXPECT_GT(lit, 50) << "the mask shows spots";
+  resources().release(*handle);
+
+  // Shown grey: its red in every channel while swizzled, as it was once put back.
+  auto grey = variator_->mask(*prepared_, modifier, kSize, 7);
+  ASSERT_TRUE(grey.has_value());
+  const std::uint32_t texture = resources().get(*grey)->texture;
+  gl::show_red_as_grey(texture);
+  GLint swizzle[4] = {};
+  glGetTextureParameteriv(texture, GL_TEXTURE_SWIZZLE_RGBA, swizzle);
+  EXPECT_EQ(swizzle[1], GL_RED);
+  EXPECT_EQ(swizzle[3], GL_ONE);
+  gl::show_red_as_grey(texture, false);
+  glGetTextureParameteriv(texture, GL_TEXTURE_SWIZZLE_RGBA, swizzle);
+  EXPECT_EQ(swizzle[1], GL_GREEN);
+  EXPECT_EQ(swizzle[3], GL_ALPHA);
+  resources().release(*grey);
+}
+
+TEST_F(TextureVariatorTest, AMaskOfNoProceduralTextureOrABadSizeIsAClearError) {
+  const TextureModifier plain{true, 0.5f, 0.0f, {}, {"coat"}};
+  auto none = variator_->mask(*prepared_, plain, kSize, 7);
+  ASSERT_FALSE(none.has_value());
+  EXPECT_EQ(none.error().message, "texture variation: mask: the modifier has no procedural texture");
+  auto zero = variator_->mask(*prepared_, test_variation().modifiers[0], 0, 7);
+  ASSERT_FALSE(zero.has_value());
+  EXPECT_EQ(zero.error().message, "texture variation: size: 0 (must be positive)");
+  TextureModifier unknown = test_variation().modifiers[0];
+  unknown.image_masks = {"mane_tail"};
+  EXPECT_FALSE(variator_->mask(*prepared_, unknown, kSize, 7).has_value());
+  EXPECT_EQ(resources().held().size(), 0u);
+}
+
 }  // namespace
 }  // namespace herd::render

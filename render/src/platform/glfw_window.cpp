@@ -68,6 +68,7 @@ class GlfwWindow final : public Window {
   void swap_buffers() override { glfwSwapBuffers(window_); }
   void poll_events() override { glfwPollEvents(); }
   ViewInput take_view_input() override { return input_.take(); }
+  void* native_handle() const override { return window_; }
   ViewInputTracker& input() { return input_; }
   int framebuffer_width() const override {
     int width = 0;

@@ -61,11 +61,15 @@ struct Light {
   glm::vec3 ambient{0.32f, 0.36f, 0.42f};
 };
 
-/// Where a frame goes: a framebuffer (0 = the window's default framebuffer) and its size.
+/// Where a frame goes: a framebuffer (0 = the window's default framebuffer) and the size of the
+/// frame, drawn with its bottom-left corner at (x, y) of the framebuffer (GL's window
+/// coordinates: a part of a window, the rest left as it was).
 struct FrameTarget {
   std::uint32_t framebuffer = 0;
   int width = 0;
   int height = 0;
+  int x = 0;
+  int y = 0;
 };
 
 /// An RGBA8 colour + 24-bit depth framebuffer of a fixed size, with readback.

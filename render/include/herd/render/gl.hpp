@@ -29,6 +29,14 @@ void delete_object(ObjectKind kind, std::uint32_t name);
 /// apart from what follows.
 void finish();
 
+/// Clears the whole of `framebuffer` (0: the window's) to the colour (r, g, b, 1) and its depth
+/// to 1, whatever scissor and viewport are set.
+void clear_framebuffer(std::uint32_t framebuffer, float r, float g, float b);
+
+/// Makes a one-channel texture sample as grey (its red in red, green and blue, alpha 1), for
+/// showing a mask as it is (`grey` true), or puts the channels back as they are (false).
+void show_red_as_grey(std::uint32_t texture, bool grey = true);
+
 /// Owns one GL object name of kind K; 0 is "no object". Move-only.
 template <ObjectKind K>
 class Object {

@@ -213,6 +213,13 @@ class TextureVariator {
   [[nodiscard]] Result<VariationJob> begin(const PreparedModel& model, const TextureVariation& variation,
                                            int size, OwnerId owner, bool timed = false) const;
 
+  /// The mask one modifier paints through, for showing it (herd studio): the union of its
+  /// procedural textures times its image masks (at most ProceduralPass::max_restricts), at full
+  /// size, in an R8 target of `size`² for `owner` (release it through the ResourceManager). An
+  /// Error for what generate() refuses, or a modifier without procedural textures.
+  [[nodiscard]] Result<TargetHandle> mask(const PreparedModel& model, const TextureModifier& modifier, int size,
+                                          OwnerId owner) const;
+
   /// Colour filter programs compiled so far (llvmpipe keeps about a megabyte of code for each):
   /// one per number of modifiers a tile meets and how their masks are read (and variant).
   [[nodiscard]] std::size_t filter_programs() const { return filter_.programs_built(); }
@@ -236,6 +243,8 @@ class TextureVariator {
         config_(config),
         max_texture_size_(max_texture_size) {}
 
+  // The checks of a size and an owner that generate(), begin() and mask() share.
+  [[nodiscard]] Status check_output(int size, OwnerId owner) const;
   // begin() with the dilating filter draw in `filter_slices` steps and the encoding in `encode_slices`.
   Result<VariationJob> start(const PreparedModel& model, const TextureVariation& variation, int size,
                              OwnerId owner, bool timed, int filter_slices, int encode_slices) const;

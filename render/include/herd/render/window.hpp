@@ -60,6 +60,9 @@ class Window : public Context {
   virtual void poll_events() = 0;
   /// The pointer and keys' requests to the view since the last call (poll_events() gathers them).
   [[nodiscard]] virtual ViewInput take_view_input() = 0;
+  /// The windowing library's own handle (a GLFWwindow*), for a UI library's backend to hook into
+  /// (herd studio's Dear ImGui); its callbacks chain to the window's, which stay in place.
+  [[nodiscard]] virtual void* native_handle() const = 0;
   /// Size of the default framebuffer in pixels.
   [[nodiscard]] virtual int framebuffer_width() const = 0;
   [[nodiscard]] virtual int framebuffer_height() const = 0;
