@@ -7,9 +7,14 @@
 
 #include <glm/gtc/quaternion.hpp>
 
+#include "herd/anim/gltf.hpp"
+#include "herd/anim/horse.hpp"
 #include "herd/anim/horse_walk.hpp"
+#include "herd/anim/image_io.hpp"
 #include "herd/anim/model_queries.hpp"
 #include "herd/anim/sampling_job.hpp"
+#include "herd/render/image_io.hpp"
+#include "output_file.hpp"
 
 namespace herd::scenes {
 namespace {
@@ -37,6 +42,27 @@ std::string name_model(const std::string& message, const std::string& name) {
   constexpr std::string_view prefix = "model: ";
   if (message.starts_with(prefix)) return name + ": " + message.substr(prefix.size());
   return name + ": " + message;
+}
+
+Result<VaryModel> load_vary_model(const std::string& model_file, const systems::Recipe& recipe, int flat_size,
+                                  std::string_view clip_name, bool foot_lock, std::vector<std::string>* warnings) {
+  const std::string name = model_file.empty() ? std::string(builtin_model_name) : model_file;
+  std::vector<std::string> loading;
+  Result<anim::Model> loaded = model_file.empty() ? anim::build_horse() : anim::load_gltf(model_file, &loading);
+  if (!loaded) return loaded.error();
+  std::vector<std::string> packing;
+  const Status ready = systems::prepare_model_for_recipe(recipe, *loaded, flat_size, &packing);
+  if (warnings != nullptr) {
+    warnings->insert(warnings->end(), loading.begin(), loading.end());
+    for (const std::string& warning : packing) warnings->push_back(name + ": " + warning);
+  }
+  if (!ready) {
+    // The recipe's mask files are named by the recipe; the model's own faults by the model.
+    const std::string& message = ready.error().message;
+    if (!message.starts_with("model: ")) return ready.error();
+    return Error{name_model(message, name)};
+  }
+  return prepare_vary_model(std::move(*loaded), name, recipe, clip_name, foot_lock);
 }
 
 Result<VaryModel> prepare_vary_model(anim::Model model, std::string name, const systems::Recipe& recipe,
@@ -174,6 +200,26 @@ anim::Model horse_model(const VaryModel& source, const HorseShape& shape, anim::
   }
   model.clips.push_back(std::move(walk));
   return model;
+}
+
+Result<anim::Image> read_horse_coat(const VaryModel& source, std::uint32_t texture) {
+  return render::read_texture(texture, source.model.images[source.base_image].channels == 4 ? 4 : 3);
+}
+
+Status write_horse_files(const VaryModel& source, const HorseShape& shape, anim::Image coat,
+                         const std::filesystem::path& folder, const std::string& stem) {
+  coat.name = stem;
+  Result<std::vector<std::uint8_t>> png = anim::encode_png(coat);
+  if (!png) return Error{stem + ": " + png.error().message};
+  if (Status saved = write_file(folder / (stem + ".png"), *png); !saved) return saved.error();
+  Result<anim::RawClip> walk = horse_walk_clip(source.skeleton, source.walk, shape);
+  if (!walk) return Error{stem + ": " + walk.error().message};
+  const anim::Model horse = horse_model(source, shape, std::move(*walk), std::move(coat));
+  // The coat goes in as the PNG written above, not encoded a second time (encoding is most of a
+  // horse's time here); the model's other images, if any, are encoded as usual.
+  std::vector<std::vector<std::uint8_t>> encoded(horse.images.size());
+  encoded[source.base_image] = std::move(*png);
+  return anim::save_glb(horse, folder / (stem + ".glb"), encoded);
 }
 
 }  // namespace herd::scenes

@@ -5,7 +5,10 @@
 // Its report is vary_report.hpp; the loop over the horses is vary_runner.hpp.
 
 #include <cstddef>
+#include <cstdint>
+#include <filesystem>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "herd/anim/clip.hpp"
@@ -43,6 +46,17 @@ struct VaryModel {
                                                    const systems::Recipe& recipe,
                                                    std::string_view clip_name = {}, bool foot_lock = true);
 
+/// The built-in horse's name in messages.
+inline constexpr const char* builtin_model_name = "built-in horse";
+
+/// The model of `model_file` (glTF or GLB; empty: the built-in horse) readied for `recipe` as every
+/// scene does (systems::prepare_model_for_recipe, a flat coat of `flat_size`² for a model without
+/// one) and checked and built by prepare_vary_model. The model's load and packing warnings are
+/// appended to `warnings`.
+[[nodiscard]] Result<VaryModel> load_vary_model(const std::string& model_file, const systems::Recipe& recipe,
+                                                int flat_size, std::string_view clip_name, bool foot_lock,
+                                                std::vector<std::string>* warnings = nullptr);
+
 /// `message` about a model (render/ calls it "model: ...") as "NAME: ...".
 [[nodiscard]] std::string name_model(const std::string& message, const std::string& name);
 
@@ -77,5 +91,15 @@ struct HorseShape {
 /// deform it), `walk` as the only clip, `texture` in place of the base-colour image, no masks.
 [[nodiscard]] anim::Model horse_model(const VaryModel& source, const HorseShape& shape, anim::RawClip walk,
                                       anim::Image texture);
+
+/// A coat (an RGBA8 GL texture the variator made) read back in the channels of the model's base
+/// image (RGB for an RGB base: a PNG without an alpha the model never had).
+[[nodiscard]] Result<anim::Image> read_horse_coat(const VaryModel& source, std::uint32_t texture);
+
+/// One horse's files as `herd vary` writes them into `folder`: STEM.png (`coat`, in the channels
+/// the model's base image has) and STEM.glb (horse_model with horse_walk_clip and that coat). An
+/// Error names the stem or the file.
+[[nodiscard]] Status write_horse_files(const VaryModel& source, const HorseShape& shape, anim::Image coat,
+                                       const std::filesystem::path& folder, const std::string& stem);
 
 }  // namespace herd::scenes

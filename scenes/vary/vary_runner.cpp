@@ -36,8 +36,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-constexpr const char* builtin_model_name = "built-in horse";
-
 double milliseconds_since(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
 }
@@ -56,22 +54,11 @@ std::string horse_label(std::uint64_t serial, const systems::HorseRoll& roll) {
 
 // The recipe and the model, checked against each other and built for variation.
 Result<VaryModel> load_source(const VaryOptions& options, const systems::Recipe& recipe, std::ostream& err) {
-  const std::string name = options.model.empty() ? std::string(builtin_model_name) : options.model;
   std::vector<std::string> warnings;
-  Result<anim::Model> loaded =
-      options.model.empty() ? anim::build_horse() : anim::load_gltf(options.model, &warnings);
-  if (!loaded) return loaded.error();
+  Result<VaryModel> source =
+      load_vary_model(options.model, recipe, options.texture_size, options.clip, options.foot_lock, &warnings);
   for (const std::string& warning : warnings) err << "herd vary: warning: " << warning << '\n';
-  std::vector<std::string> packing;
-  const Status ready = systems::prepare_model_for_recipe(recipe, *loaded, options.texture_size, &packing);
-  for (const std::string& warning : packing) err << "herd vary: warning: " << name << ": " << warning << '\n';
-  if (!ready) {
-    // The recipe's mask files are named by the recipe; the model's own faults by the model.
-    const std::string& message = ready.error().message;
-    if (!message.starts_with("model: ")) return ready.error();
-    return Error{name_model(message, name)};
-  }
-  return prepare_vary_model(std::move(*loaded), name, recipe, options.clip, options.foot_lock);
+  return source;
 }
 
 // The PSNR over its chart texels (read back as RGBA: the alpha marks them) of level 0 of `coat`, an
@@ -104,7 +91,6 @@ Result<WrittenHorse> write_horse(const VaryModel& source, render::TextureVariato
                                  const systems::HorseRoll& roll, std::uint64_t serial, int coat_size,
                                  const std::filesystem::path& folder, const std::string& stem) {
   const Clock::time_point start = Clock::now();
-  const anim::Image& base = source.model.images[source.base_image];
   Result<render::TargetHandle> target =
       variator.generate(prepared, roll.texture, coat_size, static_cast<render::OwnerId>(serial) + 1);
   if (!target) return Error{stem + ": coat: " + target.error().message};
@@ -118,26 +104,15 @@ Result<WrittenHorse> write_horse(const VaryModel& source, render::TextureVariato
     }
     written.coat_psnr_db = *psnr;
   }
-  Result<anim::Image> texture = render::read_texture(coat, base.channels == 4 ? 4 : 3);
+  Result<anim::Image> texture = read_horse_coat(source, coat);
   resources.release(*target);
   if (!texture) return Error{stem + ": coat: " + texture.error().message};
-  texture->name = stem;
   written.coat_ms = milliseconds_since(start);
-
-  Result<std::vector<std::uint8_t>> png = anim::encode_png(*texture);
-  if (!png) return Error{stem + ": " + png.error().message};
-  if (Status saved = write_file(folder / (stem + ".png"), *png); !saved) return saved.error();
 
   Result<HorseShape> shape = shape_horse(source.skeleton, roll.skeleton, source.gait, &source.walk);
   if (!shape) return Error{stem + ": " + shape.error().message};
-  Result<anim::RawClip> walk = horse_walk_clip(source.skeleton, source.walk, *shape);
-  if (!walk) return Error{stem + ": " + walk.error().message};
-  const anim::Model horse = horse_model(source, *shape, std::move(*walk), std::move(*texture));
-  // The coat goes in as the PNG written above, not encoded a second time (encoding is most of a
-  // horse's time here); the model's other images, if any, are encoded as usual.
-  std::vector<std::vector<std::uint8_t>> encoded(horse.images.size());
-  encoded[source.base_image] = std::move(*png);
-  if (Status saved = anim::save_glb(horse, folder / (stem + ".glb"), encoded); !saved) return saved.error();
+  if (Status saved = write_horse_files(source, *shape, std::move(*texture), folder, stem); !saved)
+    return saved.error();
   written.locomotion = shape->locomotion;
   return written;
 }
