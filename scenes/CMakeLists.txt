@@ -10,6 +10,8 @@
 #             model), its report                                            herd_vary
 #   soak/     the memory soak: the runs, summary and verdict, its report
 #             (samples.csv, summary.json), its plot (soak.png)              herd_soak
+#   studio/   herd studio: its state, scripts, the horse on its turntable,
+#             the Dear ImGui panels and the loop                            herd_studio
 #   commands/ the command line: parsing, the table of commands, one
 #             command_NAME.cpp each, main()                                 herd_cli, herd
 find_package(nlohmann_json REQUIRED)
@@ -27,4 +29,5 @@ add_subdirectory(plot)
 add_subdirectory(parade)
 add_subdirectory(vary)
 add_subdirectory(soak)
+add_subdirectory(studio)
 add_subdirectory(commands)

@@ -23,6 +23,7 @@ packages=(
   libglm-dev libglfw3-dev libtinygltf-dev libopenimageio-dev openimageio-tools libpng-dev
   libegl-dev libegl1 libegl-mesa0 libgl1-mesa-dri libepoxy-dev
   nlohmann-json3-dev libmeshoptimizer-dev libgtest-dev libgmock-dev libbenchmark-dev libsquish-dev
+  libimgui-dev  # herd studio's panels (Dear ImGui with its GLFW and OpenGL 3 backends)
   xvfb xauth xdotool  # the windowed parades and the mouse camera under a virtual display
   clang libclang-rt-14-dev  # the fuzz targets (-DHERD_FUZZ=ON) and CI's fuzz phase
 )

@@ -9,9 +9,10 @@ herd_scene_library(herd_cli
   command_vary.cpp
   command_parade.cpp
   command_soak.cpp
+  command_studio.cpp
 )
 target_include_directories(herd_cli PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
-target_link_libraries(herd_cli PUBLIC herd_scene_output herd_parade herd_vary herd_soak herd_plot
+target_link_libraries(herd_cli PUBLIC herd_scene_output herd_parade herd_vary herd_soak herd_studio herd_plot
                                       nlohmann_json::nlohmann_json)
 
 add_executable(herd main.cpp)

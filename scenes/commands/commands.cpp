@@ -8,7 +8,7 @@ namespace herd::cli {
 
 std::span<const Command> commands() {
   static const std::vector<Command> table = {
-      horse_command(), info_command(), vary_command(), parade_command(), soak_command(),
+      horse_command(), info_command(), vary_command(), parade_command(), soak_command(), studio_command(),
   };
   return table;
 }

@@ -14,4 +14,5 @@ const Command& vary_command();
 const Command& parade_command();
 /// `herd soak --seconds T`: memory over time with variations off and on; CSV, PNG, JSON, verdict.
 const Command& soak_command();
+const Command& studio_command();
 }  // namespace herd::cli

@@ -11,6 +11,7 @@ herd_test_executable(herd_scenes_tests
     orbit_test.cpp
     parade_test.cpp
     vary_test.cpp
+    studio_state_test.cpp
   LIBS herd_cli
 )
 target_compile_definitions(herd_scenes_tests PRIVATE HERD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -310,3 +311,54 @@ foreach(run vary_signal vary_full parade_full)
                    ${CMAKE_CURRENT_BINARY_DIR}/interrupted_${run})
   set_tests_properties(herd.${name} PROPERTIES TIMEOUT 180 PASS_REGULAR_EXPRESSION "nothing left behind")
 endforeach()
+
+# `herd studio`: its command line, bad scripts (one error naming the line, exit 1, nothing
+# written, no window opened), and under a virtual display the checks script
+# (studio/checks.txt), whose screenshots, recipe, horse and stats herd_studio_window_tests
+# examine; the exported horse also goes through the glTF validator.
+set(herd_studio_dir ${CMAKE_CURRENT_BINARY_DIR}/studio)
+file(MAKE_DIRECTORY ${herd_studio_dir})
+add_test(NAME herd.studio.help COMMAND herd studio --help)
+set_tests_properties(herd.studio.help PROPERTIES PASS_REGULAR_EXPRESSION "usage: herd studio" TIMEOUT 30)
+add_test(NAME herd.studio.stats_without_script
+         COMMAND ${CMAKE_COMMAND} "-DCMD=$<TARGET_FILE:herd>;studio;--stats" -DSTATUS=2
+                 "-DSTDERR=^herd studio: --stats: only with --script \\(see 'herd studio --help'\\)\n$"
+                 -P ${herd_expect_run})
+set_tests_properties(herd.studio.stats_without_script PROPERTIES TIMEOUT 30)
+foreach(bad verb path domain recipe_domain)
+  if(bad STREQUAL "verb")
+    set(text "screenshot first.png\njump 3\n")
+    set(reason "bad_verb.txt:2: unknown action 'jump'")
+  elseif(bad STREQUAL "path")
+    set(text "screenshot first.png\nset filter.lightnes 0.5\n")
+    set(reason "bad_path.txt:2: filter.lightnes: no such control")
+  elseif(bad STREQUAL "domain")
+    set(text "# a comment\nscreenshot first.png\nset filter.lightness 1.5\n")
+    set(reason "bad_domain.txt:3: filter.lightness: 1.5 is outside \\[-1, 1\\]")
+  else()
+    set(text "save_recipe r.json\nset /shape/height 0.9\n")
+    set(reason "bad_recipe_domain.txt:2: parade.json: /shape/height: 0.9 is outside \\[-0.5, 0.5\\]")
+  endif()
+  file(WRITE ${herd_studio_dir}/bad_${bad}.txt "${text}")
+  add_test(NAME herd.studio.bad_${bad}
+           COMMAND ${CMAKE_COMMAND}
+                   "-DCMD=$<TARGET_FILE:herd>;studio;--script;${herd_studio_dir}/bad_${bad}.txt;--out;${herd_studio_dir}/bad_${bad}"
+                   -DSTATUS=1 "-DSTDERR=^herd studio: [^\n]*${reason}[^\n]*\n$" -DABSENT=${herd_studio_dir}/bad_${bad}
+                   -P ${herd_expect_run})
+  set_tests_properties(herd.studio.bad_${bad} PROPERTIES TIMEOUT 60)
+endforeach()
+if(HERD_XVFB_RUN)
+  add_test(NAME herd.studio.checks
+           COMMAND ${CMAKE_COMMAND}
+                   "-DCMD=${HERD_XVFB_RUN};-a;$<TARGET_FILE:herd>;studio;--script;${CMAKE_CURRENT_SOURCE_DIR}/studio/checks.txt;--out;${herd_studio_dir}/checks;--size;960x540;--texture-size;256;--stats"
+                   -DSTATUS=0 "-DSTDOUT=^herd studio: ran [^\n]*checks.txt: [0-9]+ frames, median [^\n]*\n$"
+                   -DFRESH=${herd_studio_dir}/checks -P ${herd_expect_run})
+  set_tests_properties(herd.studio.checks PROPERTIES FIXTURES_SETUP herd_studio_files TIMEOUT 300)
+  add_executable(herd_studio_window_tests studio_window_test.cpp)
+  target_link_libraries(herd_studio_window_tests PRIVATE herd_cli GTest::gtest GTest::gtest_main)
+  target_compile_definitions(herd_studio_window_tests PRIVATE HERD_STUDIO_OUT="${herd_studio_dir}/checks")
+  herd_warnings(herd_studio_window_tests)
+  gtest_discover_tests(herd_studio_window_tests PROPERTIES TIMEOUT 60 FIXTURES_REQUIRED herd_studio_files
+                       DISCOVERY_TIMEOUT 60)
+  herd_validate_vary_glb(herd.studio.gltf_validator ${herd_studio_dir}/checks/horse/horse.glb herd_studio_files)
+endif()

@@ -6,8 +6,12 @@
 #   STDERR:  a regular expression its whole standard error must match (optional)
 #   ABSENT:  a path removed first that must not exist afterwards (optional): a failed run wrote
 #            nothing
+#   FRESH:   a path removed first (optional): what the run writes there is its own
 if(DEFINED ABSENT)
   file(REMOVE_RECURSE "${ABSENT}")
+endif()
+if(DEFINED FRESH)
+  file(REMOVE_RECURSE "${FRESH}")
 endif()
 execute_process(COMMAND ${CMD} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT "${rc}" STREQUAL "${STATUS}")
