@@ -397,6 +397,23 @@ Result<TargetHandle> TextureVariator::generate(const PreparedModel& model, const
   return job->take();
 }
 
+Result<TargetHandle> TextureVariator::generate_over(const PreparedModel& model, std::uint32_t source,
+                                                    const TextureVariation& variation, int size, OwnerId owner) const {
+  Result<TextureLevelInfo> level = texture_level_info(source, 0);
+  if (!level) return Error{"texture variation: source: " + level.error().message};
+  if (level->width != size || level->height != size || level->channels != 4 || level->is_float) {
+    return Error{"texture variation: source: " + std::to_string(level->width) + "x" + std::to_string(level->height) +
+                 " with " + std::to_string(level->channels) + " channels, not an RGBA8 texture of " +
+                 std::to_string(size) + "x" + std::to_string(size)};
+  }
+  auto job = start(model, variation, size, owner, false, 1, 1, source);
+  if (!job) return job.error();
+  while (!job->done()) {
+    if (Status status = job->step(); !status) return status.error();
+  }
+  return job->take();
+}
+
 Result<VariationJob> TextureVariator::begin(const PreparedModel& model, const TextureVariation& variation,
                                             int size, OwnerId owner, bool timed) const {
   return start(model, variation, size, owner, timed, config_.filter_slices, config_.encode_slices);
@@ -444,7 +461,7 @@ Result<TargetHandle> TextureVariator::mask(const PreparedModel& model, const Tex
 
 Result<VariationJob> TextureVariator::start(const PreparedModel& model, const TextureVariation& variation,
                                             int size, OwnerId owner, bool timed, int filter_slices,
-                                            int encode_slices) const {
+                                            int encode_slices, std::uint32_t source) const {
   if (Status checked = check_output(size, owner); !checked) return checked.error();
   if (Status status = validate(model, variation); !status) return status.error();
 
@@ -500,7 +517,7 @@ Result<VariationJob> TextureVariator::start(const PreparedModel& model, const Te
     j.spare.add(*spare);
     j.spare_handle = *spare;
   }
-  j.source = model.base_texture();
+  j.source = source != 0 ? source : model.base_texture();
   return VariationJob(std::move(job));
 }
 

@@ -710,6 +710,56 @@ TEST_F(TextureVariatorTest, BeginChecksWhatGenerateChecks) {
   EXPECT_EQ(resources().held().size(), 0u);
 }
 
+// generate_over(): the modifiers applied over a coat the variator made, as a tool layers its own
+// over a recipe's. Over a coat of the first modifiers, the rest give what all of them give at
+// once, up to the rounding of the coat between the two (8 bits a channel).
+TEST_F(TextureVariatorTest, ModifiersOverAMadeCoatGiveWhatTheyGiveAllAtOnce) {
+  const TextureVariation all = test_variation();
+  TextureVariation first;
+  first.modifiers.assign(all.modifiers.begin(), all.modifiers.begin() + 2);
+  TextureVariation rest;
+  rest.modifiers.assign(all.modifiers.begin() + 2, all.modifiers.end());
+  auto under = variator_->generate(*prepared_, first, kSize, 5);
+  ASSERT_TRUE(under.has_value()) << under.error().message;
+  const std::uint32_t source = resources().get(*under)->texture;
+  auto over = variator_->generate_over(*prepared_, source, rest, kSize, 6);
+  ASSERT_TRUE(over.has_value()) << over.error().message;
+  auto layered = read_texture(resources().get(*over)->texture, 4);
+  ASSERT_TRUE(layered.has_value());
+  const anim::Image at_once = generate(all);
+  int compared = 0;
+  int worst = 0;
+  for (std::size_t t = 0; t < at_once.pixels.size() / 4; ++t) {
+    if (at_once.pixels[4 * t + 3] != 255) continue;
+    ++compared;
+    for (int c = 0; c < 3; ++c)
+      worst = std::max(worst, std::abs(at_once.pixels[4 * t + c] - layered->pixels[4 * t + c]));
+  }
+  EXPECT_GT(compared, 1000);
+  // The coat between is rounded to 8 bits, and the filters after it raise the contrast.
+  EXPECT_LE(worst, 3);
+  resources().release(*over);
+
+  // No modifiers over it: the coat as it was, on the charts.
+  auto same = variator_->generate_over(*prepared_, source, TextureVariation{}, kSize, 6);
+  ASSERT_TRUE(same.has_value()) << same.error().message;
+  auto copied = read_texture(resources().get(*same)->texture, 4);
+  auto original = read_texture(source, 4);
+  ASSERT_TRUE(copied.has_value() && original.has_value());
+  for (std::size_t t = 0; t < original->pixels.size() / 4; ++t) {
+    if (original->pixels[4 * t + 3] != 255) continue;
+    for (int c = 0; c < 3; ++c) ASSERT_EQ(copied->pixels[4 * t + c], original->pixels[4 * t + c]) << "texel " << t;
+  }
+  resources().release(*same);
+
+  const std::size_t held = resources().held().size();
+  auto wrong = variator_->generate_over(*prepared_, source, rest, kSize / 2, 6);
+  ASSERT_FALSE(wrong.has_value());
+  EXPECT_EQ(wrong.error().message, "texture variation: source: 64x64 with 4 channels, not an RGBA8 texture of 32x32");
+  EXPECT_EQ(resources().held().size(), held) << "a refused source acquires nothing";
+  resources().release(*under);
+}
+
 // mask(): the union of a modifier's procedural textures times its image masks, as the CPU
 // reference computes it, in an R8 target that View texture shows grey.
 TEST_F(TextureVariatorTest, TheMaskOfAModifierMatchesTheCpuReference) {

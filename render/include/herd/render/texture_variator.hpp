@@ -206,6 +206,13 @@ class TextureVariator {
                                               int size, OwnerId owner, VariationStats* stats = nullptr,
                                               bool timed = false) const;
 
+  /// generate() over `source` in place of the model's base texture: an RGBA8 texture of `size`²
+  /// (a coat this variator made for the same model, say), which the modifiers then vary further.
+  /// A tool that layers its own modifiers over a recipe's coat makes the recipe's part once
+  /// (herd studio). An Error as generate()'s, or for a source of another size or format.
+  [[nodiscard]] Result<TargetHandle> generate_over(const PreparedModel& model, std::uint32_t source,
+                                                   const TextureVariation& variation, int size, OwnerId owner) const;
+
   /// The same texture as generate() as a job of steps (see VariationJob). Checks everything
   /// generate() checks, makes the size's caches on first use and acquires the output now, so the
   /// steps fail only when a later target cannot be had. With `timed`, each pass is timed in the
@@ -245,9 +252,11 @@ class TextureVariator {
 
   // The checks of a size and an owner that generate(), begin() and mask() share.
   [[nodiscard]] Status check_output(int size, OwnerId owner) const;
-  // begin() with the dilating filter draw in `filter_slices` steps and the encoding in `encode_slices`.
+  // begin() with the dilating filter draw in `filter_slices` steps and the encoding in `encode_slices`,
+  // varying `source` (0: the model's base texture).
   Result<VariationJob> start(const PreparedModel& model, const TextureVariation& variation, int size,
-                             OwnerId owner, bool timed, int filter_slices, int encode_slices) const;
+                             OwnerId owner, bool timed, int filter_slices, int encode_slices,
+                             std::uint32_t source = 0) const;
   // One step of `job` (VariationJob::step).
   Status advance(VariationJob::State& job) const;
   // A chunk's first step: its folded image masks and its mask targets, cleared, with the
