@@ -24,6 +24,7 @@ namespace {
 
 constexpr render::OwnerId coat_owner = 1;
 constexpr render::OwnerId mask_owner = 2;
+constexpr render::OwnerId recipe_owner = 3;
 constexpr std::uint32_t coat_layer = 1;
 // The bones: a warm yellow that no coat, sky or grass shows.
 constexpr glm::vec3 bone_colour{1.0f, 0.85f, 0.0f};
@@ -51,10 +52,13 @@ struct StudioScene::State {
   float height = 1.0f;                  // metres
   float length = 1.0f;                  // metres along the walk
 
-  // What is on show, and the revisions it was made from (none yet: ~0).
-  render::TargetHandle coat;
+  // What is on show, and the revisions it was made from (none yet: ~0): the recipe's coat, and
+  // the studio's layers over it when there are any.
+  render::TargetHandle recipe_coat;
+  render::TargetHandle layered_coat;
   render::TargetHandle mask;
   std::uint64_t coat_revision = ~std::uint64_t{0};
+  std::uint64_t recipe_revision = ~std::uint64_t{0};
   std::uint64_t shape_revision = ~std::uint64_t{0};
   std::uint64_t mask_revision = ~std::uint64_t{0};
   anim::SkeletonModifier modifier;
@@ -69,10 +73,13 @@ struct StudioScene::State {
 
   ~State() {
     if (resources) {
-      if (coat) resources->release(coat);
+      if (recipe_coat) resources->release(recipe_coat);
+      if (layered_coat) resources->release(layered_coat);
       release_mask();
     }
   }
+  // The coat on the horse (none before the first update).
+  [[nodiscard]] render::TargetHandle shown_coat() const { return layered_coat ? layered_coat : recipe_coat; }
   // The mask goes back to the pool as the pool gave it: its channels as they are.
   void release_mask() {
     if (!mask) return;
@@ -153,16 +160,32 @@ Result<StudioUpdate> StudioScene::update(const StudioState& state) {
   if (state.coat_revision() != s.coat_revision) {
     s.coat_revision = state.coat_revision();
     const auto start = std::chrono::steady_clock::now();
-    Result<render::TargetHandle> coat = s.variator->generate(*s.prepared, state.coat(), s.texture_size, coat_owner);
-    if (!coat) return Error{"coat: " + coat.error().message};
-    if (Status copied = s.renderer->set_layer(coat_layer, s.resources->get(*coat)->texture); !copied) {
-      s.resources->release(*coat);
+    // The recipe's coat is made once a roll; the studio's layers, what a slider moves, over it.
+    if (state.recipe_coat_revision() != s.recipe_revision || !s.recipe_coat) {
+      Result<render::TargetHandle> made =
+          s.variator->generate(*s.prepared, state.recipe_coat(), s.texture_size, recipe_owner);
+      if (!made) return Error{"coat: " + made.error().message};
+      if (s.recipe_coat) s.resources->release(s.recipe_coat);
+      s.recipe_coat = *made;
+      s.recipe_revision = state.recipe_coat_revision();
+    }
+    const render::TextureVariation layers = state.studio_layers();
+    render::TargetHandle layered;
+    if (!layers.modifiers.empty()) {
+      Result<render::TargetHandle> over = s.variator->generate_over(
+          *s.prepared, s.resources->get(s.recipe_coat)->texture, layers, s.texture_size, coat_owner);
+      if (!over) return Error{"coat: " + over.error().message};
+      layered = *over;
+    }
+    const render::TargetHandle shown = layered ? layered : s.recipe_coat;
+    if (Status copied = s.renderer->set_layer(coat_layer, s.resources->get(shown)->texture); !copied) {
+      if (layered) s.resources->release(layered);
       return Error{"coat: " + copied.error().message};
     }
     render::gl::finish();
     done.coat_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-    if (s.coat) s.resources->release(s.coat);
-    s.coat = *coat;
+    if (s.layered_coat) s.resources->release(s.layered_coat);
+    s.layered_coat = layered;
     done.coat = true;
   }
   if (state.view().view_texture && state.coat_revision() != s.mask_revision) {
@@ -212,7 +235,7 @@ Status StudioScene::draw(const StudioState& state, const render::FrameTarget& ta
   const render::Camera base = render::side_camera(side);
   const render::Camera camera = orbit_camera(base, orbit_pivot(base, {0.0f, 0.5f * s.height, 0.0f}), orbit);
 
-  const std::uint32_t layer = s.coat ? coat_layer : render::CrowdRenderer::base_layer;
+  const std::uint32_t layer = s.shown_coat() ? coat_layer : render::CrowdRenderer::base_layer;
   const std::uint8_t level = 0;
   const render::Light light;
   const render::CrowdInstances one{s.palette, std::span(&world, 1), std::span(&layer, 1), std::span(&level, 1)};
@@ -233,7 +256,8 @@ Status StudioScene::draw(const StudioState& state, const render::FrameTarget& ta
 }
 
 std::uint32_t StudioScene::coat_texture() const {
-  return state_->coat ? state_->resources->get(state_->coat)->texture : 0;
+  const render::TargetHandle shown = state_->shown_coat();
+  return shown ? state_->resources->get(shown)->texture : 0;
 }
 
 std::uint32_t StudioScene::mask_texture() const {
@@ -248,8 +272,8 @@ const VaryModel& StudioScene::source() const { return state_->source; }
 
 Status StudioScene::export_horse(const std::filesystem::path& folder) const {
   const State& s = *state_;
-  if (!s.coat) return Error{"export: no coat made yet"};
-  Result<anim::Image> coat = read_horse_coat(s.source, s.resources->get(s.coat)->texture);
+  if (!s.shown_coat()) return Error{"export: no coat made yet"};
+  Result<anim::Image> coat = read_horse_coat(s.source, s.resources->get(s.shown_coat())->texture);
   if (!coat) return Error{"export: coat: " + coat.error().message};
   Result<HorseShape> shape = shape_horse(s.source.skeleton, s.modifier, s.source.gait, &s.source.walk);
   if (!shape) return Error{"export: " + shape.error().message};

@@ -166,6 +166,7 @@ void StudioState::reroll(bool keep_shape) {
   if (keep_shape) overrides.shape = shape_;
   roll_ = systems::roll_horse(recipe_, systems::horse_seed(recipe_controls_.seed, recipe_controls_.horse), overrides);
   shape_ = roll_.shape;
+  ++recipe_coat_revision_;
   ++coat_revision_;
   ++shape_revision_;
 }
@@ -232,6 +233,7 @@ Status StudioState::set_control(std::string_view path, double value) {
     Result<bool> on = as_flag(path);
     if (!on) return on.error();
     recipe_controls_.coat = *on;
+    ++recipe_coat_revision_;
     ++coat_revision_;
     return Ok{};
   }
@@ -478,7 +480,10 @@ Status StudioState::toggle(std::string_view name) {
     return Error{std::string(name) + ": no such switch (rotate, skeleton, view_texture, walk, horse, recipe_coat)"};
   }
   *flag = !*flag;
-  if (flag == &recipe_controls_.coat) ++coat_revision_;
+  if (flag == &recipe_controls_.coat) {
+    ++recipe_coat_revision_;
+    ++coat_revision_;
+  }
   return Ok{};
 }
 
@@ -503,17 +508,26 @@ void StudioState::advance(double seconds, double frames_per_second) {
 }
 
 render::TextureVariation StudioState::coat() const {
-  render::TextureVariation coat;
-  if (recipe_controls_.coat) coat = roll_.texture;
-  if (std::optional<render::TextureModifier> spots = texture_modifier()) coat.modifiers.push_back(std::move(*spots));
+  render::TextureVariation coat = recipe_coat();
+  for (render::TextureModifier& layer : studio_layers().modifiers) coat.modifiers.push_back(std::move(layer));
+  return coat;
+}
+
+render::TextureVariation StudioState::recipe_coat() const {
+  return recipe_controls_.coat ? roll_.texture : render::TextureVariation{};
+}
+
+render::TextureVariation StudioState::studio_layers() const {
+  render::TextureVariation layers;
+  if (std::optional<render::TextureModifier> spots = texture_modifier()) layers.modifiers.push_back(std::move(*spots));
   // A filter that changes nothing is left out, so Clear gives back the coat bit for bit.
   if (filter_.lightness != 0.0f || filter_.saturation != 0.0f) {
     render::TextureModifier whole;
     whole.lightness = filter_.lightness;
     whole.saturation = filter_.saturation;
-    coat.modifiers.push_back(std::move(whole));
+    layers.modifiers.push_back(std::move(whole));
   }
-  return coat;
+  return layers;
 }
 
 std::optional<render::TextureModifier> StudioState::texture_modifier() const {

@@ -118,14 +118,19 @@ class StudioState {
   [[nodiscard]] std::optional<double> value(std::string_view path) const;
 
   /// The coat: the roll's texture modifiers (when RecipeControls::coat), the texture panel's
-  /// modifier (when enabled), then the filter over the whole coat (unless it does nothing).
+  /// modifier (when enabled), then the filter over the whole coat (unless it does nothing). The
+  /// scene makes it in two parts, recipe_coat() and, over that, studio_layers(): a slider moved
+  /// remakes only the second.
   [[nodiscard]] render::TextureVariation coat() const;
+  [[nodiscard]] render::TextureVariation recipe_coat() const;
+  [[nodiscard]] render::TextureVariation studio_layers() const;
   /// The texture panel's modifier, what View texture shows the mask of (when enabled).
   [[nodiscard]] std::optional<render::TextureModifier> texture_modifier() const;
   /// The skeleton modifier: the roll's, its shape values those of the shape panel.
   [[nodiscard]] const anim::SkeletonModifier& skeleton() const { return roll_.skeleton; }
   /// Changes each time coat() or skeleton() would give something new.
   [[nodiscard]] std::uint64_t coat_revision() const { return coat_revision_; }
+  [[nodiscard]] std::uint64_t recipe_coat_revision() const { return recipe_coat_revision_; }
   [[nodiscard]] std::uint64_t shape_revision() const { return shape_revision_; }
 
   /// The edited recipe as JSON (2-space indent, newline-terminated) that load_recipe reads back
@@ -173,6 +178,7 @@ class StudioState {
   int walk_frames_ = 1;
   std::uint64_t randomized_ = 0;  // presses of Randomize so far: each draws from its own stream
   std::uint64_t coat_revision_ = 0;
+  std::uint64_t recipe_coat_revision_ = 0;
   std::uint64_t shape_revision_ = 0;
   bool view_reset_ = false;
   RecipeCheck recipe_check_;

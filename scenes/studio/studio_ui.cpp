@@ -135,7 +135,9 @@ void recipe_panel(StudioState& state, StudioUiState& ui) {
 
   ImGui::Separator();
   ImGui::TextUnformatted("Rolled values (Enter holds one fixed in the recipe):");
-  ImGui::BeginChild("values", ImVec2(0, 0), true);
+  // Narrow fields, the pointers beside them, scrolled sideways when they are long.
+  ImGui::BeginChild("values", ImVec2(0, 0), true, ImGuiWindowFlags_HorizontalScrollbar);
+  ImGui::PushItemWidth(90.0f);
   // Copied: an edit rolls the horse again, which replaces the list being walked.
   const std::vector<systems::RolledValue> values = state.roll().values;
   for (const systems::RolledValue& v : values) {
@@ -144,6 +146,7 @@ void recipe_panel(StudioState& state, StudioUiState& ui) {
       if (Status set = state.set(v.path, x); !set) ui.message = set.error().message;
     }
   }
+  ImGui::PopItemWidth();
   ImGui::EndChild();
 }
 
