@@ -13,6 +13,7 @@ add_custom_target(herd_fuzz)
 herd_fuzz_target(gltf LIBS herd::anim)
 herd_fuzz_target(recipe LIBS herd::systems)
 herd_fuzz_target(cli LIBS herd_cli)
+herd_fuzz_target(studio LIBS herd_studio)
 
 # Writes the seed corpora (tests/fuzz/corpus) from herd's own output; not part of a fuzz run.
 add_executable(herd_fuzz_make_seeds make_seeds.cpp)
