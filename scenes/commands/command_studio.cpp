@@ -24,7 +24,7 @@ constexpr OptionSpec options[] = {
     {"--texture-size", "PX", "the coat's edge, a power of two (default 1024)"},
     {"--size", "WxH", "window size in pixels (default 1280x720)"},
     {"--script", "FILE", "run the UI actions in FILE (one a line), then exit; see the README"},
-    {"--out", "DIR", "where a script's screenshots, recipes and horses go (default: the current folder)"},
+    {"--out", "DIR", "where screenshots, saved recipes and exported horses go (default: the current folder)"},
     {"--stats", "", "with --script: write DIR/stats.json, frame times and the coat's latency"},
 };
 
@@ -50,7 +50,6 @@ int run_studio_command(const ParsedArgs& args, std::ostream& out, std::ostream& 
   if (args.has("--out") && options.out.empty()) throw UsageError("--out: expected a folder name");
   options.stats = args.has("--stats");
   if (options.stats && options.script.empty()) throw UsageError("--stats: only with --script");
-  if (args.has("--out") && options.script.empty()) throw UsageError("--out: only with --script");
 
   render::StderrLogger logger(render::LogLevel::warning);
   Result<scenes::StudioOutcome> outcome = scenes::run_studio(options, logger, err);

@@ -39,10 +39,6 @@ using Clock = std::chrono::steady_clock;
 // A scripted run steps time by a fixed frame, so its screenshots do not depend on the machine.
 constexpr double script_frame_seconds = 1.0 / 30.0;
 
-double milliseconds_since(Clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-}
-
 // Dear ImGui on the window, shut down in the right order however the run ends.
 class ImGuiSession {
  public:
@@ -139,6 +135,262 @@ struct ScriptCursor {
   [[nodiscard]] bool busy() const { return frames_left > 0 || drag != nullptr; }
 };
 
+// What the frames took: stats.json and the outcome.
+struct StudioTimes {
+  FrameTimeHistogram frame;
+  FrameTimeHistogram coat_frame;  // frames that made a new coat (a slider dragged)
+  FrameTimeHistogram coat;        // the coats' own making
+  FrameTimeHistogram horse;       // the horse and its stage, to the GPU's end
+  FrameTimeHistogram panels;      // the panels, to the GPU's end
+  FrameTimeHistogram swap;        // presenting
+  // Each drag line's frames: which slider costs what.
+  std::vector<std::pair<const ScriptAction*, FrameTimeHistogram>> drags;
+  std::uint64_t coats = 0;
+  int coat_latency_frames = 0;
+
+  [[nodiscard]] StudioOutcome outcome() const {
+    return {frame.count(),          frame.quantile(0.5), frame.quantile(0.99), coat_frame.quantile(0.5),
+            coat_frame.quantile(0.99), coats,             coat.quantile(0.5),   coat_latency_frames};
+  }
+
+  [[nodiscard]] nlohmann::ordered_json json(const StudioOptions& options, const render::Window& window) const {
+    nlohmann::ordered_json stats;
+    stats["script"] = options.script.string();
+    stats["renderer"] = window.info().renderer;
+    stats["window"] = {{"width", window.framebuffer_width()}, {"height", window.framebuffer_height()}};
+    stats["texture_size"] = options.texture_size;
+    stats["frames"] = frame.count();
+    stats["frame_ms"] = {{"median", frame.quantile(0.5)}, {"p99", frame.quantile(0.99)}, {"mean", frame.mean()}};
+    stats["coat_frames"] = coat_frame.count();
+    stats["coat_frame_ms"] = {{"median", coat_frame.quantile(0.5)}, {"p99", coat_frame.quantile(0.99)}};
+    stats["coats"] = coats;
+    stats["coat_ms"] = {{"median", coat.quantile(0.5)}, {"max", coat.max()}};
+    stats["coat_latency_frames"] = coat_latency_frames;
+    nlohmann::ordered_json per_drag = nlohmann::ordered_json::array();
+    for (const auto& [line, times] : drags) {
+      per_drag.push_back({{"line", line->line},
+                          {"path", line->arguments[0]},
+                          {"frames", times.count()},
+                          {"frame_ms", {{"median", times.quantile(0.5)}, {"p99", times.quantile(0.99)}}}});
+    }
+    stats["drags"] = std::move(per_drag);
+    stats["split_ms_median"] = {
+        {"horse", horse.quantile(0.5)}, {"panels", panels.quantile(0.5)}, {"swap", swap.quantile(0.5)}};
+    return stats;
+  }
+};
+
+// The window's frames: the script's lines, the panels, the horse, the files, until the script
+// ends or the window closes.
+class StudioLoop {
+ public:
+  StudioLoop(const StudioOptions& options, std::vector<ScriptAction> actions, StudioState& state,
+             render::Window& window, StudioScene& scene)
+      : options_(options),
+        actions_(std::move(actions)),
+        state_(state),
+        window_(window),
+        scene_(scene),
+        out_(options.out.empty() ? std::filesystem::path(".") : options.out),
+        seen_revision_(state.coat_revision()) {}
+
+  Status run() {
+    Clock::time_point last = Clock::now();
+    for (frame_ = 0;; ++frame_) {
+      const Clock::time_point start = Clock::now();
+      window_.poll_events();
+      if (!scripted() && window_.should_close()) return Ok{};
+      Result<const ScriptAction*> screenshot = run_script_lines();
+      if (!screenshot) return screenshot.error();
+      if (scripted() && !cursor_.busy() && *screenshot == nullptr && cursor_.next >= actions_.size()) return Ok{};
+      const ScriptAction* dragging = cursor_.drag;
+      if (Status stepped = step_script(); !stepped) return stepped;
+      coat_made_ = false;
+      if (Status drawn = draw(*screenshot); !drawn) return drawn;
+
+      const Clock::time_point now = Clock::now();
+      const double ms = std::chrono::duration<double, std::milli>(now - start).count();
+      times_.frame.add(ms);
+      if (coat_made_) times_.coat_frame.add(ms);
+      if (dragging != nullptr) times_.drags.back().second.add(ms);
+      // A screenshot frame shows the state as it is: time stands still for it.
+      if (*screenshot == nullptr) {
+        const double seconds = scripted() ? script_frame_seconds : std::chrono::duration<double>(now - last).count();
+        state_.advance(seconds, scene_.frames_per_second());
+      }
+      last = now;
+    }
+  }
+
+  [[nodiscard]] const StudioTimes& times() const { return times_; }
+  [[nodiscard]] const std::filesystem::path& out() const { return out_; }
+
+ private:
+  [[nodiscard]] bool scripted() const { return !options_.script.empty(); }
+
+  Error at_line(const ScriptAction& action, const std::string& message) const {
+    return Error{options_.script.string() + ":" + std::to_string(action.line) + ": " + message};
+  }
+
+  // The script's lines up to the next one that takes frames; a screenshot line comes back, to be
+  // taken of the frame drawn next.
+  Result<const ScriptAction*> run_script_lines() {
+    while (scripted() && !cursor_.busy() && cursor_.next < actions_.size()) {
+      const ScriptAction& a = actions_[cursor_.next++];
+      switch (a.verb) {
+        case ScriptVerb::frames: cursor_.frames_left = a.count; break;
+        case ScriptVerb::drag:
+          cursor_.drag = &a;
+          cursor_.drag_frame = 0;
+          times_.drags.emplace_back(&a, FrameTimeHistogram{});
+          break;
+        case ScriptVerb::screenshot: return &a;
+        case ScriptVerb::save_recipe: {
+          Result<std::filesystem::path> file = output_path(out_, a.arguments[0]);
+          Status saved = file ? save_recipe(state_, *file) : Status(file.error());
+          if (!saved) return at_line(a, saved.error().message);
+          break;
+        }
+        case ScriptVerb::export_horse: {
+          if (Result<StudioUpdate> updated = scene_.update(state_); !updated) return at_line(a, updated.error().message);
+          Result<std::filesystem::path> folder = output_path(out_, a.arguments[0]);
+          Status exported = folder ? export_horse(scene_, *folder) : Status(folder.error());
+          if (!exported) return at_line(a, exported.error().message);
+          break;
+        }
+        default:
+          if (Status applied = apply_script_action(state_, a); !applied) return at_line(a, applied.error().message);
+          break;
+      }
+    }
+    return nullptr;
+  }
+
+  // This frame's share of a drag or a `frames` line.
+  Status step_script() {
+    if (cursor_.drag != nullptr) {
+      if (Status set = state_.set(cursor_.drag->arguments[0], drag_value(*cursor_.drag, cursor_.drag_frame)); !set)
+        return at_line(*cursor_.drag, set.error().message);
+      if (++cursor_.drag_frame >= cursor_.drag->count) cursor_.drag = nullptr;
+    } else if (cursor_.frames_left > 0) {
+      --cursor_.frames_left;
+    }
+    return Ok{};
+  }
+
+  // The scene made up to date with the state; a failure is the panels' message in a window, the
+  // run's end in a script.
+  Status bring_up_to_date() {
+    if (state_.coat_revision() != seen_revision_) {
+      seen_revision_ = state_.coat_revision();
+      changed_on_ = frame_;
+    }
+    Result<StudioUpdate> updated = scene_.update(state_);
+    if (!updated) {
+      if (scripted()) return Error{options_.script.string() + ": frame " + std::to_string(frame_) + ": " +
+                                   updated.error().message};
+      ui_.message = updated.error().message;
+      return Ok{};
+    }
+    if (updated->coat) {
+      coat_made_ = true;
+      times_.coat.add(updated->coat_ms);
+      ++times_.coats;
+      // The frame that shows it counts: a change made on this frame and shown on it is 1.
+      times_.coat_latency_frames =
+          std::max(times_.coat_latency_frames, static_cast<int>(frame_ - changed_on_) + 1);
+    }
+    return Ok{};
+  }
+
+  void build_panels(int width, int height) {
+    ImGui_ImplOpenGL3_NewFrame();
+    ImGui_ImplGlfw_NewFrame();
+    ImGui::NewFrame();
+    build_studio_ui(state_, ui_, StudioTextures{scene_.coat_texture(), scene_.mask_texture()}, width, height);
+  }
+
+  // One frame: the scene brought up to date, the panels built (their changes made at once), the
+  // horse and the panels drawn, the screenshot or a button's file written, the swap.
+  Status draw(const ScriptAction* screenshot) {
+    const int width = window_.framebuffer_width();
+    const int height = window_.framebuffer_height();
+    // What the script (or the last frame's panels) changed is made before the panels show its
+    // textures; what the panels change now, after them, before the horse is drawn.
+    if (Status made = bring_up_to_date(); !made) return made;
+    if (static_cast<int>(state_.panel()) != ui_.shown_panel) {
+      // A tab bar takes a frame to show a tab picked from outside it (a script, a button on
+      // another tab): one pass of the panels that is not drawn lets this frame show it.
+      build_panels(width, height);
+      ImGui::EndFrame();
+    }
+    build_panels(width, height);
+    // The pointer drives the camera only where the panels do not want it.
+    render::ViewInput input = window_.take_view_input();
+    const ImGuiIO& io = ImGui::GetIO();
+    if (io.WantCaptureMouse) {
+      input.drag = glm::vec2(0.0f);
+      input.scroll = 0.0f;
+    }
+    if (io.WantCaptureKeyboard) input.reset = false;
+    if (state_.take_view_reset()) input.reset = true;
+    orbit_ = steer(orbit_, input, std::max(height, 1));
+    if (Status made = bring_up_to_date(); !made) return made;
+
+    const Clock::time_point drawing = Clock::now();
+    // The panels are drawn over the last frame's pixels where the horse is not: cleared first.
+    render::gl::clear_framebuffer(0, 0.0f, 0.0f, 0.0f);
+    if (width > 0 && height > 0) {
+      if (Status drawn = scene_.draw(state_, render::FrameTarget{0, width, height}, orbit_,
+                                     view_area(state_, ui_.layout, width));
+          !drawn) {
+        return drawn;
+      }
+    }
+    render::gl::finish();
+    const Clock::time_point panels = Clock::now();
+    ImGui::Render();
+    ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+    render::gl::finish();
+    const Clock::time_point panels_done = Clock::now();
+
+    if (screenshot != nullptr) {
+      Result<std::filesystem::path> file = output_path(out_, screenshot->arguments[0]);
+      Status written = file ? write_screenshot(*file, width, height) : Status(file.error());
+      if (!written) return at_line(*screenshot, written.error().message);
+    }
+    if (ui_.save_requested || ui_.export_requested) {
+      Result<std::filesystem::path> file = output_path(out_, ui_.save_requested ? ui_.save_file : ui_.export_folder);
+      Status written = !file                ? Status(file.error())
+                       : ui_.save_requested ? save_recipe(state_, *file)
+                                            : export_horse(scene_, *file);
+      ui_.message = written ? "wrote " + file->string() : written.error().message;
+      ui_.save_requested = ui_.export_requested = false;
+    }
+    window_.swap_buffers();
+    const Clock::time_point swapped = Clock::now();
+    times_.horse.add(std::chrono::duration<double, std::milli>(panels - drawing).count());
+    times_.panels.add(std::chrono::duration<double, std::milli>(panels_done - panels).count());
+    times_.swap.add(std::chrono::duration<double, std::milli>(swapped - panels_done).count());
+    return Ok{};
+  }
+
+  const StudioOptions& options_;
+  std::vector<ScriptAction> actions_;
+  StudioState& state_;
+  render::Window& window_;
+  StudioScene& scene_;
+  std::filesystem::path out_;
+  StudioUiState ui_;
+  Orbit orbit_;
+  ScriptCursor cursor_;
+  StudioTimes times_;
+  std::uint64_t frame_ = 0;
+  std::uint64_t seen_revision_ = 0;
+  std::uint64_t changed_on_ = 0;  // the frame on which the coat last changed
+  bool coat_made_ = false;        // this frame made a coat
+};
+
 }  // namespace
 
 Result<StudioOutcome> run_studio(const StudioOptions& options, render::Logger& logger, std::ostream& err) {
@@ -157,18 +409,17 @@ Result<StudioOutcome> run_studio(const StudioOptions& options, render::Logger& l
   state->check_recipes_with(recipe_check(*source));
 
   std::vector<ScriptAction> actions;
-  const std::string script_name = options.script.string();
   if (!options.script.empty()) {
     Result<std::vector<std::uint8_t>> text = anim::read_file_bytes(options.script);
     if (!text) return text.error();
     Result<std::vector<ScriptAction>> parsed =
-        parse_studio_script(std::string_view(reinterpret_cast<const char*>(text->data()), text->size()), script_name);
+        parse_studio_script(std::string_view(reinterpret_cast<const char*>(text->data()), text->size()),
+                            options.script.string());
     if (!parsed) return parsed.error();
-    if (Status checked = check_studio_script(*state, *parsed, script_name); !checked) return checked.error();
+    if (Status checked = check_studio_script(*state, *parsed, options.script.string()); !checked)
+      return checked.error();
     actions = std::move(*parsed);
   }
-  const std::filesystem::path out = options.out.empty() ? std::filesystem::path(".") : options.out;
-
   render::WindowConfig window_config;
   window_config.width = options.width;
   window_config.height = options.height;
@@ -183,192 +434,15 @@ Result<StudioOutcome> run_studio(const StudioOptions& options, render::Logger& l
       StudioScene::create(std::move(*source), options.texture_size, logger, (*window)->info());
   if (!scene) return scene.error();
 
-  StudioUiState ui;
-  Orbit orbit;
-  FrameTimeHistogram frame_ms;
-  FrameTimeHistogram drag_ms;
-  FrameTimeHistogram coat_ms;
-  FrameTimeHistogram draw_ms;  // the horse and its stage, to the GPU's end
-  FrameTimeHistogram ui_ms;    // the panels, to the GPU's end
-  FrameTimeHistogram swap_ms;  // presenting
-  StudioOutcome outcome;
-  ScriptCursor cursor;
-  std::uint64_t seen_revision = state->coat_revision();
-  std::uint64_t changed_on = 0;  // the frame on which the coat last changed
-  Clock::time_point last = Clock::now();
-  const bool scripted = !options.script.empty();
-  const auto at_line = [&](const ScriptAction& a, const std::string& message) {
-    return Error{script_name + ":" + std::to_string(a.line) + ": " + message};
-  };
-
-  for (std::uint64_t frame = 0;; ++frame) {
-    const Clock::time_point start = Clock::now();
-    render::Window& w = **window;
-    w.poll_events();
-    if (!scripted && w.should_close()) break;
-
-    // The script's lines up to the next one that takes frames.
-    const ScriptAction* screenshot = nullptr;
-    while (scripted && !cursor.busy() && screenshot == nullptr && cursor.next < actions.size()) {
-      const ScriptAction& a = actions[cursor.next++];
-      switch (a.verb) {
-        case ScriptVerb::frames: cursor.frames_left = a.count; break;
-        case ScriptVerb::drag:
-          cursor.drag = &a;
-          cursor.drag_frame = 0;
-          break;
-        case ScriptVerb::screenshot: screenshot = &a; break;
-        case ScriptVerb::save_recipe: {
-          Result<std::filesystem::path> file = output_path(out, a.arguments[0]);
-          Status saved = file ? save_recipe(*state, *file) : Status(file.error());
-          if (!saved) return at_line(a, saved.error().message);
-          break;
-        }
-        case ScriptVerb::export_horse: {
-          if (Result<StudioUpdate> updated = (*scene)->update(*state); !updated) return at_line(a, updated.error().message);
-          Result<std::filesystem::path> folder = output_path(out, a.arguments[0]);
-          Status exported = folder ? export_horse(**scene, *folder) : Status(folder.error());
-          if (!exported) return at_line(a, exported.error().message);
-          break;
-        }
-        default:
-          if (Status applied = apply_script_action(*state, a); !applied) return at_line(a, applied.error().message);
-          break;
-      }
-    }
-    if (scripted && !cursor.busy() && screenshot == nullptr && cursor.next >= actions.size()) break;
-    if (cursor.drag != nullptr) {
-      if (Status set = state->set(cursor.drag->arguments[0], drag_value(*cursor.drag, cursor.drag_frame)); !set)
-        return at_line(*cursor.drag, set.error().message);
-      if (++cursor.drag_frame >= cursor.drag->count) cursor.drag = nullptr;
-    } else if (cursor.frames_left > 0) {
-      --cursor.frames_left;
-    }
-
-    const int width = w.framebuffer_width();
-    const int height = w.framebuffer_height();
-    // What the script (or last frame's panels) changed is made before the panels show its
-    // textures; what the panels change now, after them, before the horse is drawn.
-    bool coat_made = false;
-    const auto bring_up_to_date = [&]() -> Status {
-      if (state->coat_revision() != seen_revision) {
-        seen_revision = state->coat_revision();
-        changed_on = frame;
-      }
-      Result<StudioUpdate> updated = (*scene)->update(*state);
-      if (!updated) return updated.error();
-      if (updated->coat) {
-        coat_made = true;
-        coat_ms.add(updated->coat_ms);
-        ++outcome.coats;
-        // The frame that shows it counts: a change made on this frame and shown on it is 1.
-        outcome.coat_latency_frames = std::max(outcome.coat_latency_frames, static_cast<int>(frame - changed_on) + 1);
-      }
-      return Ok{};
-    };
-    const auto report = [&](const Status& status) -> Status {
-      if (status || !scripted) {
-        if (!status) ui.message = status.error().message;
-        return Ok{};
-      }
-      return Error{script_name + ": frame " + std::to_string(frame) + ": " + status.error().message};
-    };
-    if (Status made = report(bring_up_to_date()); !made) return made.error();
-    if (static_cast<int>(state->panel()) != ui.shown_panel) {
-      // A tab bar takes a frame to show a tab picked from outside it (a script, a button on
-      // another tab): one pass of the panels that is not drawn lets this frame show it.
-      ImGui_ImplOpenGL3_NewFrame();
-      ImGui_ImplGlfw_NewFrame();
-      ImGui::NewFrame();
-      build_studio_ui(*state, ui, StudioTextures{(*scene)->coat_texture(), (*scene)->mask_texture()}, width, height);
-      ImGui::EndFrame();
-    }
-    ImGui_ImplOpenGL3_NewFrame();
-    ImGui_ImplGlfw_NewFrame();
-    ImGui::NewFrame();
-    build_studio_ui(*state, ui, StudioTextures{(*scene)->coat_texture(), (*scene)->mask_texture()}, width, height);
-    // The pointer drives the camera only where the panels do not want it.
-    render::ViewInput input = w.take_view_input();
-    const ImGuiIO& io = ImGui::GetIO();
-    if (io.WantCaptureMouse) input.drag = glm::vec2(0.0f), input.scroll = 0.0f;
-    if (io.WantCaptureKeyboard) input.reset = false;
-    if (state->take_view_reset()) input.reset = true;
-    orbit = steer(orbit, input, std::max(height, 1));
-    if (Status made = report(bring_up_to_date()); !made) return made.error();
-    const Clock::time_point drawing = Clock::now();
-    // The panels are drawn over the last frame's pixels where the horse is not: cleared first.
-    render::gl::clear_framebuffer(0, 0.0f, 0.0f, 0.0f);
-    if (width > 0 && height > 0) {
-      if (Status drawn = (*scene)->draw(*state, render::FrameTarget{0, width, height}, orbit,
-                                        view_area(*state, ui.layout, width));
-          !drawn) {
-        return drawn.error();
-      }
-    }
-    render::gl::finish();
-    const Clock::time_point panels = Clock::now();
-    ImGui::Render();
-    ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
-    render::gl::finish();
-    const Clock::time_point panels_done = Clock::now();
-
-    if (screenshot != nullptr) {
-      Result<std::filesystem::path> file = output_path(out, screenshot->arguments[0]);
-      Status written = file ? write_screenshot(*file, width, height) : Status(file.error());
-      if (!written) return at_line(*screenshot, written.error().message);
-    }
-    if (ui.save_requested || ui.export_requested) {
-      Result<std::filesystem::path> file = output_path(out, ui.save_requested ? ui.save_file : ui.export_folder);
-      Status written = !file                ? Status(file.error())
-                       : ui.save_requested ? save_recipe(*state, *file)
-                                           : export_horse(**scene, *file);
-      ui.message = written ? "wrote " + file->string() : written.error().message;
-      ui.save_requested = ui.export_requested = false;
-    }
-    const Clock::time_point swapping = Clock::now();
-    w.swap_buffers();
-
-    const Clock::time_point now = Clock::now();
-    draw_ms.add(std::chrono::duration<double, std::milli>(panels - drawing).count());
-    ui_ms.add(std::chrono::duration<double, std::milli>(panels_done - panels).count());
-    swap_ms.add(std::chrono::duration<double, std::milli>(now - swapping).count());
-    const double ms = milliseconds_since(start);
-    frame_ms.add(ms);
-    if (coat_made) drag_ms.add(ms);
-    ++outcome.frames;
-    // A screenshot frame shows the state as it is: time stands still for it.
-    if (screenshot == nullptr) {
-      const double seconds = scripted ? script_frame_seconds : std::chrono::duration<double>(now - last).count();
-      state->advance(seconds, (*scene)->frames_per_second());
-    }
-    last = now;
-  }
-
-  outcome.frame_ms_median = frame_ms.quantile(0.5);
-  outcome.frame_ms_p99 = frame_ms.quantile(0.99);
-  outcome.drag_frame_ms_median = drag_ms.quantile(0.5);
-  outcome.drag_frame_ms_p99 = drag_ms.quantile(0.99);
-  outcome.coat_ms_median = coat_ms.quantile(0.5);
+  StudioLoop loop(options, std::move(actions), *state, **window, **scene);
+  if (Status ran = loop.run(); !ran) return ran.error();
   if (options.stats) {
-    nlohmann::ordered_json stats;
-    stats["script"] = script_name;
-    stats["renderer"] = (*window)->info().renderer;
-    stats["window"] = {{"width", (*window)->framebuffer_width()}, {"height", (*window)->framebuffer_height()}};
-    stats["texture_size"] = options.texture_size;
-    stats["frames"] = outcome.frames;
-    stats["frame_ms"] = {{"median", outcome.frame_ms_median}, {"p99", outcome.frame_ms_p99}, {"mean", frame_ms.mean()}};
-    stats["coat_frames"] = drag_ms.count();
-    stats["coat_frame_ms"] = {{"median", outcome.drag_frame_ms_median}, {"p99", outcome.drag_frame_ms_p99}};
-    stats["coats"] = outcome.coats;
-    stats["coat_ms"] = {{"median", outcome.coat_ms_median}, {"max", coat_ms.max()}};
-    stats["coat_latency_frames"] = outcome.coat_latency_frames;
-    stats["split_ms_median"] = {{"horse", draw_ms.quantile(0.5)}, {"panels", ui_ms.quantile(0.5)},
-                                {"swap", swap_ms.quantile(0.5)}};
-    Result<std::filesystem::path> file = output_path(out, "stats.json");
-    Status written = file ? write_text_file(*file, stats.dump(2) + "\n") : Status(file.error());
+    Result<std::filesystem::path> file = output_path(loop.out(), "stats.json");
+    Status written = file ? write_text_file(*file, loop.times().json(options, **window).dump(2) + "\n")
+                          : Status(file.error());
     if (!written) return written.error();
   }
-  return outcome;
+  return loop.times().outcome();
 }
 
 }  // namespace herd::scenes

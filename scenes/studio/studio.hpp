@@ -24,7 +24,7 @@ struct StudioOptions {
   int width = 1280;             ///< the window
   int height = 720;
   std::filesystem::path script;  ///< a studio script to run, then exit; empty: interactive
-  std::filesystem::path out;     ///< where the script's files go (empty: the current folder)
+  std::filesystem::path out;     ///< where screenshots, recipes and horses go (empty: the current folder)
   bool stats = false;            ///< write OUT/stats.json (frame times, coat latency) at the end
 };
 

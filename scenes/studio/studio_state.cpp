@@ -166,8 +166,11 @@ void StudioState::reroll(bool keep_shape) {
   if (keep_shape) overrides.shape = shape_;
   roll_ = systems::roll_horse(recipe_, systems::horse_seed(recipe_controls_.seed, recipe_controls_.horse), overrides);
   shape_ = roll_.shape;
-  ++recipe_coat_revision_;
-  ++coat_revision_;
+  // Held shape values change the skeleton only: the coat's values are drawn as before.
+  if (!keep_shape) {
+    ++recipe_coat_revision_;
+    ++coat_revision_;
+  }
   ++shape_revision_;
 }
 

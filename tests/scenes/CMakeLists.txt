@@ -361,4 +361,12 @@ if(HERD_XVFB_RUN)
   gtest_discover_tests(herd_studio_window_tests PROPERTIES TIMEOUT 60 FIXTURES_REQUIRED herd_studio_files
                        DISCOVERY_TIMEOUT 60)
   herd_validate_vary_glb(herd.studio.gltf_validator ${herd_studio_dir}/checks/horse/horse.glb herd_studio_files)
+  # A real click on a slider, through Dear ImGui's callbacks (xdotool).
+  if(HERD_XDOTOOL)
+    add_test(NAME herd.studio.mouse_under_xvfb
+             COMMAND ${HERD_XVFB_RUN} -a sh ${CMAKE_CURRENT_SOURCE_DIR}/studio_mouse.sh $<TARGET_FILE:herd>
+                     $<TARGET_FILE:herd_png_probe> ${herd_studio_dir}/mouse)
+    set_tests_properties(herd.studio.mouse_under_xvfb PROPERTIES TIMEOUT 180
+                         PASS_REGULAR_EXPRESSION "the Lightness slider lightened the horse")
+  endif()
 endif()

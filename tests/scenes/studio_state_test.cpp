@@ -101,7 +101,11 @@ TEST(StudioState, ValuesOutsideTheirFieldsDomainAreRefusedInTheRecipesWords) {
 
 TEST(StudioState, ShapeValuesDriveTheRecipesSkeletonModifiers) {
   StudioState state = builtin();
+  const std::uint64_t coat = state.coat_revision();
+  const std::uint64_t shape = state.shape_revision();
   ASSERT_EQ(error_of(state.set("shape.height", 0.1)), "ok");
+  EXPECT_GT(state.shape_revision(), shape);
+  EXPECT_EQ(state.coat_revision(), coat) << "a shape slider leaves the coat as it is";
   const anim::SkeletonModifier tall = state.skeleton();
   ASSERT_EQ(error_of(state.set("shape.height", -0.1)), "ok");
   const anim::SkeletonModifier short_one = state.skeleton();
