@@ -82,6 +82,13 @@ std::int64_t ParsedArgs::integer(std::string_view name, std::int64_t fallback, s
   return parsed;
 }
 
+std::string path_option(const ParsedArgs& args, std::string_view name, std::string_view what) {
+  const auto text = args.value(name);
+  if (!text) return {};
+  if (text->empty()) throw UsageError(std::string(name) + ": expected a " + std::string(what) + " name");
+  return std::string(*text);
+}
+
 std::string clip_name(const ParsedArgs& args) {
   const auto text = args.value(clip_option.name);
   if (!text) return {};

@@ -78,6 +78,10 @@ inline constexpr OptionSpec clip_option{
     "--clip", "NAME",
     "the clip to walk (default: the recipe's, else the first named *walk*, else the first)"};
 
+/// The value of a file or folder option (`what`: "file" or "folder", for the message); empty when
+/// not given. A usage error when given empty ("--model: expected a file name").
+[[nodiscard]] std::string path_option(const ParsedArgs& args, std::string_view name, std::string_view what = "file");
+
 /// The --clip value; empty when not given. A usage error when given empty.
 [[nodiscard]] std::string clip_name(const ParsedArgs& args);
 

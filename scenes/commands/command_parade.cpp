@@ -99,8 +99,8 @@ int run_parade(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
     if (!args.has("--frames")) throw UsageError("--out needs --frames N (the frames go to DIR)");
     o.out = *dir;
   }
-  if (auto model = args.value("--model")) o.model = *model;
-  if (auto recipe = args.value("--recipe")) o.recipe = *recipe;
+  o.model = path_option(args, "--model");
+  o.recipe = path_option(args, "--recipe");
   o.clip = clip_name(args);
   o.foot_lock = !args.has(no_foot_lock_option.name);
   if (auto size = args.value("--size")) {

@@ -30,10 +30,8 @@ constexpr OptionSpec options[] = {
 
 int run_studio_command(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
   scenes::StudioOptions options;
-  options.model = args.value("--model").value_or("");
-  if (args.has("--model") && options.model.empty()) throw UsageError("--model: expected a file name");
-  options.recipe = args.value("--recipe").value_or("");
-  if (args.has("--recipe") && options.recipe.empty()) throw UsageError("--recipe: expected a file name");
+  options.model = path_option(args, "--model");
+  options.recipe = path_option(args, "--recipe");
   options.clip = clip_name(args);
   options.foot_lock = !args.has(no_foot_lock_option.name);
   options.texture_size = texture_size(args, default_texture_size);
@@ -44,10 +42,8 @@ int run_studio_command(const ParsedArgs& args, std::ostream& out, std::ostream& 
     options.width = parsed->width;
     options.height = parsed->height;
   }
-  options.script = args.value("--script").value_or("");
-  if (args.has("--script") && options.script.empty()) throw UsageError("--script: expected a file name");
-  options.out = args.value("--out").value_or("");
-  if (args.has("--out") && options.out.empty()) throw UsageError("--out: expected a folder name");
+  options.script = path_option(args, "--script");
+  options.out = path_option(args, "--out", "folder");
   options.stats = args.has("--stats");
   if (options.stats && options.script.empty()) throw UsageError("--stats: only with --script");
 

@@ -74,10 +74,8 @@ int run_vary_command(const ParsedArgs& args, std::ostream& out, std::ostream& er
   options.coat_format = coat_format(args);
   options.out = args.required("--out");
   if (options.out.empty()) throw UsageError("--out: expected a folder name");
-  options.model = args.value("--model").value_or("");
-  if (args.has("--model") && options.model.empty()) throw UsageError("--model: expected a file name");
-  options.recipe = args.value("--recipe").value_or("");
-  if (args.has("--recipe") && options.recipe.empty()) throw UsageError("--recipe: expected a file name");
+  options.model = path_option(args, "--model");
+  options.recipe = path_option(args, "--recipe");
   options.clip = clip_name(args);
   options.foot_lock = !args.has(no_foot_lock_option.name);
   const bool terminal = &err == &std::cerr && scenes::stderr_is_terminal();

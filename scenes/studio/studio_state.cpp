@@ -62,14 +62,14 @@ Result<StudioPanel> panel_named(std::string_view name) {
 
 float draw(systems::Rng& rng, Range range) { return static_cast<float>(rng.uniform(range.min, range.max)); }
 
-// A float control: its path, its domain and where it lives in the state.
-struct FloatControl {
+// A control: its path and its domain.
+struct Control {
   std::string_view path;
   Range domain;
 };
 
-// Every float control but the per-axis ones, which follow from texture_axes.
-constexpr std::array<FloatControl, 13> float_controls = {{
+// Every number control but the per-axis ones, which follow from texture_axes.
+constexpr std::array<Control, 13> float_controls = {{
     {"filter.lightness", domains::lightness},
     {"filter.saturation", domains::saturation},
     {"texture.threshold", domains::threshold},
@@ -86,11 +86,7 @@ constexpr std::array<FloatControl, 13> float_controls = {{
 }};
 
 // The texture's vectors: "texture.NAME" sets every axis, "texture.NAME.x" one.
-struct AxisControl {
-  std::string_view path;
-  Range domain;
-};
-constexpr std::array<AxisControl, 4> texture_axes = {{
+constexpr std::array<Control, 4> texture_axes = {{
     {"texture.frequency", domains::frequency},
     {"texture.displacement", domains::displacement},
     {"texture.bounds_min", domains::bound},
@@ -185,8 +181,8 @@ std::string StudioState::subsystem_choices() const {
 
 std::vector<std::string> StudioState::control_paths() {
   std::vector<std::string> paths;
-  for (const FloatControl& c : float_controls) paths.emplace_back(c.path);
-  for (const AxisControl& c : texture_axes) {
+  for (const Control& c : float_controls) paths.emplace_back(c.path);
+  for (const Control& c : texture_axes) {
     paths.emplace_back(c.path);
     for (const char axis : axis_names) paths.push_back(std::string(c.path) + '.' + axis);
   }
@@ -266,7 +262,7 @@ Status StudioState::set_control(std::string_view path, double value) {
     return Ok{};
   }
 
-  for (const AxisControl& c : texture_axes) {
+  for (const Control& c : texture_axes) {
     if (!path.starts_with(c.path)) continue;
     const std::string_view rest = path.substr(c.path.size());
     int axis = -1;  // every axis
@@ -290,7 +286,7 @@ Status StudioState::set_control(std::string_view path, double value) {
     return Ok{};
   }
 
-  for (const FloatControl& c : float_controls) {
+  for (const Control& c : float_controls) {
     if (c.path != path) continue;
     if (Status inside = in_domain(path, value, c.domain); !inside) return inside;
     const auto x = static_cast<float>(value);
@@ -363,7 +359,7 @@ Status StudioState::set_recipe_value(std::string_view pointer, double value) {
 std::optional<double> StudioState::value(std::string_view path) const {
   if (path.starts_with('/')) return roll_.value(path);
   const render::ProceduralTexture& t = texture_.texture;
-  for (const AxisControl& c : texture_axes) {
+  for (const Control& c : texture_axes) {
     if (!path.starts_with(c.path)) continue;
     const bool every_axis = path.size() == c.path.size();
     if (!every_axis && (path.size() != c.path.size() + 2 || path[c.path.size()] != '.')) continue;

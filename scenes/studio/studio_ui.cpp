@@ -33,13 +33,19 @@ void switch_box(StudioState& state, StudioUiState& ui, const char* label, const 
   }
 }
 
+// A panel's Randomize and Clear ("PANEL.randomize", "PANEL.clear").
+void randomize_and_clear(StudioState& state, StudioUiState& ui, StudioPanel panel) {
+  const std::string name(to_string(panel));
+  button(state, ui, "Randomize", (name + ".randomize").c_str());
+  ImGui::SameLine();
+  button(state, ui, "Clear", (name + ".clear").c_str());
+}
+
 void filter_panel(StudioState& state, StudioUiState& ui) {
   ImGui::TextWrapped("A colour filter over the whole coat (seed 2.4).");
   slider(state, ui, "Lightness", "filter.lightness", -1.0f, 1.0f);
   slider(state, ui, "Saturation", "filter.saturation", -1.0f, 1.0f);
-  button(state, ui, "Randomize", "filter.randomize");
-  ImGui::SameLine();
-  button(state, ui, "Clear", "filter.clear");
+  randomize_and_clear(state, ui, StudioPanel::filter);
   ImGui::SameLine();
   switch_box(state, ui, "Rotate model", "rotate", state.view().rotate);
 }
@@ -77,9 +83,7 @@ void texture_panel(StudioState& state, StudioUiState& ui) {
   }
   slider(state, ui, "Modifier lightness", "texture.lightness", -1.0f, 1.0f);
   slider(state, ui, "Modifier saturation", "texture.saturation", -1.0f, 1.0f);
-  button(state, ui, "Randomize", "texture.randomize");
-  ImGui::SameLine();
-  button(state, ui, "Clear", "texture.clear");
+  randomize_and_clear(state, ui, StudioPanel::texture);
   ImGui::SameLine();
   switch_box(state, ui, "View texture", "view_texture", state.view().view_texture);
   ImGui::SameLine();
@@ -92,9 +96,7 @@ void shape_panel(StudioState& state, StudioUiState& ui) {
   slider(state, ui, "Weight", "shape.weight", -0.5f, 0.5f);
   slider(state, ui, "Tail length", "shape.tail", -0.5f, 0.5f);
   switch_box(state, ui, "Show skeleton", "skeleton", state.view().skeleton);
-  button(state, ui, "Randomize", "shape.randomize");
-  ImGui::SameLine();
-  button(state, ui, "Clear", "shape.clear");
+  randomize_and_clear(state, ui, StudioPanel::shape);
 }
 
 void recipe_panel(StudioState& state, StudioUiState& ui) {
