@@ -383,6 +383,7 @@ std::optional<double> StudioState::value(std::string_view path) const {
       {"view.frame", view_.frame},               {"recipe.coat", recipe_controls_.coat},
       {"recipe.seed", static_cast<double>(recipe_controls_.seed)},
       {"recipe.horse", static_cast<double>(recipe_controls_.horse)},
+      {"recipe.subsystem", recipe_controls_.subsystem ? static_cast<double>(*recipe_controls_.subsystem) : -1.0},
   };
   for (const auto& [name, x] : known) {
     if (name == path) return x;

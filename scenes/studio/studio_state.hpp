@@ -112,9 +112,10 @@ class StudioState {
   using RecipeCheck = std::function<Status(const systems::Recipe&)>;
   void check_recipes_with(RecipeCheck check) { recipe_check_ = std::move(check); }
 
-  /// Every path set() takes besides the roll's JSON pointers, for --help and the UI.
+  /// Every path set() takes besides the roll's JSON pointers.
   [[nodiscard]] static std::vector<std::string> control_paths();
-  /// The number at a control path (a JSON pointer: the roll's value), if there is one.
+  /// The number at a path (a JSON pointer: the roll's value; recipe.subsystem: its index, −1 for
+  /// auto), if there is one.
   [[nodiscard]] std::optional<double> value(std::string_view path) const;
 
   /// The coat: the roll's texture modifiers (when RecipeControls::coat), the texture panel's

@@ -83,6 +83,18 @@ TEST(StudioState, TheTextureTurnsOnWhenTouchedAndTakesEveryParameter) {
   EXPECT_FALSE(state.texture_modifier().has_value());
 }
 
+TEST(StudioState, EveryControlHasAValueItTakesBack) {
+  StudioState state = builtin();
+  const std::vector<std::string> paths = StudioState::control_paths();
+  EXPECT_EQ(paths.size(), 35u);
+  for (const std::string& path : paths) {
+    const std::optional<double> value = state.value(path);
+    ASSERT_TRUE(value.has_value()) << path;
+    EXPECT_EQ(error_of(state.set(path, *value)), "ok") << path;
+    EXPECT_EQ(state.value(path), value) << path;
+  }
+}
+
 TEST(StudioState, ValuesOutsideTheirFieldsDomainAreRefusedInTheRecipesWords) {
   StudioState state = builtin();
   EXPECT_EQ(error_of(state.set("filter.lightness", "1.5")), "filter.lightness: 1.5 is outside [-1, 1]");
