@@ -401,10 +401,9 @@ Result<TargetHandle> TextureVariator::generate_over(const PreparedModel& model, 
                                                     const TextureVariation& variation, int size, OwnerId owner) const {
   Result<TextureLevelInfo> level = texture_level_info(source, 0);
   if (!level) return Error{"texture variation: source: " + level.error().message};
-  if (level->width != size || level->height != size || level->channels != 4 || level->is_float) {
-    return Error{"texture variation: source: " + std::to_string(level->width) + "x" + std::to_string(level->height) +
-                 " with " + std::to_string(level->channels) + " channels, not an RGBA8 texture of " +
-                 std::to_string(size) + "x" + std::to_string(size)};
+  if (level->channels != 4 || level->is_float) {
+    return Error{"texture variation: source: not an RGBA8 texture (" + std::to_string(level->channels) +
+                 (level->channels == 1 ? " channel" : " channels") + (level->is_float ? ", float" : "") + ")"};
   }
   auto job = start(model, variation, size, owner, false, 1, 1, source);
   if (!job) return job.error();

@@ -139,6 +139,7 @@ struct ScriptCursor {
 struct StudioTimes {
   FrameTimeHistogram frame;
   FrameTimeHistogram coat_frame;  // frames that made a new coat (a slider dragged)
+  FrameTimeHistogram idle_frame;  // frames of no drag that made no coat: the floor the others sit on
   FrameTimeHistogram coat;        // the coats' own making
   FrameTimeHistogram horse;       // the horse and its stage, to the GPU's end
   FrameTimeHistogram panels;      // the panels, to the GPU's end
@@ -146,6 +147,7 @@ struct StudioTimes {
   // Each drag line's frames: which slider costs what.
   std::vector<std::pair<const ScriptAction*, FrameTimeHistogram>> drags;
   std::uint64_t coats = 0;
+  std::uint64_t previews = 0;  // of which at half size, during drags
   int coat_latency_frames = 0;
 
   [[nodiscard]] StudioOutcome outcome() const {
@@ -161,9 +163,12 @@ struct StudioTimes {
     stats["texture_size"] = options.texture_size;
     stats["frames"] = frame.count();
     stats["frame_ms"] = {{"median", frame.quantile(0.5)}, {"p99", frame.quantile(0.99)}, {"mean", frame.mean()}};
+    stats["idle_frames"] = idle_frame.count();
+    stats["idle_frame_ms"] = {{"median", idle_frame.quantile(0.5)}, {"p99", idle_frame.quantile(0.99)}};
     stats["coat_frames"] = coat_frame.count();
     stats["coat_frame_ms"] = {{"median", coat_frame.quantile(0.5)}, {"p99", coat_frame.quantile(0.99)}};
     stats["coats"] = coats;
+    stats["preview_coats"] = previews;
     stats["coat_ms"] = {{"median", coat.quantile(0.5)}, {"max", coat.max()}};
     stats["coat_latency_frames"] = coat_latency_frames;
     nlohmann::ordered_json per_drag = nlohmann::ordered_json::array();
@@ -213,6 +218,7 @@ class StudioLoop {
       times_.frame.add(ms);
       if (coat_made_) times_.coat_frame.add(ms);
       if (dragging != nullptr) times_.drags.back().second.add(ms);
+      if (dragging == nullptr && !coat_made_ && *screenshot == nullptr) times_.idle_frame.add(ms);
       // A screenshot frame shows the state as it is: time stands still for it.
       if (*screenshot == nullptr) {
         const double seconds = scripted() ? script_frame_seconds : std::chrono::duration<double>(now - last).count();
@@ -252,7 +258,8 @@ class StudioLoop {
           break;
         }
         case ScriptVerb::export_horse: {
-          if (Result<StudioUpdate> updated = scene_.update(state_); !updated) return at_line(a, updated.error().message);
+          if (Result<StudioUpdate> updated = scene_.update(state_, {frame_, true}); !updated)
+            return at_line(a, updated.error().message);
           Result<std::filesystem::path> folder = output_path(out_, a.arguments[0]);
           Status exported = folder ? export_horse(scene_, *folder) : Status(folder.error());
           if (!exported) return at_line(a, exported.error().message);
@@ -280,12 +287,12 @@ class StudioLoop {
 
   // The scene made up to date with the state; a failure is the panels' message in a window, the
   // run's end in a script.
-  Status bring_up_to_date() {
+  Status bring_up_to_date(bool settle) {
     if (state_.coat_revision() != seen_revision_) {
       seen_revision_ = state_.coat_revision();
       changed_on_ = frame_;
     }
-    Result<StudioUpdate> updated = scene_.update(state_);
+    Result<StudioUpdate> updated = scene_.update(state_, {frame_, settle});
     if (!updated) {
       if (scripted()) return Error{options_.script.string() + ": frame " + std::to_string(frame_) + ": " +
                                    updated.error().message};
@@ -294,11 +301,16 @@ class StudioLoop {
     }
     if (updated->coat) {
       coat_made_ = true;
+      times_.previews += updated->preview ? 1 : 0;
       times_.coat.add(updated->coat_ms);
       ++times_.coats;
-      // The frame that shows it counts: a change made on this frame and shown on it is 1.
-      times_.coat_latency_frames =
-          std::max(times_.coat_latency_frames, static_cast<int>(frame_ - changed_on_) + 1);
+      // The frame that shows a change counts: a change made on this frame and shown on it is 1.
+      // (The full coat that follows a drag's preview shows no change of its own.)
+      if (shown_revision_ != seen_revision_) {
+        shown_revision_ = seen_revision_;
+        times_.coat_latency_frames =
+            std::max(times_.coat_latency_frames, static_cast<int>(frame_ - changed_on_) + 1);
+      }
     }
     return Ok{};
   }
@@ -317,7 +329,9 @@ class StudioLoop {
     const int height = window_.framebuffer_height();
     // What the script (or the last frame's panels) changed is made before the panels show its
     // textures; what the panels change now, after them, before the horse is drawn.
-    if (Status made = bring_up_to_date(); !made) return made;
+    // A screenshot shows the finished coat, not a drag's preview.
+    const bool settle = screenshot != nullptr;
+    if (Status made = bring_up_to_date(settle); !made) return made;
     if (static_cast<int>(state_.panel()) != ui_.shown_panel) {
       // A tab bar takes a frame to show a tab picked from outside it (a script, a button on
       // another tab): one pass of the panels that is not drawn lets this frame show it.
@@ -335,7 +349,7 @@ class StudioLoop {
     if (io.WantCaptureKeyboard) input.reset = false;
     if (state_.take_view_reset()) input.reset = true;
     orbit_ = steer(orbit_, input, std::max(height, 1));
-    if (Status made = bring_up_to_date(); !made) return made;
+    if (Status made = bring_up_to_date(settle || ui_.export_requested); !made) return made;
 
     const Clock::time_point drawing = Clock::now();
     // The panels are drawn over the last frame's pixels where the horse is not: cleared first.
@@ -387,6 +401,7 @@ class StudioLoop {
   StudioTimes times_;
   std::uint64_t frame_ = 0;
   std::uint64_t seen_revision_ = 0;
+  std::uint64_t shown_revision_ = ~std::uint64_t{0};  // the coat revision last shown
   std::uint64_t changed_on_ = 0;  // the frame on which the coat last changed
   bool coat_made_ = false;        // this frame made a coat
 };

@@ -26,6 +26,8 @@ constexpr render::OwnerId coat_owner = 1;
 constexpr render::OwnerId mask_owner = 2;
 constexpr render::OwnerId recipe_owner = 3;
 constexpr std::uint32_t coat_layer = 1;
+// The renderer's second coat array: one layer of half the coat's size, for a drag's previews.
+constexpr int preview_array = 1;
 // The bones: a warm yellow that no coat, sky or grass shows.
 constexpr glm::vec3 bone_colour{1.0f, 0.85f, 0.0f};
 
@@ -59,6 +61,10 @@ struct StudioScene::State {
   render::TargetHandle mask;
   std::uint64_t coat_revision = ~std::uint64_t{0};
   std::uint64_t recipe_revision = ~std::uint64_t{0};
+  // Drags: the preview coats' size (0: none), whether one is on show, the frame the coat last changed.
+  int preview_size = 0;
+  bool preview_shown = false;
+  std::optional<std::uint64_t> changed_on;
   std::uint64_t shape_revision = ~std::uint64_t{0};
   std::uint64_t mask_revision = ~std::uint64_t{0};
   anim::SkeletonModifier modifier;
@@ -107,8 +113,10 @@ Result<std::unique_ptr<StudioScene>> StudioScene::create(VaryModel source, int t
   Result<render::PreparedModel> prepared = s->variator->prepare(source.model);
   if (!prepared) return Error{name_model(prepared.error().message, source.name)};
   s->prepared.emplace(std::move(*prepared));
-  Result<render::CrowdRenderer> renderer =
-      render::CrowdRenderer::create(source.model, logger, {.texture_slots = 1, .texture_size = texture_size});
+  s->preview_size = texture_size >= 32 ? texture_size / 2 : 0;
+  render::CrowdRendererConfig config{.texture_slots = 1, .texture_size = texture_size};
+  if (s->preview_size > 0) config.more_coat_arrays.push_back({s->preview_size, 1});
+  Result<render::CrowdRenderer> renderer = render::CrowdRenderer::create(source.model, logger, config);
   if (!renderer) return Error{name_model(renderer.error().message, source.name)};
   s->renderer.emplace(std::move(*renderer));
   Result<render::LineOverlay> bones = render::LineOverlay::create();
@@ -144,7 +152,7 @@ Result<std::unique_ptr<StudioScene>> StudioScene::create(VaryModel source, int t
   return std::unique_ptr<StudioScene>(new StudioScene(std::move(s)));
 }
 
-Result<StudioUpdate> StudioScene::update(const StudioState& state) {
+Result<StudioUpdate> StudioScene::update(const StudioState& state, StudioMoment moment) {
   State& s = *state_;
   StudioUpdate done;
   s.resources->update();
@@ -157,7 +165,14 @@ Result<StudioUpdate> StudioScene::update(const StudioState& state) {
     if (Status shaped = job.run(); !shaped) return Error{"shape: " + shaped.error().message};
     done.shape = true;
   }
-  if (state.coat_revision() != s.coat_revision) {
+  const bool changed = state.coat_revision() != s.coat_revision;
+  // A change on the frame after another is a drag: previews until it stops.
+  const bool dragging = changed && !moment.settle && s.preview_size > 0 && s.changed_on && *s.changed_on + 1 >= moment.frame;
+  // Finished once a whole frame has gone by without a change (a slider's changes come between
+  // this frame's two updates), or at once when asked.
+  const bool finish_preview = !changed && s.preview_shown && (moment.settle || *s.changed_on + 1 < moment.frame);
+  if (changed || finish_preview) {
+    if (changed) s.changed_on = moment.frame;
     s.coat_revision = state.coat_revision();
     const auto start = std::chrono::steady_clock::now();
     // The recipe's coat is made once a roll; the studio's layers, what a slider moves, over it.
@@ -170,15 +185,18 @@ Result<StudioUpdate> StudioScene::update(const StudioState& state) {
       s.recipe_revision = state.recipe_coat_revision();
     }
     const render::TextureVariation layers = state.studio_layers();
+    const bool preview = dragging && !layers.modifiers.empty();
     render::TargetHandle layered;
     if (!layers.modifiers.empty()) {
-      Result<render::TargetHandle> over = s.variator->generate_over(
-          *s.prepared, s.resources->get(s.recipe_coat)->texture, layers, s.texture_size, coat_owner);
+      Result<render::TargetHandle> over =
+          s.variator->generate_over(*s.prepared, s.resources->get(s.recipe_coat)->texture, layers,
+                                    preview ? s.preview_size : s.texture_size, coat_owner);
       if (!over) return Error{"coat: " + over.error().message};
       layered = *over;
     }
     const render::TargetHandle shown = layered ? layered : s.recipe_coat;
-    if (Status copied = s.renderer->set_layer(coat_layer, s.resources->get(shown)->texture); !copied) {
+    if (Status copied = s.renderer->set_layer(preview ? preview_array : 0, coat_layer, s.resources->get(shown)->texture);
+        !copied) {
       if (layered) s.resources->release(layered);
       return Error{"coat: " + copied.error().message};
     }
@@ -186,7 +204,9 @@ Result<StudioUpdate> StudioScene::update(const StudioState& state) {
     done.coat_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     if (s.layered_coat) s.resources->release(s.layered_coat);
     s.layered_coat = layered;
+    s.preview_shown = preview;
     done.coat = true;
+    done.preview = preview;
   }
   if (state.view().view_texture && state.coat_revision() != s.mask_revision) {
     s.mask_revision = state.coat_revision();
@@ -237,8 +257,10 @@ Status StudioScene::draw(const StudioState& state, const render::FrameTarget& ta
 
   const std::uint32_t layer = s.shown_coat() ? coat_layer : render::CrowdRenderer::base_layer;
   const std::uint8_t level = 0;
+  const std::uint8_t array = s.preview_shown ? preview_array : 0;
   const render::Light light;
-  const render::CrowdInstances one{s.palette, std::span(&world, 1), std::span(&layer, 1), std::span(&level, 1)};
+  const render::CrowdInstances one{s.palette, std::span(&world, 1), std::span(&layer, 1), std::span(&level, 1),
+                                   std::span(&array, 1)};
   const render::CrowdInstances none{{}, {}, {}, {}};
   if (Status drawn = s.renderer->draw(view, camera, light, state.view().horse ? one : none); !drawn) return drawn;
 

@@ -30,9 +30,17 @@ struct ViewArea {
 /// What one update() remade.
 struct StudioUpdate {
   bool coat = false;     ///< a new coat is on the horse
+  bool preview = false;  ///< of which: at half size, while a slider is dragged
   bool shape = false;    ///< a new shape
   bool mask = false;     ///< a new mask to view
   double coat_ms = 0.0;  ///< the coat's making (waiting for the GPU), when remade
+};
+
+/// When update() runs: the frame it is for, and whether the coat must be the finished one (a
+/// screenshot, an export) rather than a drag's preview.
+struct StudioMoment {
+  std::uint64_t frame = 0;
+  bool settle = false;
 };
 
 class StudioScene {
@@ -47,8 +55,11 @@ class StudioScene {
   ~StudioScene();
 
   /// Remakes the coat, the shape and (while the view shows it) the mask when `state` changed them.
-  /// An Error (the horse keeps what it had) when the GPU could not make one.
-  Result<StudioUpdate> update(const StudioState& state);
+  /// The studio's layers changed on consecutive frames (a slider dragged) are made at half the
+  /// coat's size, a quarter of the work; the full coat follows on the first frame without a change,
+  /// or at once when the moment asks to settle. An Error (the horse keeps what it had) when the
+  /// GPU could not make one.
+  Result<StudioUpdate> update(const StudioState& state, StudioMoment moment = {0, true});
 
   /// Draws the stage and the horse at the state's frame and turn into `target`, framed in `area`
   /// and seen through `orbit`, with the bones over it when the state asks.

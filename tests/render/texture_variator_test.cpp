@@ -752,10 +752,49 @@ TEST_F(TextureVariatorTest, ModifiersOverAMadeCoatGiveWhatTheyGiveAllAtOnce) {
   }
   resources().release(*same);
 
+  // Over a source of another size, it is sampled as a base of another size is: the half-size
+  // coat is the full one's average of each 2x2, up to rounding.
+  auto half = variator_->generate_over(*prepared_, source, TextureVariation{}, kSize / 2, 6);
+  ASSERT_TRUE(half.has_value()) << half.error().message;
+  auto small = read_texture(resources().get(*half)->texture, 4);
+  ASSERT_TRUE(small.has_value());
+  EXPECT_EQ(small->width, kSize / 2);
+  int off = 0;
+  int compared_half = 0;
+  for (int y = 0; y < kSize / 2; ++y) {
+    for (int x = 0; x < kSize / 2; ++x) {
+      // Inside an island by a texel of the full coat all round (a coat's alpha marks its seam
+      // margin too, so it cannot tell the charts).
+      const glm::vec2 uv{(x + 0.5f) / (kSize / 2), (y + 0.5f) / (kSize / 2)};
+      bool inside = false;
+      for (const Island& i : kIslands) {
+        inside = inside || (glm::all(glm::greaterThan(uv, i.uv0 + 2.0f / kSize)) &&
+                            glm::all(glm::lessThan(uv, i.uv1 - 2.0f / kSize)));
+      }
+      if (!inside) continue;
+      ++compared_half;
+      int sum[3] = {};
+      for (int dy = 0; dy < 2; ++dy) {
+        for (int dx = 0; dx < 2; ++dx) {
+          const std::size_t t = static_cast<std::size_t>((2 * y + dy) * kSize + 2 * x + dx);
+          for (int c = 0; c < 3; ++c) sum[c] += original->pixels[4 * t + c];
+        }
+      }
+      const std::size_t t = static_cast<std::size_t>(y * (kSize / 2) + x);
+      for (int c = 0; c < 3; ++c) off = std::max(off, std::abs(small->pixels[4 * t + c] - (sum[c] + 2) / 4));
+    }
+  }
+  EXPECT_GT(compared_half, 200);
+  EXPECT_LE(off, 2);
+  resources().release(*half);
+
   const std::size_t held = resources().held().size();
-  auto wrong = variator_->generate_over(*prepared_, source, rest, kSize / 2, 6);
+  auto mask = variator_->mask(*prepared_, test_variation().modifiers[0], kSize, 7);
+  ASSERT_TRUE(mask.has_value());
+  auto wrong = variator_->generate_over(*prepared_, resources().get(*mask)->texture, rest, kSize, 6);
   ASSERT_FALSE(wrong.has_value());
-  EXPECT_EQ(wrong.error().message, "texture variation: source: 64x64 with 4 channels, not an RGBA8 texture of 32x32");
+  EXPECT_EQ(wrong.error().message, "texture variation: source: not an RGBA8 texture (1 channel)");
+  resources().release(*mask);
   EXPECT_EQ(resources().held().size(), held) << "a refused source acquires nothing";
   resources().release(*under);
 }

@@ -92,6 +92,15 @@ TEST(StudioWindow, LightnessChangesTheHorseAndClearGivesTheSamePictureBack) {
   EXPECT_EQ(base.pixels, cleared.pixels) << "Clear takes the filter off, bit for bit";
 }
 
+// A drag's coats are previews at half size; the screenshot after it shows the full coat, the same
+// picture as the value set once.
+TEST(StudioWindow, AfterADragTheHorseWearsTheFullCoat) {
+  const anim::Image dragged = load("dragged.png");
+  const anim::Image set = load("set.png");
+  EXPECT_EQ(dragged.pixels, set.pixels);
+  EXPECT_GT(view_differences(dragged, load("base.png")), 2000) << "the drag changed the horse";
+}
+
 TEST(StudioWindow, ShowSkeletonDrawsTheBonesOverTheMesh) {
   const auto bones = [](const anim::Image& image) {
     int n = 0;
@@ -182,6 +191,7 @@ TEST(StudioWindow, TheStatsGiveTheFramesAndTheCoatsLatency) {
   const nlohmann::json stats = nlohmann::json::parse(file);
   EXPECT_GT(stats["frames"].get<int>(), 10);
   EXPECT_GE(stats["coats"].get<int>(), 10) << "the drag made a coat each frame";
+  EXPECT_GE(stats["preview_coats"].get<int>(), 6) << "at half size while it lasted";
   EXPECT_LE(stats["coat_latency_frames"].get<int>(), 2) << "a change shows within two frames";
   EXPECT_GT(stats["coat_frame_ms"]["median"].get<double>(), 0.0);
 }

@@ -206,10 +206,11 @@ class TextureVariator {
                                               int size, OwnerId owner, VariationStats* stats = nullptr,
                                               bool timed = false) const;
 
-  /// generate() over `source` in place of the model's base texture: an RGBA8 texture of `size`²
-  /// (a coat this variator made for the same model, say), which the modifiers then vary further.
-  /// A tool that layers its own modifiers over a recipe's coat makes the recipe's part once
-  /// (herd studio). An Error as generate()'s, or for a source of another size or format.
+  /// generate() over `source` in place of the model's base texture: an RGBA8 texture (a coat this
+  /// variator made for the same model, say; read as the base is, fetched at `size`, else sampled),
+  /// which the modifiers then vary further. A tool that layers its own modifiers over a recipe's
+  /// coat makes the recipe's part once (herd studio). An Error as generate()'s, or for a source
+  /// of another format.
   [[nodiscard]] Result<TargetHandle> generate_over(const PreparedModel& model, std::uint32_t source,
                                                    const TextureVariation& variation, int size, OwnerId owner) const;
 
