@@ -34,6 +34,27 @@ Camera side_camera(const SideCameraConfig& config) {
   return camera;
 }
 
+Status OffscreenTarget::copy_to(const OffscreenTarget& other) const {
+  if (other.width_ != width_ || other.height_ != height_) {
+    return Error{"offscreen target: copy: " + std::to_string(width_) + "x" + std::to_string(height_) + " into " +
+                 std::to_string(other.width_) + "x" + std::to_string(other.height_)};
+  }
+  glBlitNamedFramebuffer(framebuffer_.id(), other.framebuffer_.id(), 0, 0, width_, height_, 0, 0, width_, height_,
+                         GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT, GL_NEAREST);
+  return Ok{};
+}
+
+Status OffscreenTarget::show_in(const FrameTarget& target) const {
+  if (target.width != width_ || target.height != height_) {
+    return Error{"offscreen target: show: " + std::to_string(width_) + "x" + std::to_string(height_) + " into " +
+                 std::to_string(target.width) + "x" + std::to_string(target.height)};
+  }
+  glDisable(GL_SCISSOR_TEST);
+  glBlitNamedFramebuffer(framebuffer_.id(), target.framebuffer, 0, 0, width_, height_, target.x, target.y,
+                         target.x + width_, target.y + height_, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  return Ok{};
+}
+
 Result<OffscreenTarget> OffscreenTarget::create(int width, int height) {
   GLint max_size = 0;
   glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &max_size);
@@ -263,6 +284,38 @@ struct CrowdRenderer::State {
           .error();
     }
     return &a;
+  }
+  // The sky and the ground over a cleared depth, into the bound framebuffer and viewport.
+  void draw_stage(const Camera& camera, const glm::mat4& view_projection, glm::vec3 light_direction,
+                  const Light& light) const {
+    const CrowdRendererConfig& c = config;
+    glClearDepth(1.0);
+    glClear(GL_DEPTH_BUFFER_BIT);
+    // Sky: behind everything, no depth.
+    glDisable(GL_DEPTH_TEST);
+    glUseProgram(sky.id());
+    const glm::mat4 inverse_view_projection = glm::inverse(view_projection);
+    glUniformMatrix4fv(0, 1, GL_FALSE, glm::value_ptr(inverse_view_projection));
+    glUniform3fv(1, 1, glm::value_ptr(camera.position));
+    glUniform3fv(2, 1, glm::value_ptr(c.sky_zenith));
+    glUniform3fv(3, 1, glm::value_ptr(c.sky_horizon));
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+
+    // Ground, centred under the eye so it always reaches the fade distance.
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LESS);
+    glUseProgram(ground.id());
+    glUniformMatrix4fv(0, 1, GL_FALSE, glm::value_ptr(view_projection));
+    glUniform2f(1, camera.position.x, camera.position.z);
+    glUniform1f(2, 0.5f * c.ground_size);
+    glUniform3fv(3, 1, glm::value_ptr(light_direction));
+    glUniform3fv(4, 1, glm::value_ptr(light.colour));
+    glUniform3fv(5, 1, glm::value_ptr(light.ambient));
+    glUniform3fv(6, 1, glm::value_ptr(camera.position));
+    glUniform3fv(7, 1, glm::value_ptr(c.ground_colour));
+    glUniform3fv(8, 1, glm::value_ptr(c.sky_horizon));
+    glUniform1f(9, c.fade_distance);
+    glDrawArrays(GL_TRIANGLES, 0, 6);
   }
 };
 
@@ -597,7 +650,7 @@ Status CrowdRenderer::clear_layer(int array, std::uint32_t layer) {
 }
 
 Status CrowdRenderer::draw(const FrameTarget& target, const Camera& camera, const Light& light,
-                           const CrowdInstances& instances) {
+                           const CrowdInstances& instances, const CrowdDrawOptions& options) {
   State& s = *state_;
   if (target.width < 1 || target.height < 1) {
     return s.fail("crowd renderer: draw: target size " + std::to_string(target.width) + "x" +
@@ -664,35 +717,10 @@ Status CrowdRenderer::draw(const FrameTarget& target, const Camera& camera, cons
   glDisable(GL_CULL_FACE);
   glDisable(GL_BLEND);
   glDepthMask(GL_TRUE);
-  glClearDepth(1.0);
-  glClear(GL_DEPTH_BUFFER_BIT);
   glBindVertexArray(s.empty_vao.id());
-
-  // Sky: behind everything, no depth.
-  glDisable(GL_DEPTH_TEST);
-  glUseProgram(s.sky.id());
-  const glm::mat4 inverse_view_projection = glm::inverse(view_projection);
-  glUniformMatrix4fv(0, 1, GL_FALSE, glm::value_ptr(inverse_view_projection));
-  glUniform3fv(1, 1, glm::value_ptr(camera.position));
-  glUniform3fv(2, 1, glm::value_ptr(c.sky_zenith));
-  glUniform3fv(3, 1, glm::value_ptr(c.sky_horizon));
-  glDrawArrays(GL_TRIANGLES, 0, 3);
-
-  // Ground, centred under the eye so it always reaches the fade distance.
+  if (options.stage) s.draw_stage(camera, view_projection, light_direction, light);
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LESS);
-  glUseProgram(s.ground.id());
-  glUniformMatrix4fv(0, 1, GL_FALSE, glm::value_ptr(view_projection));
-  glUniform2f(1, camera.position.x, camera.position.z);
-  glUniform1f(2, 0.5f * c.ground_size);
-  glUniform3fv(3, 1, glm::value_ptr(light_direction));
-  glUniform3fv(4, 1, glm::value_ptr(light.colour));
-  glUniform3fv(5, 1, glm::value_ptr(light.ambient));
-  glUniform3fv(6, 1, glm::value_ptr(camera.position));
-  glUniform3fv(7, 1, glm::value_ptr(c.ground_colour));
-  glUniform3fv(8, 1, glm::value_ptr(c.sky_horizon));
-  glUniform1f(9, c.fade_distance);
-  glDrawArrays(GL_TRIANGLES, 0, 6);
 
   if (count > 0) {
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, s.palettes.id());

@@ -77,6 +77,24 @@ struct StudioScene::State {
   std::vector<glm::mat4> palette;
   std::vector<glm::vec3> bone_points;
 
+  // The view's frames: the stage as last drawn (for stage_camera) and the frame being made.
+  std::optional<render::OffscreenTarget> stage;
+  std::optional<render::OffscreenTarget> frame;
+  std::optional<render::Camera> stage_camera;
+
+  // Targets of the view's size, made again when it changes (the stage drawn again then too).
+  Status ready_frames(int width, int height) {
+    if (frame && frame->width() == width && frame->height() == height) return Ok{};
+    Result<render::OffscreenTarget> made_stage = render::OffscreenTarget::create(width, height);
+    if (!made_stage) return made_stage.error();
+    Result<render::OffscreenTarget> made_frame = render::OffscreenTarget::create(width, height);
+    if (!made_frame) return made_frame.error();
+    stage.emplace(std::move(*made_stage));
+    frame.emplace(std::move(*made_frame));
+    stage_camera.reset();
+    return Ok{};
+  }
+
   ~State() {
     if (resources) {
       if (recipe_coat) resources->release(recipe_coat);
@@ -262,8 +280,19 @@ Status StudioScene::draw(const StudioState& state, const render::FrameTarget& ta
   const render::CrowdInstances one{s.palette, std::span(&world, 1), std::span(&layer, 1), std::span(&level, 1),
                                    std::span(&array, 1)};
   const render::CrowdInstances none{{}, {}, {}, {}};
-  if (Status drawn = s.renderer->draw(view, camera, light, state.view().horse ? one : none); !drawn) return drawn;
 
+  // The stage (sky and ground) is drawn once for a camera and kept: each frame starts from a copy
+  // of it, the horse drawn over that, then shown in the window. A still camera saves its cost.
+  if (Status ready = s.ready_frames(view.width, view.height); !ready) return ready;
+  if (!s.stage_camera || s.stage_camera->view != camera.view || s.stage_camera->projection != camera.projection) {
+    if (Status drawn = s.renderer->draw(s.stage->frame_target(), camera, light, none); !drawn) return drawn;
+    s.stage_camera = camera;
+  }
+  if (Status copied = s.stage->copy_to(*s.frame); !copied) return copied;
+  if (state.view().horse) {
+    if (Status drawn = s.renderer->draw(s.frame->frame_target(), camera, light, one, {.stage = false}); !drawn)
+      return drawn;
+  }
   if (state.view().skeleton && state.view().horse) {
     s.bone_points.clear();
     const std::span<const int> parents = s.source.skeleton.parents();
@@ -272,9 +301,9 @@ Status StudioScene::draw(const StudioState& state, const render::FrameTarget& ta
       s.bone_points.push_back(glm::vec3(world * glm::vec4(translation_of(s.model[j]), 1.0f)));
       s.bone_points.push_back(glm::vec3(world * glm::vec4(translation_of(s.model[static_cast<std::size_t>(parents[j])]), 1.0f)));
     }
-    return s.bones->draw(view, camera, s.bone_points, bone_colour);
+    if (Status drawn = s.bones->draw(s.frame->frame_target(), camera, s.bone_points, bone_colour); !drawn) return drawn;
   }
-  return Ok{};
+  return s.frame->show_in(view);
 }
 
 std::uint32_t StudioScene::coat_texture() const {

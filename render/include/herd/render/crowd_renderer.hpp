@@ -79,6 +79,12 @@ class OffscreenTarget {
   [[nodiscard]] static Result<OffscreenTarget> create(int width, int height);
   /// This target as a FrameTarget for CrowdRenderer::draw.
   [[nodiscard]] FrameTarget frame_target() const { return {framebuffer_.id(), width_, height_}; }
+  /// Copies this target's colour and depth into `other`, of the same size (a cached background put
+  /// under a frame). An Error for another size.
+  Status copy_to(const OffscreenTarget& other) const;
+  /// Copies the colour into `target`'s rectangle (its size must be this target's): a frame drawn
+  /// offscreen shown in a part of a window.
+  Status show_in(const FrameTarget& target) const;
   /// The colour texture (GL_TEXTURE_2D, RGBA8; GL's row 0 is the bottom of the frame).
   [[nodiscard]] std::uint32_t colour_texture() const { return colour_.id(); }
   /// The frame as RGBA8, rows top to bottom as seen on screen.
@@ -93,6 +99,14 @@ class OffscreenTarget {
   gl::Framebuffer framebuffer_;
   int width_ = 0;
   int height_ = 0;
+};
+
+/// What a draw puts in the frame besides the instances.
+struct CrowdDrawOptions {
+  /// The sky and the ground, over a cleared depth. Without them the draw keeps the target's colour
+  /// and depth: a stage this renderer drew before with the same camera (a cached background that
+  /// a still camera need not draw again every frame).
+  bool stage = true;
 };
 
 /// A coat array besides the first: `slots` layers besides its own base layer 0, of `size`².
@@ -180,7 +194,7 @@ class CrowdRenderer {
   /// the background only. Invalid input (spans of the wrong length, a layer or level out of
   /// range, an empty target) draws nothing, is logged as a warning and comes back as an Error.
   Status draw(const FrameTarget& target, const Camera& camera, const Light& light,
-              const CrowdInstances& instances);
+              const CrowdInstances& instances, const CrowdDrawOptions& options = {});
 
   /// Coat array `array`'s GL texture (GL_TEXTURE_2D_ARRAY, SRGB8_ALPHA8 or the compressed
   /// format's sRGB twin), for inspection.
