@@ -308,6 +308,41 @@ TEST_F(CrowdRendererTest, AFrameDrawnIntoAPartOfItsTargetLeavesTheRestAlone) {
       << "an odd number of points is refused";
 }
 
+// A stage drawn once and copied under each frame (CrowdDrawOptions::stage = false) gives the
+// frame a full draw gives, and show_in puts it in a part of another target.
+TEST_F(CrowdRendererTest, AFrameOverACopiedStageIsTheFrameDrawnWhole) {
+  auto renderer = CrowdRenderer::create(box_model(), log, {.texture_slots = 2});
+  ASSERT_TRUE(renderer.has_value()) << renderer.error().message;
+  const anim::Image whole = render(*renderer, lane_frame({-2.0f, 2.0f}));
+  auto stage = OffscreenTarget::create(frame_width, frame_height);
+  auto frame = OffscreenTarget::create(frame_width, frame_height);
+  ASSERT_TRUE(stage.has_value() && frame.has_value());
+  const Camera camera = side_camera(camera_config(frame_width, frame_height));
+  ASSERT_TRUE(renderer->draw(stage->frame_target(), camera, Light{}, lane_frame({}).instances()).has_value());
+  ASSERT_TRUE(stage->copy_to(*frame).has_value());
+  ASSERT_TRUE(renderer->draw(frame->frame_target(), camera, Light{}, lane_frame({-2.0f, 2.0f}).instances(),
+                             {.stage = false})
+                  .has_value());
+  auto over = frame->read();
+  ASSERT_TRUE(over.has_value());
+  EXPECT_EQ(over->pixels, whole.pixels);
+
+  constexpr int margin = 8;
+  auto wide = OffscreenTarget::create(frame_width + margin, frame_height);
+  ASSERT_TRUE(wide.has_value());
+  gl::clear_framebuffer(wide->frame_target().framebuffer, 0.0f, 0.0f, 1.0f);
+  ASSERT_TRUE(frame->show_in({wide->frame_target().framebuffer, frame_width, frame_height, margin, 0}).has_value());
+  auto shown = wide->read();
+  ASSERT_TRUE(shown.has_value());
+  for (int y = 0; y < frame_height; ++y) {
+    ASSERT_EQ(pixel(*shown, {margin - 1, y}), glm::ivec3(0, 0, 255));
+    ASSERT_EQ(pixel(*shown, {margin, y}), pixel(whole, {0, y}));
+    ASSERT_EQ(pixel(*shown, {frame_width + margin - 1, y}), pixel(whole, {frame_width - 1, y}));
+  }
+  EXPECT_FALSE(frame->copy_to(*wide).has_value()) << "targets of other sizes are refused";
+  EXPECT_FALSE(frame->show_in(wide->frame_target()).has_value());
+}
+
 TEST_F(CrowdRendererTest, TwoRendersAreBitIdentical) {
   auto renderer = CrowdRenderer::create(box_model(), log, {.texture_slots = 2});
   ASSERT_TRUE(renderer.has_value()) << renderer.error().message;
