@@ -40,25 +40,10 @@ using nlohmann::json;
 constexpr double max_magnitude = 1e6;
 constexpr int max_repeat = 8;
 
-// Field domains (field_domains in recipe.hpp): every rolled value is clamped into its field's
-// domain, and fixed values and distribution limits outside it are errors.
-constexpr Range unit_signed = field_domains::lightness;
-constexpr Range flag_domain = field_domains::flag;
-constexpr Range frequency_domain = field_domains::frequency;
-constexpr Range displacement_domain = field_domains::displacement;
-constexpr Range sharpness_domain = field_domains::sharpness;
-constexpr Range distortion_domain = field_domains::distortion;
-constexpr Range position_domain = field_domains::bound;
-constexpr Range falloff_domain = field_domains::falloff;
-constexpr Range shape_domain = field_domains::shape;
-static_assert(field_domains::saturation.min == unit_signed.min && field_domains::saturation.max == unit_signed.max &&
-              field_domains::threshold.min == unit_signed.min && field_domains::threshold.max == unit_signed.max);
-
 // Thrown inside the parser only; parse_recipe turns it into an Error.
 struct ParseFailure {
   std::string message;
 };
-
 
 // A string from the input, cut short and with control characters escaped, for messages.
 std::string quote_text(std::string_view text) {
@@ -270,7 +255,7 @@ class Parser {
       rule = normal(v, sub, domain);
     } else if (kind == "probability") {
       const double p = number(v, sub);
-      check_in_domain(p, flag_domain, sub, "");
+      check_in_domain(p, field_domains::flag, sub, "");
       rule = Bernoulli{p};
     } else {
       Bound b;
@@ -307,10 +292,10 @@ class Parser {
   ParameterId flag(const json& j, const std::string& path, std::string_view key) {
     const std::string p = path + "/" + std::string(key);
     const json* m = member(j, key);
-    if (m == nullptr) return fixed(p, 1.0, flag_domain);
-    if (m->is_boolean()) return fixed(p, m->get<bool>() ? 1.0 : 0.0, flag_domain);
+    if (m == nullptr) return fixed(p, 1.0, field_domains::flag);
+    if (m->is_boolean()) return fixed(p, m->get<bool>() ? 1.0 : 0.0, field_domains::flag);
     expect_type(*m, p, m->is_object(), "true, false or an object with 'probability' or 'bind'");
-    return parameter_object(*m, p, flag_domain, {"probability", "bind"});
+    return parameter_object(*m, p, field_domains::flag, {"probability", "bind"});
   }
 
   // A vector: one parameter for all three axes, or an array of three.
@@ -333,7 +318,7 @@ class Parser {
     expect_type(j, path, j.is_array() && j.size() == 3, "an array of three (parameters or null)");
     BoundParameter b;
     for (std::size_t a = 0; a < 3; ++a) {
-      if (!j[a].is_null()) b.axes[a] = parameter(j[a], path + "/" + std::to_string(a), position_domain);
+      if (!j[a].is_null()) b.axes[a] = parameter(j[a], path + "/" + std::to_string(a), field_domains::bound);
     }
     return b;
   }
@@ -342,19 +327,19 @@ class Parser {
     check_keys(j, path, {"frequency", "displacement", "threshold", "sharpness", "distortion", "bounds"});
     ProceduralSpec s;
     const render::ProceduralTexture defaults;
-    s.frequency = vec3(j, path, "frequency", defaults.frequency.x, frequency_domain);
-    s.displacement = vec3(j, path, "displacement", defaults.displacement.x, displacement_domain);
-    s.threshold = optional_parameter(j, path, "threshold", defaults.threshold, unit_signed);
-    s.sharpness = optional_parameter(j, path, "sharpness", defaults.sharpness, sharpness_domain);
-    s.distortion = optional_parameter(j, path, "distortion", defaults.distortion, distortion_domain);
+    s.frequency = vec3(j, path, "frequency", defaults.frequency.x, field_domains::frequency);
+    s.displacement = vec3(j, path, "displacement", defaults.displacement.x, field_domains::displacement);
+    s.threshold = optional_parameter(j, path, "threshold", defaults.threshold, field_domains::threshold);
+    s.sharpness = optional_parameter(j, path, "sharpness", defaults.sharpness, field_domains::sharpness);
+    s.distortion = optional_parameter(j, path, "distortion", defaults.distortion, field_domains::distortion);
     const std::string bp = path + "/bounds";
     if (const json* b = member(j, "bounds")) {
       check_keys(*b, bp, {"min", "max", "falloff"});
       if (const json* lo = member(*b, "min")) s.bounds_min = bound(*lo, bp + "/min");
       if (const json* hi = member(*b, "max")) s.bounds_max = bound(*hi, bp + "/max");
-      s.bounds_falloff = optional_parameter(*b, bp, "falloff", defaults.bounds_falloff, falloff_domain);
+      s.bounds_falloff = optional_parameter(*b, bp, "falloff", defaults.bounds_falloff, field_domains::falloff);
     } else {
-      s.bounds_falloff = fixed(bp + "/falloff", defaults.bounds_falloff, falloff_domain);
+      s.bounds_falloff = fixed(bp + "/falloff", defaults.bounds_falloff, field_domains::falloff);
     }
     return s;
   }
@@ -368,8 +353,8 @@ class Parser {
     m.name = name(required(j, path, "name"), path + "/name");
     if (const json* d = member(j, "description")) string(*d, path + "/description");
     m.enabled = flag(j, path, "enabled");
-    m.lightness = optional_parameter(j, path, "lightness", 0.0, unit_signed);
-    m.saturation = optional_parameter(j, path, "saturation", 0.0, unit_signed);
+    m.lightness = optional_parameter(j, path, "lightness", 0.0, field_domains::lightness);
+    m.saturation = optional_parameter(j, path, "saturation", 0.0, field_domains::saturation);
     if (const json* r = member(j, "repeat")) {
       const std::string rp = path + "/repeat";
       expect_type(*r, rp, r->is_number_integer(), "an integer");
@@ -544,7 +529,7 @@ class Parser {
     for (int v = 0; v < shape_value_count; ++v) {
       recipe_.shape[static_cast<std::size_t>(v)] =
           optional_parameter(shape != nullptr ? *shape : empty, "/shape",
-                             to_string(static_cast<ShapeValue>(v)), 0.0, shape_domain);
+                             to_string(static_cast<ShapeValue>(v)), 0.0, field_domains::shape);
     }
     recipe_.skeleton_modifiers = skeleton_modifiers(j, "");
     if (const json* masks = member(j, "image_masks")) image_masks(*masks);
