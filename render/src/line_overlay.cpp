@@ -32,7 +32,8 @@ Status LineOverlay::draw(const FrameTarget& target, const Camera& camera, std::s
   if (target.width <= 0 || target.height <= 0) return Error{"line overlay: empty target"};
   if (points.empty()) return Ok{};
   // Re-specified every draw: a skeleton is a few dozen points.
-  glNamedBufferData(points_.id(), static_cast<GLsizeiptr>(points.size_bytes()), points.data(), GL_STREAM_DRAW);
+  glNamedBufferData(points_.id(), static_cast<GLsizeiptr>(points.size_bytes()), points.data(),
+                    GL_STREAM_DRAW);
   glVertexArrayVertexBuffer(array_.id(), 0, points_.id(), 0, sizeof(glm::vec3));
 
   glBindFramebuffer(GL_FRAMEBUFFER, target.framebuffer);

@@ -38,7 +38,8 @@ int run_studio_command(const ParsedArgs& args, std::ostream& out, std::ostream& 
   if (auto size = args.value("--size")) {
     Result<scenes::FrameSize> parsed = scenes::parse_frame_size(*size);
     if (!parsed) throw UsageError("--size: " + parsed.error().message);
-    if (Status fits = scenes::check_frame_size(*parsed); !fits) throw UsageError("--size: " + fits.error().message);
+    if (Status fits = scenes::check_frame_size(*parsed); !fits)
+      throw UsageError("--size: " + fits.error().message);
     options.width = parsed->width;
     options.height = parsed->height;
   }
@@ -55,7 +56,8 @@ int run_studio_command(const ParsedArgs& args, std::ostream& out, std::ostream& 
   }
   if (!options.script.empty()) {
     char figures[160];
-    std::snprintf(figures, sizeof figures, "%llu frames, median %.1f ms (%.1f ms while the coat changed), %llu coats",
+    std::snprintf(figures, sizeof figures,
+                  "%llu frames, median %.1f ms (%.1f ms while the coat changed), %llu coats",
                   static_cast<unsigned long long>(outcome->frames), outcome->frame_ms_median,
                   outcome->drag_frame_ms_median, static_cast<unsigned long long>(outcome->coats));
     out << "herd studio: ran " << options.script.string() << ": " << figures << '\n';

@@ -1,8 +1,8 @@
 #include "studio.hpp"
 
-#include <imgui.h>
 #include <backends/imgui_impl_glfw.h>
 #include <backends/imgui_impl_opengl3.h>
+#include <imgui.h>
 
 #include <algorithm>
 #include <chrono>
@@ -56,7 +56,8 @@ class ImGuiSession {
       return Error{"Dear ImGui: the GLFW backend did not start"};
     }
     session->platform_ = true;
-    if (!ImGui_ImplOpenGL3_Init("#version 450 core")) return Error{"Dear ImGui: the OpenGL 3 backend did not start"};
+    if (!ImGui_ImplOpenGL3_Init("#version 450 core"))
+      return Error{"Dear ImGui: the OpenGL 3 backend did not start"};
     session->renderer_ = true;
     return session;
   }
@@ -87,8 +88,9 @@ StudioState::RecipeCheck recipe_check(const VaryModel& source) {
   return [masks, joints, name](const systems::Recipe& recipe) -> Status {
     for (const systems::ImageMaskFile& file : recipe.image_masks) {
       if (std::find(masks.begin(), masks.end(), file.name) == masks.end()) {
-        return Error{recipe.source + ": " + file.path + ": mask files are read when the studio starts (herd studio --recipe " +
-                     recipe.source + ")"};
+        return Error{recipe.source + ": " + file.path +
+                     ": mask files are read when the studio starts (herd studio --recipe " + recipe.source +
+                     ")"};
       }
     }
     if (Status valid = systems::validate_recipe(recipe, joints, masks); !valid) {
@@ -151,18 +153,26 @@ struct StudioTimes {
   int coat_latency_frames = 0;
 
   [[nodiscard]] StudioOutcome outcome() const {
-    return {frame.count(),          frame.quantile(0.5), frame.quantile(0.99), coat_frame.quantile(0.5),
-            coat_frame.quantile(0.99), coats,             coat.quantile(0.5),   coat_latency_frames};
+    return {frame.count(),
+            frame.quantile(0.5),
+            frame.quantile(0.99),
+            coat_frame.quantile(0.5),
+            coat_frame.quantile(0.99),
+            coats,
+            coat.quantile(0.5),
+            coat_latency_frames};
   }
 
-  [[nodiscard]] nlohmann::ordered_json json(const StudioOptions& options, const render::Window& window) const {
+  [[nodiscard]] nlohmann::ordered_json json(const StudioOptions& options,
+                                            const render::Window& window) const {
     nlohmann::ordered_json stats;
     stats["script"] = options.script.string();
     stats["renderer"] = window.info().renderer;
     stats["window"] = {{"width", window.framebuffer_width()}, {"height", window.framebuffer_height()}};
     stats["texture_size"] = options.texture_size;
     stats["frames"] = frame.count();
-    stats["frame_ms"] = {{"median", frame.quantile(0.5)}, {"p99", frame.quantile(0.99)}, {"mean", frame.mean()}};
+    stats["frame_ms"] = {
+        {"median", frame.quantile(0.5)}, {"p99", frame.quantile(0.99)}, {"mean", frame.mean()}};
     stats["idle_frames"] = idle_frame.count();
     stats["idle_frame_ms"] = {{"median", idle_frame.quantile(0.5)}, {"p99", idle_frame.quantile(0.99)}};
     stats["coat_frames"] = coat_frame.count();
@@ -207,7 +217,8 @@ class StudioLoop {
       if (!scripted() && window_.should_close()) return Ok{};
       Result<const ScriptAction*> screenshot = run_script_lines();
       if (!screenshot) return screenshot.error();
-      if (scripted() && !cursor_.busy() && *screenshot == nullptr && cursor_.next >= actions_.size()) return Ok{};
+      if (scripted() && !cursor_.busy() && *screenshot == nullptr && cursor_.next >= actions_.size())
+        return Ok{};
       const ScriptAction* dragging = cursor_.drag;
       if (Status stepped = step_script(); !stepped) return stepped;
       coat_made_ = false;
@@ -221,7 +232,8 @@ class StudioLoop {
       if (dragging == nullptr && !coat_made_ && *screenshot == nullptr) times_.idle_frame.add(ms);
       // A screenshot frame shows the state as it is: time stands still for it.
       if (*screenshot == nullptr) {
-        const double seconds = scripted() ? script_frame_seconds : std::chrono::duration<double>(now - last).count();
+        const double seconds =
+            scripted() ? script_frame_seconds : std::chrono::duration<double>(now - last).count();
         state_.advance(seconds, scene_.frames_per_second());
       }
       last = now;
@@ -244,13 +256,16 @@ class StudioLoop {
     while (scripted() && !cursor_.busy() && cursor_.next < actions_.size()) {
       const ScriptAction& a = actions_[cursor_.next++];
       switch (a.verb) {
-        case ScriptVerb::frames: cursor_.frames_left = a.count; break;
+        case ScriptVerb::frames:
+          cursor_.frames_left = a.count;
+          break;
         case ScriptVerb::drag:
           cursor_.drag = &a;
           cursor_.drag_frame = 0;
           times_.drags.emplace_back(&a, FrameTimeHistogram{});
           break;
-        case ScriptVerb::screenshot: return &a;
+        case ScriptVerb::screenshot:
+          return &a;
         case ScriptVerb::save_recipe: {
           Result<std::filesystem::path> file = output_path(out_, a.arguments[0]);
           Status saved = file ? save_recipe(state_, *file) : Status(file.error());
@@ -266,7 +281,8 @@ class StudioLoop {
           break;
         }
         default:
-          if (Status applied = apply_script_action(state_, a); !applied) return at_line(a, applied.error().message);
+          if (Status applied = apply_script_action(state_, a); !applied)
+            return at_line(a, applied.error().message);
           break;
       }
     }
@@ -276,7 +292,8 @@ class StudioLoop {
   // This frame's share of a drag or a `frames` line.
   Status step_script() {
     if (cursor_.drag != nullptr) {
-      if (Status set = state_.set(cursor_.drag->arguments[0], drag_value(*cursor_.drag, cursor_.drag_frame)); !set)
+      if (Status set = state_.set(cursor_.drag->arguments[0], drag_value(*cursor_.drag, cursor_.drag_frame));
+          !set)
         return at_line(*cursor_.drag, set.error().message);
       if (++cursor_.drag_frame >= cursor_.drag->count) cursor_.drag = nullptr;
     } else if (cursor_.frames_left > 0) {
@@ -294,8 +311,9 @@ class StudioLoop {
     }
     Result<StudioUpdate> updated = scene_.update(state_, {frame_, settle});
     if (!updated) {
-      if (scripted()) return Error{options_.script.string() + ": frame " + std::to_string(frame_) + ": " +
-                                   updated.error().message};
+      if (scripted())
+        return Error{options_.script.string() + ": frame " + std::to_string(frame_) + ": " +
+                     updated.error().message};
       ui_.message = updated.error().message;
       return Ok{};
     }
@@ -374,7 +392,8 @@ class StudioLoop {
       if (!written) return at_line(*screenshot, written.error().message);
     }
     if (ui_.save_requested || ui_.export_requested) {
-      Result<std::filesystem::path> file = output_path(out_, ui_.save_requested ? ui_.save_file : ui_.export_folder);
+      Result<std::filesystem::path> file =
+          output_path(out_, ui_.save_requested ? ui_.save_file : ui_.export_folder);
       Status written = !file                ? Status(file.error())
                        : ui_.save_requested ? save_recipe(state_, *file)
                                             : export_horse(scene_, *file);
@@ -402,8 +421,8 @@ class StudioLoop {
   std::uint64_t frame_ = 0;
   std::uint64_t seen_revision_ = 0;
   std::uint64_t shown_revision_ = ~std::uint64_t{0};  // the coat revision last shown
-  std::uint64_t changed_on_ = 0;  // the frame on which the coat last changed
-  bool coat_made_ = false;        // this frame made a coat
+  std::uint64_t changed_on_ = 0;                      // the frame on which the coat last changed
+  bool coat_made_ = false;                            // this frame made a coat
 };
 
 }  // namespace
@@ -413,8 +432,8 @@ Result<StudioOutcome> run_studio(const StudioOptions& options, render::Logger& l
       options.recipe.empty() ? systems::builtin_recipe() : systems::load_recipe(options.recipe);
   if (!recipe) return recipe.error();
   std::vector<std::string> warnings;
-  Result<VaryModel> source =
-      load_vary_model(options.model, *recipe, options.texture_size, options.clip, options.foot_lock, &warnings);
+  Result<VaryModel> source = load_vary_model(options.model, *recipe, options.texture_size, options.clip,
+                                             options.foot_lock, &warnings);
   for (const std::string& warning : warnings) err << "herd studio: warning: " << warning << '\n';
   if (!source) return source.error();
   const int frames = walk_clip_frames(source->walk);
@@ -427,9 +446,8 @@ Result<StudioOutcome> run_studio(const StudioOptions& options, render::Logger& l
   if (!options.script.empty()) {
     Result<std::vector<std::uint8_t>> text = anim::read_file_bytes(options.script);
     if (!text) return text.error();
-    Result<std::vector<ScriptAction>> parsed =
-        parse_studio_script(std::string_view(reinterpret_cast<const char*>(text->data()), text->size()),
-                            options.script.string());
+    Result<std::vector<ScriptAction>> parsed = parse_studio_script(
+        std::string_view(reinterpret_cast<const char*>(text->data()), text->size()), options.script.string());
     if (!parsed) return parsed.error();
     if (Status checked = check_studio_script(*state, *parsed, options.script.string()); !checked)
       return checked.error();
@@ -442,7 +460,8 @@ Result<StudioOutcome> run_studio(const StudioOptions& options, render::Logger& l
   window_config.vsync = options.script.empty();
   window_config.debug = false;  // the debug layer slows llvmpipe down and says nothing the studio acts on
   Result<std::unique_ptr<render::Window>> window = render::create_window(logger, window_config);
-  if (!window) return Error{"herd studio needs a display (xvfb-run runs it without one): " + window.error().message};
+  if (!window)
+    return Error{"herd studio needs a display (xvfb-run runs it without one): " + window.error().message};
   Result<std::unique_ptr<ImGuiSession>> imgui = ImGuiSession::start(**window);
   if (!imgui) return imgui.error();
   Result<std::unique_ptr<StudioScene>> scene =

@@ -16,12 +16,12 @@ namespace herd::scenes {
 
 /// What `herd studio` runs.
 struct StudioOptions {
-  std::string model;            ///< glTF file; empty: the built-in horse
-  std::string recipe;           ///< recipe file; empty: the built-in parade recipe
-  std::string clip;             ///< the clip to walk; empty: the recipe's, else the rule
-  bool foot_lock = true;        ///< hold an in-place walk's feet on the ground
-  int texture_size = 1024;      ///< the coat's edge, already checked
-  int width = 1280;             ///< the window
+  std::string model;        ///< glTF file; empty: the built-in horse
+  std::string recipe;       ///< recipe file; empty: the built-in parade recipe
+  std::string clip;         ///< the clip to walk; empty: the recipe's, else the rule
+  bool foot_lock = true;    ///< hold an in-place walk's feet on the ground
+  int texture_size = 1024;  ///< the coat's edge, already checked
+  int width = 1280;         ///< the window
   int height = 720;
   std::filesystem::path script;  ///< a studio script to run, then exit; empty: interactive
   std::filesystem::path out;     ///< where screenshots, recipes and horses go (empty: the current folder)
@@ -31,13 +31,13 @@ struct StudioOptions {
 /// What a run did.
 struct StudioOutcome {
   std::uint64_t frames = 0;
-  double frame_ms_median = 0.0;     ///< every frame
+  double frame_ms_median = 0.0;  ///< every frame
   double frame_ms_p99 = 0.0;
   double drag_frame_ms_median = 0.0;  ///< frames that made a new coat (a slider dragged)
   double drag_frame_ms_p99 = 0.0;
-  std::uint64_t coats = 0;          ///< coats made
+  std::uint64_t coats = 0;  ///< coats made
   double coat_ms_median = 0.0;
-  int coat_latency_frames = 0;      ///< most frames from a change of the coat to its showing
+  int coat_latency_frames = 0;  ///< most frames from a change of the coat to its showing
 };
 
 /// Runs the studio. With a script: the script is read and checked whole (every line against a

@@ -9,8 +9,8 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "herd/anim/baked_clip.hpp"
-#include "herd/anim/crowd_palette_job.hpp"
 #include "herd/anim/coat_atlas.hpp"
+#include "herd/anim/crowd_palette_job.hpp"
 #include "herd/anim/gait.hpp"
 #include "herd/render/clock.hpp"
 #include "herd/render/gl.hpp"
@@ -116,14 +116,16 @@ struct StudioScene::State {
 StudioScene::StudioScene(std::unique_ptr<State> state) : state_(std::move(state)) {}
 StudioScene::~StudioScene() = default;
 
-Result<std::unique_ptr<StudioScene>> StudioScene::create(VaryModel source, int texture_size, render::Logger& logger,
+Result<std::unique_ptr<StudioScene>> StudioScene::create(VaryModel source, int texture_size,
+                                                         render::Logger& logger,
                                                          const render::ContextInfo& info) {
   auto s = std::make_unique<State>();
   s->texture_size = texture_size;
   // The base coat at the coat's size, as the parade keeps it: the renderer's layer 0 and the
   // layers it copies coats into are one size.
   anim::Image& base = source.model.images[source.base_image];
-  if (base.width != texture_size || base.height != texture_size) base = anim::resize_image(base, texture_size, texture_size);
+  if (base.width != texture_size || base.height != texture_size)
+    base = anim::resize_image(base, texture_size, texture_size);
   s->resources = std::make_unique<render::ResourceManager>(s->clock, logger);
   Result<render::TextureVariator> variator = render::TextureVariator::create(*s->resources, info);
   if (!variator) return variator.error();
@@ -144,14 +146,16 @@ Result<std::unique_ptr<StudioScene>> StudioScene::create(VaryModel source, int t
   Result<anim::BakedClip> baked = anim::bake_clip(source.walk, source.skeleton, frames);
   if (!baked) return Error{source.name + ": " + baked.error().message};
   s->baked = std::move(*baked);
-  s->frames_per_second = source.walk.duration() > 0.0f ? static_cast<float>(frames) / source.walk.duration() : 30.0f;
+  s->frames_per_second =
+      source.walk.duration() > 0.0f ? static_cast<float>(frames) / source.walk.duration() : 30.0f;
 
   // Placed as the parade places it: forward onto +Z, in metres; here centred on the turntable.
   const anim::Bounds bounds = anim::model_bounds(source.model);
   const float metres = anim::metres_per_unit(bounds);
   s->forward = source.gait.forward;
   const float yaw = std::atan2(-s->forward.x, s->forward.z);
-  const glm::mat4 turned = glm::rotate(glm::mat4(1.0f), yaw, glm::vec3(0, 1, 0)) * glm::scale(glm::mat4(1.0f), glm::vec3(metres));
+  const glm::mat4 turned =
+      glm::rotate(glm::mat4(1.0f), yaw, glm::vec3(0, 1, 0)) * glm::scale(glm::mat4(1.0f), glm::vec3(metres));
   const glm::vec3 centre = glm::vec3(turned * glm::vec4(0.5f * (bounds.min + bounds.max), 1.0f));
   s->placement = glm::translate(glm::mat4(1.0f), glm::vec3(-centre.x, 0.0f, -centre.z)) * turned;
   const glm::vec3 extent = (bounds.max - bounds.min) * metres;
@@ -177,18 +181,20 @@ Result<StudioUpdate> StudioScene::update(const StudioState& state, StudioMoment 
   if (state.shape_revision() != s.shape_revision) {
     s.shape_revision = state.shape_revision();
     s.modifier = state.skeleton();
-    const systems::ShapeJob job{&s.source.skeleton, &s.modifier,   s.scratch,         s.rest_translations,
-                                s.rest_scales,      &s.locomotion, &s.source.gait,    &s.source.walk};
+    const systems::ShapeJob job{&s.source.skeleton, &s.modifier,   s.scratch,      s.rest_translations,
+                                s.rest_scales,      &s.locomotion, &s.source.gait, &s.source.walk};
     // On an error the job leaves the horse as modelled; the message says why.
     if (Status shaped = job.run(); !shaped) return Error{"shape: " + shaped.error().message};
     done.shape = true;
   }
   const bool changed = state.coat_revision() != s.coat_revision;
   // A change on the frame after another is a drag: previews until it stops.
-  const bool dragging = changed && !moment.settle && s.preview_size > 0 && s.changed_on && *s.changed_on + 1 >= moment.frame;
+  const bool dragging =
+      changed && !moment.settle && s.preview_size > 0 && s.changed_on && *s.changed_on + 1 >= moment.frame;
   // Finished once a whole frame has gone by without a change (a slider's changes come between
   // this frame's two updates), or at once when asked.
-  const bool finish_preview = !changed && s.preview_shown && (moment.settle || *s.changed_on + 1 < moment.frame);
+  const bool finish_preview =
+      !changed && s.preview_shown && (moment.settle || *s.changed_on + 1 < moment.frame);
   if (changed || finish_preview) {
     if (changed) s.changed_on = moment.frame;
     s.coat_revision = state.coat_revision();
@@ -213,13 +219,15 @@ Result<StudioUpdate> StudioScene::update(const StudioState& state, StudioMoment 
       layered = *over;
     }
     const render::TargetHandle shown = layered ? layered : s.recipe_coat;
-    if (Status copied = s.renderer->set_layer(preview ? preview_array : 0, coat_layer, s.resources->get(shown)->texture);
+    if (Status copied =
+            s.renderer->set_layer(preview ? preview_array : 0, coat_layer, s.resources->get(shown)->texture);
         !copied) {
       if (layered) s.resources->release(layered);
       return Error{"coat: " + copied.error().message};
     }
     render::gl::finish();
-    done.coat_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    done.coat_ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     if (s.layered_coat) s.resources->release(s.layered_coat);
     s.layered_coat = layered;
     s.preview_shown = preview;
@@ -257,12 +265,14 @@ Status StudioScene::draw(const StudioState& state, const render::FrameTarget& ta
 
   // The walk stays on the turntable: whatever the root moves forward is taken back.
   const float travelled = glm::dot(translation_of(s.model[0]), s.forward) - s.root_forward_at_bind;
-  const glm::mat4 world = glm::rotate(glm::mat4(1.0f), glm::radians(state.view().turn_degrees), glm::vec3(0, 1, 0)) *
-                          s.placement * glm::translate(glm::mat4(1.0f), -travelled * s.forward);
+  const glm::mat4 world =
+      glm::rotate(glm::mat4(1.0f), glm::radians(state.view().turn_degrees), glm::vec3(0, 1, 0)) *
+      s.placement * glm::translate(glm::mat4(1.0f), -travelled * s.forward);
 
   // Drawn into the area only: the panels cover the rest, and llvmpipe shades what it is given.
   const int left = std::clamp(static_cast<int>(area.left), 0, target.width - 1);
-  const int right = area.right > area.left ? std::clamp(static_cast<int>(area.right), left + 1, target.width) : target.width;
+  const int right = area.right > area.left ? std::clamp(static_cast<int>(area.right), left + 1, target.width)
+                                           : target.width;
   const render::FrameTarget view{target.framebuffer, right - left, target.height, target.x + left, target.y};
   render::SideCameraConfig side;
   side.aspect = static_cast<float>(view.width) / static_cast<float>(std::max(view.height, 1));
@@ -277,20 +287,22 @@ Status StudioScene::draw(const StudioState& state, const render::FrameTarget& ta
   const std::uint8_t level = 0;
   const std::uint8_t array = s.preview_shown ? preview_array : 0;
   const render::Light light;
-  const render::CrowdInstances one{s.palette, std::span(&world, 1), std::span(&layer, 1), std::span(&level, 1),
-                                   std::span(&array, 1)};
+  const render::CrowdInstances one{s.palette, std::span(&world, 1), std::span(&layer, 1),
+                                   std::span(&level, 1), std::span(&array, 1)};
   const render::CrowdInstances none{{}, {}, {}, {}};
 
   // The stage (sky and ground) is drawn once for a camera and kept: each frame starts from a copy
   // of it, the horse drawn over that, then shown in the window. A still camera saves its cost.
   if (Status ready = s.ready_frames(view.width, view.height); !ready) return ready;
-  if (!s.stage_camera || s.stage_camera->view != camera.view || s.stage_camera->projection != camera.projection) {
+  if (!s.stage_camera || s.stage_camera->view != camera.view ||
+      s.stage_camera->projection != camera.projection) {
     if (Status drawn = s.renderer->draw(s.stage->frame_target(), camera, light, none); !drawn) return drawn;
     s.stage_camera = camera;
   }
   if (Status copied = s.stage->copy_to(*s.frame); !copied) return copied;
   if (state.view().horse) {
-    if (Status drawn = s.renderer->draw(s.frame->frame_target(), camera, light, one, {.stage = false}); !drawn)
+    if (Status drawn = s.renderer->draw(s.frame->frame_target(), camera, light, one, {.stage = false});
+        !drawn)
       return drawn;
   }
   if (state.view().skeleton && state.view().horse) {
@@ -299,9 +311,11 @@ Status StudioScene::draw(const StudioState& state, const render::FrameTarget& ta
     for (std::size_t j = 0; j < parents.size(); ++j) {
       if (parents[j] < 0) continue;
       s.bone_points.push_back(glm::vec3(world * glm::vec4(translation_of(s.model[j]), 1.0f)));
-      s.bone_points.push_back(glm::vec3(world * glm::vec4(translation_of(s.model[static_cast<std::size_t>(parents[j])]), 1.0f)));
+      s.bone_points.push_back(
+          glm::vec3(world * glm::vec4(translation_of(s.model[static_cast<std::size_t>(parents[j])]), 1.0f)));
     }
-    if (Status drawn = s.bones->draw(s.frame->frame_target(), camera, s.bone_points, bone_colour); !drawn) return drawn;
+    if (Status drawn = s.bones->draw(s.frame->frame_target(), camera, s.bone_points, bone_colour); !drawn)
+      return drawn;
   }
   return s.frame->show_in(view);
 }

@@ -1,8 +1,8 @@
 #pragma once
 // The studio's horse on its turntable: the model's coat made by the real TextureVariator from
 // StudioState::coat() (the recipe's coat once a roll, the studio's layers over it with
-// generate_over, so a slider remakes only those), its shape by the real SkeletonModifier (systems::ShapeJob, as the parade's
-// SkinSystem does) from StudioState::skeleton(), the walk played on that shape
+// generate_over, so a slider remakes only those), its shape by the real SkeletonModifier (systems::ShapeJob,
+// as the parade's SkinSystem does) from StudioState::skeleton(), the walk played on that shape
 // (anim::CrowdPaletteJob) and drawn by the crowd renderer as a crowd of one, with the bones over
 // it when asked. Remade only when the state's revisions change. Needs the GL context current.
 

@@ -44,14 +44,16 @@ std::vector<std::string> words_of(std::string_view line) {
 // (none for a folder).
 Status check_output_name(std::string_view text, std::string_view extension) {
   const std::filesystem::path path(text);
-  if (path.is_absolute()) return Error{"'" + std::string(text) + "' is absolute; files go in the output folder (--out)"};
+  if (path.is_absolute())
+    return Error{"'" + std::string(text) + "' is absolute; files go in the output folder (--out)"};
   for (const std::filesystem::path& part : path) {
     if (part == "..") return Error{"'" + std::string(text) + "' leaves the output folder (--out)"};
   }
   if (!extension.empty() && path.extension() != extension) {
     return Error{"'" + std::string(text) + "' does not end in " + std::string(extension)};
   }
-  if (path.filename().empty() || path.filename() == ".") return Error{"'" + std::string(text) + "' names no file"};
+  if (path.filename().empty() || path.filename() == ".")
+    return Error{"'" + std::string(text) + "' names no file"};
   return Ok{};
 }
 
@@ -60,7 +62,8 @@ Result<int> parse_count(std::string_view text) {
   const char* end = text.data() + text.size();
   const auto [stop, ec] = std::from_chars(text.data(), end, n);
   if (ec != std::errc() || stop != end || n < 1 || n > max_script_frames) {
-    return Error{"'" + std::string(text) + "' is not a whole number from 1 to " + std::to_string(max_script_frames)};
+    return Error{"'" + std::string(text) + "' is not a whole number from 1 to " +
+                 std::to_string(max_script_frames)};
   }
   return n;
 }
@@ -69,11 +72,14 @@ Result<double> parse_value(std::string_view text) {
   double x = 0.0;
   const char* end = text.data() + text.size();
   const auto [stop, ec] = std::from_chars(text.data(), end, x);
-  if (ec != std::errc() || stop != end || text.empty()) return Error{"'" + std::string(text) + "' is not a number"};
+  if (ec != std::errc() || stop != end || text.empty())
+    return Error{"'" + std::string(text) + "' is not a number"};
   return x;
 }
 
-std::string at_line(std::string_view name, int line) { return std::string(name) + ":" + std::to_string(line) + ": "; }
+std::string at_line(std::string_view name, int line) {
+  return std::string(name) + ":" + std::to_string(line) + ": ";
+}
 
 }  // namespace
 
@@ -94,10 +100,12 @@ Result<std::vector<ScriptAction>> parse_studio_script(std::string_view text, std
     const VerbSpec* spec = nullptr;
     for (const VerbSpec& v : verbs) spec = v.word == words[0] ? &v : spec;
     if (spec == nullptr) {
-      return Error{where + "unknown action '" + words[0] +
-                   "' (set, drag, press, toggle, panel, load_recipe, frames, screenshot, save_recipe, export)"};
+      return Error{
+          where + "unknown action '" + words[0] +
+          "' (set, drag, press, toggle, panel, load_recipe, frames, screenshot, save_recipe, export)"};
     }
-    if (words.size() - 1 != spec->arguments) return Error{where + "expected '" + std::string(spec->usage) + "'"};
+    if (words.size() - 1 != spec->arguments)
+      return Error{where + "expected '" + std::string(spec->usage) + "'"};
     ScriptAction action{line, spec->verb, std::vector<std::string>(words.begin() + 1, words.end()), 0};
     Status checked = Ok{};
     switch (action.verb) {
@@ -115,10 +123,17 @@ Result<std::vector<ScriptAction>> parse_studio_script(std::string_view text, std
         }
         break;
       }
-      case ScriptVerb::screenshot: checked = check_output_name(action.arguments[0], ".png"); break;
-      case ScriptVerb::save_recipe: checked = check_output_name(action.arguments[0], ".json"); break;
-      case ScriptVerb::export_horse: checked = check_output_name(action.arguments[0], ""); break;
-      default: break;
+      case ScriptVerb::screenshot:
+        checked = check_output_name(action.arguments[0], ".png");
+        break;
+      case ScriptVerb::save_recipe:
+        checked = check_output_name(action.arguments[0], ".json");
+        break;
+      case ScriptVerb::export_horse:
+        checked = check_output_name(action.arguments[0], "");
+        break;
+      default:
+        break;
     }
     if (!checked) return Error{where + std::string(spec->word) + ": " + checked.error().message};
     actions.push_back(std::move(action));
@@ -134,17 +149,25 @@ double drag_value(const ScriptAction& drag, int frame) {
 Status apply_script_action(StudioState& state, const ScriptAction& action) {
   const std::vector<std::string>& a = action.arguments;
   switch (action.verb) {
-    case ScriptVerb::set: return state.set(a[0], a[1]);
-    case ScriptVerb::drag: return state.set(a[0], action.from);
-    case ScriptVerb::press: return state.press(a[0]);
-    case ScriptVerb::toggle: return state.toggle(a[0]);
-    case ScriptVerb::panel: return state.show(a[0]);
-    case ScriptVerb::load_recipe: return state.load_recipe(a[0]);
-    default: return Ok{};
+    case ScriptVerb::set:
+      return state.set(a[0], a[1]);
+    case ScriptVerb::drag:
+      return state.set(a[0], action.from);
+    case ScriptVerb::press:
+      return state.press(a[0]);
+    case ScriptVerb::toggle:
+      return state.toggle(a[0]);
+    case ScriptVerb::panel:
+      return state.show(a[0]);
+    case ScriptVerb::load_recipe:
+      return state.load_recipe(a[0]);
+    default:
+      return Ok{};
   }
 }
 
-Status check_studio_script(const StudioState& state, const std::vector<ScriptAction>& actions, std::string_view name) {
+Status check_studio_script(const StudioState& state, const std::vector<ScriptAction>& actions,
+                           std::string_view name) {
   StudioState scratch = state;
   for (const ScriptAction& action : actions) {
     Status applied = apply_script_action(scratch, action);

@@ -56,7 +56,8 @@ inline constexpr int max_script_frames = 100000;
 /// The lines of `text` as actions. An Error "NAME:LINE: reason" for an unknown action, a wrong
 /// number of arguments, a count that is not a whole number from 1 to max_script_frames, a file
 /// name that is absolute, leaves the output folder or has the wrong extension.
-[[nodiscard]] Result<std::vector<ScriptAction>> parse_studio_script(std::string_view text, std::string_view name);
+[[nodiscard]] Result<std::vector<ScriptAction>> parse_studio_script(std::string_view text,
+                                                                    std::string_view name);
 
 /// Applies one action's change to `state` (set, drag's first value, press, toggle, panel,
 /// load_recipe); the rest change nothing there. An Error is the state's message.

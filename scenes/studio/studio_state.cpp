@@ -15,7 +15,8 @@ namespace {
 using systems::Range;
 namespace domains = systems::field_domains;
 
-constexpr std::array<std::string_view, studio_panel_count> panel_names = {"filter", "texture", "shape", "recipe"};
+constexpr std::array<std::string_view, studio_panel_count> panel_names = {"filter", "texture", "shape",
+                                                                          "recipe"};
 constexpr std::array<char, 3> axis_names = {'x', 'y', 'z'};
 
 // The limits of the controls that are no recipe field.
@@ -94,8 +95,8 @@ constexpr std::array<Control, 4> texture_axes = {{
 }};
 
 // The other controls: flags, integers, the frame.
-constexpr std::array<std::string_view, 6> other_controls = {"texture.enabled", "recipe.coat", "recipe.seed",
-                                                            "recipe.horse", "recipe.subsystem", "view.frame"};
+constexpr std::array<std::string_view, 6> other_controls = {
+    "texture.enabled", "recipe.coat", "recipe.seed", "recipe.horse", "recipe.subsystem", "view.frame"};
 
 }  // namespace
 
@@ -114,8 +115,8 @@ render::ProceduralTexture TextureControls::default_texture() {
   return t;
 }
 
-Result<StudioState> StudioState::create(std::string document, std::string source, std::filesystem::path directory,
-                                        int walk_frames) {
+Result<StudioState> StudioState::create(std::string document, std::string source,
+                                        std::filesystem::path directory, int walk_frames) {
   Result<systems::Recipe> recipe = systems::parse_recipe(document, source, directory);
   if (!recipe) return recipe.error();
   StudioState state;
@@ -160,7 +161,8 @@ void StudioState::reroll(bool keep_shape) {
   systems::RollOverrides overrides;
   overrides.subsystem = recipe_controls_.subsystem;
   if (keep_shape) overrides.shape = shape_;
-  roll_ = systems::roll_horse(recipe_, systems::horse_seed(recipe_controls_.seed, recipe_controls_.horse), overrides);
+  roll_ = systems::roll_horse(recipe_, systems::horse_seed(recipe_controls_.seed, recipe_controls_.horse),
+                              overrides);
   shape_ = roll_.shape;
   // Held shape values change the skeleton only: the coat's values are drawn as before.
   if (!keep_shape) {
@@ -197,7 +199,8 @@ Status StudioState::set(std::string_view path, std::string_view text) {
     for (std::size_t i = 0; i < recipe_.subsystems.size(); ++i) {
       if (recipe_.subsystems[i].name == text) return set(path, static_cast<double>(i));
     }
-    if (!parse_number(path, text)) return Error{std::string(path) + ": '" + std::string(text) + "' " + subsystem_choices()};
+    if (!parse_number(path, text))
+      return Error{std::string(path) + ": '" + std::string(text) + "' " + subsystem_choices()};
   }
   Result<double> x = parse_number(path, text);
   if (!x) return x.error();
@@ -217,7 +220,8 @@ Status StudioState::set_control(std::string_view path, double value) {
   };
   const auto as_integer = [&](std::string_view name, Range domain) -> Result<std::uint64_t> {
     if (Status inside = in_domain(name, value, domain); !inside) return inside.error();
-    if (value != std::floor(value)) return Error{std::string(name) + ": " + systems::format_number(value) + " is not a whole number"};
+    if (value != std::floor(value))
+      return Error{std::string(name) + ": " + systems::format_number(value) + " is not a whole number"};
     return static_cast<std::uint64_t>(value);
   };
 
@@ -311,15 +315,18 @@ Status StudioState::set_control(std::string_view path, double value) {
       panel_ = StudioPanel::texture;
       ++coat_revision_;
     } else {
-      float& field = path == "shape.height" ? shape_.height : path == "shape.weight" ? shape_.weight : shape_.tail;
+      float& field = path == "shape.height"   ? shape_.height
+                     : path == "shape.weight" ? shape_.weight
+                                              : shape_.tail;
       field = x;
       panel_ = StudioPanel::shape;
       reroll(true);
     }
     return Ok{};
   }
-  return Error{std::string(path) + ": no such control (herd studio --help lists them; a recipe value is a "
-                                   "JSON pointer such as /shape/height)"};
+  return Error{std::string(path) +
+               ": no such control (herd studio --help lists them; a recipe value is a "
+               "JSON pointer such as /shape/height)"};
 }
 
 Status StudioState::set_recipe_value(std::string_view pointer, double value) {
@@ -373,17 +380,26 @@ std::optional<double> StudioState::value(std::string_view path) const {
     }
   }
   const std::pair<std::string_view, double> known[] = {
-      {"filter.lightness", filter_.lightness},   {"filter.saturation", filter_.saturation},
-      {"texture.threshold", t.threshold},        {"texture.sharpness", t.sharpness},
-      {"texture.distortion", t.distortion},      {"texture.falloff", t.bounds_falloff},
-      {"texture.lightness", texture_.lightness}, {"texture.saturation", texture_.saturation},
-      {"texture.enabled", texture_.enabled},     {"shape.height", shape_.height},
-      {"shape.weight", shape_.weight},           {"shape.tail", shape_.tail},
-      {"view.speed", view_.speed},               {"view.turn", view_.turn_degrees},
-      {"view.frame", view_.frame},               {"recipe.coat", recipe_controls_.coat},
+      {"filter.lightness", filter_.lightness},
+      {"filter.saturation", filter_.saturation},
+      {"texture.threshold", t.threshold},
+      {"texture.sharpness", t.sharpness},
+      {"texture.distortion", t.distortion},
+      {"texture.falloff", t.bounds_falloff},
+      {"texture.lightness", texture_.lightness},
+      {"texture.saturation", texture_.saturation},
+      {"texture.enabled", texture_.enabled},
+      {"shape.height", shape_.height},
+      {"shape.weight", shape_.weight},
+      {"shape.tail", shape_.tail},
+      {"view.speed", view_.speed},
+      {"view.turn", view_.turn_degrees},
+      {"view.frame", view_.frame},
+      {"recipe.coat", recipe_controls_.coat},
       {"recipe.seed", static_cast<double>(recipe_controls_.seed)},
       {"recipe.horse", static_cast<double>(recipe_controls_.horse)},
-      {"recipe.subsystem", recipe_controls_.subsystem ? static_cast<double>(*recipe_controls_.subsystem) : -1.0},
+      {"recipe.subsystem",
+       recipe_controls_.subsystem ? static_cast<double>(*recipe_controls_.subsystem) : -1.0},
   };
   for (const auto& [name, x] : known) {
     if (name == path) return x;
@@ -393,7 +409,8 @@ std::optional<double> StudioState::value(std::string_view path) const {
 
 Status StudioState::press(std::string_view name) {
   if (name == "next_horse" || name == "previous_horse") {
-    if (name == "previous_horse" && recipe_controls_.horse == 0) return Error{"previous_horse: already at horse 0"};
+    if (name == "previous_horse" && recipe_controls_.horse == 0)
+      return Error{"previous_horse: already at horse 0"};
     if (name == "next_horse") {
       ++recipe_controls_.horse;
     } else {
@@ -415,22 +432,26 @@ Status StudioState::press(std::string_view name) {
     if (!panel) return Error{std::string(name) + ": " + panel.error().message};
     return press_on(*panel, name.substr(dot + 1));
   }
-  return Error{std::string(name) +
-               ": no such button (randomize, clear, PANEL.randomize, PANEL.clear, next_horse, previous_horse, "
-               "reset_view)"};
+  return Error{
+      std::string(name) +
+      ": no such button (randomize, clear, PANEL.randomize, PANEL.clear, next_horse, previous_horse, "
+      "reset_view)"};
 }
 
 Status StudioState::press_on(StudioPanel panel, std::string_view button) {
   const bool randomize = button == "randomize";
   if (!randomize && button != "clear") {
-    return Error{std::string(to_string(panel)) + "." + std::string(button) + ": no such button (randomize, clear)"};
+    return Error{std::string(to_string(panel)) + "." + std::string(button) +
+                 ": no such button (randomize, clear)"};
   }
   // Each press draws from its own stream of the recipe's seed: a script presses the same way twice.
-  systems::Rng rng(systems::stream_seed(recipe_controls_.seed, "/studio/randomize/" + std::to_string(randomized_)));
+  systems::Rng rng(
+      systems::stream_seed(recipe_controls_.seed, "/studio/randomize/" + std::to_string(randomized_)));
   if (randomize) ++randomized_;
   switch (panel) {
     case StudioPanel::filter:
-      filter_ = randomize ? FilterControls{draw(rng, random_lightness), draw(rng, random_saturation)} : FilterControls{};
+      filter_ = randomize ? FilterControls{draw(rng, random_lightness), draw(rng, random_saturation)}
+                          : FilterControls{};
       ++coat_revision_;
       break;
     case StudioPanel::texture:
@@ -477,7 +498,8 @@ Status StudioState::toggle(std::string_view name) {
                : name == "recipe_coat"  ? &recipe_controls_.coat
                                         : nullptr;
   if (flag == nullptr) {
-    return Error{std::string(name) + ": no such switch (rotate, skeleton, view_texture, walk, horse, recipe_coat)"};
+    return Error{std::string(name) +
+                 ": no such switch (rotate, skeleton, view_texture, walk, horse, recipe_coat)"};
   }
   *flag = !*flag;
   if (flag == &recipe_controls_.coat) {
@@ -503,7 +525,8 @@ void StudioState::advance(double seconds, double frames_per_second) {
     view_.frame = static_cast<float>(frames < 0.0 ? frames + walk_frames_ : frames);
   }
   if (view_.rotate) {
-    view_.turn_degrees = static_cast<float>(std::fmod(view_.turn_degrees + seconds * turn_degrees_per_second, 360.0));
+    view_.turn_degrees =
+        static_cast<float>(std::fmod(view_.turn_degrees + seconds * turn_degrees_per_second, 360.0));
   }
 }
 
@@ -519,7 +542,8 @@ render::TextureVariation StudioState::recipe_coat() const {
 
 render::TextureVariation StudioState::studio_layers() const {
   render::TextureVariation layers;
-  if (std::optional<render::TextureModifier> spots = texture_modifier()) layers.modifiers.push_back(std::move(*spots));
+  if (std::optional<render::TextureModifier> spots = texture_modifier())
+    layers.modifiers.push_back(std::move(*spots));
   // A filter that changes nothing is left out, so Clear gives back the coat bit for bit.
   if (filter_.lightness != 0.0f || filter_.saturation != 0.0f) {
     render::TextureModifier whole;
@@ -545,7 +569,8 @@ std::string StudioState::recipe_json(const std::filesystem::path& folder) const 
   for (const systems::ImageMaskFile& mask : recipe_.image_masks) {
     std::error_code ec;
     const std::filesystem::path absolute_folder = std::filesystem::absolute(folder, ec);
-    std::filesystem::path name = std::filesystem::relative(std::filesystem::absolute(mask.file, ec), absolute_folder, ec);
+    std::filesystem::path name =
+        std::filesystem::relative(std::filesystem::absolute(mask.file, ec), absolute_folder, ec);
     if (ec || name.empty()) name = std::filesystem::absolute(mask.file, ec);
     out[nlohmann::ordered_json::json_pointer(mask.path)] = name.generic_string();
   }

@@ -12,8 +12,8 @@ namespace herd::scenes {
 namespace {
 
 // One slider over a control path: the state's value in, set() out when the user moves it.
-void slider(StudioState& state, StudioUiState& ui, const char* label, const std::string& path, float min, float max,
-            const char* format = "%.3f") {
+void slider(StudioState& state, StudioUiState& ui, const char* label, const std::string& path, float min,
+            float max, const char* format = "%.3f") {
   float x = static_cast<float>(state.value(path).value_or(0.0));
   if (ImGui::SliderFloat(label, &x, min, max, format)) {
     if (Status set = state.set(path, static_cast<double>(x)); !set) ui.message = set.error().message;
@@ -121,7 +121,8 @@ void recipe_panel(StudioState& state, StudioUiState& ui) {
   if (ImGui::InputInt("Seed", &seed) && seed >= 0) {
     if (Status set = state.set("recipe.seed", seed); !set) ui.message = set.error().message;
   }
-  ImGui::Text("Horse %llu (%s)", static_cast<unsigned long long>(controls.horse), state.roll().subsystem.c_str());
+  ImGui::Text("Horse %llu (%s)", static_cast<unsigned long long>(controls.horse),
+              state.roll().subsystem.c_str());
   ImGui::SameLine();
   button(state, ui, "Previous", "previous_horse");
   ImGui::SameLine();
@@ -163,10 +164,12 @@ void walk_controls(StudioState& state, StudioUiState& ui) {
 void texture_view(const StudioTextures& textures, const StudioLayout& layout, int width) {
   ImGui::SetNextWindowPos(ImVec2(static_cast<float>(width) - layout.texture_width, 0.0f));
   ImGui::SetNextWindowSize(ImVec2(layout.texture_width, 2.0f * layout.texture_image + 90.0f));
-  ImGui::Begin("Texture", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
+  ImGui::Begin("Texture", nullptr,
+               ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
   const ImVec2 edge(layout.texture_image, layout.texture_image);
   ImGui::TextUnformatted("Coat (UV space)");
-  if (textures.coat != 0) ImGui::Image(reinterpret_cast<ImTextureID>(static_cast<std::uintptr_t>(textures.coat)), edge);
+  if (textures.coat != 0)
+    ImGui::Image(reinterpret_cast<ImTextureID>(static_cast<std::uintptr_t>(textures.coat)), edge);
   ImGui::TextUnformatted("Procedural mask");
   if (textures.mask != 0) {
     ImGui::Image(reinterpret_cast<ImTextureID>(static_cast<std::uintptr_t>(textures.mask)), edge);
@@ -178,28 +181,39 @@ void texture_view(const StudioTextures& textures, const StudioLayout& layout, in
 
 }  // namespace
 
-void build_studio_ui(StudioState& state, StudioUiState& ui, const StudioTextures& textures, int width, int height) {
+void build_studio_ui(StudioState& state, StudioUiState& ui, const StudioTextures& textures, int width,
+                     int height) {
   const StudioLayout& layout = ui.layout;
   ImGui::SetNextWindowPos(ImVec2(0.0f, 0.0f));
   ImGui::SetNextWindowSize(ImVec2(layout.panel_width, static_cast<float>(height)));
-  ImGui::Begin("herd studio", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
+  ImGui::Begin("herd studio", nullptr,
+               ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
   walk_controls(state, ui);
   ImGui::Separator();
   if (ImGui::BeginTabBar("panels")) {
-    constexpr std::array<const char*, studio_panel_count> titles = {"Colour filter", "Procedural texture", "Shape",
-                                                                    "Recipe"};
+    constexpr std::array<const char*, studio_panel_count> titles = {"Colour filter", "Procedural texture",
+                                                                    "Shape", "Recipe"};
     const int wanted = static_cast<int>(state.panel());
     for (int p = 0; p < studio_panel_count; ++p) {
       // The state picks the tab when something else (a script, a button) showed another panel.
-      const ImGuiTabItemFlags flags = p == wanted && ui.shown_panel != wanted ? ImGuiTabItemFlags_SetSelected : 0;
+      const ImGuiTabItemFlags flags =
+          p == wanted && ui.shown_panel != wanted ? ImGuiTabItemFlags_SetSelected : 0;
       if (!ImGui::BeginTabItem(titles[static_cast<std::size_t>(p)], nullptr, flags)) continue;
       if (ui.shown_panel == wanted && p != wanted) (void)state.show(to_string(static_cast<StudioPanel>(p)));
       ui.shown_panel = p;
       switch (static_cast<StudioPanel>(p)) {
-        case StudioPanel::filter: filter_panel(state, ui); break;
-        case StudioPanel::texture: texture_panel(state, ui); break;
-        case StudioPanel::shape: shape_panel(state, ui); break;
-        case StudioPanel::recipe: recipe_panel(state, ui); break;
+        case StudioPanel::filter:
+          filter_panel(state, ui);
+          break;
+        case StudioPanel::texture:
+          texture_panel(state, ui);
+          break;
+        case StudioPanel::shape:
+          shape_panel(state, ui);
+          break;
+        case StudioPanel::recipe:
+          recipe_panel(state, ui);
+          break;
       }
       ImGui::EndTabItem();
     }

@@ -14,21 +14,21 @@ namespace herd::scenes {
 
 /// Where the panels sit, for the 3D view to stay clear of them.
 struct StudioLayout {
-  float panel_width = 400.0f;     ///< the panels, on the left, the window's height
-  float texture_width = 300.0f;   ///< View texture's column, on the right, when shown
-  float texture_image = 280.0f;   ///< edge of the coat and of the mask in it
+  float panel_width = 400.0f;    ///< the panels, on the left, the window's height
+  float texture_width = 300.0f;  ///< View texture's column, on the right, when shown
+  float texture_image = 280.0f;  ///< edge of the coat and of the mask in it
 };
 
 /// What the UI keeps between frames besides the state: the file fields, the last message.
 struct StudioUiState {
   StudioLayout layout;
-  std::string message;                 ///< the last refusal or what a button wrote
-  char recipe_file[256] = "";          ///< Load: the recipe to read
+  std::string message;         ///< the last refusal or what a button wrote
+  char recipe_file[256] = "";  ///< Load: the recipe to read
   char save_file[256] = "studio_recipe.json";
   char export_folder[256] = "studio_horse";
-  int shown_panel = -1;                ///< the tab the bar shows (-1: none yet)
-  bool save_requested = false;         ///< set by the Save button: the caller writes the recipe
-  bool export_requested = false;       ///< set by the Export button: the caller writes the horse
+  int shown_panel = -1;           ///< the tab the bar shows (-1: none yet)
+  bool save_requested = false;    ///< set by the Save button: the caller writes the recipe
+  bool export_requested = false;  ///< set by the Export button: the caller writes the horse
 };
 
 /// The textures View texture shows (0: none).
@@ -39,7 +39,8 @@ struct StudioTextures {
 
 /// Builds this frame's panels (between ImGui::NewFrame and ImGui::Render), changing `state`
 /// through its calls; a refusal goes to `ui.message`.
-void build_studio_ui(StudioState& state, StudioUiState& ui, const StudioTextures& textures, int width, int height);
+void build_studio_ui(StudioState& state, StudioUiState& ui, const StudioTextures& textures, int width,
+                     int height);
 
 /// The window's width between the panels, where the horse is framed (pixels from the left).
 [[nodiscard]] ViewArea view_area(const StudioState& state, const StudioLayout& layout, int width);

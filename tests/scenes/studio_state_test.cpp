@@ -170,7 +170,8 @@ TEST(StudioState, AnEditedValueIsHeldInTheRecipeWhichSavesAndReloadsToTheSameRol
   EXPECT_EQ(error_of(state.set("/subsystems/0/texture_modifiers/1/enabled", 0.5)),
             "/subsystems/0/texture_modifiers/1/enabled: 0.5 is not a flag (0 or 1)");
   // The recipe's own checks, and its own message.
-  EXPECT_EQ(error_of(state.set("/shape/height", 0.9)), "parade.json: /shape/height: 0.9 is outside [-0.5, 0.5]");
+  EXPECT_EQ(error_of(state.set("/shape/height", 0.9)),
+            "parade.json: /shape/height: 0.9 is outside [-0.5, 0.5]");
   EXPECT_NE(error_of(state.set("/subsystems/9/lightness", 0.1)).find("not a value of this horse's roll"),
             std::string::npos);
 
@@ -216,7 +217,8 @@ TEST(StudioState, TheWalkAndTheTurntableAdvanceAsTheirSwitchesSay) {
 
 TEST(StudioScript, LinesBecomeActionsAndBadOnesNameTheirLine) {
   const Result<std::vector<ScriptAction>> actions = parse_studio_script(
-      "# a comment\n\nset filter.lightness 0.6\r\ndrag shape.height -0.1 0.1 5\nframes 3\nscreenshot a/b.png\n"
+      "# a comment\n\nset filter.lightness 0.6\r\ndrag shape.height -0.1 0.1 5\nframes 3\nscreenshot "
+      "a/b.png\n"
       "export horse\n",
       "s.txt");
   ASSERT_TRUE(actions.has_value()) << actions.error().message;
@@ -237,7 +239,8 @@ TEST(StudioScript, LinesBecomeActionsAndBadOnesNameTheirLine) {
   EXPECT_EQ(error("frames 0\n"), "s.txt:1: frames: '0' is not a whole number from 1 to 100000");
   EXPECT_EQ(error("frames 2x\n"), "s.txt:1: frames: '2x' is not a whole number from 1 to 100000");
   EXPECT_EQ(error("screenshot shot.jpg\n"), "s.txt:1: screenshot: 'shot.jpg' does not end in .png");
-  EXPECT_EQ(error("screenshot ../shot.png\n"), "s.txt:1: screenshot: '../shot.png' leaves the output folder (--out)");
+  EXPECT_EQ(error("screenshot ../shot.png\n"),
+            "s.txt:1: screenshot: '../shot.png' leaves the output folder (--out)");
   EXPECT_EQ(error("save_recipe /tmp/r.json\n"),
             "s.txt:1: save_recipe: '/tmp/r.json' is absolute; files go in the output folder (--out)");
   EXPECT_EQ(error("drag shape.height low 0.1 3\n"), "s.txt:1: drag: 'low' is not a number");
@@ -252,7 +255,8 @@ TEST(StudioScript, TheWholeScriptIsCheckedOnACopyOfTheState) {
     return checked ? std::string("ok") : checked.error().message;
   };
   EXPECT_EQ(check("set filter.lightness 0.2\npress next_horse\nscreenshot a.png\n"), "ok");
-  EXPECT_EQ(check("screenshot a.png\nset filter.lightness 1.5\n"), "s.txt:2: filter.lightness: 1.5 is outside [-1, 1]");
+  EXPECT_EQ(check("screenshot a.png\nset filter.lightness 1.5\n"),
+            "s.txt:2: filter.lightness: 1.5 is outside [-1, 1]");
   EXPECT_EQ(check("drag filter.saturation 0 2 10\n"), "s.txt:1: filter.saturation: 2 is outside [-1, 1]")
       << "both ends of a drag are checked";
   EXPECT_EQ(check("set /shape/tail 0.7\n"), "s.txt:1: parade.json: /shape/tail: 0.7 is outside [-0.5, 0.5]");

@@ -154,7 +154,8 @@ TEST(StudioWindow, ViewTextureShowsTheCoatFlatBesideTheView) {
   const anim::Image base = load("base.png");
   int changed = 0;
   for (int y = coat_top; y < coat_top + coat_edge; ++y) {
-    for (int x = coat_left; x < coat_left + coat_edge; ++x) changed += difference(shown, base, x, y) > 24 ? 1 : 0;
+    for (int x = coat_left; x < coat_left + coat_edge; ++x)
+      changed += difference(shown, base, x, y) > 24 ? 1 : 0;
   }
   EXPECT_GT(changed, coat_edge * coat_edge / 2);
 }

@@ -21,8 +21,8 @@ class LineOverlay {
   /// Draws the segments (points[2i], points[2i+1], world space) in `colour` over `target`, and a
   /// dot of `point_size` pixels at every point. An Error (nothing drawn) for an odd number of
   /// points or an empty target.
-  Status draw(const FrameTarget& target, const Camera& camera, std::span<const glm::vec3> points, glm::vec3 colour,
-              float point_size = 5.0f);
+  Status draw(const FrameTarget& target, const Camera& camera, std::span<const glm::vec3> points,
+              glm::vec3 colour, float point_size = 5.0f);
 
  private:
   LineOverlay() = default;
