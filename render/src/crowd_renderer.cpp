@@ -285,12 +285,16 @@ struct CrowdRenderer::State {
     }
     return &a;
   }
-  // The sky and the ground over a cleared depth, into the bound framebuffer and viewport.
-  void draw_stage(const Camera& camera, const glm::mat4& view_projection, glm::vec3 light_direction,
-                  const Light& light) const {
+  // The sky and the ground over a cleared depth, into `target` (bound, its viewport set).
+  void draw_stage(const FrameTarget& target, const Camera& camera, const glm::mat4& view_projection,
+                  glm::vec3 light_direction, const Light& light) const {
     const CrowdRendererConfig& c = config;
+    // Only the target's rectangle: the rest of a window's framebuffer stays as it was.
+    glEnable(GL_SCISSOR_TEST);
+    glScissor(target.x, target.y, target.width, target.height);
     glClearDepth(1.0);
     glClear(GL_DEPTH_BUFFER_BIT);
+    glDisable(GL_SCISSOR_TEST);
     // Sky: behind everything, no depth.
     glDisable(GL_DEPTH_TEST);
     glUseProgram(sky.id());
@@ -718,7 +722,7 @@ Status CrowdRenderer::draw(const FrameTarget& target, const Camera& camera, cons
   glDisable(GL_BLEND);
   glDepthMask(GL_TRUE);
   glBindVertexArray(s.empty_vao.id());
-  if (options.stage) s.draw_stage(camera, view_projection, light_direction, light);
+  if (options.stage) s.draw_stage(target, camera, view_projection, light_direction, light);
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LESS);
 
