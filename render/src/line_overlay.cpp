@@ -52,8 +52,11 @@ Status LineOverlay::draw(const FrameTarget& target, const Camera& camera, std::s
   const auto count = static_cast<GLsizei>(points.size());
   glDrawArrays(GL_LINES, 0, count);
   glDrawArrays(GL_POINTS, 0, count);
+  // Leave the defaults the other passes expect (a UI drawn next draws into what is bound).
   glBindVertexArray(0);
+  glUseProgram(0);
   glDisable(GL_PROGRAM_POINT_SIZE);
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
   return Ok{};
 }
 

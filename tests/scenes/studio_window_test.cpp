@@ -109,8 +109,16 @@ TEST(StudioWindow, ShowSkeletonDrawsTheBonesOverTheMesh) {
     }
     return n;
   };
-  EXPECT_GT(bones(load("skeleton.png")), 300);
-  EXPECT_EQ(bones(load("base.png")), 0);
+  const anim::Image skeleton = load("skeleton.png");
+  const anim::Image base = load("base.png");
+  EXPECT_GT(bones(skeleton), 300);
+  EXPECT_EQ(bones(base), 0);
+  // The panels are drawn over it as before (the bones leave the window's framebuffer bound).
+  int panel_changes = 0;
+  for (int y = 0; y < height; ++y) {
+    for (int x = 0; x < panel_width; ++x) panel_changes += difference(skeleton, base, x, y) > 0 ? 1 : 0;
+  }
+  EXPECT_EQ(panel_changes, 0);
 }
 
 TEST(StudioWindow, AHeightOfPlusTenPercentStandsTallerThanMinusTen) {
