@@ -361,6 +361,21 @@ if(HERD_XVFB_RUN)
   gtest_discover_tests(herd_studio_window_tests PROPERTIES TIMEOUT 60 FIXTURES_REQUIRED herd_studio_files
                        DISCOVERY_TIMEOUT 60)
   herd_validate_vary_glb(herd.studio.gltf_validator ${herd_studio_dir}/checks/horse/horse.glb herd_studio_files)
+  if(HERD_FOX_MODEL)
+    # Any skinned glTF: the Fox with its recipe, shaped, filtered, shown with its bones, exported.
+    add_test(NAME herd.studio.fox
+             COMMAND ${CMAKE_COMMAND}
+                     "-DCMD=${HERD_XVFB_RUN};-a;$<TARGET_FILE:herd>;studio;--model;${HERD_FOX_MODEL};--recipe;${PROJECT_SOURCE_DIR}/systems/recipes/fox.json;--script;${CMAKE_CURRENT_SOURCE_DIR}/studio/fox.txt;--out;${herd_studio_dir}/fox;--size;640x360;--texture-size;256"
+                     -DSTATUS=0 "-DSTDOUT=^herd studio: ran [^\n]*fox.txt: [0-9]+ frames, [^\n]*\n$"
+                     -DFRESH=${herd_studio_dir}/fox -P ${herd_expect_run})
+    set_tests_properties(herd.studio.fox PROPERTIES FIXTURES_SETUP herd_studio_fox TIMEOUT 300)
+    # The panels' background in their empty lower part, and the bones' yellow in the view.
+    add_test(NAME herd.studio.fox_picture
+             COMMAND ${CMAKE_COMMAND} -DFILE=${herd_studio_dir}/fox/fox.png -DSIZE=640x360x4
+                     "-DQUERIES=0;300;400;360;14;14;14;400;0;640;360;255;217;0" ${herd_check_png})
+    set_tests_properties(herd.studio.fox_picture PROPERTIES FIXTURES_REQUIRED herd_studio_fox TIMEOUT 60)
+    herd_validate_vary_glb(herd.studio.fox_gltf_validator ${herd_studio_dir}/fox/fox/horse.glb herd_studio_fox)
+  endif()
   # A real click on a slider, through Dear ImGui's callbacks (xdotool).
   if(HERD_XDOTOOL)
     add_test(NAME herd.studio.mouse_under_xvfb
