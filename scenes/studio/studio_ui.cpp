@@ -109,17 +109,22 @@ void recipe_panel(StudioState& state, StudioUiState& ui) {
   }
   const RecipeControls& controls = state.recipe_controls();
   const std::string current = controls.subsystem ? recipe.subsystems[*controls.subsystem].name : "auto";
+  const auto pick = [&](double subsystem) {
+    if (Status set = state.set("recipe.subsystem", subsystem); !set) ui.message = set.error().message;
+  };
   if (ImGui::BeginCombo("Subsystem", current.c_str())) {
-    if (ImGui::Selectable("auto (by weight)", !controls.subsystem)) (void)state.set("recipe.subsystem", -1.0);
+    if (ImGui::Selectable("auto (by weight)", !controls.subsystem)) pick(-1.0);
     for (std::size_t i = 0; i < recipe.subsystems.size(); ++i) {
       if (ImGui::Selectable(recipe.subsystems[i].name.c_str(), controls.subsystem == i))
-        (void)state.set("recipe.subsystem", static_cast<double>(i));
+        pick(static_cast<double>(i));
     }
     ImGui::EndCombo();
   }
-  int seed = static_cast<int>(controls.seed);
-  if (ImGui::InputInt("Seed", &seed) && seed >= 0) {
-    if (Status set = state.set("recipe.seed", seed); !set) ui.message = set.error().message;
+  std::uint64_t seed = controls.seed;
+  const std::uint64_t step = 1;
+  if (ImGui::InputScalar("Seed", ImGuiDataType_U64, &seed, &step, &step, "%llu",
+                         ImGuiInputTextFlags_EnterReturnsTrue)) {
+    if (Status set = state.set("recipe.seed", static_cast<double>(seed)); !set) ui.message = set.error().message;
   }
   ImGui::Text("Horse %llu (%s)", static_cast<unsigned long long>(controls.horse),
               state.roll().subsystem.c_str());
