@@ -376,12 +376,12 @@ if(HERD_XVFB_RUN)
     set_tests_properties(herd.studio.fox_picture PROPERTIES FIXTURES_REQUIRED herd_studio_fox TIMEOUT 60)
     herd_validate_vary_glb(herd.studio.fox_gltf_validator ${herd_studio_dir}/fox/fox/horse.glb herd_studio_fox)
   endif()
-  # A real click on a slider, through Dear ImGui's callbacks (xdotool).
+  # A real click on a slider and a drag in the view, through Dear ImGui's callbacks (xdotool).
   if(HERD_XDOTOOL)
     add_test(NAME herd.studio.mouse_under_xvfb
              COMMAND ${HERD_XVFB_RUN} -a sh ${CMAKE_CURRENT_SOURCE_DIR}/studio_mouse.sh $<TARGET_FILE:herd>
                      $<TARGET_FILE:herd_png_probe> ${herd_studio_dir}/mouse)
     set_tests_properties(herd.studio.mouse_under_xvfb PROPERTIES TIMEOUT 180
-                         PASS_REGULAR_EXPRESSION "the Lightness slider lightened the horse")
+                         PASS_REGULAR_EXPRESSION "the Lightness slider lightened the horse and the drag turned the view")
   endif()
 endif()
