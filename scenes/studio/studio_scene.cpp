@@ -41,6 +41,8 @@ struct StudioScene::State {
   render::SteadyClock clock;
   std::unique_ptr<render::ResourceManager> resources;
   std::optional<render::TextureVariator> variator;
+  // A drag's previews: the same passes with their procedural masks at half the preview's size.
+  std::optional<render::TextureVariator> preview_variator;
   std::optional<render::PreparedModel> prepared;
   std::optional<render::CrowdRenderer> renderer;
   std::optional<render::LineOverlay> bones;
@@ -130,6 +132,10 @@ Result<std::unique_ptr<StudioScene>> StudioScene::create(VaryModel source, int t
   Result<render::TextureVariator> variator = render::TextureVariator::create(*s->resources, info);
   if (!variator) return variator.error();
   s->variator.emplace(std::move(*variator));
+  Result<render::TextureVariator> preview_variator =
+      render::TextureVariator::create(*s->resources, info, {.mask_downscale = 2});
+  if (!preview_variator) return preview_variator.error();
+  s->preview_variator.emplace(std::move(*preview_variator));
   Result<render::PreparedModel> prepared = s->variator->prepare(source.model);
   if (!prepared) return Error{name_model(prepared.error().message, source.name)};
   s->prepared.emplace(std::move(*prepared));
@@ -213,7 +219,8 @@ Result<StudioUpdate> StudioScene::update(const StudioState& state, StudioMoment 
     render::TargetHandle layered;
     if (!layers.modifiers.empty()) {
       Result<render::TargetHandle> over =
-          s.variator->generate_over(*s.prepared, s.resources->get(s.recipe_coat)->texture, layers,
+          (preview ? s.preview_variator : s.variator)
+              ->generate_over(*s.prepared, s.resources->get(s.recipe_coat)->texture, layers,
                                     preview ? s.preview_size : s.texture_size, coat_owner);
       if (!over) return Error{"coat: " + over.error().message};
       layered = *over;
