@@ -18,6 +18,7 @@
 
 #include "herd/anim/levels.hpp"
 #include "herd/anim/model_queries.hpp"
+#include "herd/render/image_io.hpp"
 #include "herd/render/shader.hpp"
 
 namespace herd::render {
@@ -80,24 +81,8 @@ Result<OffscreenTarget> OffscreenTarget::create(int width, int height) {
 }
 
 Result<anim::Image> OffscreenTarget::read() const {
-  anim::Image image;
-  image.name = "frame";
-  image.width = width_;
-  image.height = height_;
-  image.channels = 4;
-  const std::size_t row = static_cast<std::size_t>(width_) * 4;
-  std::vector<std::uint8_t> bottom_up(row * static_cast<std::size_t>(height_));
-  glPixelStorei(GL_PACK_ALIGNMENT, 1);
-  glGetTextureImage(colour_.id(), 0, GL_RGBA, GL_UNSIGNED_BYTE, static_cast<GLsizei>(bottom_up.size()),
-                    bottom_up.data());
-  if (glGetError() != GL_NO_ERROR) return Error{"offscreen target: readback failed"};
-  // GL's row 0 is the bottom of the frame; images are stored top to bottom.
-  image.pixels.resize(bottom_up.size());
-  for (int y = 0; y < height_; ++y) {
-    std::copy_n(
-        bottom_up.begin() + static_cast<std::ptrdiff_t>(row * static_cast<std::size_t>(height_ - 1 - y)), row,
-        image.pixels.begin() + static_cast<std::ptrdiff_t>(row * static_cast<std::size_t>(y)));
-  }
+  Result<anim::Image> image = read_frame(framebuffer_.id(), width_, height_);
+  if (!image) return Error{"offscreen target: " + image.error().message};
   return image;
 }
 

@@ -228,19 +228,20 @@ Result<anim::Image> read_texture(std::uint32_t texture, int channels, int level)
   return image;
 }
 
-Result<anim::Image> read_window_frame(int width, int height) {
+Result<anim::Image> read_frame(std::uint32_t framebuffer, int width, int height) {
   if (width <= 0 || height <= 0) {
-    return Error{"window frame: size " + std::to_string(width) + "x" + std::to_string(height) + " is empty"};
+    return Error{"size " + std::to_string(width) + "x" + std::to_string(height) + " is empty"};
   }
   const auto row = static_cast<std::size_t>(width) * 4;
   std::vector<std::uint8_t> bottom_up(row * static_cast<std::size_t>(height));
   {
     const PixelStoreScope scope;
-    glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
-    glReadBuffer(GL_BACK);
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, framebuffer);
+    glReadBuffer(framebuffer == 0 ? GL_BACK : GL_COLOR_ATTACHMENT0);
     glReadnPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, static_cast<GLsizei>(bottom_up.size()),
                   bottom_up.data());
-    if (glGetError() != GL_NO_ERROR) return Error{"window frame: readback failed"};
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
+    if (glGetError() != GL_NO_ERROR) return Error{"readback failed"};
   }
   anim::Image image;
   image.name = "frame";

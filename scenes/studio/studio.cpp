@@ -101,8 +101,8 @@ StudioState::RecipeCheck recipe_check(const VaryModel& source) {
 }
 
 Status write_screenshot(const std::filesystem::path& file, int width, int height) {
-  Result<anim::Image> frame = render::read_window_frame(width, height);
-  if (!frame) return Error{file.string() + ": " + frame.error().message};
+  Result<anim::Image> frame = render::read_frame(0, width, height);
+  if (!frame) return Error{file.string() + ": window frame: " + frame.error().message};
   Result<std::vector<std::uint8_t>> png = anim::encode_png(*frame);
   if (!png) return Error{file.string() + ": " + png.error().message};
   return write_file(file, *png);

@@ -38,10 +38,11 @@ struct TextureLevelInfo {
 /// Reads a 2D texture level back as floats (unnormalised for float formats, 0..1 for unorm).
 [[nodiscard]] Result<FloatImage> read_texture_float(std::uint32_t texture, int channels = 0, int level = 0);
 
-/// Reads the window's frame as drawn so far (the default framebuffer's back buffer, `width` ×
-/// `height` from its bottom left) as RGBA8, rows top to bottom as seen on screen: a screenshot
-/// taken before the swap. An Error for an empty size or a failed read.
-[[nodiscard]] Result<anim::Image> read_window_frame(int width, int height);
+/// Reads a frame as drawn so far, `width` × `height` from the bottom left of `framebuffer`'s
+/// colour attachment 0 (0: the window's back buffer, a screenshot taken before the swap), as
+/// RGBA8, rows top to bottom as seen on screen. An Error ("size WxH is empty", "readback
+/// failed") for the caller to name.
+[[nodiscard]] Result<anim::Image> read_frame(std::uint32_t framebuffer, int width, int height);
 
 /// Writes a texture level to `file`: ".png" as 8-bit, ".exr" as half float; other extensions
 /// are an Error. `channels` as in read_texture.
