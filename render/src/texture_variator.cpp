@@ -388,7 +388,10 @@ Result<TargetHandle> TextureVariator::generate(const PreparedModel& model, const
                                                bool timed) const {
   if (stats != nullptr) *stats = VariationStats{};
   // Every step at once: the filter in one draw, as slices would only add their bookkeeping.
-  auto job = start(model, variation, size, owner, timed, 1, 1);
+  return run_to_end(start(model, variation, size, owner, timed, 1, 1), stats);
+}
+
+Result<TargetHandle> TextureVariator::run_to_end(Result<VariationJob> job, VariationStats* stats) {
   if (!job) return job.error();
   while (!job->done()) {
     if (Status status = job->step(); !status) return status.error();
@@ -405,12 +408,7 @@ Result<TargetHandle> TextureVariator::generate_over(const PreparedModel& model, 
     return Error{"texture variation: source: not an RGBA8 texture (" + std::to_string(level->channels) +
                  (level->channels == 1 ? " channel" : " channels") + (level->is_float ? ", float" : "") + ")"};
   }
-  auto job = start(model, variation, size, owner, false, 1, 1, source);
-  if (!job) return job.error();
-  while (!job->done()) {
-    if (Status status = job->step(); !status) return status.error();
-  }
-  return job->take();
+  return run_to_end(start(model, variation, size, owner, false, 1, 1, source));
 }
 
 Result<VariationJob> TextureVariator::begin(const PreparedModel& model, const TextureVariation& variation,

@@ -251,6 +251,8 @@ class TextureVariator {
         config_(config),
         max_texture_size_(max_texture_size) {}
 
+  // Every step of `job` (generate, generate_over), its stats into `stats` when given.
+  static Result<TargetHandle> run_to_end(Result<VariationJob> job, VariationStats* stats = nullptr);
   // The checks of a size and an owner that generate(), begin() and mask() share.
   [[nodiscard]] Status check_output(int size, OwnerId owner) const;
   // begin() with the dilating filter draw in `filter_slices` steps and the encoding in `encode_slices`,
