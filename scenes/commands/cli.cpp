@@ -89,6 +89,15 @@ std::string path_option(const ParsedArgs& args, std::string_view name, std::stri
   return std::string(*text);
 }
 
+std::optional<scenes::FrameSize> frame_size(const ParsedArgs& args) {
+  const auto text = args.value("--size");
+  if (!text) return std::nullopt;
+  Result<scenes::FrameSize> parsed = scenes::parse_frame_size(*text);
+  if (!parsed) throw UsageError("--size: " + parsed.error().message);
+  if (Status fits = scenes::check_frame_size(*parsed); !fits) throw UsageError("--size: " + fits.error().message);
+  return *parsed;
+}
+
 std::string clip_name(const ParsedArgs& args) {
   const auto text = args.value(clip_option.name);
   if (!text) return {};

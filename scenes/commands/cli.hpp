@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "herd/render/coat_encoder.hpp"
+#include "parade_options.hpp"
 
 namespace herd::cli {
 
@@ -81,6 +82,11 @@ inline constexpr OptionSpec clip_option{
 /// The value of a file or folder option (`what`: "file" or "folder", for the message); empty when
 /// not given. A usage error when given empty ("--model: expected a file name").
 [[nodiscard]] std::string path_option(const ParsedArgs& args, std::string_view name, std::string_view what = "file");
+
+/// --size WxH (parade's frames, the studio's window): nullopt when not given; a usage error for
+/// text that is no size or a size out of range (check_frame_size), found before anything is
+/// allocated.
+[[nodiscard]] std::optional<scenes::FrameSize> frame_size(const ParsedArgs& args);
 
 /// The --clip value; empty when not given. A usage error when given empty.
 [[nodiscard]] std::string clip_name(const ParsedArgs& args);

@@ -103,14 +103,7 @@ int run_parade(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
   o.recipe = path_option(args, "--recipe");
   o.clip = clip_name(args);
   o.foot_lock = !args.has(no_foot_lock_option.name);
-  if (auto size = args.value("--size")) {
-    Result<scenes::FrameSize> parsed = scenes::parse_frame_size(*size);
-    if (!parsed) throw UsageError("--size: " + parsed.error().message);
-    // Out of range is a bad command line too (exit 2), found before anything is allocated.
-    if (Status fits = scenes::check_frame_size(*parsed); !fits)
-      throw UsageError("--size: " + fits.error().message);
-    o.size = *parsed;
-  }
+  if (const std::optional<scenes::FrameSize> size = frame_size(args)) o.size = *size;
   o.texture_size = texture_size(args, 0);
   o.mask_scale = mask_scale(args);
   o.coat_format = coat_format(args);

@@ -8,7 +8,6 @@
 
 #include "commands.hpp"
 #include "herd/render/log.hpp"
-#include "parade_options.hpp"
 #include "studio.hpp"
 
 namespace herd::cli {
@@ -35,13 +34,9 @@ int run_studio_command(const ParsedArgs& args, std::ostream& out, std::ostream& 
   options.clip = clip_name(args);
   options.foot_lock = !args.has(no_foot_lock_option.name);
   options.texture_size = texture_size(args, default_texture_size);
-  if (auto size = args.value("--size")) {
-    Result<scenes::FrameSize> parsed = scenes::parse_frame_size(*size);
-    if (!parsed) throw UsageError("--size: " + parsed.error().message);
-    if (Status fits = scenes::check_frame_size(*parsed); !fits)
-      throw UsageError("--size: " + fits.error().message);
-    options.width = parsed->width;
-    options.height = parsed->height;
+  if (const std::optional<scenes::FrameSize> size = frame_size(args)) {
+    options.width = size->width;
+    options.height = size->height;
   }
   options.script = path_option(args, "--script");
   options.out = path_option(args, "--out", "folder");

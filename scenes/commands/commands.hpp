@@ -14,5 +14,6 @@ const Command& vary_command();
 const Command& parade_command();
 /// `herd soak --seconds T`: memory over time with variations off and on; CSV, PNG, JSON, verdict.
 const Command& soak_command();
+/// `herd studio`: the tuning demos and the recipe workbench on one horse, live or from a script.
 const Command& studio_command();
 }  // namespace herd::cli
