@@ -512,7 +512,7 @@ Status StudioState::toggle(std::string_view name) {
 Status StudioState::show(std::string_view panel) {
   Result<StudioPanel> found = panel_named(panel);
   if (!found) return found.error();
-  panel_ = *found;
+  show(*found);
   return Ok{};
 }
 

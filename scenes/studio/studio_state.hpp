@@ -103,6 +103,8 @@ class StudioState {
   Status toggle(std::string_view name);
   /// Shows a panel by name ("filter", "texture", "shape", "recipe").
   Status show(std::string_view panel);
+  /// The same by value (the tab bar's pick).
+  void show(StudioPanel panel) { panel_ = panel; }
   /// Reads the recipe at `path` in place of the current one (horse 0 of the same seed): the
   /// recipe's own message when it cannot, and the state is unchanged then.
   Status load_recipe(const std::filesystem::path& path);

@@ -204,7 +204,7 @@ void build_studio_ui(StudioState& state, StudioUiState& ui, const StudioTextures
       const ImGuiTabItemFlags flags =
           p == wanted && ui.shown_panel != wanted ? ImGuiTabItemFlags_SetSelected : 0;
       if (!ImGui::BeginTabItem(titles[static_cast<std::size_t>(p)], nullptr, flags)) continue;
-      if (ui.shown_panel == wanted && p != wanted) (void)state.show(to_string(static_cast<StudioPanel>(p)));
+      if (ui.shown_panel == wanted && p != wanted) state.show(static_cast<StudioPanel>(p));
       ui.shown_panel = p;
       switch (static_cast<StudioPanel>(p)) {
         case StudioPanel::filter:
