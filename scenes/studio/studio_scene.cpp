@@ -241,8 +241,9 @@ Result<StudioUpdate> StudioScene::update(const StudioState& state, StudioMoment 
     done.coat = true;
     done.preview = preview;
   }
-  if (state.view().view_texture && state.coat_revision() != s.mask_revision) {
-    s.mask_revision = state.coat_revision();
+  // The mask follows the texture panel only: a filter dragged leaves it as it is.
+  if (state.view().view_texture && state.texture_revision() != s.mask_revision) {
+    s.mask_revision = state.texture_revision();
     s.release_mask();
     if (std::optional<render::TextureModifier> spots = state.texture_modifier()) {
       Result<render::TargetHandle> mask = s.variator->mask(*s.prepared, *spots, s.texture_size, mask_owner);

@@ -229,6 +229,7 @@ Status StudioState::set_control(std::string_view path, double value) {
     Result<bool> on = as_flag(path);
     if (!on) return on.error();
     texture_.enabled = *on;
+    ++texture_revision_;
     ++coat_revision_;
     return Ok{};
   }
@@ -286,6 +287,7 @@ Status StudioState::set_control(std::string_view path, double value) {
     }
     texture_.enabled = true;
     panel_ = StudioPanel::texture;
+    ++texture_revision_;
     ++coat_revision_;
     return Ok{};
   }
@@ -313,6 +315,7 @@ Status StudioState::set_control(std::string_view path, double value) {
       field = x;
       texture_.enabled = true;
       panel_ = StudioPanel::texture;
+      ++texture_revision_;
       ++coat_revision_;
     } else {
       float& field = path == "shape.height"   ? shape_.height
@@ -468,6 +471,7 @@ Status StudioState::press_on(StudioPanel panel, std::string_view button) {
         texture_.saturation = draw(rng, random_saturation);
         texture_.enabled = true;
       }
+      ++texture_revision_;
       ++coat_revision_;
       break;
     case StudioPanel::shape:

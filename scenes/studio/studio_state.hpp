@@ -134,6 +134,8 @@ class StudioState {
   /// Changes each time coat() or skeleton() would give something new.
   [[nodiscard]] std::uint64_t coat_revision() const { return coat_revision_; }
   [[nodiscard]] std::uint64_t recipe_coat_revision() const { return recipe_coat_revision_; }
+  /// Changes each time texture_modifier() would give something new (its mask, View texture's).
+  [[nodiscard]] std::uint64_t texture_revision() const { return texture_revision_; }
   [[nodiscard]] std::uint64_t shape_revision() const { return shape_revision_; }
 
   /// The edited recipe as JSON (2-space indent, newline-terminated) that load_recipe reads back
@@ -182,6 +184,7 @@ class StudioState {
   std::uint64_t randomized_ = 0;  // presses of Randomize so far: each draws from its own stream
   std::uint64_t coat_revision_ = 0;
   std::uint64_t recipe_coat_revision_ = 0;
+  std::uint64_t texture_revision_ = 0;
   std::uint64_t shape_revision_ = 0;
   bool view_reset_ = false;
   RecipeCheck recipe_check_;

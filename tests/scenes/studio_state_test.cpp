@@ -79,7 +79,11 @@ TEST(StudioState, TheTextureTurnsOnWhenTouchedAndTakesEveryParameter) {
   EXPECT_EQ(t.bounds_falloff, 0.2f);
   EXPECT_EQ(spots->lightness, -0.4f);
   EXPECT_EQ(state.coat().modifiers.size(), state.roll().texture.modifiers.size() + 1);
+  const std::uint64_t texture = state.texture_revision();
+  ASSERT_EQ(error_of(state.set("filter.lightness", 0.3)), "ok");
+  EXPECT_EQ(state.texture_revision(), texture) << "the filter leaves the texture's mask as it is";
   ASSERT_EQ(error_of(state.press("texture.clear")), "ok");
+  EXPECT_GT(state.texture_revision(), texture);
   EXPECT_FALSE(state.texture_modifier().has_value());
 }
 
