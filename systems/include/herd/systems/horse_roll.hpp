@@ -57,8 +57,8 @@ struct HorseRoll {
 /// What a tool may hold fixed in a roll instead of drawing it (herd studio: a subsystem picked by
 /// hand, shape values set by sliders).
 struct RollOverrides {
-  std::optional<std::size_t> subsystem;  ///< an index into Recipe::subsystems (checked by the caller)
-  std::optional<ShapeValues> shape;      ///< the shape the skeleton modifiers take as their inputs
+  std::optional<std::size_t> subsystem = std::nullopt;  ///< an index into Recipe::subsystems (checked by the caller)
+  std::optional<ShapeValues> shape = std::nullopt;      ///< the shape the skeleton modifiers take as their inputs
 };
 
 /// roll_horse with what `overrides` names held fixed; every other value is drawn as roll_horse
