@@ -428,8 +428,14 @@ class StudioLoop {
 }  // namespace
 
 Result<StudioOutcome> run_studio(const StudioOptions& options, render::Logger& logger, std::ostream& err) {
+  // The recipe's text is read once: the model is checked against the recipe, the state edits it.
+  const std::filesystem::path recipe_file(options.recipe);
+  Result<std::string> text = options.recipe.empty() ? std::string(systems::builtin_recipe_json())
+                                                    : systems::read_recipe_file(recipe_file);
+  if (!text) return text.error();
   Result<systems::Recipe> recipe =
-      options.recipe.empty() ? systems::builtin_recipe() : systems::load_recipe(options.recipe);
+      systems::parse_recipe(*text, options.recipe.empty() ? systems::builtin_recipe_name : options.recipe,
+                            recipe_file.parent_path());
   if (!recipe) return recipe.error();
   std::vector<std::string> warnings;
   Result<VaryModel> source = load_vary_model(options.model, *recipe, options.texture_size, options.clip,
@@ -437,10 +443,8 @@ Result<StudioOutcome> run_studio(const StudioOptions& options, render::Logger& l
   for (const std::string& warning : warnings) err << "herd studio: warning: " << warning << '\n';
   if (!source) return source.error();
   const int frames = walk_clip_frames(source->walk);
-  Result<StudioState> state =
-      options.recipe.empty() ? StudioState::builtin(frames) : StudioState::load(options.recipe, frames);
-  if (!state) return state.error();
-  state->check_recipes_with(recipe_check(*source));
+  StudioState state = StudioState::create(std::move(*text), std::move(*recipe), recipe_file.parent_path(), frames);
+  state.check_recipes_with(recipe_check(*source));
 
   std::vector<ScriptAction> actions;
   if (!options.script.empty()) {
@@ -449,7 +453,7 @@ Result<StudioOutcome> run_studio(const StudioOptions& options, render::Logger& l
     Result<std::vector<ScriptAction>> parsed = parse_studio_script(
         std::string_view(reinterpret_cast<const char*>(text->data()), text->size()), options.script.string());
     if (!parsed) return parsed.error();
-    if (Status checked = check_studio_script(*state, *parsed, options.script.string()); !checked)
+    if (Status checked = check_studio_script(state, *parsed, options.script.string()); !checked)
       return checked.error();
     actions = std::move(*parsed);
   }
@@ -468,7 +472,7 @@ Result<StudioOutcome> run_studio(const StudioOptions& options, render::Logger& l
       StudioScene::create(std::move(*source), options.texture_size, logger, (*window)->info());
   if (!scene) return scene.error();
 
-  StudioLoop loop(options, std::move(actions), *state, **window, **scene);
+  StudioLoop loop(options, std::move(actions), state, **window, **scene);
   if (Status ran = loop.run(); !ran) return ran.error();
   if (options.stats) {
     Result<std::filesystem::path> file = output_path(loop.out(), "stats.json");

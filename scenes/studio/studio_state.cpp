@@ -6,7 +6,6 @@
 #include <limits>
 #include <utility>
 
-#include "herd/anim/file_bytes.hpp"
 #include "herd/systems/random.hpp"
 
 namespace herd::scenes {
@@ -119,12 +118,17 @@ Result<StudioState> StudioState::create(std::string document, std::string source
                                         std::filesystem::path directory, int walk_frames) {
   Result<systems::Recipe> recipe = systems::parse_recipe(document, source, directory);
   if (!recipe) return recipe.error();
+  return create(std::move(document), std::move(*recipe), std::move(directory), walk_frames);
+}
+
+StudioState StudioState::create(std::string document, systems::Recipe recipe, std::filesystem::path directory,
+                                int walk_frames) {
   StudioState state;
   // The recipe parsed, so the JSON does.
   state.document_ = nlohmann::ordered_json::parse(document);
-  state.source_ = std::move(source);
+  state.source_ = recipe.source;
   state.directory_ = std::move(directory);
-  state.recipe_ = std::move(*recipe);
+  state.recipe_ = std::move(recipe);
   state.walk_frames_ = walk_frames > 0 ? walk_frames : 1;
   state.reroll(false);
   return state;
@@ -136,9 +140,9 @@ Result<StudioState> StudioState::builtin(int walk_frames) {
 }
 
 Result<StudioState> StudioState::load(const std::filesystem::path& path, int walk_frames) {
-  Result<std::vector<std::uint8_t>> bytes = anim::read_file_bytes(path);
-  if (!bytes) return bytes.error();
-  return create(std::string(bytes->begin(), bytes->end()), path.string(), path.parent_path(), walk_frames);
+  Result<std::string> text = systems::read_recipe_file(path);
+  if (!text) return text.error();
+  return create(std::move(*text), path.string(), path.parent_path(), walk_frames);
 }
 
 Status StudioState::load_recipe(const std::filesystem::path& path) {

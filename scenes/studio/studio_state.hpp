@@ -82,6 +82,9 @@ class StudioState {
   /// frames, horse 0 of seed 1 rolled. An Error when the document does not parse to a recipe.
   [[nodiscard]] static Result<StudioState> create(std::string document, std::string source,
                                                   std::filesystem::path directory, int walk_frames);
+  /// The same for a recipe its caller has already parsed from `document` (recipe.source names it).
+  [[nodiscard]] static StudioState create(std::string document, systems::Recipe recipe,
+                                          std::filesystem::path directory, int walk_frames);
   /// The built-in parade recipe.
   [[nodiscard]] static Result<StudioState> builtin(int walk_frames);
   /// The recipe file at `path`.

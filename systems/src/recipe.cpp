@@ -698,6 +698,12 @@ Result<Recipe> parse_recipe(std::string_view text, std::string_view source_name,
 }
 
 Result<Recipe> load_recipe(const std::filesystem::path& path) {
+  Result<std::string> text = read_recipe_file(path);
+  if (!text) return text.error();
+  return parse_recipe(*text, path.string(), path.parent_path());
+}
+
+Result<std::string> read_recipe_file(const std::filesystem::path& path) {
   const std::string name = path.string();
   std::error_code ec;
   const auto status = std::filesystem::status(path, ec);
@@ -712,7 +718,7 @@ Result<Recipe> load_recipe(const std::filesystem::path& path) {
   if (!in) return Error{name + ": cannot open recipe"};
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   if (in.bad()) return Error{name + ": read error"};
-  return parse_recipe(text, name, path.parent_path());
+  return text;
 }
 
 Status add_image_masks(const Recipe& recipe, anim::Model& model, int coat_width, int coat_height) {

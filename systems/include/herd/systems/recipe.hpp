@@ -164,6 +164,10 @@ struct Recipe {
 /// name the file as `path` spells it.
 [[nodiscard]] Result<Recipe> load_recipe(const std::filesystem::path& path);
 
+/// The text of the recipe file at `path`, read as load_recipe reads it (a regular file of at most
+/// 16 MiB), for a tool that keeps the JSON as well as the recipe (herd studio edits it).
+[[nodiscard]] Result<std::string> read_recipe_file(const std::filesystem::path& path);
+
 /// Reads the recipe's image mask files and appends them to `model.masks`. Each must be one
 /// channel (a greyscale image) of `coat_width` × `coat_height` texels, the base coat's size
 /// (0 × 0: any size, for a coat with no texels to line up with); it replaces a model mask of the
