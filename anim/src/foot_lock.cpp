@@ -158,8 +158,9 @@ float contact_sliding(const Skeleton& skeleton, const Clip& clip, const Gait& ga
   const int n = static_cast<int>(std::lround(clip.duration() * samples_per_second));
   std::vector<Transform> pose(static_cast<std::size_t>(skeleton.num_joints()));
   std::vector<glm::mat4> model(pose.size());
-  // Two cycles, so a contact that wraps reads on.
-  std::vector<std::vector<glm::vec3>> path(gait.feet.size());
+  // Two cycles, so a contact that wraps reads on: each foot joint's model matrix per sample, its
+  // translation carried on by the body's travel.
+  std::vector<std::vector<glm::mat4>> path(gait.feet.size());
   SamplingJob job;
   job.clip = &clip;
   job.looping = false;
@@ -171,20 +172,29 @@ float contact_sliding(const Skeleton& skeleton, const Clip& clip, const Gait& ga
     job.run();
     LocalToModelJob{skeleton.parents(), pose, glm::mat4(1.0f), model}.run();
     for (std::size_t f = 0; f < gait.feet.size(); ++f) {
-      glm::vec3 p(model[static_cast<std::size_t>(gait.feet[f].joint)][3]);
-      if (i >= n) p += gait.root_velocity * clip.duration();  // the second cycle, a cycle on
-      if (!gait.root_motion) p += gait.forward * (gait.speed * t);
-      path[f].push_back(p);
+      glm::mat4 m = model[static_cast<std::size_t>(gait.feet[f].joint)];
+      glm::vec3 travel(0.0f);
+      if (i >= n) travel += gait.root_velocity * clip.duration();  // the second cycle, a cycle on
+      if (!gait.root_motion) travel += gait.forward * (gait.speed * t);
+      m[3] += glm::vec4(travel, 0.0f);
+      path[f].push_back(m);
     }
   }
+  // Per contact, the foot's point that stays most still (a hoof's toe as the heel lifts).
   float worst = 0.0f;
   for (std::size_t f = 0; f < gait.feet.size(); ++f) {
+    const float reach = gait.feet[f].pivot_reach;
     for (const Contact& contact : gait.feet[f].contacts) {
       const int first = static_cast<int>(std::ceil(contact.start * static_cast<float>(n)));
       int last = static_cast<int>(std::floor(contact.end * static_cast<float>(n)));
       if (last <= first) last += n;
-      for (int i = first; i <= last && i < 2 * n; ++i) {
-        const glm::vec3 d = path[f][static_cast<std::size_t>(i)] - path[f][static_cast<std::size_t>(first)];
+      last = std::min(last, 2 * n - 1);
+      if (last < first) continue;
+      const std::span<const glm::mat4> frames(path[f].data() + first, static_cast<std::size_t>(last - first + 1));
+      const glm::vec4 pivot(contact_pivot(frames, reach), 1.0f);
+      const glm::vec3 start(frames.front() * pivot);
+      for (const glm::mat4& m : frames) {
+        const glm::vec3 d = glm::vec3(m * pivot) - start;
         worst = std::max(worst, std::hypot(d.x, d.z));
       }
     }

@@ -288,6 +288,13 @@ Result<Gait> analyse_gait(const Skeleton& skeleton, const Clip& clip, const Gait
   }
   gait.ground = lowest_leaf;
   for (const Foot& foot : gait.feet) gait.ground = std::min(gait.ground, foot.lowest);
+  for (Foot& foot : gait.feet) {
+    float limb = 0.0f;  // the limb's length at rest, bone by bone from its top to the foot
+    for (int k = foot.joint; k != foot.limb_top; k = parents[static_cast<std::size_t>(k)]) {
+      limb += glm::length(skeleton.rest_pose()[static_cast<std::size_t>(k)].translation);
+    }
+    foot.pivot_reach = std::max(pivot_per_limb * limb, 2.0f * (foot.lowest - gait.ground));
+  }
 
   // Root motion: how far the body joint above all the feet gets in one cycle.
   const int body = common_ancestor(parents, gait.feet);
@@ -493,6 +500,35 @@ Result<Gait> analyse_gait(const Model& model, const Skeleton& skeleton, const Cl
   }
   gait.ground = ground;
   return result;
+}
+
+glm::vec3 contact_pivot(std::span<const glm::mat4> frames, float reach) {
+  if (frames.size() < 2 || !(reach > 0.0f)) return glm::vec3(0.0f);
+  // Minimise the spread of M_t p about its mean: with A_t = R_t - mean R and b_t = x_t - mean x,
+  // solve (sum A_t^T A_t + eps I) p = -sum A_t^T b_t; eps keeps p at the joint along directions
+  // no frame constrains (the axis of a pure rotation, every direction of a pure translation).
+  glm::mat3 mean_r(0.0f);
+  glm::vec3 mean_x(0.0f);
+  for (const glm::mat4& m : frames) {
+    mean_r += glm::mat3(m);
+    mean_x += glm::vec3(m[3]);
+  }
+  const float n = static_cast<float>(frames.size());
+  mean_r /= n;
+  mean_x /= n;
+  glm::mat3 normal(0.0f);
+  glm::vec3 rhs(0.0f);
+  for (const glm::mat4& m : frames) {
+    const glm::mat3 a = glm::mat3(m) - mean_r;
+    normal += glm::transpose(a) * a;
+    rhs -= glm::transpose(a) * (glm::vec3(m[3]) - mean_x);
+  }
+  normal += glm::mat3(1e-6f * n);
+  if (std::abs(glm::determinant(normal)) < 1e-18f) return glm::vec3(0.0f);
+  glm::vec3 p = glm::inverse(normal) * rhs;
+  const float length = glm::length(p);
+  if (length > reach) p *= reach / length;
+  return p;
 }
 
 }  // namespace herd::anim

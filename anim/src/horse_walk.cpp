@@ -37,21 +37,29 @@ float wrap01(float x) { return x - std::floor(x); }
 float smoothstep(float u) { return u * u * (3.0f - 2.0f * u); }
 
 // Shape of the gait. Fractions are of one cycle; lengths scale with the horse's leg heights.
-constexpr float duty_factor = 0.65f;         // each hoof is on the ground 65 % of the cycle
-constexpr float stride_per_height = 0.75f;   // stride (body advance per cycle) / shoulder height
-constexpr float reach_margin = 0.97f;        // legs in stance stay below 97 % of full extension
-constexpr float bob_per_height = 0.010f;     // vertical body bob, twice per cycle
+// Figures for a real horse at the walk (Back & Clayton, Equine Locomotion, 2nd ed., ch. 5-6; Hildebrand
+// 1965 for the footfall pattern): a stride of about 1.0-1.2 times the height at the withers,
+// 50-60 strides a minute, each hoof on the ground 60-65 % of the stride, the fore limb's carpus
+// straight while it carries weight, the heel lifting before the toe ("breakover") in the last
+// part of stance, and the head and neck nodding twice a stride.
+constexpr float duty_factor = 0.62f;          // each hoof is on the ground 62 % of the cycle
+constexpr float stride_per_height = 1.38f;    // stride / shoulder-joint height: 1.6 m for the built-in horse
+constexpr float breakover_fraction = 0.10f;   // the heel lifts over the last tenth of the cycle in stance
+constexpr float breakover_angle = 0.55f;      // radians the hoof has turned about its toe at lift-off
+constexpr float reach_margin = 0.985f;        // a stance leg stays below 98.5 % of full extension
 constexpr float front_lift_per_height = 0.10f;
-constexpr float hind_lift_per_height = 0.08f;
-constexpr float front_knee_flex = 1.20f;     // radians at mid-swing (carpus folds the cannon back)
-constexpr float hind_hock_flex = -0.60f;     // radians at mid-swing (hock folds the cannon forward)
-constexpr float front_hoof_pitch = 1.00f;    // radians of hoof flip at mid-swing
-constexpr float hind_hoof_pitch = 0.80f;
-constexpr float pelvis_pitch = 0.015f;       // radians
-constexpr float chest_pitch = 0.012f;
+constexpr float hind_lift_per_height = 0.085f;
+constexpr float front_knee_flex = 1.20f;      // radians at mid-swing (carpus folds the cannon back)
+constexpr float hind_hock_flex = -0.60f;      // radians at mid-swing (hock folds the cannon forward)
+constexpr float hind_stance_flex = -0.10f;    // the hock gives a little under weight at mid-stance
+constexpr float front_hoof_pitch = 0.80f;     // radians of hoof flip at mid-swing, over breakover's
+constexpr float hind_hoof_pitch = 0.55f;
+constexpr float chest_pitch = 0.012f;         // radians; the trunk's pitch follows the legs
+constexpr int girdle_smoothing = 6;           // frames: half-width of the box filter on body height
 constexpr std::array<float, 3> neck_nod = {0.035f, 0.030f, 0.060f};  // neck_1, neck_2, head
 constexpr std::array<float, 3> tail_sway = {0.10f, 0.14f, 0.18f};    // tail_1..3 about +Y
 constexpr float tail_lift = 0.04f;
+constexpr float tail_follow = 0.6f;           // how much of the croup's pitch the dock takes, late
 
 struct Leg {
   // Joints from the top of the leg down: humerus/femur, forearm/tibia, cannon, pastern, hoof.
@@ -64,23 +72,62 @@ struct Leg {
   float bend_side = 1.0f;    // which side of the top→fetlock line the second joint lies on at rest
   Yz rest_top{0.0f};
   Yz rest_sole{0.0f};
-  float centre = 0.0f;  // forward shift of the stance centre from the rest sole
+  Yz rest_toe{0.0f};
+  float centre = 0.0f;  // forward shift of the stance centre from the rest toe
   float lift = 0.0f;
   float flex = 0.0f;
   float pitch = 0.0f;
 };
 
-struct Frame {
-  std::vector<float> angle;  // local rotation about +X per joint
+// Where a hoof is at one phase of its own cycle (0 = touchdown), relative to the body: the toe's
+// height and its forward offset from the rest toe, the hoof's turn about the toe (positive lifts
+// the heel) and the flexion of the leg's lower joint.
+struct HoofState {
+  float height = 0.0f;
+  float offset = 0.0f;
+  float hoof = 0.0f;
+  float flex = 0.0f;
+  bool stance = false;
 };
 
-// Two-bone solve in the sagittal plane: places the leg so that its sole reaches `sole` with the
+HoofState hoof_state(const Leg& leg, float stride, float phase) {
+  HoofState h;
+  const float stance = duty_factor * stride;
+  if (phase <= duty_factor) {
+    h.stance = true;
+    h.offset = leg.centre + 0.5f * stance - stride * phase;
+    const float heel = (phase - (duty_factor - breakover_fraction)) / breakover_fraction;
+    h.hoof = breakover_angle * smoothstep(std::clamp(heel, 0.0f, 1.0f));
+    h.flex = leg.front ? 0.0f : hind_stance_flex * std::sin(pi * phase / duty_factor);
+  } else {
+    const float u = (phase - duty_factor) / (1.0f - duty_factor);
+    h.offset = leg.centre - 0.5f * stance + stride * smoothstep(u) - stride * (1.0f - duty_factor) * u;
+    const float arc = std::sin(pi * u);
+    h.height = leg.lift * arc;
+    h.hoof = breakover_angle * (1.0f - smoothstep(u)) + leg.pitch * arc * arc;
+    h.flex = leg.flex * arc;
+  }
+  return h;
+}
+
+// The fetlock of a hoof in `state`, its toe at `toe`: the pastern and hoof turn as one about the toe.
+Yz fetlock_at(const Leg& leg, Yz toe, float hoof) {
+  const Yz sole = toe + rotate(hoof, leg.rest_sole - leg.rest_toe);
+  return sole - rotate(hoof, leg.bone[4]) - rotate(hoof, leg.bone[3]);
+}
+
+// The length of the leg from its top joint to the fetlock at full reach with `flex` at the lower
+// joint, less the margin.
+float stance_reach(const Leg& leg, float flex) {
+  return reach_margin * (leg.upper + glm::length(leg.bone[1] + rotate(flex, leg.bone[2])));
+}
+
+// Two-bone solve in the sagittal plane: places the leg so that its toe reaches `toe` with the
 // hoof turned by `hoof_angle` (world) and the lower joint flexed by `flex`; writes the local
 // angles of the four animated leg bones given the cumulative angle of the joint above.
-void solve_leg(const Leg& leg, Yz top, float parent_angle, Yz sole, float hoof_angle, float flex,
+void solve_leg(const Leg& leg, Yz top, float parent_angle, Yz toe, float hoof_angle, float flex,
                std::vector<float>& local) {
-  const Yz coronet = sole - rotate(hoof_angle, leg.bone[4]);
-  const Yz fetlock = coronet - rotate(hoof_angle, leg.bone[3]);
+  const Yz fetlock = fetlock_at(leg, toe, hoof_angle);
   const Yz lower = leg.bone[1] + rotate(flex, leg.bone[2]);  // 2nd joint → fetlock, in its frame
   const float a = leg.upper;
   const float b = glm::length(lower);
@@ -97,6 +144,30 @@ void solve_leg(const Leg& leg, Yz top, float parent_angle, Yz sole, float hoof_a
   local[static_cast<std::size_t>(leg.joint[1])] = lower_angle - upper_angle;
   local[static_cast<std::size_t>(leg.joint[2])] = flex;
   local[static_cast<std::size_t>(leg.joint[3])] = hoof_angle - (lower_angle + flex);
+}
+
+// A cyclic signal's lower envelope made smooth: the minimum over ±2w, then two box filters of
+// ±w. Each output sample stays at or below the input there (every window it averages holds the
+// minimum of a window around that sample).
+std::vector<float> smooth_below(const std::vector<float>& x, int w) {
+  const int n = static_cast<int>(x.size());
+  auto at = [n](const std::vector<float>& v, int i) { return v[static_cast<std::size_t>(((i % n) + n) % n)]; };
+  std::vector<float> low(x.size());
+  for (int i = 0; i < n; ++i) {
+    float m = at(x, i);
+    for (int k = -2 * w; k <= 2 * w; ++k) m = std::min(m, at(x, i + k));
+    low[static_cast<std::size_t>(i)] = m;
+  }
+  for (int pass = 0; pass < 2; ++pass) {
+    std::vector<float> box(x.size());
+    for (int i = 0; i < n; ++i) {
+      float sum = 0.0f;
+      for (int k = -w; k <= w; ++k) sum += at(low, i + k);
+      box[static_cast<std::size_t>(i)] = sum / static_cast<float>(2 * w + 1);
+    }
+    low = std::move(box);
+  }
+  return low;
 }
 
 }  // namespace
@@ -160,8 +231,9 @@ Result<RawClip> build_walk_clip(const RawSkeleton& horse) {
     leg.parent = horse.joints[static_cast<std::size_t>(leg.joint[0])].parent;
     const auto p = [&](std::size_t k) { return yz(rest[static_cast<std::size_t>(leg.joint[k])]); };
     leg.rest_top = p(0);
-    leg.rest_sole = Yz(0.0f, p(4).y);
     if (!(p(4).x > 0.0f)) return Error{where + ": joint '" + std::string(leg_names[l][4]) + "' is not above the ground"};
+    leg.rest_sole = Yz(0.0f, p(4).y);
+    leg.rest_toe = Yz(0.0f, p(4).y + walk_toe_per_coronet * p(4).x);
     for (std::size_t k = 0; k < 4; ++k) leg.bone[k] = p(k + 1) - p(k);
     leg.bone[4] = leg.rest_sole - p(4);
     leg.upper = glm::length(leg.bone[0]);
@@ -171,26 +243,56 @@ Result<RawClip> build_walk_clip(const RawSkeleton& horse) {
     leg.lift = (leg.front ? front_lift_per_height : hind_lift_per_height) * height;
     leg.flex = leg.front ? front_knee_flex : hind_hock_flex;
     leg.pitch = leg.front ? front_hoof_pitch : hind_hoof_pitch;
-    // Centre the stance half-way between the rest sole and the point under the top joint.
-    leg.centre = 0.5f * (p(0).y - p(3).y);
   }
-
-  // Stride and crouch: the stance legs must reach from their top joint to the fetlock over the
-  // whole stance. Take the stride from the shoulder height, then lower the body as much as the
-  // legs need (the bend shows at elbow and stifle).
   const float shoulder_height = 0.5f * (legs[0].rest_top.x + legs[1].rest_top.x);
   const float stride = stride_per_height * shoulder_height;
-  const float bob = bob_per_height * shoulder_height;
-  float crouch = 0.0f;
-  for (const Leg& leg : legs) {
-    const float reach = reach_margin * (leg.upper + glm::length(leg.bone[1] + leg.bone[2]));
-    const Yz fetlock = leg.rest_sole - leg.bone[4] - leg.bone[3];
-    const float forward = std::abs(fetlock.y + leg.centre - leg.rest_top.y) + 0.5f * duty_factor * stride;
-    const float height = leg.rest_top.x + bob - fetlock.x;
-    if (forward >= reach) return Error{where + ": legs too short for the stride"};
-    crouch = std::max(crouch, height - std::sqrt(reach * reach - forward * forward));
+
+  // How high a stance leg lets its top joint stand, relative to its rest height, with the toe
+  // `offset` ahead of the rest toe in the body's frame.
+  auto allowed_rise = [&](const Leg& leg, const HoofState& h) {
+    const Yz fetlock = fetlock_at(leg, leg.rest_toe + Yz(h.height, h.offset), h.hoof);
+    const float reach = stance_reach(leg, h.flex);
+    const float along = leg.rest_top.y - fetlock.y;
+    if (std::abs(along) >= reach) return -1e3f;
+    return fetlock.x + std::sqrt(reach * reach - along * along) - leg.rest_top.x;
+  };
+  // Each leg's stance is centred where it asks the body to come down least: over the stance the
+  // toe goes back by duty × stride, and the heel's lift at breakover carries the fetlock forward.
+  constexpr int samples = walk_frames;
+  for (Leg& leg : legs) {
+    float best_drop = 1e9f;
+    float best_centre = 0.0f;
+    for (float centre = -0.3f * stride; centre <= 0.3f * stride; centre += 0.0025f * stride) {
+      leg.centre = centre;
+      float drop = 0.0f;
+      for (int i = 0; i <= samples; ++i) {
+        const float phase = duty_factor * static_cast<float>(i) / static_cast<float>(samples);
+        drop = std::max(drop, -allowed_rise(leg, hoof_state(leg, stride, phase)));
+      }
+      if (drop < best_drop) {
+        best_drop = drop;
+        best_centre = centre;
+      }
+    }
+    leg.centre = best_centre;
   }
-  if (crouch > 0.25f * shoulder_height) return Error{where + ": legs cannot reach the ground"};
+
+  // Body height: each girdle (shoulders, hips) stands as high as its stance legs allow, never
+  // above the rest pose, smoothed from below; the lowest dip is the crouch the stride costs.
+  std::array<std::vector<float>, 2> girdle;  // front, hind: rise of the top joints per frame
+  for (std::size_t g = 0; g < 2; ++g) {
+    std::vector<float> rise(static_cast<std::size_t>(walk_frames), 0.0f);
+    for (int f = 0; f < walk_frames; ++f) {
+      const float s = static_cast<float>(f) / static_cast<float>(walk_frames);
+      for (std::size_t l = 2 * g; l < 2 * g + 2; ++l) {
+        const HoofState h = hoof_state(legs[l], stride, wrap01(s - legs[l].touchdown));
+        if (h.stance) rise[static_cast<std::size_t>(f)] = std::min(rise[static_cast<std::size_t>(f)], allowed_rise(legs[l], h));
+      }
+    }
+    girdle[g] = smooth_below(rise, girdle_smoothing);
+    const float lowest = *std::min_element(girdle[g].begin(), girdle[g].end());
+    if (-lowest > 0.25f * shoulder_height) return Error{where + ": legs too short for the stride"};
+  }
 
   RawClip clip;
   clip.name = "walk";
@@ -207,29 +309,9 @@ Result<RawClip> build_walk_clip(const RawSkeleton& horse) {
   std::vector<Yz> position(n);
   std::vector<float> yaw(n, 0.0f);
   const glm::vec3 root_rest = horse.joints[static_cast<std::size_t>(root)].rest.translation;
-  for (int k = 0; k < keys; ++k) {
-    const float s = static_cast<float>(k % walk_frames) / static_cast<float>(walk_frames);
-    const float cycle = 2.0f * pi * s;
-    std::fill(local.begin(), local.end(), 0.0f);
-    std::fill(yaw.begin(), yaw.end(), 0.0f);
-    // Body: lowest just after each hind touchdown, pitching gently with the front/hind beats.
-    const float body_y = -crouch + bob * std::cos(2.0f * cycle - 2.0f * pi * 0.15f);
-    local[static_cast<std::size_t>(pelvis)] = pelvis_pitch * std::sin(2.0f * cycle);
-    local[static_cast<std::size_t>(chest)] = chest_pitch * std::sin(2.0f * cycle + 0.8f);
-    // Head nod twice per cycle, each joint a little after the one before.
-    for (std::size_t i = 0; i < nod.size(); ++i) {
-      local[static_cast<std::size_t>(nod[i])] =
-          neck_nod[i] * std::sin(2.0f * (cycle - 2.0f * pi * phases.fore_left) - 0.5f * static_cast<float>(i));
-    }
-    // Tail sways once per cycle, the wave travelling down the dock.
-    for (std::size_t i = 0; i < tail.size(); ++i) {
-      yaw[static_cast<std::size_t>(tail[i])] = tail_sway[i] * std::sin(cycle - 0.6f * static_cast<float>(i));
-      local[static_cast<std::size_t>(tail[i])] = tail_lift * std::sin(2.0f * cycle - 0.6f * static_cast<float>(i));
-    }
-    const glm::vec3 root_translation = root_rest + glm::vec3(0.0f, body_y, stride * static_cast<float>(k) /
-                                                                                 static_cast<float>(walk_frames));
-    // Forward kinematics of everything but the legs, in the sagittal plane (the tail's sway is
-    // about +Y and nothing below the tail matters for the legs).
+  // Forward kinematics of everything in the sagittal plane from the current local angles (the
+  // tail's sway is about +Y and nothing below the tail matters for the legs).
+  auto pose_body = [&](glm::vec3 root_translation) {
     for (std::size_t i = 0; i < n; ++i) {
       const int parent = horse.joints[i].parent;
       if (parent < 0) {
@@ -241,27 +323,73 @@ Result<RawClip> build_walk_clip(const RawSkeleton& horse) {
         cumulative[i] = cumulative[p] + local[i];
       }
     }
+  };
+  // The girdles' mean top-joint rise above rest for a body lift and pitch (about the pelvis).
+  auto girdle_rise = [&](float lift, float pitch, float advance) {
+    local[static_cast<std::size_t>(pelvis)] = pitch;
+    pose_body(root_rest + glm::vec3(0.0f, lift, advance));
+    glm::vec2 rise(0.0f);
+    for (std::size_t l = 0; l < legs.size(); ++l) {
+      rise[l < 2 ? 0 : 1] += 0.5f * (position[static_cast<std::size_t>(legs[l].joint[0])].x - legs[l].rest_top.x);
+    }
+    return rise;
+  };
+  auto chest_angle = [](float cycle) { return chest_pitch * std::sin(2.0f * cycle + 0.8f); };
+  // Body lift and pitch per frame that put both girdles at their heights: Newton's method on two
+  // unknowns, from level (a few steps; the map is nearly linear).
+  std::vector<float> body_lift(static_cast<std::size_t>(walk_frames));
+  std::vector<float> body_pitch(static_cast<std::size_t>(walk_frames));
+  for (int f = 0; f < walk_frames; ++f) {
+    std::fill(local.begin(), local.end(), 0.0f);
+    local[static_cast<std::size_t>(chest)] = chest_angle(2.0f * pi * static_cast<float>(f) / static_cast<float>(walk_frames));
+    const glm::vec2 target(girdle[0][static_cast<std::size_t>(f)], girdle[1][static_cast<std::size_t>(f)]);
+    float lift = target.y;
+    float pitch = 0.0f;
+    for (int step = 0; step < 4; ++step) {
+      const float h = 1e-3f;
+      const glm::vec2 r = girdle_rise(lift, pitch, 0.0f) - target;
+      const glm::vec2 d_lift = (girdle_rise(lift + h, pitch, 0.0f) - target - r) / h;
+      const glm::vec2 d_pitch = (girdle_rise(lift, pitch + h, 0.0f) - target - r) / h;
+      const float det = d_lift.x * d_pitch.y - d_pitch.x * d_lift.y;
+      if (std::abs(det) < 1e-9f) break;
+      lift -= (r.x * d_pitch.y - d_pitch.x * r.y) / det;
+      pitch -= (d_lift.x * r.y - r.x * d_lift.y) / det;
+    }
+    body_lift[static_cast<std::size_t>(f)] = lift;
+    body_pitch[static_cast<std::size_t>(f)] = pitch;
+  }
+
+  for (int k = 0; k < keys; ++k) {
+    const int f = k % walk_frames;
+    const float s = static_cast<float>(f) / static_cast<float>(walk_frames);
+    const float cycle = 2.0f * pi * s;
+    std::fill(local.begin(), local.end(), 0.0f);
+    std::fill(yaw.begin(), yaw.end(), 0.0f);
     const float advance = stride * static_cast<float>(k) / static_cast<float>(walk_frames);
+    const float lift = body_lift[static_cast<std::size_t>(f)];
+    const float pitch = body_pitch[static_cast<std::size_t>(f)];
+    local[static_cast<std::size_t>(chest)] = chest_angle(cycle);
+    // Head nod twice per cycle, each joint a little after the one before.
+    for (std::size_t i = 0; i < nod.size(); ++i) {
+      local[static_cast<std::size_t>(nod[i])] =
+          neck_nod[i] * std::sin(2.0f * (cycle - 2.0f * pi * phases.fore_left) - 0.5f * static_cast<float>(i));
+    }
+    // The dock follows the croup late: it keeps part of the pitch the croup had a tenth of a
+    // cycle before, and sways once a cycle, the wave travelling down the dock.
+    const float croup_before = body_pitch[static_cast<std::size_t>((f + walk_frames - walk_frames / 10) % walk_frames)];
+    for (std::size_t i = 0; i < tail.size(); ++i) {
+      yaw[static_cast<std::size_t>(tail[i])] = tail_sway[i] * std::sin(cycle - 0.6f * static_cast<float>(i));
+      local[static_cast<std::size_t>(tail[i])] = tail_lift * std::sin(2.0f * cycle - 0.6f * static_cast<float>(i)) +
+                                                 (i == 0 ? tail_follow * (croup_before - pitch) : 0.0f);
+    }
+    const glm::vec3 root_translation = root_rest + glm::vec3(0.0f, lift, advance);
+    local[static_cast<std::size_t>(pelvis)] = pitch;
+    pose_body(root_translation);
     for (const Leg& leg : legs) {
-      const float phase = wrap01(s - leg.touchdown);
-      // Sole relative to where the rest sole would be, carried forward with the root.
-      float offset = 0.0f;
-      float height = 0.0f;
-      float hoof = 0.0f;
-      float flex = 0.0f;
-      if (phase < duty_factor) {
-        offset = leg.centre + 0.5f * duty_factor * stride - stride * phase;
-      } else {
-        const float u = (phase - duty_factor) / (1.0f - duty_factor);
-        offset = leg.centre - 0.5f * duty_factor * stride + stride * smoothstep(u) - stride * (1.0f - duty_factor) * u;
-        const float arc = std::sin(pi * u);
-        height = leg.lift * arc;
-        hoof = leg.pitch * arc * arc;
-        flex = leg.flex * arc;
-      }
-      const Yz sole(height, leg.rest_sole.y + advance + offset);
+      const HoofState h = hoof_state(leg, stride, wrap01(s - leg.touchdown));
+      const Yz toe = leg.rest_toe + Yz(h.height, advance + h.offset);
       const auto top = static_cast<std::size_t>(leg.joint[0]);
-      solve_leg(leg, position[top], cumulative[static_cast<std::size_t>(leg.parent)], sole, hoof, flex, local);
+      solve_leg(leg, position[top], cumulative[static_cast<std::size_t>(leg.parent)], toe, h.hoof, h.flex, local);
     }
     for (std::size_t j = 1; j < walk_joints.size(); ++j) {
       const auto joint = static_cast<std::size_t>(animated[j]);

@@ -1,6 +1,10 @@
 #include "herd/anim/horse_walk.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <complex>
+#include <cstdio>
+#include <numbers>
 #include <array>
 #include <set>
 #include <vector>
@@ -82,7 +86,7 @@ TEST(HorseWalk, Has130FramesOn25Bones) {
   for (const RawSkeleton& raw : horses()) {
     const Walk walk(raw);
     EXPECT_EQ(walk.raw_clip.name, "walk");
-    EXPECT_FLOAT_EQ(walk.raw_clip.duration, 1.3f);  // 130 frames at 100 fps
+    EXPECT_FLOAT_EQ(walk.raw_clip.duration, 130.0f / 120.0f);  // 130 frames at 120 fps
     ASSERT_EQ(walk.raw_clip.channels.size(), 25u);
     std::set<std::string> animated;
     for (const RawChannel& channel : walk.raw_clip.channels) {
@@ -210,6 +214,185 @@ TEST(HorseWalk, NodsTheHeadAndSwaysTheTail) {
   }
   EXPECT_GT(std::asin(head_max) - std::asin(head_min), glm::radians(6.0f));
   EXPECT_GT(std::asin(tail_max) - std::asin(tail_min), glm::radians(30.0f));
+}
+
+// What a rider would measure on the walk, from the clip on a skeleton: stride, speed, each hoof's
+// footfalls and contact, the joint angles of the legs in stance and the head's and tail's motion.
+struct WalkMeasures {
+  float cycle_s = 0.0f;
+  float speed_mps = 0.0f;
+  float stride_m = 0.0f;
+  std::array<float, 4> duty{};         // fl, fr, hl, hr
+  std::array<int, 4> touchdown{};      // frame of each hoof's touchdown
+  std::array<float, 4> sliding_m{};    // how far the contact point moves over one contact
+  std::array<float, 4> clearance_m{};  // the hoof's lowest point at its highest in swing
+  float lowest_m = 0.0f;               // the lowest any hoof point goes, all cycle
+  float carpus_min_deg = 180.0f;       // the fore limbs' carpus angle in stance, its least
+  float hock_give_deg = 0.0f;          // the hind limbs' hock flexion over stance, its most
+  std::array<float, 5> head_harmonics{};  // head pitch: amplitude (deg) of harmonics 0..4
+  float tail_lag = 0.0f;               // how far tail_3's sway trails tail_1's, radians of cycle
+  float withers_drop_m = 0.0f;         // the shoulder joints' lowest point below their rest height
+};
+
+constexpr float on_ground = 0.002f;
+
+float angle_deg(glm::vec3 a, glm::vec3 at, glm::vec3 b) {
+  return glm::degrees(std::acos(std::clamp(glm::dot(glm::normalize(a - at), glm::normalize(b - at)), -1.0f, 1.0f)));
+}
+
+WalkMeasures measure_walk(const Walk& walk) {
+  WalkMeasures m;
+  const Skeleton& sk = walk.skeleton;
+  m.cycle_s = walk_duration;
+  m.speed_mps = root_velocity(walk.clip, sk.find_joint("root")).z;
+  m.stride_m = m.speed_mps * walk_duration;
+  // The toe and heel of each hoof, in the hoof joint's frame, from the sole centre below it.
+  std::array<glm::vec4, 4> toe{};
+  std::array<glm::vec4, 4> heel{};
+  for (std::size_t h = 0; h < 4; ++h) {
+    const float coronet = -walk.hooves.sole[h].y;
+    toe[h] = walk.hooves.sole[h] + glm::vec4(0.0f, 0.0f, walk_toe_per_coronet * coronet, 0.0f);
+    heel[h] = walk.hooves.sole[h] - glm::vec4(0.0f, 0.0f, 0.5f * walk_toe_per_coronet * coronet, 0.0f);
+  }
+  const auto j = [&](const char* name) { return static_cast<std::size_t>(sk.find_joint(name)); };
+  const std::array<std::array<std::size_t, 3>, 2> knees = {{{j("forearm_fl"), j("cannon_fl"), j("pastern_fl")},
+                                                            {j("forearm_fr"), j("cannon_fr"), j("pastern_fr")}}};
+  const std::array<std::array<std::size_t, 3>, 2> hocks = {{{j("tibia_hl"), j("cannon_hl"), j("pastern_hl")},
+                                                            {j("tibia_hr"), j("cannon_hr"), j("pastern_hr")}}};
+  std::vector<std::array<glm::vec3, 4>> low_point(walk_frames);
+  std::vector<std::array<bool, 4>> down(walk_frames);
+  std::vector<std::array<float, 4>> joint_angle(walk_frames);  // carpus fl, fr, hock hl, hr
+  std::vector<float> head_pitch(walk_frames);
+  std::vector<float> tail_1(walk_frames);
+  std::vector<float> tail_3(walk_frames);
+  // The shoulder joints' bind height: identity rest rotations, so it is a sum of translations.
+  float shoulder_rest_y = 0.0f;
+  for (const char* name : {"humerus_fl", "humerus_fr"}) {
+    for (int i = sk.find_joint(name); i >= 0; i = sk.parents()[static_cast<std::size_t>(i)]) {
+      shoulder_rest_y += 0.5f * walk.raw.joints[static_cast<std::size_t>(i)].rest.translation.y;
+    }
+  }
+  for (int f = 0; f < walk_frames; ++f) {
+    const std::vector<glm::mat4> model = walk.model_at(f);
+    const auto at = [&](std::size_t joint) { return glm::vec3(model[joint][3]); };
+    for (std::size_t h = 0; h < 4; ++h) {
+      const glm::mat4& hoof = model[static_cast<std::size_t>(walk.hooves.joint[h])];
+      const glm::vec3 t(hoof * toe[h]);
+      const glm::vec3 e(hoof * heel[h]);
+      // The contact point is the toe while it is down (the hoof turns about it at breakover).
+      low_point[static_cast<std::size_t>(f)][h] = t.y < on_ground || t.y <= e.y ? t : e;
+      down[static_cast<std::size_t>(f)][h] = std::min(t.y, e.y) < on_ground;
+      m.lowest_m = std::min({m.lowest_m, t.y, e.y});
+    }
+    for (std::size_t l = 0; l < 2; ++l) {
+      joint_angle[static_cast<std::size_t>(f)][l] = angle_deg(at(knees[l][0]), at(knees[l][1]), at(knees[l][2]));
+      joint_angle[static_cast<std::size_t>(f)][2 + l] = angle_deg(at(hocks[l][0]), at(hocks[l][1]), at(hocks[l][2]));
+    }
+    const glm::vec3 forward = glm::normalize(glm::vec3(model[j("head")][2]));
+    head_pitch[static_cast<std::size_t>(f)] = glm::degrees(std::asin(forward.y));
+    tail_1[static_cast<std::size_t>(f)] = glm::normalize(glm::vec3(model[j("tail_1")][2])).x;
+    tail_3[static_cast<std::size_t>(f)] = glm::normalize(glm::vec3(model[j("tail_3")][2])).x;
+    m.withers_drop_m =
+        std::max(m.withers_drop_m, shoulder_rest_y - 0.5f * (at(j("humerus_fl")).y + at(j("humerus_fr")).y));
+  }
+  for (std::size_t h = 0; h < 4; ++h) {
+    int contact_frames = 0;
+    for (int f = 0; f < walk_frames; ++f) {
+      const bool now = down[static_cast<std::size_t>(f)][h];
+      const bool before = down[static_cast<std::size_t>((f + walk_frames - 1) % walk_frames)][h];
+      contact_frames += now ? 1 : 0;
+      if (now && !before) m.touchdown[h] = f;
+    }
+    m.duty[h] = static_cast<float>(contact_frames) / static_cast<float>(walk_frames);
+    // Over one contact from its touchdown: the contact point's travel (one stride is added to
+    // frames past the loop, where the root has moved on by a stride), and in swing the height.
+    float lo = 1e9f;
+    float hi = -1e9f;
+    float swing_high = 0.0f;
+    for (int i = 0; i < walk_frames; ++i) {
+      const int f = (m.touchdown[h] + i) % walk_frames;
+      const glm::vec3 p = low_point[static_cast<std::size_t>(f)][h];
+      if (i < contact_frames) {
+        const float z = p.z + (f < m.touchdown[h] ? m.stride_m : 0.0f);
+        lo = std::min(lo, z);
+        hi = std::max(hi, z);
+      } else {
+        swing_high = std::max(swing_high, p.y);
+      }
+    }
+    m.sliding_m[h] = hi - lo;
+    m.clearance_m[h] = swing_high;
+  }
+  for (std::size_t l = 0; l < 4; ++l) {
+    float least = 360.0f;
+    float most = 0.0f;
+    for (int f = 0; f < walk_frames; ++f) {
+      if (!down[static_cast<std::size_t>(f)][l]) continue;
+      least = std::min(least, joint_angle[static_cast<std::size_t>(f)][l]);
+      most = std::max(most, joint_angle[static_cast<std::size_t>(f)][l]);
+    }
+    if (l < 2) {
+      m.carpus_min_deg = std::min(m.carpus_min_deg, least);
+    } else {
+      m.hock_give_deg = std::max(m.hock_give_deg, most - least);
+    }
+  }
+  // Harmonics of the head's pitch over the cycle, and the phase of each tail joint's sway.
+  auto harmonic = [](const std::vector<float>& x, int k) {
+    std::complex<float> sum(0.0f);
+    for (std::size_t f = 0; f < x.size(); ++f) {
+      sum += x[f] * std::polar(1.0f, -2.0f * std::numbers::pi_v<float> * static_cast<float>(k) * static_cast<float>(f) /
+                                         static_cast<float>(x.size()));
+    }
+    return sum / static_cast<float>(x.size());
+  };
+  for (int k = 0; k < 5; ++k) m.head_harmonics[static_cast<std::size_t>(k)] = (k == 0 ? 1.0f : 2.0f) * std::abs(harmonic(head_pitch, k));
+  const float lag = std::arg(harmonic(tail_1, 1)) - std::arg(harmonic(tail_3, 1));
+  m.tail_lag = std::remainder(lag, 2.0f * std::numbers::pi_v<float>);
+  return m;
+}
+
+// The figures for a real horse at the walk, measured on the built-in horse's clip.
+TEST(HorseWalk, WalksLikeARealHorse) {
+  const Walk walk(build_horse_skeleton());
+  const WalkMeasures m = measure_walk(walk);
+  EXPECT_GE(m.cycle_s, 1.0f);
+  EXPECT_LE(m.cycle_s, 1.3f);
+  EXPECT_GE(m.stride_m, 1.5f);
+  EXPECT_GE(m.speed_mps, 1.4f);
+  const std::array<const char*, 4> hoof = {"fl", "fr", "hl", "hr"};
+  for (std::size_t h = 0; h < 4; ++h) {
+    EXPECT_GE(m.duty[h], 0.55f) << hoof[h];
+    EXPECT_LE(m.duty[h], 0.70f) << hoof[h];
+    EXPECT_LT(m.sliding_m[h], 0.02f) << hoof[h];
+    EXPECT_GT(m.clearance_m[h], 0.05f) << hoof[h];  // lifts clear of the ground in swing
+  }
+  EXPECT_GT(m.lowest_m, -0.003f);  // and never sinks into it
+  // Lateral sequence LH → LF → RH → RF, each a quarter stride after the one before.
+  for (std::size_t i = 0; i < 4; ++i) {
+    const int from = m.touchdown[lateral_sequence[i]];
+    const int to = m.touchdown[lateral_sequence[(i + 1) % 4]];
+    const float offset = static_cast<float>((to - from + walk_frames) % walk_frames) / walk_frames;
+    EXPECT_NEAR(offset, 0.25f, 0.03f) << "beat " << i;
+  }
+  EXPECT_GE(m.carpus_min_deg, 170.0f);  // the fore limb straight while it carries weight
+  EXPECT_GT(m.hock_give_deg, 2.0f);     // the hind limb's small flexion under weight
+  EXPECT_LT(m.hock_give_deg, 20.0f);
+  // The head nods twice a stride: the second harmonic of its pitch leads, by a clear margin.
+  EXPECT_GT(m.head_harmonics[2], 3.0f);
+  for (const std::size_t k : {1u, 3u, 4u}) EXPECT_GT(m.head_harmonics[2], 3.0f * m.head_harmonics[k]) << k;
+  // The tail follows: the sway travels down the dock, tail_3 after tail_1.
+  EXPECT_GT(m.tail_lag, 0.3f);
+  std::printf("cycle %.3f s, stride %.3f m, speed %.3f m/s, withers drop %.3f m\n", m.cycle_s, m.stride_m,
+              m.speed_mps, m.withers_drop_m);
+  for (std::size_t h = 0; h < 4; ++h) {
+    std::printf("%s: duty %.3f, touchdown frame %d, sliding %.4f m, swing clearance %.3f m\n", hoof[h], m.duty[h],
+                m.touchdown[h], m.sliding_m[h], m.clearance_m[h]);
+  }
+  std::printf("carpus in stance >= %.1f deg, hock gives %.1f deg, head nod harmonics %.2f %.2f %.2f %.2f deg, "
+              "tail lag %.2f rad\n",
+              m.carpus_min_deg, m.hock_give_deg, m.head_harmonics[1], m.head_harmonics[2], m.head_harmonics[3],
+              m.head_harmonics[4], m.tail_lag);
 }
 
 void expect_grounded(const Walk& walk, const SkeletonModifier& modifier, const std::string& label) {

@@ -49,7 +49,7 @@ add_test(NAME herd.info.setup COMMAND herd horse --out ${herd_info_dir}/horse.gl
 set_tests_properties(herd.info.setup PROPERTIES FIXTURES_SETUP herd_info_model TIMEOUT 120)
 add_test(NAME herd.info.text COMMAND herd info ${herd_info_dir}/horse.glb)
 set_tests_properties(herd.info.text PROPERTIES FIXTURES_REQUIRED herd_info_model TIMEOUT 60
-  PASS_REGULAR_EXPRESSION "joints: 48 \\(root root\\)\n  root pelvis spine_1.*units: metres.*clips: 1\n  [^:]+: 1.300 s, 130 frames at 100 fps[^\n]*\n    locomotion: root motion, forward \\+z, [0-9.]+ m/s, stride [0-9.]+ m, ground [-0-9.]+ m\n    duty factors: hoof_fl [0-9.]+ hoof_fr [0-9.]+ hoof_hl [0-9.]+ hoof_hr [0-9.]+\n")
+  PASS_REGULAR_EXPRESSION "joints: 48 \\(root root\\)\n  root pelvis spine_1.*units: metres.*clips: 1\n  [^:]+: 1.083 s, 130 frames at 120 fps[^\n]*\n    locomotion: root motion, forward \\+z, [0-9.]+ m/s, stride [0-9.]+ m, ground [-0-9.]+ m\n    duty factors: hoof_fl [0-9.]+ hoof_fr [0-9.]+ hoof_hl [0-9.]+ hoof_hr [0-9.]+\n")
 add_test(NAME herd.info.json COMMAND herd info --json ${herd_info_dir}/horse.glb)
 set_tests_properties(herd.info.json PROPERTIES FIXTURES_REQUIRED herd_info_model TIMEOUT 60
   PASS_REGULAR_EXPRESSION "\"frames\": 130,.*\"locomotion\": {\n *\"duty_factors\": {\n *\"hoof_fl\": [0-9.]+,\n *\"hoof_fr\": [0-9.]+,\n *\"hoof_hl\": [0-9.]+,\n *\"hoof_hr\": [0-9.]+\n *},\n *\"forward\": \"\\+z\",.*\"root_motion\": true,\n *\"sliding_m\": [0-9.]+,\n *\"speed_mps\": [0-9.]+,\n *\"stride_m\": [0-9.]+,.*\"joints\": {\n *\"count\": 48,")

@@ -168,9 +168,9 @@ TEST(Parade, CoatsChangeTheFrame) {
 TEST(Parade, RecyclingHappensAndTheStatsAddUp) {
   render::MemoryLogger logger;
   ParadeOptions options = small_options(11);
-  // Three seconds of walking per frame (the walk goes about 0.67 m/s): the 24 m scene takes a
+  // 1.33 seconds of walking per frame (the walk goes about 1.48 m/s): the 24 m scene takes a
   // horse about 12 frames.
-  options.time_scale = 90.0;
+  options.time_scale = 40.0;
   options.budget.max_per_frame = 1;
   options.budget.lookahead = 2;
   options.capture = false;  // no readback needed here
@@ -665,7 +665,7 @@ TEST(ParadeCommand, TheFoxsPawsAreHeldOnTheGroundUnlessAskedNot) {
   const nlohmann::json locked = walk(true);
   EXPECT_NE(
       locked["printed"].get<std::string>().find(
-          "walks its clip 'Walk', its feet held on the ground: 5.8 cm of sliding as authored, 0.6 cm now\n"),
+          "walks its clip 'Walk', its feet held on the ground: 5.8 cm of sliding as authored, 0.5 cm now\n"),
       std::string::npos)
       << locked["printed"];
   EXPECT_EQ(locked["options"]["foot_lock"], true);

@@ -1,6 +1,7 @@
 #include "herd/systems/simulation.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <set>
 
 #include <gtest/gtest.h>
@@ -128,22 +129,31 @@ SceneConfig long_scene() {
 
 // Steps `sim` for `seconds` at 60 frames a second and measures, from the palettes, how far each
 // foot of each horse moves over the ground during each of its contacts (the phases the gait
-// found): the largest horizontal distance from where it touched down, over every contact seen
-// whole. Also returns the number of such contacts.
+// found): the largest horizontal distance its most still point (anim::contact_pivot, a hoof's
+// toe as the heel lifts) moves from where it touched down, over every contact seen whole. Also
+// returns the number of such contacts.
 std::pair<float, int> palette_sliding(Simulation& sim, herd::ecs::Registry& registry, float seconds) {
   const anim::Gait& gait = sim.assets().gait;
-  const std::span<const glm::mat4> binds = sim.assets().skeleton.inverse_binds();
-  std::vector<glm::vec4> bind_positions;
-  for (const glm::mat4& ib : binds) bind_positions.push_back(glm::inverse(ib)[3]);
+  std::vector<glm::mat4> binds;  // joint frames in the bind pose
+  for (const glm::mat4& ib : sim.assets().skeleton.inverse_binds()) binds.push_back(glm::inverse(ib));
   struct Run {
     int contact = -1;    // index into the foot's contacts, -1 while in the air
     bool whole = false;  // began within the test
-    glm::vec3 start{0.0f};
-    float spread = 0.0f;
+    std::vector<glm::mat4> frames;  // the foot joint's world matrix each frame of the contact
   };
   std::vector<Run> runs(sim.horses() * gait.feet.size());
   float worst = 0.0f;
   int contacts = 0;
+  const auto spread = [&](const Run& run, const anim::Foot& foot) {
+    const glm::vec4 pivot(anim::contact_pivot(run.frames, foot.pivot_reach), 1.0f);
+    const glm::vec3 start(run.frames.front() * pivot);
+    float most = 0.0f;
+    for (const glm::mat4& m : run.frames) {
+      const glm::vec3 p(m * pivot);
+      most = std::max(most, std::hypot(p.x - start.x, p.z - start.z));
+    }
+    return most;
+  };
   const int frames = static_cast<int>(std::lround(seconds * 60.0f));
   for (int frame = 0; frame < frames; ++frame) {
     EXPECT_TRUE(sim.step(registry, 1.0f / 60.0f));
@@ -162,15 +172,15 @@ std::pair<float, int> palette_sliding(Simulation& sim, herd::ecs::Registry& regi
         }
         Run& run = runs[a.slot * gait.feet.size() + f];
         const auto j = static_cast<std::size_t>(foot.joint);
-        const glm::vec3 p(sim.palettes()[a.slot * sim.joints() + j] * bind_positions[j]);
+        const glm::mat4 m = sim.palettes()[a.slot * sim.joints() + j] * binds[j];
         if (in != run.contact) {
           if (run.contact >= 0 && run.whole) {
-            worst = std::max(worst, run.spread);
+            worst = std::max(worst, spread(run, foot));
             ++contacts;
           }
-          run = Run{in, frame > 0, p, 0.0f};
+          run = Run{in, frame > 0, {m}};
         } else if (in >= 0) {
-          run.spread = std::max(run.spread, std::hypot(p.x - run.start.x, p.z - run.start.z));
+          run.frames.push_back(m);
         }
       }
     });
@@ -194,6 +204,7 @@ TEST(SimulationGait, TheHorsesHoovesStayPutInContact) {
   const auto [worst, contacts] = palette_sliding(sim, registry, 3.0f);
   EXPECT_GE(contacts, 16);
   EXPECT_LT(worst, 0.02f);  // metres, each horse on its own legs and stride
+  std::printf("worst contact: %.4f m over %d contacts\n", worst, contacts);  // the README's figure
 }
 
 TEST(SimulationGait, AnInPlaceWalkerFacingAnyAxisWalksWithoutSliding) {
@@ -288,6 +299,7 @@ TEST(SimulationGait, TheFoxWalksAtTheSpeedOfItsPawsWithoutSliding) {
   // as authored. Locked, each fox on its own rolled legs keeps its paws within 2 cm.
   EXPECT_LT(lock->sliding_after, 0.01f);
   EXPECT_LT(worst, 0.02f);
+  std::printf("worst contact: %.4f m over %d contacts\n", worst, contacts);  // the README's figure
 }
 #endif
 

@@ -19,9 +19,10 @@
 namespace herd::anim {
 
 /// How far the feet of `clip`, walked at `gait.speed` (in place) or by its root motion, move over
-/// the ground during their contacts: per contact, the largest horizontal distance from where the
-/// foot touched down, sampled at 240 a second; the worst over every foot and contact (model
-/// units). Zero for a gait without contacts.
+/// the ground during their contacts: per contact, the largest horizontal distance the foot's
+/// point that stays most still (contact_pivot(), within Foot::pivot_reach of the joint: a hoof's
+/// toe as its heel lifts) moves from where it touched down, sampled at 240 a second; the worst
+/// over every foot and contact (model units). Zero for a gait without contacts.
 [[nodiscard]] float contact_sliding(const Skeleton& skeleton, const Clip& clip, const Gait& gait);
 
 /// What lock_feet() did.

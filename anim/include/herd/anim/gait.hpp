@@ -13,6 +13,7 @@
 // the contact feet stand still on the ground: the mean backward speed of the feet in contact.
 
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -82,6 +83,10 @@ struct Foot {
   bool front = false;             ///< in the front half of the feet along the forward axis (4+ feet)
   float lowest = 0.0f;            ///< lowest height of the joint over the clip (model units)
   float duty_factor = 0.0f;       ///< fraction of the cycle in contact
+  /// How far from the joint the foot may pivot and still count as planted (a hoof turns about
+  /// its toe at breakover, a paw rolls on its pad): a tenth of the limb's length at rest, at
+  /// least twice the joint's lowest height above the ground.
+  float pivot_reach = 0.0f;
   std::vector<Contact> contacts;  ///< in cycle order
 };
 
@@ -116,5 +121,14 @@ struct GaitOptions {
 /// the feet's limbs carry most (linear-blend skinned), where the model has such vertices.
 [[nodiscard]] Result<Gait> analyse_gait(const Model& model, const Skeleton& skeleton, const Clip& clip,
                                         const GaitOptions& options = {});
+
+/// Foot::pivot_reach per limb length.
+inline constexpr float pivot_per_limb = 0.1f;
+
+/// The point of a foot that moves least over `frames` (the foot joint's model matrices over one
+/// contact), in the joint's frame and at most `reach` (Foot::pivot_reach) from it: the least-squares fixed point of
+/// the frames, which for a hoof turning about its toe is the toe. The joint itself (the origin)
+/// when the foot only translates or `reach` is zero.
+[[nodiscard]] glm::vec3 contact_pivot(std::span<const glm::mat4> frames, float reach);
 
 }  // namespace herd::anim

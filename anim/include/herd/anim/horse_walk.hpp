@@ -1,16 +1,19 @@
 #pragma once
 // The built-in horse's walk cycle, built from the skeleton's rest pose so the hooves really reach
 // the ground: a four-beat walk in lateral sequence (left hind, left fore, right hind, right fore,
-// a quarter cycle apart), 130 frames at 100 fps (a 1.3 s cycle, the cadence of a calm walk), with
-// head nod and tail sway.
+// a quarter cycle apart), 130 frames at 120 fps (a 1.08 s cycle, 55 strides a minute, a real
+// horse's cadence at the walk), each hoof on the ground 62 % of the cycle, with head nod and a
+// tail that follows the croup.
 //
-// Root motion: the root joint moves forward (+Z) at the walk speed, one stride per cycle (0.75 ×
-// the shoulder height: about 0.87 m, 0.67 m/s for the built-in horse; root_velocity() measures
-// it), and bobs vertically with the body, which walks a little crouched so the stance legs
-// reach over the whole stride (the bend shows at elbow and stifle); the clip's last key
+// Root motion: the root joint moves forward (+Z) at the walk speed, one stride per cycle (1.38 ×
+// the shoulder joint's height: 1.6 m and 1.48 m/s for the built-in horse; root_velocity()
+// measures it). The body rises and falls, and pitches, as far as the stance legs need to reach
+// over the stride and no further: each girdle stands at most at its rest height. The fore
+// limb's carpus stays straight in stance, the hind limb's hock gives a little, and over the last
+// part of stance the heel lifts and the hoof turns about its toe (breakover). The clip's last key
 // (frame 130) is the first pose one stride further on, so a looping player sees a seamless cycle
-// once it keeps the root's forward motion itself. In stance a hoof's sole stays at y = 0 and
-// moves backwards relative to the body at exactly the root's speed: no sliding.
+// once it keeps the root's forward motion itself. In stance a hoof's toe stays at y = 0 and moves
+// backwards relative to the body at exactly the root's speed: no sliding.
 
 #include <array>
 #include <string_view>
@@ -22,9 +25,9 @@ namespace herd::anim {
 
 /// Frames in one walk cycle.
 inline constexpr int walk_frames = 130;
-/// Frames per second the walk is authored at: 130 frames make a 1.3 s cycle, about a real horse's
-/// walking cadence (a 4.3 s cycle at 30 fps looked like slow motion).
-inline constexpr float walk_fps = 100.0f;
+/// Frames per second the walk is authored at: 130 frames make a 1.08 s cycle, a real horse's
+/// cadence at the walk (50-60 strides a minute).
+inline constexpr float walk_fps = 120.0f;
 /// Duration of one walk cycle in seconds.
 inline constexpr float walk_duration = static_cast<float>(walk_frames) / walk_fps;
 
@@ -42,6 +45,10 @@ struct WalkPhases {
   float hind_right = 0.5f;
   float fore_right = 0.75f;
 };
+
+/// How far a hoof's toe, the point it turns about at breakover, sits ahead of the hoof joint
+/// (the coronet), per the joint's rest height above the ground.
+inline constexpr float walk_toe_per_coronet = 0.92f;
 
 /// Builds the walk for a skeleton following the horse contract (names; rest rotations
 /// identity), named "walk": rotation tracks for the 24 animated bones below the root and a
