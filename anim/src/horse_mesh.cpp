@@ -487,12 +487,12 @@ Sweep body_sweep() {
       {-0.74f, 1.58f, 1.00f, 0.245f, 2.4f},
       {-0.58f, 1.585f, 0.99f, 0.26f, 2.4f},
       {-0.42f, 1.57f, 0.97f, 0.275f, 2.4f},
-      {-0.24f, 1.545f, 0.92f, 0.295f, 2.3f},
-      {-0.04f, 1.535f, 0.88f, 0.305f, 2.3f},
-      {0.16f, 1.55f, 0.87f, 0.30f, 2.3f},
-      {0.36f, 1.595f, 0.89f, 0.28f, 2.3f},
-      {0.52f, 1.60f, 0.94f, 0.25f, 2.3f},
-      {0.68f, 1.52f, 1.02f, 0.23f, 2.3f},
+      {-0.24f, 1.545f, 0.91f, 0.30f, 2.15f},
+      {-0.04f, 1.535f, 0.87f, 0.31f, 2.1f},
+      {0.16f, 1.55f, 0.855f, 0.305f, 2.15f},
+      {0.36f, 1.595f, 0.865f, 0.28f, 2.2f},
+      {0.52f, 1.605f, 0.91f, 0.25f, 2.3f},
+      {0.68f, 1.52f, 1.0f, 0.23f, 2.3f},
       {0.80f, 1.42f, 1.09f, 0.19f, 2.2f},
       {0.875f, 1.26f, 1.26f, 0.0f, 2.0f},
   }};
@@ -501,6 +501,24 @@ Sweep body_sweep() {
     const float widest = r.bottom + 0.58f * (r.top - r.bottom);
     s.keys.push_back({{0.0f, widest, r.z}, r.half_width, r.top - widest, widest - r.bottom, r.power});
   }
+  // The shoulder's muscles over the shoulder blade (withers down to the point of shoulder) and the
+  // hindquarter's round mass above the stifle stand out of the barrel's side.
+  s.displace = [](const VertexContext& c) {
+    const glm::vec3 p = c.position;
+    if (glm::length(p - c.center) < 1e-6f) return glm::vec3(0.0f);  // a pole: no side to stand out of
+    const glm::vec3 out = glm::normalize(p - c.center);
+    glm::vec3 offset(0.0f);
+    for (const float side : {1.0f, -1.0f}) {
+      const float on_side = smoothstep(0.05f, 0.2f, side * p.x);
+      const glm::vec3 a = mirror({0.2f, 1.47f, 0.5f}, side);
+      const glm::vec3 b = mirror({0.22f, 1.13f, 0.74f}, side);
+      const float t = std::clamp(glm::dot(p - a, b - a) / glm::dot(b - a, b - a), 0.0f, 1.0f);
+      const float shoulder = 1.0f - smoothstep(0.04f, 0.15f, glm::length(p - (a + t * (b - a))));
+      const float quarter = 1.0f - smoothstep(0.06f, 0.24f, glm::length(p - mirror({0.22f, 1.25f, -0.64f}, side)));
+      offset += out * (on_side * (0.016f * shoulder + 0.02f * quarter));
+    }
+    return offset;
+  };
   s.part = [](const VertexContext& c) {
     const bool under = c.up_amount() < -0.62f && c.position.z > -0.45f && c.position.z < 0.6f;
     return under ? HorsePart::belly : HorsePart::body;
@@ -548,8 +566,8 @@ Sweep neck_sweep() {
   s.keys = {
       {{0.0f, 1.25f, 0.44f}, 0.0f, 0.0f, 0.0f},     {{0.0f, 1.31f, 0.52f}, 0.14f, 0.17f, 0.16f},
       {{0.0f, 1.38f, 0.63f}, 0.16f, 0.25f, 0.23f},  {{0.0f, 1.46f, 0.77f}, 0.18f, 0.255f, 0.235f},
-      {{0.0f, 1.58f, 0.93f}, 0.145f, 0.19f, 0.20f}, {{0.0f, 1.70f, 1.07f}, 0.115f, 0.13f, 0.17f},
-      {{0.0f, 1.78f, 1.16f}, 0.10f, 0.10f, 0.15f},  {{0.0f, 1.82f, 1.21f}, 0.07f, 0.06f, 0.09f},
+      {{0.0f, 1.58f, 0.93f}, 0.145f, 0.21f, 0.19f}, {{0.0f, 1.70f, 1.07f}, 0.115f, 0.145f, 0.15f},
+      {{0.0f, 1.78f, 1.16f}, 0.10f, 0.10f, 0.13f},  {{0.0f, 1.82f, 1.21f}, 0.07f, 0.06f, 0.09f},
       {{0.0f, 1.83f, 1.23f}, 0.0f, 0.0f, 0.0f},
   };
   s.part = [](const VertexContext&) { return HorsePart::neck; };
@@ -575,9 +593,9 @@ Sweep head_sweep() {
   s.texel_scale = 1.5f;  // the face carries the eyes, muzzle and markings
   s.keys = {
       {{0.0f, 1.845f, 1.115f}, 0.0f, 0.0f, 0.0f},      {{0.0f, 1.83f, 1.13f}, 0.07f, 0.05f, 0.06f},
-      {{0.0f, 1.79f, 1.165f}, 0.105f, 0.075f, 0.125f}, {{0.0f, 1.72f, 1.22f}, 0.118f, 0.085f, 0.175f},
+      {{0.0f, 1.79f, 1.165f}, 0.105f, 0.075f, 0.125f}, {{0.0f, 1.72f, 1.22f}, 0.125f, 0.085f, 0.18f},
       {{0.0f, 1.63f, 1.29f}, 0.105f, 0.08f, 0.15f},    {{0.0f, 1.54f, 1.36f}, 0.083f, 0.07f, 0.10f},
-      {{0.0f, 1.46f, 1.42f}, 0.074f, 0.066f, 0.08f},   {{0.0f, 1.39f, 1.47f}, 0.08f, 0.068f, 0.085f},
+      {{0.0f, 1.46f, 1.42f}, 0.068f, 0.064f, 0.078f},   {{0.0f, 1.39f, 1.47f}, 0.08f, 0.068f, 0.085f},
       {{0.0f, 1.34f, 1.505f}, 0.07f, 0.052f, 0.07f},   {{0.0f, 1.315f, 1.525f}, 0.035f, 0.022f, 0.035f},
       {{0.0f, 1.31f, 1.53f}, 0.0f, 0.0f, 0.0f},
   };
@@ -587,6 +605,7 @@ Sweep head_sweep() {
 constexpr float eye_a = 0.3f;
 constexpr float eye_theta = 0.42f;
 constexpr float eye_radius = 0.032f;
+constexpr float nostril_radius = 0.022f;
 
 void finish_head(Sweep& s, const HorseLandmarks& marks) {
   s.part = [marks](const VertexContext& c) {
@@ -604,6 +623,15 @@ void finish_head(Sweep& s, const HorseLandmarks& marks) {
       if (d < 1.0f) {
         const float f = (1.0f - d * d);
         offset += glm::normalize(p - c.center) * (0.011f * f * f);
+      }
+    }
+    // The nostrils open into the muzzle, each under a flared rim.
+    for (const glm::vec3 nostril : {marks.nostril_left, marks.nostril_right}) {
+      const float d = glm::length(p - nostril) / nostril_radius;
+      if (d < 1.6f) {
+        const float hollow = d < 1.0f ? (1.0f - d * d) * (1.0f - d * d) : 0.0f;
+        const float rim = bump(d, 0.8f, 1.05f, 1.2f, 1.6f);
+        offset += glm::normalize(p - c.center) * (0.005f * rim - 0.012f * hollow);
       }
     }
     return offset;
@@ -727,13 +755,13 @@ Sweep front_leg_sweep(float side) {
       {0.60f, 1.27f, 0.12f, 0.06f, 0.08f, 0.08f},
       {0.60f, 1.13f, 0.15f, 0.08f, 0.12f, 0.12f},
       {0.565f, 0.99f, x, 0.08f, 0.10f, 0.105f},
-      {0.56f, 0.87f, x, 0.066f, 0.075f, 0.075f},
-      {0.565f, 0.7f, x, 0.05f, 0.05f, 0.052f},
-      {0.57f, 0.56f, x, 0.046f, 0.043f, 0.043f},
-      {0.572f, 0.51f, x, 0.05f, 0.048f, 0.044f},
-      {0.572f, 0.46f, x, 0.043f, 0.038f, 0.043f},
-      {0.572f, 0.37f, x, 0.034f, 0.025f, 0.045f},
-      {0.572f, 0.28f, x, 0.036f, 0.027f, 0.05f},
+      {0.56f, 0.87f, x, 0.07f, 0.085f, 0.075f},
+      {0.565f, 0.72f, x, 0.055f, 0.06f, 0.055f},
+      {0.57f, 0.58f, x, 0.043f, 0.041f, 0.04f},
+      {0.572f, 0.51f, x, 0.052f, 0.052f, 0.046f},
+      {0.572f, 0.46f, x, 0.04f, 0.034f, 0.04f},
+      {0.572f, 0.37f, x, 0.03f, 0.022f, 0.042f},
+      {0.572f, 0.28f, x, 0.031f, 0.023f, 0.046f},
       {0.575f, 0.22f, x, 0.044f, 0.036f, 0.058f},
       {0.59f, 0.175f, x, 0.037f, 0.03f, 0.04f},
       {0.608f, 0.13f, x, 0.038f, 0.034f, 0.034f},
@@ -774,12 +802,12 @@ Sweep hind_leg_sweep(float side) {
       {-0.62f, 1.25f, 0.11f, 0.07f, 0.12f, 0.13f},
       {-0.625f, 1.1f, 0.14f, 0.09f, 0.2f, 0.27f},
       {-0.645f, 0.95f, 0.17f, 0.095f, 0.18f, 0.2f},
-      {-0.69f, 0.8f, x, 0.075f, 0.095f, 0.115f},
-      {-0.725f, 0.67f, x, 0.055f, 0.06f, 0.075f},
-      {-0.742f, 0.575f, x, 0.05f, 0.05f, 0.085f},
-      {-0.74f, 0.5f, x, 0.044f, 0.045f, 0.055f},
-      {-0.728f, 0.42f, x, 0.036f, 0.03f, 0.05f},
-      {-0.712f, 0.29f, x, 0.036f, 0.03f, 0.05f},
+      {-0.69f, 0.8f, x, 0.08f, 0.09f, 0.125f},
+      {-0.725f, 0.67f, x, 0.052f, 0.052f, 0.07f},
+      {-0.742f, 0.575f, x, 0.052f, 0.05f, 0.095f},
+      {-0.74f, 0.5f, x, 0.045f, 0.042f, 0.05f},
+      {-0.728f, 0.42f, x, 0.033f, 0.027f, 0.046f},
+      {-0.712f, 0.29f, x, 0.033f, 0.027f, 0.047f},
       {-0.70f, 0.22f, x, 0.044f, 0.037f, 0.058f},
       {-0.685f, 0.175f, x, 0.037f, 0.03f, 0.04f},
       {-0.667f, 0.13f, x, 0.038f, 0.034f, 0.034f},
