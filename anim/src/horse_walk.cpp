@@ -37,8 +37,8 @@ float wrap01(float x) { return x - std::floor(x); }
 float smoothstep(float u) { return u * u * (3.0f - 2.0f * u); }
 
 // Shape of the gait. Fractions are of one cycle; lengths scale with the horse's leg heights.
-// Figures for a real horse at the walk (Back & Clayton, Equine Locomotion, 2nd ed., ch. 5-6; Hildebrand
-// 1965 for the footfall pattern): a stride of about 1.0-1.2 times the height at the withers,
+// Figures for a real horse at the walk (Back & Clayton, Equine Locomotion; Hildebrand, Science
+// 1965, for the footfall pattern): a stride of about 1.0-1.2 times the height at the withers,
 // 50-60 strides a minute, each hoof on the ground 60-65 % of the stride, the fore limb's carpus
 // straight while it carries weight, the heel lifting before the toe ("breakover") in the last
 // part of stance, and the head and neck nodding twice a stride.
@@ -54,7 +54,7 @@ constexpr float hind_hock_flex = -0.60f;      // radians at mid-swing (hock fold
 constexpr float hind_stance_flex = -0.10f;    // the hock gives a little under weight at mid-stance
 constexpr float front_hoof_pitch = 0.80f;     // radians of hoof flip at mid-swing, over breakover's
 constexpr float hind_hoof_pitch = 0.55f;
-constexpr float chest_pitch = 0.012f;         // radians; the trunk's pitch follows the legs
+constexpr float chest_pitch = 0.012f;         // radians, twice a cycle; the trunk's pitch comes from the legs
 constexpr int girdle_smoothing = 6;           // frames: half-width of the box filter on body height
 constexpr std::array<float, 3> neck_nod = {0.035f, 0.030f, 0.060f};  // neck_1, neck_2, head
 constexpr std::array<float, 3> tail_sway = {0.10f, 0.14f, 0.18f};    // tail_1..3 about +Y
@@ -110,7 +110,7 @@ HoofState hoof_state(const Leg& leg, float stride, float phase) {
   return h;
 }
 
-// The fetlock of a hoof in `state`, its toe at `toe`: the pastern and hoof turn as one about the toe.
+// The fetlock with the toe at `toe` and the hoof turned by `hoof`: pastern and hoof turn as one about the toe.
 Yz fetlock_at(const Leg& leg, Yz toe, float hoof) {
   const Yz sole = toe + rotate(hoof, leg.rest_sole - leg.rest_toe);
   return sole - rotate(hoof, leg.bone[4]) - rotate(hoof, leg.bone[3]);
@@ -325,9 +325,9 @@ Result<RawClip> build_walk_clip(const RawSkeleton& horse) {
     }
   };
   // The girdles' mean top-joint rise above rest for a body lift and pitch (about the pelvis).
-  auto girdle_rise = [&](float lift, float pitch, float advance) {
+  auto girdle_rise = [&](float lift, float pitch) {
     local[static_cast<std::size_t>(pelvis)] = pitch;
-    pose_body(root_rest + glm::vec3(0.0f, lift, advance));
+    pose_body(root_rest + glm::vec3(0.0f, lift, 0.0f));
     glm::vec2 rise(0.0f);
     for (std::size_t l = 0; l < legs.size(); ++l) {
       rise[l < 2 ? 0 : 1] += 0.5f * (position[static_cast<std::size_t>(legs[l].joint[0])].x - legs[l].rest_top.x);
@@ -347,9 +347,9 @@ Result<RawClip> build_walk_clip(const RawSkeleton& horse) {
     float pitch = 0.0f;
     for (int step = 0; step < 4; ++step) {
       const float h = 1e-3f;
-      const glm::vec2 r = girdle_rise(lift, pitch, 0.0f) - target;
-      const glm::vec2 d_lift = (girdle_rise(lift + h, pitch, 0.0f) - target - r) / h;
-      const glm::vec2 d_pitch = (girdle_rise(lift, pitch + h, 0.0f) - target - r) / h;
+      const glm::vec2 r = girdle_rise(lift, pitch) - target;
+      const glm::vec2 d_lift = (girdle_rise(lift + h, pitch) - target - r) / h;
+      const glm::vec2 d_pitch = (girdle_rise(lift, pitch + h) - target - r) / h;
       const float det = d_lift.x * d_pitch.y - d_pitch.x * d_lift.y;
       if (std::abs(det) < 1e-9f) break;
       lift -= (r.x * d_pitch.y - d_pitch.x * r.y) / det;

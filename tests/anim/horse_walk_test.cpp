@@ -395,6 +395,57 @@ TEST(HorseWalk, WalksLikeARealHorse) {
               m.head_harmonics[4], m.tail_lag);
 }
 
+// No candy-wrapping at the legs' joints: near each joint the skin keeps its spread about the
+// joint (the mean distance of the vertices there from it) over the whole cycle, within 15 % of
+// the bind pose's, the way a flexed joint of real flesh keeps its volume. The elbows are not in
+// the list yet: there the skin over the point of the elbow, which the barrel binds to the
+// humerus, stretches to 1.6 times its spread when the fore limb reaches forward (issue 21 is
+// open for it).
+TEST(HorseWalk, TheSkinKeepsItsVolumeAtTheLegJointsOverTheCycle) {
+  const HorseBody body = build_horse_body();
+  const Walk walk(body.skeleton);
+  const Primitive& mesh = body.mesh;
+  std::vector<glm::mat4> inverse_bind;
+  for (const RawJoint& joint : body.skeleton.joints) inverse_bind.push_back(joint.inverse_bind);
+  for (const char* name : {"cannon_fl", "pastern_fl", "cannon_fr", "pastern_fr", "tibia_hl", "cannon_hl", "pastern_hl", "tibia_hr", "cannon_hr", "pastern_hr"}) {
+    const int joint = walk.skeleton.find_joint(name);
+    const int parent = walk.skeleton.parents()[static_cast<std::size_t>(joint)];
+    const glm::vec3 centre(glm::inverse(inverse_bind[static_cast<std::size_t>(joint)])[3]);
+    std::vector<std::size_t> near;  // vertices of the two bones about the joint, close to it
+    for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
+      const int strongest = mesh.joints[v][0];
+      if ((strongest == joint || strongest == parent) && glm::length(mesh.positions[v] - centre) < 0.08f) {
+        near.push_back(v);
+      }
+    }
+    ASSERT_GT(near.size(), 20u) << name;
+    float rest = 0.0f;
+    for (const std::size_t v : near) rest += glm::length(mesh.positions[v] - centre);
+    rest /= static_cast<float>(near.size());
+    float least = 1e9f;
+    float most = 0.0f;
+    for (int f = 0; f < walk_frames; f += 2) {
+      const std::vector<glm::mat4> model = walk.model_at(f);
+      const glm::vec3 posed_centre(model[static_cast<std::size_t>(joint)][3]);
+      float spread = 0.0f;
+      for (const std::size_t v : near) {
+        glm::vec3 p(0.0f);
+        for (int i = 0; i < 4; ++i) {
+          const auto j = static_cast<std::size_t>(mesh.joints[v][static_cast<std::size_t>(i)]);
+          p += mesh.weights[v][i] * glm::vec3(model[j] * inverse_bind[j] * glm::vec4(mesh.positions[v], 1.0f));
+        }
+        spread += glm::length(p - posed_centre);
+      }
+      spread /= static_cast<float>(near.size());
+      least = std::min(least, spread / rest);
+      most = std::max(most, spread / rest);
+    }
+    EXPECT_GT(least, 0.85f) << name;
+    EXPECT_LT(most, 1.15f) << name;
+    std::printf("%s: skin spread %.3f..%.3f of rest over the cycle (%zu vertices)\n", name, least, most, near.size());
+  }
+}
+
 void expect_grounded(const Walk& walk, const SkeletonModifier& modifier, const std::string& label) {
   const std::vector<Transform> shape = modifier.apply(walk.skeleton).value();
   const Result<Locomotion> locomotion = compute_locomotion(walk.skeleton, shape);
