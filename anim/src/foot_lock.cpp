@@ -191,12 +191,7 @@ float contact_sliding(const Skeleton& skeleton, const Clip& clip, const Gait& ga
       last = std::min(last, 2 * n - 1);
       if (last < first) continue;
       const std::span<const glm::mat4> frames(path[f].data() + first, static_cast<std::size_t>(last - first + 1));
-      const glm::vec4 pivot(contact_pivot(frames, reach), 1.0f);
-      const glm::vec3 start(frames.front() * pivot);
-      for (const glm::mat4& m : frames) {
-        const glm::vec3 d = glm::vec3(m * pivot) - start;
-        worst = std::max(worst, std::hypot(d.x, d.z));
-      }
+      worst = std::max(worst, contact_travel(frames, reach));
     }
   }
   return worst;

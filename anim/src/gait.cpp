@@ -531,4 +531,16 @@ glm::vec3 contact_pivot(std::span<const glm::mat4> frames, float reach) {
   return p;
 }
 
+float contact_travel(std::span<const glm::mat4> frames, float reach) {
+  if (frames.empty()) return 0.0f;
+  const glm::vec4 pivot(contact_pivot(frames, reach), 1.0f);
+  const glm::vec3 start(frames.front() * pivot);
+  float most = 0.0f;
+  for (const glm::mat4& m : frames) {
+    const glm::vec3 d = glm::vec3(m * pivot) - start;
+    most = std::max(most, std::hypot(d.x, d.z));
+  }
+  return most;
+}
+
 }  // namespace herd::anim

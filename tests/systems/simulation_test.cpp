@@ -129,7 +129,7 @@ SceneConfig long_scene() {
 
 // Steps `sim` for `seconds` at 60 frames a second and measures, from the palettes, how far each
 // foot of each horse moves over the ground during each of its contacts (the phases the gait
-// found): the largest horizontal distance its most still point (anim::contact_pivot, a hoof's
+// found): anim::contact_travel, the largest horizontal distance its most still point (a hoof's
 // toe as the heel lifts) moves from where it touched down, over every contact seen whole. Also
 // returns the number of such contacts.
 std::pair<float, int> palette_sliding(Simulation& sim, herd::ecs::Registry& registry, float seconds) {
@@ -144,16 +144,6 @@ std::pair<float, int> palette_sliding(Simulation& sim, herd::ecs::Registry& regi
   std::vector<Run> runs(sim.horses() * gait.feet.size());
   float worst = 0.0f;
   int contacts = 0;
-  const auto spread = [&](const Run& run, const anim::Foot& foot) {
-    const glm::vec4 pivot(anim::contact_pivot(run.frames, foot.pivot_reach), 1.0f);
-    const glm::vec3 start(run.frames.front() * pivot);
-    float most = 0.0f;
-    for (const glm::mat4& m : run.frames) {
-      const glm::vec3 p(m * pivot);
-      most = std::max(most, std::hypot(p.x - start.x, p.z - start.z));
-    }
-    return most;
-  };
   const int frames = static_cast<int>(std::lround(seconds * 60.0f));
   for (int frame = 0; frame < frames; ++frame) {
     EXPECT_TRUE(sim.step(registry, 1.0f / 60.0f));
@@ -175,7 +165,7 @@ std::pair<float, int> palette_sliding(Simulation& sim, herd::ecs::Registry& regi
         const glm::mat4 m = sim.palettes()[a.slot * sim.joints() + j] * binds[j];
         if (in != run.contact) {
           if (run.contact >= 0 && run.whole) {
-            worst = std::max(worst, spread(run, foot));
+            worst = std::max(worst, anim::contact_travel(run.frames, foot.pivot_reach));
             ++contacts;
           }
           run = Run{in, frame > 0, {m}};

@@ -131,4 +131,8 @@ inline constexpr float pivot_per_limb = 0.1f;
 /// when the foot only translates or `reach` is zero.
 [[nodiscard]] glm::vec3 contact_pivot(std::span<const glm::mat4> frames, float reach);
 
+/// How far a foot slides over one contact: the largest horizontal (x, z) distance its
+/// contact_pivot(frames, reach) moves from where it is in the first frame.
+[[nodiscard]] float contact_travel(std::span<const glm::mat4> frames, float reach);
+
 }  // namespace herd::anim
