@@ -190,7 +190,8 @@ float contact_sliding(const Skeleton& skeleton, const Clip& clip, const Gait& ga
       if (last <= first) last += n;
       last = std::min(last, 2 * n - 1);
       if (last < first) continue;
-      const std::span<const glm::mat4> frames(path[f].data() + first, static_cast<std::size_t>(last - first + 1));
+      const std::span<const glm::mat4> frames(path[f].data() + first,
+                                              static_cast<std::size_t>(last - first + 1));
       worst = std::max(worst, contact_travel(frames, reach));
     }
   }

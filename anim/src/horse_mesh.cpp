@@ -514,7 +514,8 @@ Sweep body_sweep() {
       const glm::vec3 b = mirror({0.22f, 1.13f, 0.74f}, side);
       const float t = std::clamp(glm::dot(p - a, b - a) / glm::dot(b - a, b - a), 0.0f, 1.0f);
       const float shoulder = 1.0f - smoothstep(0.04f, 0.15f, glm::length(p - (a + t * (b - a))));
-      const float quarter = 1.0f - smoothstep(0.06f, 0.24f, glm::length(p - mirror({0.22f, 1.25f, -0.64f}, side)));
+      const float quarter =
+          1.0f - smoothstep(0.06f, 0.24f, glm::length(p - mirror({0.22f, 1.25f, -0.64f}, side)));
       offset += out * (on_side * (0.016f * shoulder + 0.02f * quarter));
     }
     return offset;
@@ -595,7 +596,7 @@ Sweep head_sweep() {
       {{0.0f, 1.845f, 1.115f}, 0.0f, 0.0f, 0.0f},      {{0.0f, 1.83f, 1.13f}, 0.07f, 0.05f, 0.06f},
       {{0.0f, 1.79f, 1.165f}, 0.105f, 0.075f, 0.125f}, {{0.0f, 1.72f, 1.22f}, 0.125f, 0.085f, 0.18f},
       {{0.0f, 1.63f, 1.29f}, 0.105f, 0.08f, 0.15f},    {{0.0f, 1.54f, 1.36f}, 0.083f, 0.07f, 0.10f},
-      {{0.0f, 1.46f, 1.42f}, 0.068f, 0.064f, 0.078f},   {{0.0f, 1.39f, 1.47f}, 0.08f, 0.068f, 0.085f},
+      {{0.0f, 1.46f, 1.42f}, 0.068f, 0.064f, 0.078f},  {{0.0f, 1.39f, 1.47f}, 0.08f, 0.068f, 0.085f},
       {{0.0f, 1.34f, 1.505f}, 0.07f, 0.052f, 0.07f},   {{0.0f, 1.315f, 1.525f}, 0.035f, 0.022f, 0.035f},
       {{0.0f, 1.31f, 1.53f}, 0.0f, 0.0f, 0.0f},
   };

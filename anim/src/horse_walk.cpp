@@ -42,24 +42,24 @@ float smoothstep(float u) { return u * u * (3.0f - 2.0f * u); }
 // 50-60 strides a minute, each hoof on the ground 60-65 % of the stride, the fore limb's carpus
 // straight while it carries weight, the heel lifting before the toe ("breakover") in the last
 // part of stance, and the head and neck nodding twice a stride.
-constexpr float duty_factor = 0.62f;          // each hoof is on the ground 62 % of the cycle
-constexpr float stride_per_height = 1.38f;    // stride / shoulder-joint height: 1.6 m for the built-in horse
-constexpr float breakover_fraction = 0.10f;   // the heel lifts over the last tenth of the cycle in stance
-constexpr float breakover_angle = 0.55f;      // radians the hoof has turned about its toe at lift-off
-constexpr float reach_margin = 0.985f;        // a stance leg stays below 98.5 % of full extension
+constexpr float duty_factor = 0.62f;         // each hoof is on the ground 62 % of the cycle
+constexpr float stride_per_height = 1.38f;   // stride / shoulder-joint height: 1.6 m for the built-in horse
+constexpr float breakover_fraction = 0.10f;  // the heel lifts over the last tenth of the cycle in stance
+constexpr float breakover_angle = 0.55f;     // radians the hoof has turned about its toe at lift-off
+constexpr float reach_margin = 0.985f;       // a stance leg stays below 98.5 % of full extension
 constexpr float front_lift_per_height = 0.10f;
 constexpr float hind_lift_per_height = 0.085f;
-constexpr float front_knee_flex = 1.20f;      // radians at mid-swing (carpus folds the cannon back)
-constexpr float hind_hock_flex = -0.60f;      // radians at mid-swing (hock folds the cannon forward)
-constexpr float hind_stance_flex = -0.10f;    // the hock gives a little under weight at mid-stance
-constexpr float front_hoof_pitch = 0.80f;     // radians of hoof flip at mid-swing, over breakover's
+constexpr float front_knee_flex = 1.20f;    // radians at mid-swing (carpus folds the cannon back)
+constexpr float hind_hock_flex = -0.60f;    // radians at mid-swing (hock folds the cannon forward)
+constexpr float hind_stance_flex = -0.10f;  // the hock gives a little under weight at mid-stance
+constexpr float front_hoof_pitch = 0.80f;   // radians of hoof flip at mid-swing, over breakover's
 constexpr float hind_hoof_pitch = 0.55f;
-constexpr float chest_pitch = 0.012f;         // radians, twice a cycle; the trunk's pitch comes from the legs
-constexpr int girdle_smoothing = 6;           // frames: half-width of the box filter on body height
+constexpr float chest_pitch = 0.012f;  // radians, twice a cycle; the trunk's pitch comes from the legs
+constexpr int girdle_smoothing = 6;    // frames: half-width of the box filter on body height
 constexpr std::array<float, 3> neck_nod = {0.035f, 0.030f, 0.060f};  // neck_1, neck_2, head
 constexpr std::array<float, 3> tail_sway = {0.10f, 0.14f, 0.18f};    // tail_1..3 about +Y
 constexpr float tail_lift = 0.04f;
-constexpr float tail_follow = 0.6f;           // how much of the croup's pitch the dock takes, late
+constexpr float tail_follow = 0.6f;  // how much of the croup's pitch the dock takes, late
 
 struct Leg {
   // Joints from the top of the leg down: humerus/femur, forearm/tibia, cannon, pastern, hoof.
@@ -69,7 +69,7 @@ struct Leg {
   bool front = true;
   std::array<Yz, 5> bone{};  // rest vectors: top→2nd, 2nd→3rd, 3rd→fetlock, fetlock→coronet, coronet→sole
   float upper = 0.0f;        // |bone 0|
-  float bend_side = 1.0f;    // which side of the top→fetlock line the second joint lies on at rest
+  float bend_side = 1.0f;  // which side of the top→fetlock line the second joint lies on at rest
   Yz rest_top{0.0f};
   Yz rest_sole{0.0f};
   Yz rest_toe{0.0f};
@@ -110,7 +110,8 @@ HoofState hoof_state(const Leg& leg, float stride, float phase) {
   return h;
 }
 
-// The fetlock with the toe at `toe` and the hoof turned by `hoof`: pastern and hoof turn as one about the toe.
+// The fetlock with the toe at `toe` and the hoof turned by `hoof`: pastern and hoof turn as one about the
+// toe.
 Yz fetlock_at(const Leg& leg, Yz toe, float hoof) {
   const Yz sole = toe + rotate(hoof, leg.rest_sole - leg.rest_toe);
   return sole - rotate(hoof, leg.bone[4]) - rotate(hoof, leg.bone[3]);
@@ -151,7 +152,9 @@ void solve_leg(const Leg& leg, Yz top, float parent_angle, Yz toe, float hoof_an
 // minimum of a window around that sample).
 std::vector<float> smooth_below(const std::vector<float>& x, int w) {
   const int n = static_cast<int>(x.size());
-  auto at = [n](const std::vector<float>& v, int i) { return v[static_cast<std::size_t>(((i % n) + n) % n)]; };
+  auto at = [n](const std::vector<float>& v, int i) {
+    return v[static_cast<std::size_t>(((i % n) + n) % n)];
+  };
   std::vector<float> low(x.size());
   for (int i = 0; i < n; ++i) {
     float m = at(x, i);
@@ -187,13 +190,15 @@ Result<RawClip> build_walk_clip(const RawSkeleton& horse) {
   for (std::size_t i = 0; i < n; ++i) {
     const RawJoint& joint = horse.joints[i];
     const glm::quat q = joint.rest.rotation;
-    if (std::abs(std::abs(q.w) - 1.0f) > 1e-4f || glm::any(glm::greaterThan(glm::abs(joint.rest.scale - 1.0f), glm::vec3(1e-4f)))) {
+    if (std::abs(std::abs(q.w) - 1.0f) > 1e-4f ||
+        glm::any(glm::greaterThan(glm::abs(joint.rest.scale - 1.0f), glm::vec3(1e-4f)))) {
       return Error{where + ": joint '" + joint.name + "': rest rotation or scale is not identity"};
     }
     if (joint.parent >= static_cast<int>(i) || joint.parent < -1) {
       return Error{where + ": joint '" + joint.name + "': parent does not come first"};
     }
-    rest[i] = joint.rest.translation + (joint.parent < 0 ? glm::vec3(0.0f) : rest[static_cast<std::size_t>(joint.parent)]);
+    rest[i] = joint.rest.translation +
+              (joint.parent < 0 ? glm::vec3(0.0f) : rest[static_cast<std::size_t>(joint.parent)]);
   }
   std::array<int, walk_joints.size()> animated{};
   for (std::size_t j = 0; j < walk_joints.size(); ++j) {
@@ -205,7 +210,8 @@ Result<RawClip> build_walk_clip(const RawSkeleton& horse) {
   const int chest = animated[2];
   const std::array<int, 3> nod = {animated[3], animated[4], animated[5]};
   const std::array<int, 3> tail = {animated[6], animated[7], animated[8]};
-  if (horse.joints[static_cast<std::size_t>(root)].parent != -1) return Error{where + ": joint 'root' has a parent"};
+  if (horse.joints[static_cast<std::size_t>(root)].parent != -1)
+    return Error{where + ": joint 'root' has a parent"};
 
   WalkPhases phases;
   std::array<Leg, 4> legs;
@@ -215,7 +221,8 @@ Result<RawClip> build_walk_clip(const RawSkeleton& horse) {
       {"femur_hl", "tibia_hl", "cannon_hl", "pastern_hl", "hoof_hl"},
       {"femur_hr", "tibia_hr", "cannon_hr", "pastern_hr", "hoof_hr"},
   }};
-  const std::array<float, 4> touchdowns = {phases.fore_left, phases.fore_right, phases.hind_left, phases.hind_right};
+  const std::array<float, 4> touchdowns = {phases.fore_left, phases.fore_right, phases.hind_left,
+                                           phases.hind_right};
   for (std::size_t l = 0; l < legs.size(); ++l) {
     Leg& leg = legs[l];
     for (std::size_t k = 0; k < 5; ++k) {
@@ -231,7 +238,8 @@ Result<RawClip> build_walk_clip(const RawSkeleton& horse) {
     leg.parent = horse.joints[static_cast<std::size_t>(leg.joint[0])].parent;
     const auto p = [&](std::size_t k) { return yz(rest[static_cast<std::size_t>(leg.joint[k])]); };
     leg.rest_top = p(0);
-    if (!(p(4).x > 0.0f)) return Error{where + ": joint '" + std::string(leg_names[l][4]) + "' is not above the ground"};
+    if (!(p(4).x > 0.0f))
+      return Error{where + ": joint '" + std::string(leg_names[l][4]) + "' is not above the ground"};
     leg.rest_sole = Yz(0.0f, p(4).y);
     leg.rest_toe = Yz(0.0f, p(4).y + walk_toe_per_coronet * p(4).x);
     for (std::size_t k = 0; k < 4; ++k) leg.bone[k] = p(k + 1) - p(k);
@@ -286,7 +294,9 @@ Result<RawClip> build_walk_clip(const RawSkeleton& horse) {
       const float s = static_cast<float>(f) / static_cast<float>(walk_frames);
       for (std::size_t l = 2 * g; l < 2 * g + 2; ++l) {
         const HoofState h = hoof_state(legs[l], stride, wrap01(s - legs[l].touchdown));
-        if (h.stance) rise[static_cast<std::size_t>(f)] = std::min(rise[static_cast<std::size_t>(f)], allowed_rise(legs[l], h));
+        if (h.stance)
+          rise[static_cast<std::size_t>(f)] =
+              std::min(rise[static_cast<std::size_t>(f)], allowed_rise(legs[l], h));
       }
     }
     girdle[g] = smooth_below(rise, girdle_smoothing);
@@ -330,7 +340,8 @@ Result<RawClip> build_walk_clip(const RawSkeleton& horse) {
     pose_body(root_rest + glm::vec3(0.0f, lift, 0.0f));
     glm::vec2 rise(0.0f);
     for (std::size_t l = 0; l < legs.size(); ++l) {
-      rise[l < 2 ? 0 : 1] += 0.5f * (position[static_cast<std::size_t>(legs[l].joint[0])].x - legs[l].rest_top.x);
+      rise[l < 2 ? 0 : 1] +=
+          0.5f * (position[static_cast<std::size_t>(legs[l].joint[0])].x - legs[l].rest_top.x);
     }
     return rise;
   };
@@ -341,7 +352,8 @@ Result<RawClip> build_walk_clip(const RawSkeleton& horse) {
   std::vector<float> body_pitch(static_cast<std::size_t>(walk_frames));
   for (int f = 0; f < walk_frames; ++f) {
     std::fill(local.begin(), local.end(), 0.0f);
-    local[static_cast<std::size_t>(chest)] = chest_angle(2.0f * pi * static_cast<float>(f) / static_cast<float>(walk_frames));
+    local[static_cast<std::size_t>(chest)] =
+        chest_angle(2.0f * pi * static_cast<float>(f) / static_cast<float>(walk_frames));
     const glm::vec2 target(girdle[0][static_cast<std::size_t>(f)], girdle[1][static_cast<std::size_t>(f)]);
     float lift = target.y;
     float pitch = 0.0f;
@@ -372,15 +384,18 @@ Result<RawClip> build_walk_clip(const RawSkeleton& horse) {
     // Head nod twice per cycle, each joint a little after the one before.
     for (std::size_t i = 0; i < nod.size(); ++i) {
       local[static_cast<std::size_t>(nod[i])] =
-          neck_nod[i] * std::sin(2.0f * (cycle - 2.0f * pi * phases.fore_left) - 0.5f * static_cast<float>(i));
+          neck_nod[i] *
+          std::sin(2.0f * (cycle - 2.0f * pi * phases.fore_left) - 0.5f * static_cast<float>(i));
     }
     // The dock follows the croup late: it keeps part of the pitch the croup had a tenth of a
     // cycle before, and sways once a cycle, the wave travelling down the dock.
-    const float croup_before = body_pitch[static_cast<std::size_t>((f + walk_frames - walk_frames / 10) % walk_frames)];
+    const float croup_before =
+        body_pitch[static_cast<std::size_t>((f + walk_frames - walk_frames / 10) % walk_frames)];
     for (std::size_t i = 0; i < tail.size(); ++i) {
       yaw[static_cast<std::size_t>(tail[i])] = tail_sway[i] * std::sin(cycle - 0.6f * static_cast<float>(i));
-      local[static_cast<std::size_t>(tail[i])] = tail_lift * std::sin(2.0f * cycle - 0.6f * static_cast<float>(i)) +
-                                                 (i == 0 ? tail_follow * (croup_before - pitch) : 0.0f);
+      local[static_cast<std::size_t>(tail[i])] =
+          tail_lift * std::sin(2.0f * cycle - 0.6f * static_cast<float>(i)) +
+          (i == 0 ? tail_follow * (croup_before - pitch) : 0.0f);
     }
     const glm::vec3 root_translation = root_rest + glm::vec3(0.0f, lift, advance);
     local[static_cast<std::size_t>(pelvis)] = pitch;
@@ -389,7 +404,8 @@ Result<RawClip> build_walk_clip(const RawSkeleton& horse) {
       const HoofState h = hoof_state(leg, stride, wrap01(s - leg.touchdown));
       const Yz toe = leg.rest_toe + Yz(h.height, advance + h.offset);
       const auto top = static_cast<std::size_t>(leg.joint[0]);
-      solve_leg(leg, position[top], cumulative[static_cast<std::size_t>(leg.parent)], toe, h.hoof, h.flex, local);
+      solve_leg(leg, position[top], cumulative[static_cast<std::size_t>(leg.parent)], toe, h.hoof, h.flex,
+                local);
     }
     for (std::size_t j = 1; j < walk_joints.size(); ++j) {
       const auto joint = static_cast<std::size_t>(animated[j]);
@@ -399,9 +415,11 @@ Result<RawClip> build_walk_clip(const RawSkeleton& horse) {
     }
     root_values.insert(root_values.end(), {root_translation.x, root_translation.y, root_translation.z});
   }
-  clip.channels.push_back({root, ChannelTarget::translation, Interpolation::linear, times, std::move(root_values)});
+  clip.channels.push_back(
+      {root, ChannelTarget::translation, Interpolation::linear, times, std::move(root_values)});
   for (std::size_t j = 1; j < walk_joints.size(); ++j) {
-    clip.channels.push_back({animated[j], ChannelTarget::rotation, Interpolation::linear, times, std::move(rotations[j])});
+    clip.channels.push_back(
+        {animated[j], ChannelTarget::rotation, Interpolation::linear, times, std::move(rotations[j])});
   }
   return clip;
 }

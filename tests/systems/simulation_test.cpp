@@ -137,8 +137,8 @@ std::pair<float, int> palette_sliding(Simulation& sim, herd::ecs::Registry& regi
   std::vector<glm::mat4> binds;  // joint frames in the bind pose
   for (const glm::mat4& ib : sim.assets().skeleton.inverse_binds()) binds.push_back(glm::inverse(ib));
   struct Run {
-    int contact = -1;    // index into the foot's contacts, -1 while in the air
-    bool whole = false;  // began within the test
+    int contact = -1;               // index into the foot's contacts, -1 while in the air
+    bool whole = false;             // began within the test
     std::vector<glm::mat4> frames;  // the foot joint's world matrix each frame of the contact
   };
   std::vector<Run> runs(sim.horses() * gait.feet.size());
