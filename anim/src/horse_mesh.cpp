@@ -31,6 +31,10 @@ constexpr float pi = std::numbers::pi_v<float>;
 constexpr int atlas_size = 1024;
 constexpr float atlas_gap_px = 14.0f;  // the contract asks for 8 px between charts; keep slack
 constexpr float atlas_border_px = 6.0f;
+// The legs are long thin charts, their lower halves mostly the dark points: at 5 % fewer texels
+// a metre they leave the body and head their density in the atlas (the atlas packs every chart
+// at one common scale, which the longer, sloped pasterns had lowered by 1 %).
+constexpr float leg_texel_scale = 0.95f;
 
 /// One cross-section key: centre, half-width along x, half-heights toward the frame's up and down
 /// sides, superellipse exponent (2 = ellipse, more = boxier). Zero radii close the end in a pole.
@@ -743,6 +747,7 @@ Sweep forelock_sweep(const Sweep& head) {
 Sweep front_leg_sweep(float side) {
   Sweep s;
   s.name = side > 0.0f ? "leg_fl" : "leg_fr";
+  s.texel_scale = leg_texel_scale;
   s.rings = 80;
   s.segments = 24;
   const float x = horse_front_leg_x;
@@ -758,17 +763,17 @@ Sweep front_leg_sweep(float side) {
       {0.565f, 0.99f, x, 0.08f, 0.10f, 0.105f},
       {0.56f, 0.87f, x, 0.07f, 0.085f, 0.075f},
       {0.565f, 0.72f, x, 0.055f, 0.06f, 0.055f},
-      {0.57f, 0.58f, x, 0.043f, 0.041f, 0.04f},
-      {0.572f, 0.51f, x, 0.052f, 0.052f, 0.046f},
-      {0.572f, 0.46f, x, 0.04f, 0.034f, 0.04f},
-      {0.572f, 0.37f, x, 0.03f, 0.022f, 0.042f},
-      {0.572f, 0.28f, x, 0.031f, 0.023f, 0.046f},
-      {0.575f, 0.22f, x, 0.044f, 0.036f, 0.058f},
-      {0.59f, 0.175f, x, 0.037f, 0.03f, 0.04f},
+      {0.552f, 0.58f, x, 0.043f, 0.041f, 0.04f},
+      {0.55f, 0.51f, x, 0.052f, 0.052f, 0.046f},
+      {0.549f, 0.46f, x, 0.04f, 0.034f, 0.04f},
+      {0.548f, 0.37f, x, 0.03f, 0.022f, 0.042f},
+      {0.547f, 0.28f, x, 0.031f, 0.023f, 0.046f},
+      {0.545f, 0.22f, x, 0.044f, 0.036f, 0.058f},
+      {0.577f, 0.175f, x, 0.037f, 0.03f, 0.04f},
       {0.608f, 0.13f, x, 0.038f, 0.034f, 0.034f},
-      {0.622f, 0.095f, x, 0.042f, 0.038f, 0.037f},
-      {0.628f, 0.07f, x, 0.03f, 0.028f, 0.028f},
-      {0.63f, 0.06f, x, 0.0f, 0.0f, 0.0f},
+      {0.632f, 0.095f, x, 0.042f, 0.038f, 0.037f},
+      {0.638f, 0.07f, x, 0.03f, 0.028f, 0.028f},
+      {0.64f, 0.06f, x, 0.0f, 0.0f, 0.0f},
   }};
   for (const Row& r : rows) s.keys.push_back({{side * r.x, r.y, r.z}, r.rx, r.front, r.back});
   const int base = side > 0.0f ? horse_joint::front_left : horse_joint::front_right;
@@ -790,6 +795,7 @@ Sweep front_leg_sweep(float side) {
 Sweep hind_leg_sweep(float side) {
   Sweep s;
   s.name = side > 0.0f ? "leg_hl" : "leg_hr";
+  s.texel_scale = leg_texel_scale;
   s.rings = 84;
   s.segments = 28;
   const float x = horse_hind_leg_x;
@@ -807,14 +813,14 @@ Sweep hind_leg_sweep(float side) {
       {-0.725f, 0.67f, x, 0.052f, 0.052f, 0.07f},
       {-0.742f, 0.575f, x, 0.052f, 0.05f, 0.095f},
       {-0.74f, 0.5f, x, 0.045f, 0.042f, 0.05f},
-      {-0.728f, 0.42f, x, 0.033f, 0.027f, 0.046f},
-      {-0.712f, 0.29f, x, 0.033f, 0.027f, 0.047f},
-      {-0.70f, 0.22f, x, 0.044f, 0.037f, 0.058f},
-      {-0.685f, 0.175f, x, 0.037f, 0.03f, 0.04f},
-      {-0.667f, 0.13f, x, 0.038f, 0.034f, 0.034f},
-      {-0.652f, 0.095f, x, 0.042f, 0.038f, 0.037f},
-      {-0.646f, 0.07f, x, 0.03f, 0.028f, 0.028f},
-      {-0.644f, 0.06f, x, 0.0f, 0.0f, 0.0f},
+      {-0.738f, 0.42f, x, 0.033f, 0.027f, 0.046f},
+      {-0.736f, 0.29f, x, 0.033f, 0.027f, 0.047f},
+      {-0.7345f, 0.22f, x, 0.044f, 0.037f, 0.058f},
+      {-0.703f, 0.175f, x, 0.037f, 0.03f, 0.04f},
+      {-0.671f, 0.13f, x, 0.038f, 0.034f, 0.034f},
+      {-0.647f, 0.095f, x, 0.042f, 0.038f, 0.037f},
+      {-0.641f, 0.07f, x, 0.03f, 0.028f, 0.028f},
+      {-0.64f, 0.06f, x, 0.0f, 0.0f, 0.0f},
   }};
   for (const Row& r : rows) s.keys.push_back({{side * r.x, r.y, r.z}, r.rx, r.front, r.back});
   const int base = side > 0.0f ? horse_joint::hind_left : horse_joint::hind_right;
@@ -838,7 +844,7 @@ Sweep hoof_sweep(float side, bool front) {
   s.rings = 22;
   s.segments = 28;
   const float x = side * (front ? horse_front_leg_x : horse_hind_leg_x);
-  const float z0 = front ? 0.625f : -0.648f;
+  const float z0 = front ? 0.625f : -0.655f;  // each toe 7.8 cm ahead of its coronet joint
   // Coronet band, the wall flaring to the toe, a flat sole on the ground.
   s.keys = {
       {{x, 0.118f, z0 - 0.004f}, 0.0f, 0.0f, 0.0f},       {{x, 0.108f, z0 - 0.002f}, 0.036f, 0.034f, 0.032f},

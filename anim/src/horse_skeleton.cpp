@@ -22,7 +22,12 @@ struct JointSpec {
 
 std::array<JointSpec, horse_joint_count> joint_table() {
   // Heights and lengths follow a 1.6 m horse: elbow near 1.0 m, knee 0.5 m, fetlock 0.22 m,
-  // hock 0.56 m, point of hip 1.3 m, poll 1.8 m, nose to buttock 2.4 m.
+  // hock 0.56 m, point of hip 1.3 m, poll 1.8 m, nose to buttock 2.4 m. Seen from the side, the
+  // fore cannon stands plumb under the forearm and the hind cannon plumb under the hock, and the
+  // pasterns slope at 55 degrees to the ground, fore and hind: conformation guides give the
+  // forearm and cannon on one vertical, the hind cannon vertical from the point of the hock,
+  // and a hoof-pastern axis of about 50-55 degrees in front and 53-58 behind (Stashak, Adams'
+  // Lameness in Horses, ch. 1).
   std::array<JointSpec, horse_joint_count> t = {{
       {"root", -1, {0.0f, 0.0f, -0.45f}},
       {"pelvis", 0, {0.0f, 1.42f, -0.45f}},
@@ -48,14 +53,14 @@ std::array<JointSpec, horse_joint_count> joint_table() {
       t[first + 0] = {"", chest_or_pelvis, {x * 0.85f, 1.45f, 0.50f}};  // scapula, top at the withers' side
       t[first + 1] = {"", first + 0, {x, 1.16f, 0.72f}};                // shoulder joint
       t[first + 2] = {"", first + 1, {x, 0.98f, 0.54f}};                // elbow
-      t[first + 3] = {"", first + 2, {x, 0.51f, 0.57f}};                // knee
-      t[first + 4] = {"", first + 3, {x, 0.22f, 0.575f}};               // fetlock
+      t[first + 3] = {"", first + 2, {x, 0.51f, 0.55f}};                // knee, under the elbow
+      t[first + 4] = {"", first + 3, {x, 0.22f, 0.545f}};               // fetlock, under the knee
       t[first + 5] = {"", first + 4, {x, 0.085f, 0.64f}};               // coronet
     } else {
       t[first + 0] = {"", chest_or_pelvis, {x, 1.27f, -0.60f}};   // hip joint
       t[first + 1] = {"", first + 0, {x * 1.1f, 0.96f, -0.42f}};  // stifle
       t[first + 2] = {"", first + 1, {x, 0.56f, -0.74f}};         // hock
-      t[first + 3] = {"", first + 2, {x, 0.22f, -0.70f}};         // fetlock
+      t[first + 3] = {"", first + 2, {x, 0.22f, -0.7345f}};       // fetlock, under the hock
       t[first + 4] = {"", first + 3, {x, 0.085f, -0.64f}};        // coronet
     }
   };

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <map>
 #include <set>
@@ -64,6 +65,86 @@ TEST(HorseMesh, HasAHorsesSize) {
   EXPECT_FLOAT_EQ(min_y, 0.0f) << "soles stand on the ground";
   EXPECT_NEAR(nose - buttock, 2.45f, 0.15f) << "nose to buttock";
   EXPECT_NEAR(2.0f * half_width, 0.6f, 0.1f) << "barrel width";
+}
+
+// Conformation, by the figures judges and anatomy texts give for a riding horse: withers a
+// little above the croup; the body as deep at the girth as the leg below it is long; a head of
+// about 0.6 m (a little over a third of the height); the fore cannon plumb under the forearm
+// and the hind cannon plumb under the point of the hock; pasterns at 50-55 degrees in front and
+// 53-58 behind; a hoof about as wide as it is long.
+TEST(HorseMesh, HasARidingHorsesConformation) {
+  const HorseBody& h = horse();
+  const Primitive& m = h.mesh;
+  float croup = 0.0f;
+  float girth = 1e9f;  // the chest floor just behind the elbows
+  float poll = 0.0f;
+  glm::vec2 muzzle{0.0f, -1e9f};  // (y, z) of the muzzle's front
+  glm::vec2 nape{0.0f, 0.0f};
+  std::array<float, 2> hoof_x{1e9f, -1e9f};
+  std::array<float, 2> hoof_z{1e9f, -1e9f};
+  for (std::size_t v = 0; v < m.positions.size(); ++v) {
+    const glm::vec3 p = m.positions[v];
+    const HorsePart part = h.vertex_part[v];
+    if (part == HorsePart::body && p.z > -0.75f && p.z < -0.45f) croup = std::max(croup, p.y);
+    if ((part == HorsePart::body || part == HorsePart::belly) && p.z > 0.15f && p.z < 0.4f) {
+      girth = std::min(girth, p.y);
+    }
+    if (part == HorsePart::muzzle && p.z > muzzle.y) muzzle = {p.y, p.z};
+    if (part == HorsePart::head && p.y > poll) {
+      poll = p.y;
+      nape = {p.y, p.z};
+    }
+    // The near fore hoof's sole.
+    if (part == HorsePart::hoof && p.y < 0.002f && p.x > 0.0f && p.z > 0.0f) {
+      hoof_x = {std::min(hoof_x[0], p.x), std::max(hoof_x[1], p.x)};
+      hoof_z = {std::min(hoof_z[0], p.z), std::max(hoof_z[1], p.z)};
+    }
+  }
+  const float withers = h.landmarks.withers_height;
+  EXPECT_GT(withers - croup, 0.005f) << "withers above the croup";
+  EXPECT_LT(withers - croup, 0.05f);
+  const float depth = withers - girth;
+  EXPECT_NEAR(depth / girth, 1.0f, 0.15f)
+      << "depth of the body " << depth << " m, leg below it " << girth << " m";
+  const float head = glm::length(muzzle - nape);
+  EXPECT_GT(head, 0.55f);
+  EXPECT_LT(head, 0.72f);
+  const RawSkeleton skeleton = build_horse_skeleton();
+  const auto at = [&](const char* name) {
+    // The bind pose's rotations are identities: a joint's position is the sum of translations.
+    glm::vec3 p(0.0f);
+    int index = -1;
+    for (std::size_t j = 0; j < skeleton.joints.size(); ++j) {
+      if (skeleton.joints[j].name == name) index = static_cast<int>(j);
+    }
+    for (int j = index; j >= 0; j = skeleton.joints[static_cast<std::size_t>(j)].parent) {
+      p += skeleton.joints[static_cast<std::size_t>(j)].rest.translation;
+    }
+    return p;
+  };
+  // Degrees from vertical of the segment a → b, seen from the side.
+  const auto from_vertical = [](glm::vec3 a, glm::vec3 b) {
+    return glm::degrees(std::atan2(std::abs(b.z - a.z), std::abs(b.y - a.y)));
+  };
+  EXPECT_LT(from_vertical(at("forearm_fl"), at("cannon_fl")), 3.0f) << "forearm";
+  EXPECT_LT(from_vertical(at("cannon_fl"), at("pastern_fl")), 3.0f) << "fore cannon";
+  EXPECT_LT(from_vertical(at("cannon_hl"), at("pastern_hl")), 3.0f) << "hind cannon";
+  const float fore_pastern = 90.0f - from_vertical(at("pastern_fl"), at("hoof_fl"));
+  const float hind_pastern = 90.0f - from_vertical(at("pastern_hl"), at("hoof_hl"));
+  EXPECT_GE(fore_pastern, 50.0f);
+  EXPECT_LE(fore_pastern, 55.5f);
+  EXPECT_GE(hind_pastern, 53.0f);
+  EXPECT_LE(hind_pastern, 58.0f);
+  const float hoof_width = hoof_x[1] - hoof_x[0];
+  const float hoof_length = hoof_z[1] - hoof_z[0];
+  EXPECT_NEAR(hoof_width / hoof_length, 1.0f, 0.15f);
+  EXPECT_GT(hoof_width, 0.10f);
+  EXPECT_LT(hoof_width, 0.15f);
+  std::printf(
+      "withers %.3f m, croup %.3f m, body depth %.3f m over a %.3f m leg, head %.3f m, pasterns %.1f/%.1f "
+      "deg, "
+      "hoof %.3f x %.3f m\n",
+      withers, croup, depth, girth, head, fore_pastern, hind_pastern, hoof_width, hoof_length);
 }
 
 TEST(HorseMesh, EveryHoofStandsOnTheGround) {

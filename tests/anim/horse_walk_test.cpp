@@ -406,6 +406,17 @@ TEST(HorseWalk, WalksLikeARealHorse) {
       m.head_harmonics[4], m.tail_lag);
 }
 
+// A vertex of `mesh` skinned by the joints' model matrices (linear blend).
+glm::vec3 skinned(const Primitive& mesh, std::size_t v, std::span<const glm::mat4> model,
+                  std::span<const glm::mat4> inverse_bind) {
+  glm::vec3 p(0.0f);
+  for (int i = 0; i < 4; ++i) {
+    const auto j = static_cast<std::size_t>(mesh.joints[v][static_cast<std::size_t>(i)]);
+    p += mesh.weights[v][i] * glm::vec3(model[j] * inverse_bind[j] * glm::vec4(mesh.positions[v], 1.0f));
+  }
+  return p;
+}
+
 // No candy-wrapping at the legs' joints: near each joint the leg's skin keeps its spread about
 // the joint (the mean distance of the vertices there from it) over the whole cycle, within 15 %
 // of the bind pose's, the way a flexed joint of real flesh keeps its volume. The barrel's own
@@ -445,12 +456,7 @@ TEST(HorseWalk, TheSkinKeepsItsVolumeAtTheLegJointsOverTheCycle) {
       const glm::vec3 posed_centre(model[static_cast<std::size_t>(joint)][3]);
       float spread = 0.0f;
       for (const std::size_t v : near) {
-        glm::vec3 p(0.0f);
-        for (int i = 0; i < 4; ++i) {
-          const auto j = static_cast<std::size_t>(mesh.joints[v][static_cast<std::size_t>(i)]);
-          p +=
-              mesh.weights[v][i] * glm::vec3(model[j] * inverse_bind[j] * glm::vec4(mesh.positions[v], 1.0f));
-        }
+        const glm::vec3 p = skinned(mesh, v, model, inverse_bind);
         spread += glm::length(p - posed_centre);
       }
       spread /= static_cast<float>(near.size());
@@ -462,6 +468,23 @@ TEST(HorseWalk, TheSkinKeepsItsVolumeAtTheLegJointsOverTheCycle) {
     std::printf("%s: skin spread %.3f..%.3f of rest over the cycle (%zu vertices)\n", name, least, most,
                 near.size());
   }
+}
+
+// The skinned mesh stands on the ground through the whole cycle: no hoof digs in as it turns
+// about its toe at breakover (the walk's toe and the mesh's agree) or lands.
+TEST(HorseWalk, TheSkinnedHorseNeverSinksIntoTheGround) {
+  const HorseBody body = build_horse_body();
+  const Walk walk(body.skeleton);
+  std::vector<glm::mat4> inverse_bind;
+  for (const RawJoint& joint : body.skeleton.joints) inverse_bind.push_back(joint.inverse_bind);
+  float lowest = 1e9f;
+  for (int f = 0; f < walk_frames; ++f) {
+    const std::vector<glm::mat4> model = walk.model_at(f);
+    for (std::size_t v = 0; v < body.mesh.positions.size(); ++v) {
+      lowest = std::min(lowest, skinned(body.mesh, v, model, inverse_bind).y);
+    }
+  }
+  EXPECT_GT(lowest, -0.001f);
 }
 
 void expect_grounded(const Walk& walk, const SkeletonModifier& modifier, const std::string& label) {
