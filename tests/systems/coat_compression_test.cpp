@@ -95,7 +95,7 @@ TEST_F(GpuSystemsTest, ACoatMadeAtHalfTheSizeMatchesTheFullCoatsMipLevel) {
     const double psnr = render::chart_psnr(halves, levels);
     RecordProperty("psnr_db_" + std::to_string(size) + "_to_" + std::to_string(size / 2),
                    std::to_string(psnr));
-    // Measured on llvmpipe: 38.9, 36.0 and 31.1 dB (the smaller the coat, the more of it lies
+    // Measured on llvmpipe: 39.3, 35.9 and 31.7 dB (the smaller the coat, the more of it lies
     // near a seam or a mask's edge).
     EXPECT_GE(psnr, 30.0) << size << " to " << size / 2;
   }
