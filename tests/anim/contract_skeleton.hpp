@@ -6,6 +6,7 @@
 
 #include <array>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -25,7 +26,8 @@ inline RawSkeleton skeleton_from_positions(std::string name, const std::vector<s
     RawJoint joint;
     joint.name = names[i];
     joint.parent = parents[i];
-    const glm::vec3 above = parents[i] < 0 ? glm::vec3(0.0f) : positions[static_cast<std::size_t>(parents[i])];
+    const glm::vec3 above =
+        parents[i] < 0 ? glm::vec3(0.0f) : positions[static_cast<std::size_t>(parents[i])];
     joint.rest.translation = positions[i] - above;
     joint.inverse_bind = glm::translate(glm::mat4(1.0f), -positions[i]);
     skeleton.joints.push_back(joint);
@@ -106,19 +108,29 @@ struct HoofPoints {
   std::array<glm::vec4, 4> sole{};  ///< hoof-local sole centre
 };
 
+/// A joint's index by name (-1 when absent) and its bind position: the contract's rest rotations
+/// are identities and its scales 1, so the position is the sum of the translations above it.
+struct BindJoint {
+  int index = -1;
+  glm::vec3 position{0.0f};
+};
+
+inline BindJoint bind_joint(const RawSkeleton& skeleton, std::string_view name) {
+  BindJoint out;
+  for (std::size_t j = 0; j < skeleton.joints.size(); ++j) {
+    if (skeleton.joints[j].name == name) out.index = static_cast<int>(j);
+  }
+  for (int j = out.index; j >= 0; j = skeleton.joints[static_cast<std::size_t>(j)].parent) {
+    out.position += skeleton.joints[static_cast<std::size_t>(j)].rest.translation;
+  }
+  return out;
+}
+
 inline HoofPoints hoof_points(const RawSkeleton& skeleton) {
   HoofPoints points;
   const std::array<const char*, 4> names = {"hoof_fl", "hoof_fr", "hoof_hl", "hoof_hr"};
   for (std::size_t h = 0; h < 4; ++h) {
-    int index = -1;
-    glm::vec3 position(0.0f);
-    for (std::size_t j = 0; j < skeleton.joints.size(); ++j) {
-      if (skeleton.joints[j].name == names[h]) index = static_cast<int>(j);
-    }
-    // Bind pose: identity rotations and unit scales, so positions are sums of translations.
-    for (int j = index; j >= 0; j = skeleton.joints[static_cast<std::size_t>(j)].parent) {
-      position += skeleton.joints[static_cast<std::size_t>(j)].rest.translation;
-    }
+    const auto [index, position] = bind_joint(skeleton, names[h]);
     points.joint[h] = index;
     points.sole[h] = glm::vec4(0.0f, -position.y, 0.0f, 1.0f);
   }

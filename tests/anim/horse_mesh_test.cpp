@@ -13,6 +13,7 @@
 #include <tuple>
 #include <vector>
 
+#include "contract_skeleton.hpp"
 #include "herd/anim/horse.hpp"
 
 namespace herd::anim {
@@ -110,18 +111,7 @@ TEST(HorseMesh, HasARidingHorsesConformation) {
   EXPECT_GT(head, 0.55f);
   EXPECT_LT(head, 0.72f);
   const RawSkeleton skeleton = build_horse_skeleton();
-  const auto at = [&](const char* name) {
-    // The bind pose's rotations are identities: a joint's position is the sum of translations.
-    glm::vec3 p(0.0f);
-    int index = -1;
-    for (std::size_t j = 0; j < skeleton.joints.size(); ++j) {
-      if (skeleton.joints[j].name == name) index = static_cast<int>(j);
-    }
-    for (int j = index; j >= 0; j = skeleton.joints[static_cast<std::size_t>(j)].parent) {
-      p += skeleton.joints[static_cast<std::size_t>(j)].rest.translation;
-    }
-    return p;
-  };
+  const auto at = [&](const char* name) { return testing::bind_joint(skeleton, name).position; };
   // Degrees from vertical of the segment a → b, seen from the side.
   const auto from_vertical = [](glm::vec3 a, glm::vec3 b) {
     return glm::degrees(std::atan2(std::abs(b.z - a.z), std::abs(b.y - a.y)));

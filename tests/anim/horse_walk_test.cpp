@@ -271,13 +271,8 @@ WalkMeasures measure_walk(const Walk& walk) {
   std::vector<float> head_pitch(walk_frames);
   std::vector<float> tail_1(walk_frames);
   std::vector<float> tail_3(walk_frames);
-  // The shoulder joints' bind height: identity rest rotations, so it is a sum of translations.
-  float shoulder_rest_y = 0.0f;
-  for (const char* name : {"humerus_fl", "humerus_fr"}) {
-    for (int i = sk.find_joint(name); i >= 0; i = sk.parents()[static_cast<std::size_t>(i)]) {
-      shoulder_rest_y += 0.5f * walk.raw.joints[static_cast<std::size_t>(i)].rest.translation.y;
-    }
-  }
+  const float shoulder_rest_y = 0.5f * (testing::bind_joint(walk.raw, "humerus_fl").position.y +
+                                        testing::bind_joint(walk.raw, "humerus_fr").position.y);
   for (int f = 0; f < walk_frames; ++f) {
     const std::vector<glm::mat4> model = walk.model_at(f);
     const auto at = [&](std::size_t joint) { return glm::vec3(model[joint][3]); };
