@@ -36,9 +36,10 @@ Camera side_camera(const SideCameraConfig& config) {
 }
 
 Status OffscreenTarget::copy_to(const OffscreenTarget& other) const {
-  if (other.width_ != width_ || other.height_ != height_) {
-    return Error{"offscreen target: copy: " + std::to_string(width_) + "x" + std::to_string(height_) + " into " +
-                 std::to_string(other.width_) + "x" + std::to_string(other.height_)};
+  if (other.width_ != width_ || other.height_ != height_ || other.samples_ != samples_) {
+    return Error{"offscreen target: copy: " + std::to_string(width_) + "x" + std::to_string(height_) + "x" +
+                 std::to_string(samples_) + " into " + std::to_string(other.width_) + "x" +
+                 std::to_string(other.height_) + "x" + std::to_string(other.samples_)};
   }
   glBlitNamedFramebuffer(framebuffer_.id(), other.framebuffer_.id(), 0, 0, width_, height_, 0, 0, width_, height_,
                          GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT, GL_NEAREST);
@@ -50,28 +51,48 @@ Status OffscreenTarget::show_in(const FrameTarget& target) const {
     return Error{"offscreen target: show: " + std::to_string(width_) + "x" + std::to_string(height_) + " into " +
                  std::to_string(target.width) + "x" + std::to_string(target.height)};
   }
-  glDisable(GL_SCISSOR_TEST);
-  glBlitNamedFramebuffer(framebuffer_.id(), target.framebuffer, 0, 0, width_, height_, target.x, target.y,
+  const std::uint32_t shown = resolve();
+  glBlitNamedFramebuffer(shown, target.framebuffer, 0, 0, width_, height_, target.x, target.y,
                          target.x + width_, target.y + height_, GL_COLOR_BUFFER_BIT, GL_NEAREST);
   return Ok{};
 }
 
-Result<OffscreenTarget> OffscreenTarget::create(int width, int height) {
+Result<OffscreenTarget> OffscreenTarget::create(int width, int height, int samples) {
   GLint max_size = 0;
   glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &max_size);
   if (width < 1 || height < 1 || width > max_size || height > max_size) {
     return Error{"offscreen target: size " + std::to_string(width) + "x" + std::to_string(height) +
                  " outside 1.." + std::to_string(max_size)};
   }
+  GLint max_samples = 0;
+  glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
+  if (samples < 1 || samples > std::max(1, max_samples)) {
+    return Error{"offscreen target: " + std::to_string(samples) + " samples a pixel outside 1.." +
+                 std::to_string(std::max(1, max_samples))};
+  }
   OffscreenTarget target;
   target.width_ = width;
   target.height_ = height;
+  target.samples_ = samples;
   target.colour_ = gl::create_texture(GL_TEXTURE_2D);
   glTextureStorage2D(target.colour_.id(), 1, GL_RGBA8, width, height);
   target.depth_ = gl::create_renderbuffer();
-  glNamedRenderbufferStorage(target.depth_.id(), GL_DEPTH_COMPONENT24, width, height);
   target.framebuffer_ = gl::create_framebuffer();
-  glNamedFramebufferTexture(target.framebuffer_.id(), GL_COLOR_ATTACHMENT0, target.colour_.id(), 0);
+  if (samples > 1) {
+    // Drawn into multisampled buffers, resolved into the colour texture's framebuffer to be read.
+    target.multisampled_colour_ = gl::create_renderbuffer();
+    glNamedRenderbufferStorageMultisample(target.multisampled_colour_.id(), samples, GL_RGBA8, width, height);
+    glNamedRenderbufferStorageMultisample(target.depth_.id(), samples, GL_DEPTH_COMPONENT24, width, height);
+    glNamedFramebufferRenderbuffer(target.framebuffer_.id(), GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER,
+                                   target.multisampled_colour_.id());
+    target.resolved_ = gl::create_framebuffer();
+    glNamedFramebufferTexture(target.resolved_.id(), GL_COLOR_ATTACHMENT0, target.colour_.id(), 0);
+    if (glCheckNamedFramebufferStatus(target.resolved_.id(), GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+      return Error{"offscreen target: framebuffer incomplete"};
+  } else {
+    glNamedRenderbufferStorage(target.depth_.id(), GL_DEPTH_COMPONENT24, width, height);
+    glNamedFramebufferTexture(target.framebuffer_.id(), GL_COLOR_ATTACHMENT0, target.colour_.id(), 0);
+  }
   glNamedFramebufferRenderbuffer(target.framebuffer_.id(), GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER,
                                  target.depth_.id());
   if (glCheckNamedFramebufferStatus(target.framebuffer_.id(), GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
@@ -80,8 +101,16 @@ Result<OffscreenTarget> OffscreenTarget::create(int width, int height) {
   return target;
 }
 
+std::uint32_t OffscreenTarget::resolve() const {
+  if (samples_ == 1) return framebuffer_.id();
+  glDisable(GL_SCISSOR_TEST);
+  glBlitNamedFramebuffer(framebuffer_.id(), resolved_.id(), 0, 0, width_, height_, 0, 0, width_, height_,
+                         GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  return resolved_.id();
+}
+
 Result<anim::Image> OffscreenTarget::read() const {
-  Result<anim::Image> image = read_frame(framebuffer_.id(), width_, height_);
+  Result<anim::Image> image = read_frame(resolve(), width_, height_);
   if (!image) return Error{"offscreen target: " + image.error().message};
   return image;
 }

@@ -29,7 +29,7 @@ namespace {
 
 using scenes::StopOnSignal;
 
-constexpr std::array<OptionSpec, 24> options = {{
+constexpr std::array<OptionSpec, 25> options = {{
     {"--headless", "", "render offscreen (EGL), even when a display exists"},
     {"--window", "", "open a window (fails without a display)"},
     {"--view", "side|field", "the side view of a few lanes (default), or a wide field from high up"},
@@ -42,6 +42,7 @@ constexpr std::array<OptionSpec, 24> options = {{
     clip_option,
     no_foot_lock_option,
     {"--size", "WxH", "frame size in pixels (default 1280x720)"},
+    {"--msaa", "N", "samples a pixel, 1, 2, 4 or 8 (default 1): above 1 the edges are antialiased"},
     {"--texture-size", "PX", "the largest coat's edge, a power of two (default 1024)"},
     mask_scale_option,
     coat_format_option,
@@ -104,6 +105,11 @@ int run_parade(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
   o.clip = clip_name(args);
   o.foot_lock = !args.has(no_foot_lock_option.name);
   if (const std::optional<scenes::FrameSize> size = frame_size(args)) o.size = *size;
+  if (auto samples = args.value("--msaa")) {
+    if (*samples != "1" && *samples != "2" && *samples != "4" && *samples != "8")
+      throw UsageError("--msaa: expected 1, 2, 4 or 8, got '" + *samples + "'");
+    o.samples = std::stoi(*samples);
+  }
   o.texture_size = texture_size(args, 0);
   o.mask_scale = mask_scale(args);
   o.coat_format = coat_format(args);

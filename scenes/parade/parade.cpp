@@ -197,6 +197,7 @@ Result<std::unique_ptr<Parade>> Parade::create(const ParadeOptions& requested, r
     config.title = "herd parade";
     config.vsync = o.vsync;
     config.debug = o.debug_context;
+    config.samples = o.samples;
     Result<std::unique_ptr<render::Window>> window = render::create_window(logger, config);
     if (window) {
       s.window = window->get();
@@ -243,7 +244,7 @@ Result<std::unique_ptr<Parade>> Parade::create(const ParadeOptions& requested, r
                                        .more_coat_arrays = coats->more});
     if (!renderer) return m.error(renderer.error().message);
     s.renderer.emplace(std::move(renderer).value());
-    Result<render::OffscreenTarget> target = render::OffscreenTarget::create(o.size.width, o.size.height);
+    Result<render::OffscreenTarget> target = render::OffscreenTarget::create(o.size.width, o.size.height, o.samples);
     if (!target) return target.error();
     s.target.emplace(std::move(target).value());
     s.render_system = std::make_unique<systems::RenderSystem>(*s.renderer, *s.resources);

@@ -65,6 +65,8 @@ Status check_parade_options(const ParadeOptions& options) {
   assert((options.texture_size == 0 || (power_of_two(options.texture_size) && options.texture_size >= 16 &&
                                         options.texture_size <= 4096)) &&
          "ParadeOptions::texture_size: 0 or a power of two from 16 to 4096");
+  if (options.samples != 1 && options.samples != 2 && options.samples != 4 && options.samples != 8)
+    return Error{"samples " + std::to_string(options.samples) + ": expected 1, 2, 4 or 8"};
   if (options.mask_scale != 1 && options.mask_scale != 2 && options.mask_scale != 4)
     return Error{"mask scale " + std::to_string(options.mask_scale) + ": expected 1, 2 or 4"};
   if (!std::isfinite(options.time_scale) || !(options.time_scale > 0.0) || options.time_scale > 1000.0)

@@ -66,6 +66,9 @@ struct ParadeOptions {
   std::string clip;              ///< the clip to walk; empty = the recipe's, else anim::walk_clip's choice
   bool foot_lock = true;         ///< hold an in-place clip's feet on the ground (anim::lock_walk)
   FrameSize size;                ///< frame size (1 .. 16384 each way, within the GPU's limit)
+  /// Samples a pixel of the drawn frame (1, 2, 4 or 8, within the GPU's limit): above 1 the
+  /// horses' edges are antialiased (multisampling), resolved to one colour a pixel.
+  int samples = 1;
   /// The largest coat edge (power of two, 16 .. 4096); 0 = automatic: 1024, or the base coat's
   /// width when that is smaller. Coats come in size classes from it down (coat_memory.hpp).
   int texture_size = 0;

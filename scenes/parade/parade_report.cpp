@@ -76,6 +76,7 @@ std::string parade_report_json(const Parade& parade, int indent) {
                        {"foot_lock", o.foot_lock},
                        {"recipe", parade.recipe_name()},
                        {"size", std::to_string(o.size.width) + "x" + std::to_string(o.size.height)},
+                       {"samples", o.samples},
                        {"texture_size", o.texture_size},
                        {"coat_format", std::string(render::to_string(o.coat_format))},
                        {"texture_budget", o.texture_budget},

@@ -308,6 +308,62 @@ TEST_F(CrowdRendererTest, AFrameDrawnIntoAPartOfItsTargetLeavesTheRestAlone) {
       << "an odd number of points is refused";
 }
 
+// A multisampled target antialiases the box's edges: the frame is the one-sample frame except at
+// the edges, where pixels take colours between the box's and the background's; copies and shows
+// resolve like reads, and a copy between targets of other samples is refused.
+TEST_F(CrowdRendererTest, AMultisampledTargetAntialiasesTheEdges) {
+  auto renderer = CrowdRenderer::create(box_model(), log, {.texture_slots = 2});
+  ASSERT_TRUE(renderer.has_value()) << renderer.error().message;
+  const Camera camera = side_camera(camera_config(frame_width, frame_height));
+  const Frame boxes = lane_frame({-2.0f, 2.0f});
+  const auto drawn = [&](const OffscreenTarget& target, const Frame& frame) {
+    EXPECT_TRUE(renderer->draw(target.frame_target(), camera, Light{}, frame.instances()).has_value());
+    auto image = target.read();
+    EXPECT_TRUE(image.has_value());
+    return image ? std::move(image).value() : anim::Image{};
+  };
+  auto single = OffscreenTarget::create(frame_width, frame_height);
+  auto multi = OffscreenTarget::create(frame_width, frame_height, 4);
+  ASSERT_TRUE(single.has_value() && multi.has_value()) << multi.error().message;
+  EXPECT_EQ(multi->samples(), 4);
+  const anim::Image sharp = drawn(*single, boxes);
+  const anim::Image smooth = drawn(*multi, boxes);
+  const anim::Image background = drawn(*single, lane_frame({}));
+  int box_pixels = 0, between = 0, far_off = 0;
+  for (int y = 0; y < frame_height; ++y) {
+    for (int x = 0; x < frame_width; ++x) {
+      const glm::ivec3 s = pixel(sharp, {x, y});
+      const glm::ivec3 m = pixel(smooth, {x, y});
+      if (s != pixel(background, {x, y})) ++box_pixels;
+      const glm::ivec3 d = glm::abs(s - m);
+      if (std::max({d.x, d.y, d.z}) > 2) ++between;
+      // A pixel away from every edge (its 3 × 3 alike in the sharp frame) keeps its colour.
+      bool inside = x > 0 && y > 0 && x + 1 < frame_width && y + 1 < frame_height;
+      for (int dy = -1; dy <= 1 && inside; ++dy)
+        for (int dx = -1; dx <= 1 && inside; ++dx) inside = pixel(sharp, {x + dx, y + dy}) == s;
+      if (inside && std::max({d.x, d.y, d.z}) > 8) ++far_off;
+    }
+  }
+  ASSERT_GT(box_pixels, 200);
+  EXPECT_GT(between, 20) << "the edges blend";
+  EXPECT_LT(between, box_pixels / 2) << "only the edges";
+  EXPECT_EQ(far_off, 0) << "away from the edges the frame is the one-sample frame";
+
+  auto copy = OffscreenTarget::create(frame_width, frame_height, 4);
+  ASSERT_TRUE(copy.has_value());
+  ASSERT_TRUE(multi->copy_to(*copy).has_value());
+  auto copied = copy->read();
+  ASSERT_TRUE(copied.has_value());
+  EXPECT_EQ(copied->pixels, smooth.pixels);
+  ASSERT_TRUE(multi->show_in(single->frame_target()).has_value());
+  auto shown = single->read();
+  ASSERT_TRUE(shown.has_value());
+  EXPECT_EQ(shown->pixels, smooth.pixels);
+  EXPECT_FALSE(multi->copy_to(*single).has_value()) << "targets of other samples are refused";
+  EXPECT_FALSE(OffscreenTarget::create(frame_width, frame_height, 0).has_value());
+  EXPECT_FALSE(OffscreenTarget::create(frame_width, frame_height, 1 << 20).has_value());
+}
+
 // A stage drawn once and copied under each frame (CrowdDrawOptions::stage = false) gives the
 // frame a full draw gives, and show_in puts it in a part of another target.
 TEST_F(CrowdRendererTest, AFrameOverACopiedStageIsTheFrameDrawnWhole) {

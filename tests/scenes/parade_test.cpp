@@ -412,7 +412,7 @@ TEST(ParadeCommand, WritesFramesAndStats) {
   const std::filesystem::path out = dir.path() / "run";
   const Outcome result =
       run_herd({"parade", "--headless", "--frames", "3", "--out", out.string(), "--horses", "2", "--size",
-                "320x180", "--texture-size", "128", "--seed", "5", "--mask-scale", "2"});
+                "320x180", "--texture-size", "128", "--seed", "5", "--mask-scale", "2", "--msaa", "4"});
   ASSERT_EQ(result.status, 0) << result.err;
   for (const char* name : {"frame_00000.png", "frame_00001.png", "frame_00002.png", "stats.json"}) {
     EXPECT_TRUE(std::filesystem::is_regular_file(out / name)) << name;
@@ -428,6 +428,7 @@ TEST(ParadeCommand, WritesFramesAndStats) {
   EXPECT_EQ(stats["options"]["size"], "320x180");
   EXPECT_EQ(stats["options"]["seed"], 5);
   EXPECT_EQ(stats["options"]["mask_scale"], 2);
+  EXPECT_EQ(stats["options"]["samples"], 4);
   EXPECT_EQ(stats["options"]["coat_format"], "rgba8");
   EXPECT_EQ(stats["texture_memory"]["coat_format"], "rgba8");
   EXPECT_EQ(stats["texture_memory"]["layer_bytes"], render::coat_bytes(128, render::CoatFormat::rgba8));
@@ -473,6 +474,12 @@ TEST(ParadeCommand, BadInputWritesNothing) {
   const Outcome no_view = run_herd({"parade", "--view", "top"});
   EXPECT_EQ(no_view.status, 2);
   EXPECT_NE(no_view.err.find("--view: expected side or field, got 'top'"), std::string::npos) << no_view.err;
+  for (const char* samples : {"0", "3", "16", "four"}) {
+    const Outcome bad = run_herd({"parade", "--msaa", samples});
+    EXPECT_EQ(bad.status, 2) << samples;
+    EXPECT_NE(bad.err.find(std::string("--msaa: expected 1, 2, 4 or 8, got '") + samples + "'"), std::string::npos)
+        << bad.err;
+  }
   for (const char* error : {"0", "-1", "abc", "1e9"}) {
     const Outcome bad = run_herd({"parade", "--lod-error", error});
     EXPECT_EQ(bad.status, 2) << error;
@@ -696,7 +703,7 @@ TEST(ParadeCommand, HelpNamesTheContractFlags) {
   EXPECT_EQ(result.status, 0);
   for (const char* flag : {"--headless", "--window", "--horses", "--seed", "--frames", "--out", "--model",
                            "--recipe", "--size", "--mask-scale", "--clip", "--no-foot-lock", "--view",
-                           "--lod-error", "--no-lod", "--no-cull", "--coat-format"}) {
+                           "--lod-error", "--no-lod", "--no-cull", "--coat-format", "--msaa"}) {
     EXPECT_NE(result.out.find(flag), std::string::npos) << flag;
   }
 }

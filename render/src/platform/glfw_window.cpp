@@ -116,6 +116,7 @@ Result<std::unique_ptr<Window>> create_window(Logger& logger, const WindowConfig
   glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
   glfwWindowHint(GLFW_OPENGL_DEBUG_CONTEXT, config.debug ? GLFW_TRUE : GLFW_FALSE);
   glfwWindowHint(GLFW_VISIBLE, config.visible ? GLFW_TRUE : GLFW_FALSE);
+  glfwWindowHint(GLFW_SAMPLES, config.samples > 1 ? config.samples : 0);
   GLFWwindow* handle = glfwCreateWindow(config.width, config.height, config.title.c_str(), nullptr, nullptr);
   if (handle == nullptr) {
     std::string reason = glfw_error();

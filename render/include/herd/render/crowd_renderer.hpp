@@ -72,33 +72,46 @@ struct FrameTarget {
   int y = 0;
 };
 
-/// An RGBA8 colour + 24-bit depth framebuffer of a fixed size, with readback.
+/// An RGBA8 colour + 24-bit depth framebuffer of a fixed size, with readback; multisampled when
+/// asked (the frame is resolved to one colour a pixel as it is read, shown or its texture used).
 class OffscreenTarget {
  public:
-  /// An Error for a size outside 1..GL_MAX_RENDERBUFFER_SIZE.
-  [[nodiscard]] static Result<OffscreenTarget> create(int width, int height);
+  /// An Error for a size outside 1..GL_MAX_RENDERBUFFER_SIZE or samples outside 1..GL_MAX_SAMPLES.
+  [[nodiscard]] static Result<OffscreenTarget> create(int width, int height, int samples = 1);
   /// This target as a FrameTarget for CrowdRenderer::draw.
   [[nodiscard]] FrameTarget frame_target() const { return {framebuffer_.id(), width_, height_}; }
-  /// Copies this target's colour and depth into `other`, of the same size (a cached background put
-  /// under a frame). An Error for another size.
+  /// Copies this target's colour and depth into `other`, of the same size and samples (a cached
+  /// background put under a frame). An Error otherwise.
   Status copy_to(const OffscreenTarget& other) const;
   /// Copies the colour into `target`'s rectangle (its size must be this target's): a frame drawn
   /// offscreen shown in a part of a window.
   Status show_in(const FrameTarget& target) const;
-  /// The colour texture (GL_TEXTURE_2D, RGBA8; GL's row 0 is the bottom of the frame).
-  [[nodiscard]] std::uint32_t colour_texture() const { return colour_.id(); }
+  /// The colour texture (GL_TEXTURE_2D, RGBA8; GL's row 0 is the bottom of the frame), resolved
+  /// from the samples drawn so far.
+  [[nodiscard]] std::uint32_t colour_texture() const {
+    resolve();
+    return colour_.id();
+  }
   /// The frame as RGBA8, rows top to bottom as seen on screen.
   [[nodiscard]] Result<anim::Image> read() const;
   [[nodiscard]] int width() const { return width_; }
   [[nodiscard]] int height() const { return height_; }
+  /// Samples a pixel (1: not multisampled).
+  [[nodiscard]] int samples() const { return samples_; }
 
  private:
   OffscreenTarget() = default;
+  // Multisampled: blits the samples into the colour texture; the framebuffer that holds the
+  // frame at one colour a pixel, either way.
+  std::uint32_t resolve() const;
   gl::Texture colour_;
+  gl::Renderbuffer multisampled_colour_;  // samples > 1 only
   gl::Renderbuffer depth_;
-  gl::Framebuffer framebuffer_;
+  gl::Framebuffer framebuffer_;  // what draws render into
+  gl::Framebuffer resolved_;     // samples > 1: the colour texture's
   int width_ = 0;
   int height_ = 0;
+  int samples_ = 1;
 };
 
 /// What a draw puts in the frame besides the instances.

@@ -19,6 +19,7 @@ struct WindowConfig {
   bool visible = true;  ///< false: hidden window (tests)
   bool vsync = true;    ///< swap interval 1 (else 0)
   bool debug = true;    ///< debug context, GL debug output to the logger
+  int samples = 1;      ///< samples a pixel of the window's framebuffer (above 1: multisampled)
 };
 
 /// What the pointer and the keys asked of the view since it was last taken: the window's mouse
