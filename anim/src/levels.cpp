@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <limits>
+#include <span>
 
 #include <meshoptimizer.h>
 
@@ -13,6 +14,139 @@
 namespace herd::anim {
 namespace {
 
+// The point of triangle abc nearest to p (Ericson, Real-Time Collision Detection, 5.1.5: by the
+// Voronoi region of p among the corners, the edges and the face).
+glm::vec3 closest_on_triangle(glm::vec3 p, glm::vec3 a, glm::vec3 b, glm::vec3 c) {
+  const glm::vec3 ab = b - a, ac = c - a, ap = p - a;
+  const float d1 = glm::dot(ab, ap), d2 = glm::dot(ac, ap);
+  if (d1 <= 0.0f && d2 <= 0.0f) return a;
+  const glm::vec3 bp = p - b;
+  const float d3 = glm::dot(ab, bp), d4 = glm::dot(ac, bp);
+  if (d3 >= 0.0f && d4 <= d3) return b;
+  const float vc = d1 * d4 - d3 * d2;
+  if (vc <= 0.0f && d1 >= 0.0f && d3 <= 0.0f) return a + ab * (d1 / (d1 - d3));
+  const glm::vec3 cp = p - c;
+  const float d5 = glm::dot(ab, cp), d6 = glm::dot(ac, cp);
+  if (d6 >= 0.0f && d5 <= d6) return c;
+  const float vb = d5 * d2 - d1 * d6;
+  if (vb <= 0.0f && d2 >= 0.0f && d6 <= 0.0f) return a + ac * (d2 / (d2 - d6));
+  const float va = d3 * d6 - d5 * d4;
+  if (va <= 0.0f && d4 - d3 >= 0.0f && d5 - d6 >= 0.0f)
+    return b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)));
+  const float denominator = 1.0f / (va + vb + vc);
+  return a + ab * (vb * denominator) + ac * (vc * denominator);
+}
+
+// The triangles of one level bucketed in a uniform grid, for the distance from a point to the
+// nearest of them.
+class TriangleGrid {
+ public:
+  TriangleGrid(std::span<const glm::vec3> positions, std::span<const std::uint32_t> triangles)
+      : positions_(positions), triangles_(triangles) {
+    lo_ = glm::vec3(std::numeric_limits<float>::max());
+    glm::vec3 hi(std::numeric_limits<float>::lowest());
+    for (const std::uint32_t index : triangles) {
+      lo_ = glm::min(lo_, positions[index]);
+      hi = glm::max(hi, positions[index]);
+    }
+    // A surface, not a volume: cells about the size of a square of four triangles' area, so a
+    // cell the surface crosses holds a few of them; at most 256 cells along the longest side.
+    const glm::vec3 extent = glm::max(hi - lo_, glm::vec3(1e-6f));
+    double area = 0.0;
+    for (std::size_t t = 0; t + 2 < triangles.size(); t += 3) {
+      const glm::vec3 a = positions[triangles[t]];
+      area += 0.5 * double(glm::length(glm::cross(positions[triangles[t + 1]] - a, positions[triangles[t + 2]] - a)));
+    }
+    const double count = std::max<double>(1.0, double(triangles.size() / 3));
+    cell_ = std::max({float(std::sqrt(4.0 * area / count)), std::max({extent.x, extent.y, extent.z}) / 256.0f,
+                      1e-9f});
+    cells_ = glm::clamp(glm::ivec3(glm::ceil(extent / cell_)), glm::ivec3(1), glm::ivec3(256));
+    starts_.assign(std::size_t(cells_.x) * cells_.y * cells_.z + 1, 0);
+    // Counting sort of (cell, triangle) pairs: each triangle goes in every cell its box touches.
+    const auto each_cell = [&](std::size_t t, auto&& visit) {
+      glm::vec3 a = positions[triangles[t]], b = positions[triangles[t + 1]], c = positions[triangles[t + 2]];
+      const glm::ivec3 from = cell_of(glm::min(a, glm::min(b, c)));
+      const glm::ivec3 to = cell_of(glm::max(a, glm::max(b, c)));
+      for (int z = from.z; z <= to.z; ++z)
+        for (int y = from.y; y <= to.y; ++y)
+          for (int x = from.x; x <= to.x; ++x) visit(flat(glm::ivec3(x, y, z)));
+    };
+    for (std::size_t t = 0; t + 2 < triangles.size(); t += 3) each_cell(t, [&](std::size_t c) { ++starts_[c + 1]; });
+    for (std::size_t c = 1; c < starts_.size(); ++c) starts_[c] += starts_[c - 1];
+    entries_.resize(starts_.back());
+    std::vector<std::uint32_t> fill(starts_.begin(), starts_.end() - 1);
+    for (std::size_t t = 0; t + 2 < triangles.size(); t += 3)
+      each_cell(t, [&](std::size_t c) { entries_[fill[c]++] = std::uint32_t(t); });
+  }
+
+  // The distance from p to the nearest triangle: the cells in growing shells around p's cell,
+  // until the nearest found is nearer than any cell not yet searched.
+  [[nodiscard]] float distance(glm::vec3 p) const {
+    // A p outside the grid's box starts from the box's cell nearest to it.
+    const glm::ivec3 home = cell_of(p);
+    // How far p is inside its cell: every triangle beyond the cells searched so far is at least
+    // this much farther than their outer shell (0 outside the box).
+    const glm::vec3 from_low = p - (lo_ + glm::vec3(home) * cell_);
+    const glm::vec3 margins = glm::min(from_low, glm::vec3(cell_) - from_low);
+    const float inside = std::max(0.0f, std::min({margins.x, margins.y, margins.z}));
+    float best = std::numeric_limits<float>::max();
+    const int shells = std::max({cells_.x, cells_.y, cells_.z});
+    for (int r = 0; r <= shells; ++r) {
+      for (int z = home.z - r; z <= home.z + r; ++z) {
+        for (int y = home.y - r; y <= home.y + r; ++y) {
+          for (int x = home.x - r; x <= home.x + r; ++x) {
+            const bool shell = std::max({std::abs(x - home.x), std::abs(y - home.y), std::abs(z - home.z)}) == r;
+            if (!shell || x < 0 || y < 0 || z < 0 || x >= cells_.x || y >= cells_.y || z >= cells_.z) continue;
+            const std::size_t c = flat(glm::ivec3(x, y, z));
+            for (std::uint32_t e = starts_[c]; e < starts_[c + 1]; ++e) {
+              const std::uint32_t t = entries_[e];
+              const glm::vec3 q = closest_on_triangle(p, positions_[triangles_[t]], positions_[triangles_[t + 1]],
+                                                      positions_[triangles_[t + 2]]);
+              best = std::min(best, glm::length(q - p));
+            }
+          }
+        }
+      }
+      // Every triangle that comes nearer p than this has been searched.
+      if (best <= inside + float(r) * cell_) break;
+    }
+    return best;
+  }
+
+ private:
+  [[nodiscard]] glm::ivec3 cell_of(glm::vec3 p) const {
+    return glm::clamp(glm::ivec3(glm::floor((p - lo_) / cell_)), glm::ivec3(0), cells_ - 1);
+  }
+  [[nodiscard]] std::size_t flat(glm::ivec3 c) const {
+    return (std::size_t(c.z) * cells_.y + c.y) * cells_.x + c.x;
+  }
+
+  std::span<const glm::vec3> positions_;
+  std::span<const std::uint32_t> triangles_;
+  glm::vec3 lo_{0.0f};
+  float cell_ = 1.0f;
+  glm::ivec3 cells_{1};
+  std::vector<std::uint32_t> starts_;   // per cell, its first entry; one more at the end
+  std::vector<std::uint32_t> entries_;  // triangles' first indices, by cell
+};
+
+// How far the full surface strays from a level: the largest distance from a vertex of the full
+// triangles to the level's triangles (the one-sided Hausdorff distance, sampled at the vertices).
+// Vertices the level keeps are on it.
+float deviation(std::span<const glm::vec3> positions, std::span<const std::uint32_t> full,
+                std::span<const std::uint32_t> level) {
+  std::vector<std::uint8_t> seen(positions.size(), 0);  // 1: on the level, 2: measured
+  for (const std::uint32_t index : level) seen[index] = 1;
+  const TriangleGrid grid(positions, level);
+  float largest = 0.0f;
+  for (const std::uint32_t index : full) {
+    if (seen[index] != 0) continue;
+    seen[index] = 2;
+    largest = std::max(largest, grid.distance(positions[index]));
+  }
+  return largest;
+}
+
 void build_primitive_levels(Primitive& primitive, const LevelOptions& options) {
   primitive.levels.clear();
   const std::size_t vertex_count = primitive.positions.size();
@@ -20,8 +154,6 @@ void build_primitive_levels(Primitive& primitive, const LevelOptions& options) {
   if (vertex_count == 0 || index_count == 0) return;
   const float* positions = &primitive.positions[0].x;
   const std::size_t stride = sizeof(glm::vec3);
-  // The simplifier's errors are relative to the mesh's extent; this turns them into model units.
-  const float scale = meshopt_simplifyScale(positions, vertex_count, stride);
   const unsigned options_mask = options.lock_border ? unsigned(meshopt_SimplifyLockBorder) : 0u;
 
   // Welded corners: vertices that differ only in their normal (a flat-shaded mesh stores each
@@ -53,12 +185,11 @@ void build_primitive_levels(Primitive& primitive, const LevelOptions& options) {
   std::vector<std::uint32_t> simplified(index_count);
   for (const float ratio : options.ratios) {
     const auto target = std::max<std::size_t>(3, std::size_t(double(index_count / 3) * ratio) * 3);
-    float relative_error = 0.0f;
     // Each level simplifies the full mesh, not the previous level, so its error is measured
     // against the surface drawn at level 0. The target error is the whole extent: the triangle
     // count alone decides where it stops.
     std::size_t count = meshopt_simplify(simplified.data(), welded.data(), index_count, positions,
-                                         vertex_count, stride, target, 1.0f, options_mask, &relative_error);
+                                         vertex_count, stride, target, 1.0f, options_mask, nullptr);
     const auto reduced = [&] {
       return count > 0 && double(count) <= double(previous) * options.min_reduction;
     };
@@ -66,13 +197,17 @@ void build_primitive_levels(Primitive& primitive, const LevelOptions& options) {
       // Edge collapse found nothing it may collapse (meshoptimizer 0.18 on the Khronos Fox, say):
       // clustering ignores topology, so it still reaches the target, closing small gaps.
       count = meshopt_simplifySloppy(simplified.data(), welded.data(), index_count, positions, vertex_count,
-                                     stride, target, 1.0f, &relative_error);
+                                     stride, target, 1.0f, nullptr);
     }
     if (!reduced()) continue;
     Level level;
     level.indices.resize(count);
     meshopt_optimizeVertexCache(level.indices.data(), simplified.data(), count, vertex_count);
-    level.error = relative_error * scale;
+    // meshoptimizer's error bounds the quadrics it collapsed by, not the distance the surface
+    // moved: on the built-in horse the measured one is 2 to 2.6 times larger. A level is chosen by
+    // the pixels its error covers, so the error is measured; a coarser level never claims less.
+    const float finer = primitive.levels.empty() ? 0.0f : primitive.levels.back().error;
+    level.error = std::max(finer, deviation(primitive.positions, std::span(primitive.indices).first(index_count), level.indices));
     primitive.levels.push_back(std::move(level));
     previous = count;
   }

@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdint>
+#include <limits>
 #include <glm/glm.hpp>
 #include <string>
 #include <vector>
@@ -120,8 +122,61 @@ TEST(Levels, TheHorsesCoarsestLevelHasAtMost1500Triangles) {
   EXPECT_LE(coarsest, 1500u);
 }
 
+// The distance from p to the segment ab.
+float segment_distance(glm::vec3 p, glm::vec3 a, glm::vec3 b) {
+  const glm::vec3 ab = b - a;
+  const float t = glm::clamp(glm::dot(p - a, ab) / std::max(glm::dot(ab, ab), 1e-20f), 0.0f, 1.0f);
+  return glm::length(p - (a + t * ab));
+}
+
+// The distance from p to triangle abc, another way than the library's: to the plane where p's
+// foot falls inside (all three edge tests agree), else to the nearest edge.
+float triangle_distance(glm::vec3 p, glm::vec3 a, glm::vec3 b, glm::vec3 c) {
+  const glm::vec3 normal = glm::cross(b - a, c - a);
+  const float area = glm::length(normal);
+  const float edges = std::min({segment_distance(p, a, b), segment_distance(p, b, c), segment_distance(p, c, a)});
+  if (area < 1e-12f) return edges;
+  const glm::vec3 n = normal / area;
+  const glm::vec3 foot = p - glm::dot(p - a, n) * n;
+  const bool inside = glm::dot(glm::cross(b - a, foot - a), n) >= 0.0f &&
+                      glm::dot(glm::cross(c - b, foot - b), n) >= 0.0f &&
+                      glm::dot(glm::cross(a - c, foot - c), n) >= 0.0f;
+  return inside ? std::abs(glm::dot(p - a, n)) : edges;
+}
+
+// Each level's error is how far the full surface strays from it: the largest distance from a
+// vertex of the full mesh to the level's triangles, measured here by brute force (every vertex
+// against every triangle) on the horse's coarsest level.
+TEST(Levels, AnErrorIsTheFullSurfacesLargestDistanceFromTheLevel) {
+  const Primitive& primitive = horse_with_levels().meshes.at(0).primitives.at(0);
+  ASSERT_GE(primitive.levels.size(), 2u);
+  {
+    const std::size_t l = primitive.levels.size() - 1;
+    const std::vector<std::uint32_t>& level = primitive.levels[l].indices;
+    std::vector<bool> used(primitive.positions.size(), false);
+    for (const std::uint32_t index : primitive.indices) used[index] = true;
+    float largest = 0.0f;
+    for (std::size_t v = 0; v < primitive.positions.size(); ++v) {
+      if (!used[v]) continue;
+      float nearest = std::numeric_limits<float>::max();
+      for (std::size_t t = 0; t + 2 < level.size(); t += 3) {
+        nearest = std::min(nearest, triangle_distance(primitive.positions[v], primitive.positions[level[t]],
+                                                      primitive.positions[level[t + 1]],
+                                                      primitive.positions[level[t + 2]]));
+      }
+      largest = std::max(largest, nearest);
+    }
+    SCOPED_TRACE("level " + std::to_string(l + 1));
+    // A coarser level claims at least its finer one's error.
+    const float finer = primitive.levels[l - 1].error;
+    EXPECT_NEAR(primitive.levels[l].error, std::max(largest, finer), 1e-5f);
+    EXPECT_GT(largest, 0.005f) << "a coarse horse strays millimetres from the full one";
+  }
+}
+
 // A flat grid has an open rim everywhere; locking the border keeps every rim vertex in every
-// level, so the outline does not shrink, while the inside still simplifies.
+// level, so the outline does not shrink, while the inside still simplifies. Unlocked (the
+// default), the rim simplifies too.
 TEST(Levels, LockedBordersKeepTheRim) {
   constexpr int n = 20;
   Model model;
@@ -145,7 +200,10 @@ TEST(Levels, LockedBordersKeepTheRim) {
     }
   }
   model.meshes.push_back(Mesh{"grid", {grid}});
+  Model unlocked = model;
+  build_levels(unlocked);
   LevelOptions locked;
+  locked.lock_border = true;
   locked.sloppy_fallback = false;  // clustering ignores the lock; only edge collapse keeps it
   build_levels(model, locked);
   const Primitive& built = model.meshes[0].primitives[0];
@@ -156,6 +214,13 @@ TEST(Levels, LockedBordersKeepTheRim) {
     for (std::size_t v = 0; v < rim.size(); ++v) EXPECT_TRUE(!rim[v] || used[v]) << "rim vertex " << v;
     EXPECT_LT(level.indices.size(), built.indices.size());
   }
+  const Primitive& free = unlocked.meshes[0].primitives[0];
+  ASSERT_FALSE(free.levels.empty());
+  std::vector<bool> used(free.positions.size(), false);
+  for (const std::uint32_t index : free.levels.back().indices) used[index] = true;
+  std::size_t rim_kept = 0;
+  for (std::size_t v = 0; v < rim.size(); ++v) rim_kept += rim[v] && used[v] ? 1 : 0;
+  EXPECT_LT(rim_kept, std::size_t(4 * n)) << "the unlocked rim simplifies";
 }
 
 TEST(Levels, AShorterChainDrawsItsCoarsestBeyondItsEnd) {

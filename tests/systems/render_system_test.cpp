@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -356,10 +357,11 @@ TEST_F(RenderSystemTest, LevelsAtOnePixelLookLikeTheFullMesh) {
   ASSERT_GT(pixels, 1000u);
   const double psnr =
       squared == 0.0 ? 99.0 : 10.0 * std::log10(255.0 * 255.0 * 3.0 * double(pixels) / squared);
-  // Measured 23.5 dB here (27.1 at 0.5 px, 29.4 at 0.25 px): short of issue 17's 30 dB, since
-  // meshoptimizer 0.18's error is the surface's distance alone, not the shading normals' or UVs'
-  // change over larger triangles. A hole, a horse on another's palette or a missing one falls
-  // far below 20 dB.
+  std::printf("side view, levels at 1 px against the full mesh: %.2f dB over %zu horse pixels\n", psnr, pixels);
+  // Short of issue 17's 30 dB: most of the difference is at the silhouettes, where an edge a
+  // fraction of a pixel off flips whole pixels between horse and sky (the field view's test,
+  // tests/scenes/field_levels_test.cpp, measures it with antialiasing too). A hole, a horse on
+  // another's palette or a missing one falls far below 20 dB.
   EXPECT_GE(psnr, 20.0);
 }
 

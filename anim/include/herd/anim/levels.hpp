@@ -21,8 +21,13 @@ struct LevelOptions {
   /// Target triangle counts as fractions of the full primitive's, finer first.
   std::vector<float> ratios{1.0f / 2.0f, 1.0f / 4.0f, 1.0f / 10.0f, 1.0f / 30.0f};
   /// Keep vertices on open edges (a hole's rim, a cut at a chart border that is not a UV seam
-  /// over one surface) where they are, so coarser levels open no gaps there.
-  bool lock_border = true;
+  /// over one surface) where they are. Off by default: a level's error is measured, so a rim
+  /// that moves counts in it like any other vertex; and a mesh of overlapping parts (the
+  /// built-in horse's neck and legs grow out of its barrel) has its open rims buried, where
+  /// locking them spends the coarse levels' triangles on what no one sees (the horse's coarsest
+  /// level strays 22.9 mm from the full mesh unlocked, 33.7 mm locked). Pieces that meet along
+  /// shared positions stay closed either way (meshoptimizer keeps such seams).
+  bool lock_border = false;
   /// A level is kept only when it has at most this fraction of the previous level's triangles:
   /// one the simplifier could not reduce further would cost a draw and save nothing.
   float min_reduction = 0.9f;
