@@ -228,18 +228,13 @@ Result<std::unique_ptr<Parade>> Parade::create(const ParadeOptions& requested, r
   if (!prepared) return m.error(prepared.error().message);
   s.prepared.emplace(std::move(prepared).value());
   if (o.render) {
-    // The field view looks over the whole plain: its ground and haze reach as far as the plain's
-    // size asks (the side view's 120 m of haze would grey the field out).
-    const float plain =
-        std::max(scene.end_z - scene.start_z, static_cast<float>(scene.lanes) * scene.lane_width);
-    const float view_reach =
-        o.view == View::field ? std::max(1.0f, 3.0f * plain / (s.stage_scale * 120.0f)) : 1.0f;
+    const StageReach reach = stage_reach(scene, o.view == View::field, s.stage_scale);
     Result<render::CrowdRenderer> renderer =
         render::CrowdRenderer::create(model, logger,
                                       {.texture_slots = coats->first_slots,
                                        .texture_size = o.texture_size,
-                                       .ground_size = s.stage_scale * 400.0f * view_reach,
-                                       .fade_distance = s.stage_scale * 120.0f * view_reach,
+                                       .ground_size = reach.ground_size,
+                                       .fade_distance = reach.fade_distance,
                                        .coat_format = o.coat_format,
                                        .more_coat_arrays = coats->more});
     if (!renderer) return m.error(renderer.error().message);

@@ -68,6 +68,12 @@ render::Camera field_camera_for(const systems::SceneConfig& scene, int width, in
   return camera;
 }
 
+StageReach stage_reach(const systems::SceneConfig& scene, bool field, float scale) {
+  const float plain = std::max(scene.end_z - scene.start_z, static_cast<float>(scene.lanes) * scene.lane_width);
+  const float reach = field ? std::max(1.0f, 3.0f * plain / (scale * 120.0f)) : 1.0f;
+  return {scale * 400.0f * reach, scale * 120.0f * reach};
+}
+
 glm::vec3 stage_centre(const systems::SceneConfig& scene) {
   const float across = 0.5f * (systems::lane_x(scene, 0) + systems::lane_x(scene, scene.lanes - 1));
   return {across, 0.0f, 0.5f * (scene.start_z + scene.end_z)};

@@ -29,6 +29,18 @@ namespace herd::scenes {
 [[nodiscard]] render::Camera field_camera_for(const systems::SceneConfig& scene, int width, int height,
                                               float scale = 1.0f);
 
+/// How far the ground reaches and where the haze hides it (render::CrowdRendererConfig's
+/// ground_size and fade_distance), in model units.
+struct StageReach {
+  float ground_size = 400.0f;
+  float fade_distance = 120.0f;
+};
+
+/// The reach of the side view (400 m of ground, 120 m to the haze, times `scale`), or of the
+/// field view over `scene`'s plain (`field`): farther, as the plain's size asks, so that the side
+/// view's haze does not grey the field out.
+[[nodiscard]] StageReach stage_reach(const systems::SceneConfig& scene, bool field, float scale = 1.0f);
+
 /// The middle of the stage on the ground: between the outer lanes, halfway along them.
 [[nodiscard]] glm::vec3 stage_centre(const systems::SceneConfig& scene);
 

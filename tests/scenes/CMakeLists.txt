@@ -9,6 +9,7 @@ herd_test_executable(herd_scenes_tests
     font_test.cpp
     coat_memory_test.cpp
     orbit_test.cpp
+    field_levels_test.cpp
     parade_test.cpp
     vary_test.cpp
     studio_state_test.cpp
