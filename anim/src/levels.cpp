@@ -50,7 +50,8 @@ class TriangleGrid {
       hi = glm::max(hi, positions[index]);
     }
     // A surface, not a volume: cells about the size of a square of four triangles' area, so a
-    // cell the surface crosses holds a few of them; at most 256 cells along the longest side.
+    // cell the surface crosses holds a few of them; never more cells than twice the triangles,
+    // nor more than 256 along the longest side.
     const glm::vec3 extent = glm::max(hi - lo_, glm::vec3(1e-6f));
     double area = 0.0;
     for (std::size_t t = 0; t + 2 < triangles.size(); t += 3) {
@@ -58,8 +59,9 @@ class TriangleGrid {
       area += 0.5 * double(glm::length(glm::cross(positions[triangles[t + 1]] - a, positions[triangles[t + 2]] - a)));
     }
     const double count = std::max<double>(1.0, double(triangles.size() / 3));
-    cell_ = std::max({float(std::sqrt(4.0 * area / count)), std::max({extent.x, extent.y, extent.z}) / 256.0f,
-                      1e-9f});
+    const double volume = double(extent.x) * extent.y * extent.z;
+    cell_ = std::max({float(std::sqrt(4.0 * area / count)), float(std::cbrt(volume / (2.0 * count))),
+                      std::max({extent.x, extent.y, extent.z}) / 256.0f, 1e-9f});
     cells_ = glm::clamp(glm::ivec3(glm::ceil(extent / cell_)), glm::ivec3(1), glm::ivec3(256));
     starts_.assign(std::size_t(cells_.x) * cells_.y * cells_.z + 1, 0);
     // Counting sort of (cell, triangle) pairs: each triangle goes in every cell its box touches.
@@ -79,8 +81,9 @@ class TriangleGrid {
       each_cell(t, [&](std::size_t c) { entries_[fill[c]++] = std::uint32_t(t); });
   }
 
-  // The distance from p to the nearest triangle: the cells in growing shells around p's cell,
-  // until the nearest found is nearer than any cell not yet searched.
+  // The distance from p to the nearest triangle: the cells in growing shells around p's cell
+  // (each cell visited once), until the nearest found is nearer than any cell not yet searched or
+  // every cell has been.
   [[nodiscard]] float distance(glm::vec3 p) const {
     // A p outside the grid's box starts from the box's cell nearest to it.
     const glm::ivec3 home = cell_of(p);
@@ -90,25 +93,31 @@ class TriangleGrid {
     const glm::vec3 margins = glm::min(from_low, glm::vec3(cell_) - from_low);
     const float inside = std::max(0.0f, std::min({margins.x, margins.y, margins.z}));
     float best = std::numeric_limits<float>::max();
-    const int shells = std::max({cells_.x, cells_.y, cells_.z});
-    for (int r = 0; r <= shells; ++r) {
-      for (int z = home.z - r; z <= home.z + r; ++z) {
-        for (int y = home.y - r; y <= home.y + r; ++y) {
-          for (int x = home.x - r; x <= home.x + r; ++x) {
-            const bool shell = std::max({std::abs(x - home.x), std::abs(y - home.y), std::abs(z - home.z)}) == r;
-            if (!shell || x < 0 || y < 0 || z < 0 || x >= cells_.x || y >= cells_.y || z >= cells_.z) continue;
-            const std::size_t c = flat(glm::ivec3(x, y, z));
-            for (std::uint32_t e = starts_[c]; e < starts_[c + 1]; ++e) {
-              const std::uint32_t t = entries_[e];
-              const glm::vec3 q = closest_on_triangle(p, positions_[triangles_[t]], positions_[triangles_[t + 1]],
-                                                      positions_[triangles_[t + 2]]);
-              best = std::min(best, glm::length(q - p));
-            }
+    const auto search = [&](int x, int y, int z) {
+      const std::size_t c = flat(glm::ivec3(x, y, z));
+      for (std::uint32_t e = starts_[c]; e < starts_[c + 1]; ++e) {
+        const std::uint32_t t = entries_[e];
+        const glm::vec3 q =
+            closest_on_triangle(p, positions_[triangles_[t]], positions_[triangles_[t + 1]], positions_[triangles_[t + 2]]);
+        best = std::min(best, glm::length(q - p));
+      }
+    };
+    for (int r = 0;; ++r) {
+      const glm::ivec3 from = glm::max(home - r, glm::ivec3(0));
+      const glm::ivec3 to = glm::min(home + r, cells_ - 1);
+      for (int z = from.z; z <= to.z; ++z) {
+        for (int y = from.y; y <= to.y; ++y) {
+          if (std::abs(z - home.z) == r || std::abs(y - home.y) == r) {
+            for (int x = from.x; x <= to.x; ++x) search(x, y, z);  // a face of the shell
+          } else {
+            if (home.x - r >= 0) search(home.x - r, y, z);  // its two sides along x
+            if (r > 0 && home.x + r < cells_.x) search(home.x + r, y, z);
           }
         }
       }
       // Every triangle that comes nearer p than this has been searched.
       if (best <= inside + float(r) * cell_) break;
+      if (from == glm::ivec3(0) && to == cells_ - 1) break;  // and every cell
     }
     return best;
   }

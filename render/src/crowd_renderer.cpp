@@ -52,6 +52,7 @@ Status OffscreenTarget::show_in(const FrameTarget& target) const {
                  std::to_string(target.width) + "x" + std::to_string(target.height)};
   }
   const std::uint32_t shown = resolve();
+  glDisable(GL_SCISSOR_TEST);
   glBlitNamedFramebuffer(shown, target.framebuffer, 0, 0, width_, height_, target.x, target.y,
                          target.x + width_, target.y + height_, GL_COLOR_BUFFER_BIT, GL_NEAREST);
   return Ok{};

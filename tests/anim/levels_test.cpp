@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <glm/glm.hpp>
@@ -172,6 +173,37 @@ TEST(Levels, AnErrorIsTheFullSurfacesLargestDistanceFromTheLevel) {
     EXPECT_NEAR(primitive.levels[l].error, std::max(largest, finer), 1e-5f);
     EXPECT_GT(largest, 0.005f) << "a coarse horse strays millimetres from the full one";
   }
+}
+
+// A crumb far from the rest of a mesh, which the coarse levels drop, is still measured: their
+// error is its distance from what they keep (a grid of bumps, 20 × 20 units, with a tiny
+// triangle 1,000 units above it).
+TEST(Levels, ACrumbTheLevelsDropCountsInTheirError) {
+  constexpr int n = 20;
+  Primitive mesh;
+  for (int y = 0; y <= n; ++y) {
+    for (int x = 0; x <= n; ++x)
+      mesh.positions.emplace_back(float(x), float(y), 0.3f * std::sin(float(x)) * std::cos(float(y)));
+  }
+  for (int y = 0; y < n; ++y) {
+    for (int x = 0; x < n; ++x) {
+      const auto v = std::uint32_t(y * (n + 1) + x);
+      mesh.indices.insert(mesh.indices.end(), {v, v + 1, v + n + 1, v + 1, v + n + 2, v + n + 1});
+    }
+  }
+  const auto crumb = std::uint32_t(mesh.positions.size());
+  mesh.positions.insert(mesh.positions.end(), {{10.0f, 10.0f, 1000.0f}, {10.01f, 10.0f, 1000.0f}, {10.0f, 10.01f, 1000.0f}});
+  mesh.indices.insert(mesh.indices.end(), {crumb, crumb + 1, crumb + 2});
+  Model model;
+  model.meshes.push_back(Mesh{"crumb", {mesh}});
+  build_levels(model);
+  const Primitive& built = model.meshes[0].primitives[0];
+  ASSERT_FALSE(built.levels.empty());
+  const Level& coarsest = built.levels.back();
+  const bool dropped = std::find(coarsest.indices.begin(), coarsest.indices.end(), crumb) == coarsest.indices.end();
+  ASSERT_TRUE(dropped) << "meshoptimizer kept the crumb; the test needs another";
+  EXPECT_GT(coarsest.error, 990.0f);
+  EXPECT_LT(coarsest.error, 1010.0f);
 }
 
 // A flat grid has an open rim everywhere; locking the border keeps every rim vertex in every
