@@ -455,6 +455,17 @@ TEST(ParadeCommand, BadInputWritesNothing) {
   EXPECT_FALSE(std::filesystem::exists(out));
   EXPECT_FALSE(std::filesystem::exists(dir.path() / "run.partial"));
 
+  // More samples a pixel than the GPU draws (llvmpipe: 4) is one line naming its limit, and
+  // nothing written; a GPU that draws 8 runs.
+  result = run_herd({"parade", "--headless", "--frames", "1", "--size", "64x36", "--texture-size", "64",
+                     "--horses", "1", "--msaa", "8", "--out", out.string()});
+  if (result.status != 0) {
+    EXPECT_EQ(result.status, 1);
+    EXPECT_NE(result.err.find("8 samples a pixel outside 1.."), std::string::npos) << result.err;
+    EXPECT_EQ(std::count(result.err.begin(), result.err.end(), '\n'), 1);
+    EXPECT_FALSE(std::filesystem::exists(out));
+  }
+
   // Usage errors exit 2.
   EXPECT_EQ(run_herd({"parade", "--size", "big"}).status, 2);
   EXPECT_EQ(run_herd({"parade", "--headless", "--window"}).status, 2);
