@@ -214,19 +214,11 @@ void run_floor(benchmark::State& state, bool skinned) {
 
 void BM_FieldFloor(benchmark::State& state) { run_floor(state, false); }
 void BM_FieldFloorSkinned(benchmark::State& state) { run_floor(state, true); }
-BENCHMARK(BM_FieldFloor)
-    ->Arg(300)
-    ->Arg(1000)
-    ->Arg(10000)
-    ->Iterations(5)
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
-BENCHMARK(BM_FieldFloorSkinned)
-    ->Arg(300)
-    ->Arg(1000)
-    ->Arg(10000)
-    ->Iterations(5)
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
+// BM_FieldFrame's crowds but 3,000: 300, 1,000 and 10,000 horses.
+void field_crowds(benchmark::internal::Benchmark* benchmark) {
+  benchmark->Arg(300)->Arg(1000)->Arg(10000)->Iterations(5)->Unit(benchmark::kMillisecond)->UseRealTime();
+}
+BENCHMARK(BM_FieldFloor)->Apply(field_crowds);
+BENCHMARK(BM_FieldFloorSkinned)->Apply(field_crowds);
 
 }  // namespace
