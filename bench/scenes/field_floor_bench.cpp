@@ -1,8 +1,8 @@
 // The software rasteriser's own cost for the field view's geometry (issue 17 §5): BM_FieldFloor/N
 // draws N horses of the field view at its camera, 1280×720, as one instanced draw of the built-in
 // horse's coarsest level (what BM_FieldFrame draws for nearly all of them), with the least a
-// renderer can do: the vertex shader places each bind-pose vertex by the horse's root (no
-// skinning, no palette fetch), the fragment shader a constant colour with one light. No stage, no
+// renderer can do: the vertex shader places each bind-pose vertex by the horse's root (one matrix
+// a horse, no skinning), the fragment shader a constant colour with one light. No stage, no
 // coats, no culling (every horse is drawn). Each iteration is the draw and glFinish, so the
 // median is what the driver needs for those triangles alone: a frame-time target below it cannot
 // be met by any shader work on that driver. BM_FieldFloorSkinned/N is the same draw with the

@@ -110,7 +110,7 @@ TEST(FieldLevels, LevelsAtOnePixelLookLikeTheFullMeshOverTheHorses) {
     std::size_t pixels = 0;
     const double psnr = horse_psnr(full, levels, stage, pixels);
     EXPECT_GT(pixels, 50'000u);
-    // Measured 26.9 dB at 1 sample and 32.6 dB at 4.
+    // Measured 26.9 dB at 1 sample and 32.5 dB at 4.
     EXPECT_GE(psnr, samples == 1 ? 24.0 : 30.0) << "over " << pixels << " pixels";
     std::printf("field view, %d sample(s) a pixel: levels at 1 px against the full mesh, %.2f dB over %zu horse pixels\n",
                 samples, psnr, pixels);
