@@ -5,10 +5,13 @@ function(herd_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic)
 endfunction()
 
-# Sanitizers, applied to everything when HERD_SANITIZE is on.
+# Sanitizers, applied to everything when HERD_SANITIZE is on. GCC's `undefined` leaves out a
+# float converted to an integer it does not fit (clang's, in the fuzz build, has it): a hostile
+# model's coordinates of 1e30 reach such conversions, so it is asked for by name.
 if(HERD_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
-  add_link_options(-fsanitize=address,undefined)
+  add_compile_options(-fsanitize=address,undefined,float-cast-overflow -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined,float-cast-overflow)
+  add_link_options(-fsanitize=address,undefined,float-cast-overflow)
 endif()
 
 # herd_module(NAME [INTERFACE]) declares the library herd_NAME, exported as herd::NAME,

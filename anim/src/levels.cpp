@@ -1,6 +1,7 @@
 #include "herd/anim/levels.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <span>
@@ -37,6 +38,14 @@ glm::vec3 closest_on_triangle(glm::vec3 p, glm::vec3 a, glm::vec3 b, glm::vec3 c
   return a + ab * (vb * denominator) + ac * (vc * denominator);
 }
 
+// floor(v) as an int within [0, last]: NaN and values beyond either end (a hostile model's
+// positions of 1e30 or infinity) land on the nearer end instead of overflowing.
+int cell_index(float v, int last) {
+  if (!(v >= 1.0f)) return 0;
+  if (!(v < static_cast<float>(last))) return last;
+  return static_cast<int>(v);
+}
+
 // The triangles of one level bucketed in a uniform grid, for the distance from a point to the
 // nearest of them.
 class TriangleGrid {
@@ -62,7 +71,12 @@ class TriangleGrid {
     const double volume = double(extent.x) * extent.y * extent.z;
     cell_ = std::max({float(std::sqrt(4.0 * area / count)), float(std::cbrt(volume / (2.0 * count))),
                       std::max({extent.x, extent.y, extent.z}) / 256.0f, 1e-9f});
-    cells_ = glm::clamp(glm::ivec3(glm::ceil(extent / cell_)), glm::ivec3(1), glm::ivec3(256));
+    if (!std::isfinite(cell_) || !std::isfinite(lo_.x + lo_.y + lo_.z)) {
+      // Positions too far apart to measure in floats: one cell, searched whole.
+      cell_ = std::numeric_limits<float>::max();
+      lo_ = glm::vec3(0.0f);
+    }
+    for (int axis = 0; axis < 3; ++axis) cells_[axis] = 1 + cell_index(std::ceil(extent[axis] / cell_) - 1.0f, 255);
     starts_.assign(std::size_t(cells_.x) * cells_.y * cells_.z + 1, 0);
     // Counting sort of (cell, triangle) pairs: each triangle goes in every cell its box touches.
     const auto each_cell = [&](std::size_t t, auto&& visit) {
@@ -124,7 +138,8 @@ class TriangleGrid {
 
  private:
   [[nodiscard]] glm::ivec3 cell_of(glm::vec3 p) const {
-    return glm::clamp(glm::ivec3(glm::floor((p - lo_) / cell_)), glm::ivec3(0), cells_ - 1);
+    const glm::vec3 at = glm::floor((p - lo_) / cell_);
+    return {cell_index(at.x, cells_.x - 1), cell_index(at.y, cells_.y - 1), cell_index(at.z, cells_.z - 1)};
   }
   [[nodiscard]] std::size_t flat(glm::ivec3 c) const {
     return (std::size_t(c.z) * cells_.y + c.y) * cells_.x + c.x;

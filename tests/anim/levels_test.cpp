@@ -206,6 +206,42 @@ TEST(Levels, ACrumbTheLevelsDropCountsInTheirError) {
   EXPECT_LT(coarsest.error, 1010.0f);
 }
 
+// A hostile model's positions (a crumb at 1e30, infinity or NaN) build levels without
+// converting an out-of-range float to a cell of the error's grid (the gltf fuzz target found
+// -6e30 so): the levels drop the crumb, and its distance from them is measured from outside the
+// grid. The sanitizer build stops on such a conversion (-fsanitize=float-cast-overflow).
+TEST(Levels, ACrumbBeyondFloatsBuildsLevels) {
+  for (const float wild : {-6e30f, std::numeric_limits<float>::infinity(), std::numeric_limits<float>::quiet_NaN()}) {
+    constexpr int n = 12;
+    Primitive mesh;
+    for (int y = 0; y <= n; ++y) {
+      for (int x = 0; x <= n; ++x) mesh.positions.emplace_back(float(x), float(y), 0.2f * float((x * y) % 3));
+    }
+    for (int y = 0; y < n; ++y) {
+      for (int x = 0; x < n; ++x) {
+        const auto v = std::uint32_t(y * (n + 1) + x);
+        mesh.indices.insert(mesh.indices.end(), {v, v + 1, v + n + 1, v + 1, v + n + 2, v + n + 1});
+      }
+    }
+    const auto crumb = std::uint32_t(mesh.positions.size());
+    mesh.positions.insert(mesh.positions.end(), {{wild, 1.0f, wild}, {wild, 1.01f, wild}, {wild, 1.0f, 1.0f}});
+    mesh.indices.insert(mesh.indices.end(), {crumb, crumb + 1, crumb + 2});
+    Model model;
+    model.meshes.push_back(Mesh{"wild", {mesh}});
+    build_levels(model);
+    const std::vector<Level>& levels = model.meshes[0].primitives[0].levels;
+    ASSERT_FALSE(levels.empty()) << wild;
+    for (const Level& level : levels) {
+      for (const std::uint32_t index : level.indices) ASSERT_LT(index, mesh.positions.size());
+    }
+    if (std::isfinite(wild)) {
+      const std::vector<std::uint32_t>& coarsest = levels.back().indices;
+      EXPECT_EQ(std::find(coarsest.begin(), coarsest.end(), crumb), coarsest.end()) << "the crumb is dropped";
+      EXPECT_GT(levels.back().error, 1e29f);
+    }
+  }
+}
+
 // A flat grid has an open rim everywhere; locking the border keeps every rim vertex in every
 // level, so the outline does not shrink, while the inside still simplifies. Unlocked (the
 // default), the rim simplifies too.

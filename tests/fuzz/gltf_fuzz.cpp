@@ -1,5 +1,6 @@
 // Fuzz target: a glTF or GLB model from bytes, through anim::load_gltf (tinygltf, the image
-// callback, libpng and OpenImageIO behind it) and on into the runtime skeleton and clips. Every
+// callback, libpng and OpenImageIO behind it) and on into its levels of detail (as `herd info`
+// and the parade build them) and the runtime skeleton and clips. Every
 // input must give a model or one error line naming the file; anything else stops the run.
 #include <cstddef>
 #include <cstdint>
@@ -10,6 +11,7 @@
 
 #include "herd/anim/clip.hpp"
 #include "herd/anim/gltf.hpp"
+#include "herd/anim/levels.hpp"
 #include "herd/anim/skeleton.hpp"
 
 namespace {
@@ -28,6 +30,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     expect_one_line(model.error().message);
     return 0;
   }
+  herd::anim::build_levels(*model);
   auto skeleton = herd::anim::build_skeleton(model->skeleton);
   if (!skeleton) return 0;
   for (const herd::anim::RawClip& raw : model->clips) (void)herd::anim::build_clip(raw, *skeleton);
