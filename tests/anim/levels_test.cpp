@@ -151,28 +151,24 @@ float triangle_distance(glm::vec3 p, glm::vec3 a, glm::vec3 b, glm::vec3 c) {
 TEST(Levels, AnErrorIsTheFullSurfacesLargestDistanceFromTheLevel) {
   const Primitive& primitive = horse_with_levels().meshes.at(0).primitives.at(0);
   ASSERT_GE(primitive.levels.size(), 2u);
-  {
-    const std::size_t l = primitive.levels.size() - 1;
-    const std::vector<std::uint32_t>& level = primitive.levels[l].indices;
-    std::vector<bool> used(primitive.positions.size(), false);
-    for (const std::uint32_t index : primitive.indices) used[index] = true;
-    float largest = 0.0f;
-    for (std::size_t v = 0; v < primitive.positions.size(); ++v) {
-      if (!used[v]) continue;
-      float nearest = std::numeric_limits<float>::max();
-      for (std::size_t t = 0; t + 2 < level.size(); t += 3) {
-        nearest = std::min(nearest, triangle_distance(primitive.positions[v], primitive.positions[level[t]],
-                                                      primitive.positions[level[t + 1]],
-                                                      primitive.positions[level[t + 2]]));
-      }
-      largest = std::max(largest, nearest);
+  const Level& coarsest = primitive.levels.back();
+  std::vector<bool> used(primitive.positions.size(), false);
+  for (const std::uint32_t index : primitive.indices) used[index] = true;
+  float largest = 0.0f;
+  for (std::size_t v = 0; v < primitive.positions.size(); ++v) {
+    if (!used[v]) continue;
+    float nearest = std::numeric_limits<float>::max();
+    for (std::size_t t = 0; t + 2 < coarsest.indices.size(); t += 3) {
+      nearest = std::min(nearest, triangle_distance(primitive.positions[v], primitive.positions[coarsest.indices[t]],
+                                                    primitive.positions[coarsest.indices[t + 1]],
+                                                    primitive.positions[coarsest.indices[t + 2]]));
     }
-    SCOPED_TRACE("level " + std::to_string(l + 1));
-    // A coarser level claims at least its finer one's error.
-    const float finer = primitive.levels[l - 1].error;
-    EXPECT_NEAR(primitive.levels[l].error, std::max(largest, finer), 1e-5f);
-    EXPECT_GT(largest, 0.005f) << "a coarse horse strays millimetres from the full one";
+    largest = std::max(largest, nearest);
   }
+  // A coarser level claims at least its finer one's error.
+  const float finer = primitive.levels[primitive.levels.size() - 2].error;
+  EXPECT_NEAR(coarsest.error, std::max(largest, finer), 1e-5f);
+  EXPECT_GT(largest, 0.005f) << "a coarse horse strays millimetres from the full one";
 }
 
 // A crumb far from the rest of a mesh, which the coarse levels drop, is still measured: their
