@@ -15,27 +15,27 @@
 namespace herd::anim {
 namespace {
 
-// The point of triangle abc nearest to p (Ericson, Real-Time Collision Detection, 5.1.5: by the
-// Voronoi region of p among the corners, the edges and the face).
-glm::vec3 closest_on_triangle(glm::vec3 p, glm::vec3 a, glm::vec3 b, glm::vec3 c) {
+// The distance from p to the segment ab.
+float segment_distance(glm::vec3 p, glm::vec3 a, glm::vec3 b) {
+  const glm::vec3 ab = b - a;
+  const float length2 = glm::dot(ab, ab);
+  const float t = length2 > 0.0f ? glm::clamp(glm::dot(p - a, ab) / length2, 0.0f, 1.0f) : 0.0f;
+  return glm::length(p - (a + t * ab));
+}
+
+// The distance from p to triangle abc: to its plane when p's foot on the plane falls inside the
+// triangle (its barycentric coordinates all at least 0), else to the nearest of its edges.
+float triangle_distance(glm::vec3 p, glm::vec3 a, glm::vec3 b, glm::vec3 c) {
   const glm::vec3 ab = b - a, ac = c - a, ap = p - a;
-  const float d1 = glm::dot(ab, ap), d2 = glm::dot(ac, ap);
-  if (d1 <= 0.0f && d2 <= 0.0f) return a;
-  const glm::vec3 bp = p - b;
-  const float d3 = glm::dot(ab, bp), d4 = glm::dot(ac, bp);
-  if (d3 >= 0.0f && d4 <= d3) return b;
-  const float vc = d1 * d4 - d3 * d2;
-  if (vc <= 0.0f && d1 >= 0.0f && d3 <= 0.0f) return a + ab * (d1 / (d1 - d3));
-  const glm::vec3 cp = p - c;
-  const float d5 = glm::dot(ab, cp), d6 = glm::dot(ac, cp);
-  if (d6 >= 0.0f && d5 <= d6) return c;
-  const float vb = d5 * d2 - d1 * d6;
-  if (vb <= 0.0f && d2 >= 0.0f && d6 <= 0.0f) return a + ac * (d2 / (d2 - d6));
-  const float va = d3 * d6 - d5 * d4;
-  if (va <= 0.0f && d4 - d3 >= 0.0f && d5 - d6 >= 0.0f)
-    return b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)));
-  const float denominator = 1.0f / (va + vb + vc);
-  return a + ab * (vb * denominator) + ac * (vc * denominator);
+  const float d00 = glm::dot(ab, ab), d01 = glm::dot(ab, ac), d11 = glm::dot(ac, ac);
+  const float d20 = glm::dot(ap, ab), d21 = glm::dot(ap, ac);
+  const float determinant = d00 * d11 - d01 * d01;
+  if (determinant > 1e-12f * d00 * d11) {
+    const float v = (d11 * d20 - d01 * d21) / determinant;
+    const float w = (d00 * d21 - d01 * d20) / determinant;
+    if (v >= 0.0f && w >= 0.0f && v + w <= 1.0f) return glm::length(ap - v * ab - w * ac);
+  }
+  return std::min({segment_distance(p, a, b), segment_distance(p, b, c), segment_distance(p, c, a)});
 }
 
 // floor(v) as an int within [0, last]: NaN and values beyond either end (a hostile model's
@@ -111,9 +111,8 @@ class TriangleGrid {
       const std::size_t c = flat(glm::ivec3(x, y, z));
       for (std::uint32_t e = starts_[c]; e < starts_[c + 1]; ++e) {
         const std::uint32_t t = entries_[e];
-        const glm::vec3 q =
-            closest_on_triangle(p, positions_[triangles_[t]], positions_[triangles_[t + 1]], positions_[triangles_[t + 2]]);
-        best = std::min(best, glm::length(q - p));
+        best = std::min(best, triangle_distance(p, positions_[triangles_[t]], positions_[triangles_[t + 1]],
+                                                positions_[triangles_[t + 2]]));
       }
     };
     for (int r = 0;; ++r) {
