@@ -46,6 +46,7 @@ std::vector<glm::vec3> positions(const Skeleton& skeleton, const Clip& clip, flo
   return out;
 }
 
+#ifdef HERD_FOX_MODEL
 // Whether `joint` is in one of the gait's limbs (from a limb's top joint down to its foot).
 bool in_a_limb(const Skeleton& skeleton, const Gait& gait, int joint) {
   for (const Foot& foot : gait.feet) {
@@ -56,6 +57,7 @@ bool in_a_limb(const Skeleton& skeleton, const Gait& gait, int joint) {
   }
   return false;
 }
+#endif
 
 TEST(FootLock, AWalkThatDoesNotSlideIsLeftAsItIs) {
   const Walk w = prepare(testing::walker_model(), 0);
