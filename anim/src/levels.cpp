@@ -93,6 +93,16 @@ class TriangleGrid {
     std::vector<std::uint32_t> fill(starts_.begin(), starts_.end() - 1);
     for (std::size_t t = 0; t + 2 < triangles.size(); t += 3)
       each_cell(t, [&](std::size_t c) { entries_[fill[c]++] = std::uint32_t(t); });
+    // Each triangle's bounding sphere (about its centroid), to skip the exact distance for those
+    // that cannot be nearer than the nearest found so far.
+    spheres_.reserve(triangles.size() / 3);
+    for (std::size_t t = 0; t + 2 < triangles.size(); t += 3) {
+      const glm::vec3 a = positions[triangles[t]], b = positions[triangles[t + 1]], c = positions[triangles[t + 2]];
+      const glm::vec3 centre = (a + b + c) / 3.0f;
+      const float radius = std::sqrt(std::max({glm::dot(a - centre, a - centre), glm::dot(b - centre, b - centre),
+                                               glm::dot(c - centre, c - centre)}));
+      spheres_.push_back(glm::vec4(centre, radius));
+    }
   }
 
   // The distance from p to the nearest triangle: the cells in growing shells around p's cell
@@ -111,6 +121,8 @@ class TriangleGrid {
       const std::size_t c = flat(glm::ivec3(x, y, z));
       for (std::uint32_t e = starts_[c]; e < starts_[c + 1]; ++e) {
         const std::uint32_t t = entries_[e];
+        const glm::vec4& sphere = spheres_[t / 3];
+        if (glm::length(p - glm::vec3(sphere)) - sphere.w >= best) continue;
         best = std::min(best, triangle_distance(p, positions_[triangles_[t]], positions_[triangles_[t + 1]],
                                                 positions_[triangles_[t + 2]]));
       }
@@ -151,6 +163,7 @@ class TriangleGrid {
   glm::ivec3 cells_{1};
   std::vector<std::uint32_t> starts_;   // per cell, its first entry; one more at the end
   std::vector<std::uint32_t> entries_;  // triangles' first indices, by cell
+  std::vector<glm::vec4> spheres_;      // per triangle: centre and radius
 };
 
 // How far the full surface strays from a level: the largest distance from a vertex of the full
