@@ -23,6 +23,7 @@
 #include "herd/anim/skeleton.hpp"
 #include "herd/anim/skinning_palette_job.hpp"
 #include "herd/render/image_io.hpp"
+#include "horse_psnr.hpp"
 
 namespace herd::render {
 namespace {
@@ -594,24 +595,8 @@ TEST_F(CrowdRendererHorseTest, NineWalkingHorsesFrame) {
 namespace herd::render {
 namespace {
 
-// PSNR of RGB over the pixels where `a` and `b` (frames of one size) differ from `background`
-// in either: the horses' pixels.
-double horse_psnr(const anim::Image& a, const anim::Image& b, const anim::Image& background, int* pixels) {
-  double squared = 0.0;
-  *pixels = 0;
-  for (std::size_t i = 0; i + 3 < a.pixels.size(); i += 4) {
-    bool horse = false;
-    for (int c = 0; c < 3; ++c) horse = horse || a.pixels[i + c] != background.pixels[i + c];
-    if (!horse) continue;
-    ++*pixels;
-    for (int c = 0; c < 3; ++c) {
-      const double d = static_cast<double>(a.pixels[i + c]) - static_cast<double>(b.pixels[i + c]);
-      squared += d * d;
-    }
-  }
-  if (*pixels == 0) return 0.0;
-  return squared == 0.0 ? 99.0 : 10.0 * std::log10(255.0 * 255.0 * 3.0 * *pixels / squared);
-}
+using herd::testing::horse_psnr;
+using herd::testing::HorsePixels;
 
 // Compressed layers (issue 18): the base coat and a coat given to set_layer() are encoded into
 // the array's blocks, a layer is 0.7 MB (BC1) or 1.4 MB (BC7) at 1024², and the horses drawn from
@@ -669,11 +654,12 @@ TEST_F(CrowdRendererHorseTest, CompressedLayersDrawHorsesLikeTheRgba8Ones) {
       background = render(*renderer, lane_frame({}, 48));
       continue;
     }
-    int pixels = 0;
-    EXPECT_GE(horse_psnr(reference[0], base, background, &pixels), 30.0);
-    EXPECT_GT(pixels, 2000);
-    EXPECT_GE(horse_psnr(reference[1], varied, background, &pixels), 30.0);
-    EXPECT_LT(horse_psnr(reference[0], varied, background, &pixels), 20.0) << "layer 1 holds the coat given";
+    std::size_t pixels = 0;
+    EXPECT_GE(horse_psnr(reference[0], base, background, HorsePixels::of_first, pixels), 30.0);
+    EXPECT_GT(pixels, 2000u);
+    EXPECT_GE(horse_psnr(reference[1], varied, background, HorsePixels::of_first, pixels), 30.0);
+    EXPECT_LT(horse_psnr(reference[0], varied, background, HorsePixels::of_first, pixels), 20.0)
+        << "layer 1 holds the coat given";
   }
   EXPECT_LT(coat_bytes(1024, CoatFormat::bc1), 750000u);
   EXPECT_EQ(warnings(), 2u) << "the two refused coats of the other format";
@@ -697,9 +683,10 @@ TEST_F(CrowdRendererHorseTest, InstancesDrawTheirLayersFromTheArraysTheyName) {
   const anim::Image first = render(*renderer, frame);
   frame.arrays = {1, 1, 1};
   const anim::Image small = render(*renderer, frame);
-  int pixels = 0;
-  EXPECT_GE(horse_psnr(first, small, background, &pixels), 30.0) << "the base coat, at a quarter of the size";
-  EXPECT_GT(pixels, 2000);
+  std::size_t pixels = 0;
+  EXPECT_GE(horse_psnr(first, small, background, HorsePixels::of_first, pixels), 30.0)
+      << "the base coat, at a quarter of the size";
+  EXPECT_GT(pixels, 2000u);
   // A quarter-size coat (the base inverted) in layer 2 of the small array: the middle horse only.
   auto index = anim::base_coat_index(*horse);
   ASSERT_TRUE(index.has_value());
@@ -715,7 +702,7 @@ TEST_F(CrowdRendererHorseTest, InstancesDrawTheirLayersFromTheArraysTheyName) {
   ASSERT_TRUE(renderer->set_layer(1, 2, coat->id()));
   frame.layers = {0, 2, 0};
   const anim::Image varied = render(*renderer, frame);
-  EXPECT_LT(horse_psnr(small, varied, background, &pixels), 25.0);
+  EXPECT_LT(horse_psnr(small, varied, background, HorsePixels::of_first, pixels), 25.0);
   ASSERT_TRUE(renderer->clear_layer(1, 2));
   EXPECT_EQ(render(*renderer, frame).pixels, small.pixels);
   // Out of range: an array, a layer of the small array, a config of a size that is no halving.
@@ -750,13 +737,14 @@ TEST_F(CrowdRendererHorseTest, EachInstanceDrawsTheLevelItNames) {
   const anim::Image full = render(*renderer, frame);
   frame.levels = {0, 0, 0};
   EXPECT_EQ(render(*renderer, frame).pixels, full.pixels) << "level 0 is the full mesh";
-  int pixels = 0;
+  std::size_t pixels = 0;
   for (std::uint8_t level = 1; level <= coarsest; ++level) {
     frame.levels.assign(3, level);
     const anim::Image coarse = render(*renderer, frame);
     EXPECT_NE(coarse.pixels, full.pixels) << "level " << int(level) << " draws other triangles";
-    EXPECT_GE(horse_psnr(full, coarse, background, &pixels), 20.0) << "level " << int(level);
-    EXPECT_GT(pixels, 2000);
+    EXPECT_GE(horse_psnr(full, coarse, background, HorsePixels::of_first, pixels), 20.0)
+        << "level " << int(level);
+    EXPECT_GT(pixels, 2000u);
   }
   // Mixed in one frame: the middle horse on level 0 is pixel for pixel the full frame's middle
   // horse (so the sorted draws kept each instance's own palette and transform); the outer ones

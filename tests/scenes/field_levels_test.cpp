@@ -2,7 +2,6 @@
 // levels a 1-pixel error allows against the same frame drawn whole, compared over the horses'
 // pixels. Built from the parade's parts (stage, simulation, renderer, RenderSystem) rather than
 // through a Parade, so the empty stage can be drawn to tell the horses' pixels apart.
-#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
@@ -15,6 +14,7 @@
 #include <gtest/gtest.h>
 
 #include "../../scenes/parade/stage.hpp"
+#include "../render/horse_psnr.hpp"
 #include "herd/anim/horse.hpp"
 #include "herd/anim/levels.hpp"
 #include "herd/ecs/registry.hpp"
@@ -28,25 +28,6 @@
 
 namespace herd::scenes {
 namespace {
-
-// PSNR of RGB between `a` and `b` over the pixels where either differs from `stage` (the frame
-// without horses); `pixels` gets their number.
-double horse_psnr(const anim::Image& a, const anim::Image& b, const anim::Image& stage, std::size_t& pixels) {
-  double squared = 0.0;
-  pixels = 0;
-  for (std::size_t i = 0; i + 3 < a.pixels.size(); i += 4) {
-    bool horse = false;
-    for (std::size_t c = 0; c < 3; ++c)
-      horse = horse || a.pixels[i + c] != stage.pixels[i + c] || b.pixels[i + c] != stage.pixels[i + c];
-    if (!horse) continue;
-    ++pixels;
-    for (std::size_t c = 0; c < 3; ++c) {
-      const double d = double(a.pixels[i + c]) - double(b.pixels[i + c]);
-      squared += d * d;
-    }
-  }
-  return squared == 0.0 ? 99.0 : 10.0 * std::log10(255.0 * 255.0 * 3.0 * double(pixels) / squared);
-}
 
 // The default field view (1,000 horses' plain and camera, 1280×720), 300 of its horses posed, on
 // the base coat. Without antialiasing, a level's silhouette a fraction of a pixel off flips whole
@@ -108,7 +89,8 @@ TEST(FieldLevels, LevelsAtOnePixelLookLikeTheFullMeshOverTheHorses) {
     EXPECT_EQ(drawn[0], 0u) << "no horse of the field needs the full mesh at 1 pixel";
     EXPECT_GT(coarser, std::size_t(horses) / 2);
     std::size_t pixels = 0;
-    const double psnr = horse_psnr(full, levels, stage, pixels);
+    const double psnr =
+        herd::testing::horse_psnr(full, levels, stage, herd::testing::HorsePixels::of_either, pixels);
     EXPECT_GT(pixels, 50'000u);
     // Measured 26.9 dB at 1 sample and 32.5 dB at 4.
     EXPECT_GE(psnr, samples == 1 ? 24.0 : 30.0) << "over " << pixels << " pixels";

@@ -11,6 +11,7 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "../render/horse_psnr.hpp"
 #include "gpu_test_support.hpp"
 #include "herd/anim/levels.hpp"
 #include "herd/ecs/registry.hpp"
@@ -340,23 +341,10 @@ TEST_F(RenderSystemTest, LevelsAtOnePixelLookLikeTheFullMesh) {
   const anim::Image background = frame_with(false, 0).first;
   EXPECT_EQ(full_stats.drawn_per_level.at(0) + full_stats.culled, 4u);
   EXPECT_LT(level_stats.drawn_per_level.at(0), 4u) << "some horse draws a coarser level";
-  double squared = 0.0;
   std::size_t pixels = 0;
-  for (std::size_t i = 0; i + 3 < full.pixels.size(); i += 4) {
-    bool horse = false;
-    for (std::size_t c = 0; c < 3; ++c)
-      horse = horse || full.pixels[i + c] != background.pixels[i + c] ||
-              levels.pixels[i + c] != background.pixels[i + c];
-    if (!horse) continue;
-    ++pixels;
-    for (std::size_t c = 0; c < 3; ++c) {
-      const double d = double(full.pixels[i + c]) - double(levels.pixels[i + c]);
-      squared += d * d;
-    }
-  }
-  ASSERT_GT(pixels, 1000u);
   const double psnr =
-      squared == 0.0 ? 99.0 : 10.0 * std::log10(255.0 * 255.0 * 3.0 * double(pixels) / squared);
+      herd::testing::horse_psnr(full, levels, background, herd::testing::HorsePixels::of_either, pixels);
+  ASSERT_GT(pixels, 1000u);
   std::printf("side view, levels at 1 px against the full mesh: %.2f dB over %zu horse pixels\n", psnr, pixels);
   // Short of issue 17's 30 dB: most of the difference is at the silhouettes, where an edge a
   // fraction of a pixel off flips whole pixels between horse and sky (the field view's test,
