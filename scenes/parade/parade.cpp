@@ -243,16 +243,10 @@ Result<std::unique_ptr<Parade>> Parade::create(const ParadeOptions& requested, r
     if (!target) return target.error();
     s.target.emplace(std::move(target).value());
     s.render_system = std::make_unique<systems::RenderSystem>(*s.renderer, *s.resources);
-    // The bound over the walk, with a quarter more for what the rolled shapes and the stride's
-    // locomotion move the bones off the sampled clip (longer legs, a lowered neck).
-    const anim::RootBound bound =
-        anim::clip_bound(model, simulation->assets().skeleton, simulation->assets().clip);
-    systems::LevelOfDetail detail{.level_errors = anim::level_errors(model),
-                                  .bound_centre = bound.centre,
-                                  .bound_radius = std::max(bound.radius, 1e-3f) * 1.25f,
-                                  .error_px = o.lod_error,
-                                  .select = o.lod,
-                                  .cull = o.cull};
+    systems::LevelOfDetail detail =
+        parade_level_of_detail(model, simulation->assets().skeleton, simulation->assets().clip, o.lod_error);
+    detail.select = o.lod;
+    detail.cull = o.cull;
     if (o.cull && o.cull_palettes) s.pose_bound = anim::RootBound{detail.bound_centre, detail.bound_radius};
     if (Status set = s.render_system->set_level_of_detail(std::move(detail)); !set) return set.error();
     if (o.coat_classes) {

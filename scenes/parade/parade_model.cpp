@@ -1,5 +1,6 @@
 #include "parade_model.hpp"
 
+#include <algorithm>
 #include <string_view>
 #include <utility>
 #include <vector>
@@ -7,6 +8,7 @@
 #include "coat_memory.hpp"
 #include "herd/anim/gltf.hpp"
 #include "herd/anim/horse.hpp"
+#include "herd/anim/levels.hpp"
 #include "herd/anim/model_queries.hpp"
 
 namespace herd::scenes {
@@ -59,6 +61,15 @@ Result<ParadeModel> load_parade_model(const std::filesystem::path& file, const s
   if (!locked) return out.error(locked.error().message);
   out.foot_lock = *locked;
   return out;
+}
+
+systems::LevelOfDetail parade_level_of_detail(const anim::Model& model, const anim::Skeleton& skeleton,
+                                              const anim::Clip& clip, float error_px) {
+  const anim::RootBound bound = anim::clip_bound(model, skeleton, clip);
+  return {.level_errors = anim::level_errors(model),
+          .bound_centre = bound.centre,
+          .bound_radius = std::max(bound.radius, 1e-3f) * 1.25f,
+          .error_px = error_px};
 }
 
 }  // namespace herd::scenes

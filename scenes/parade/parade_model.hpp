@@ -8,11 +8,14 @@
 #include <string>
 #include <string_view>
 
+#include "herd/anim/clip.hpp"
 #include "herd/anim/foot_lock.hpp"
 #include "herd/anim/model.hpp"
 #include "herd/anim/result.hpp"
+#include "herd/anim/skeleton.hpp"
 #include "herd/render/log.hpp"
 #include "herd/systems/recipe.hpp"
+#include "herd/systems/render_system.hpp"
 
 namespace herd::scenes {
 
@@ -37,5 +40,13 @@ struct ParadeModel {
 [[nodiscard]] Result<ParadeModel> load_parade_model(const std::filesystem::path& file,
                                                     const systems::Recipe& recipe, std::string_view clip,
                                                     int coat_size, bool foot_lock, render::Logger& logger);
+
+/// How the parade chooses levels of `model` (with anim::build_levels' chain) walking `clip` on
+/// `skeleton`: the chain's errors, at most `error_px` pixels, and the model's bound over the
+/// walk with a quarter more for what the rolled shapes and the stride's locomotion move the
+/// bones off the sampled clip (longer legs, a lowered neck). Levels chosen and culling on.
+[[nodiscard]] systems::LevelOfDetail parade_level_of_detail(const anim::Model& model,
+                                                            const anim::Skeleton& skeleton,
+                                                            const anim::Clip& clip, float error_px);
 
 }  // namespace herd::scenes

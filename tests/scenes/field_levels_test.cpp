@@ -13,6 +13,7 @@
 
 #include <gtest/gtest.h>
 
+#include "../../scenes/parade/parade_model.hpp"
 #include "../../scenes/parade/stage.hpp"
 #include "../render/horse_psnr.hpp"
 #include "herd/anim/horse.hpp"
@@ -55,8 +56,8 @@ TEST(FieldLevels, LevelsAtOnePixelLookLikeTheFullMeshOverTheHorses) {
   ASSERT_TRUE(renderer.has_value()) << renderer.error().message;
   render::ManualClock clock;
   render::ResourceManager resources(clock, log);
-  const anim::RootBound bound =
-      anim::clip_bound(model, simulation->assets().skeleton, simulation->assets().clip);
+  const systems::LevelOfDetail detail =
+      parade_level_of_detail(model, simulation->assets().skeleton, simulation->assets().clip, 1.0f);
 
   std::vector<systems::VariationComponent> coats(horses);
   std::vector<systems::RenderInstance> instances;
@@ -67,11 +68,9 @@ TEST(FieldLevels, LevelsAtOnePixelLookLikeTheFullMeshOverTheHorses) {
     ASSERT_TRUE(target.has_value()) << target.error().message;
     const auto frame = [&](bool levels, std::size_t count, std::vector<std::size_t>* drawn_per_level = nullptr) {
       systems::RenderSystem render(*renderer, resources);
-      EXPECT_TRUE(render.set_level_of_detail({.level_errors = anim::level_errors(model),
-                                              .bound_centre = bound.centre,
-                                              .bound_radius = bound.radius * 1.25f,
-                                              .error_px = 1.0f,
-                                              .select = levels}));
+      systems::LevelOfDetail chosen = detail;
+      chosen.select = levels;
+      EXPECT_TRUE(render.set_level_of_detail(std::move(chosen)));
       EXPECT_TRUE(render.draw_instances(std::span(instances).first(count), simulation->palettes(),
                                         target->frame_target(), camera, render::Light{}));
       if (drawn_per_level != nullptr) *drawn_per_level = render.stats().drawn_per_level;
